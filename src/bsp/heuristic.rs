@@ -1,0 +1,139 @@
+//! How a node's splitting plane is chosen.
+
+use std::fmt;
+use std::str::FromStr;
+
+/// The rule that picks each node's splitting plane among the planes of its polygons
+/// (an *auto-partition*: every splitter is the plane of some input polygon).
+///
+/// Every rule is deterministic: the same polygons, heuristic and seed give the same tree.
+/// Ties between candidates always go to the one earlier in the node's polygon order.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum Heuristic {
+    /// Exhaustive: for each distinct plane among the node's polygons, count the polygons it
+    /// would split; take the fewest, ties to the better balance (smaller
+    /// `|front - back|`). The classic criterion of Fuchs, Kedem and Naylor (1980).
+    #[default]
+    FewestSplits,
+    /// Fewest splits among `k` candidates drawn with a seeded generator. Fuchs, Kedem and
+    /// Naylor observed that a few random candidates give near-minimal trees.
+    Sampled {
+        /// How many candidates to draw per node.
+        k: u32,
+    },
+    /// Minimise `weight * splits + |front - back|`: the cost the Doom node builders use
+    /// (their split-cost factors: ZDBSP 8, AJBSP 11, BSP 5.2 17).
+    Weighted {
+        /// The cost of one split in units of imbalance.
+        weight: f64,
+    },
+    /// Minimise `|front - back|`, ties to fewer splits: the most balanced tree.
+    Balanced,
+    /// The first polygon's plane, as csg.js does. No search at all.
+    First,
+    /// A uniformly random polygon's plane: the randomized auto-partition analysed by
+    /// Paterson and Yao (1990), expected `O(n^2)` fragments in 3D.
+    Random,
+}
+
+impl Heuristic {
+    /// The heuristics with the parameters a comparison table shows, in a fixed order.
+    #[must_use]
+    pub fn catalogue() -> Vec<Heuristic> {
+        vec![
+            Heuristic::FewestSplits,
+            Heuristic::Sampled { k: 8 },
+            Heuristic::Sampled { k: 32 },
+            Heuristic::Sampled { k: 128 },
+            Heuristic::Weighted { weight: 8.0 },
+            Heuristic::Weighted { weight: 11.0 },
+            Heuristic::Weighted { weight: 17.0 },
+            Heuristic::Balanced,
+            Heuristic::First,
+            Heuristic::Random,
+        ]
+    }
+}
+
+impl fmt::Display for Heuristic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Heuristic::FewestSplits => write!(f, "fewest-splits"),
+            Heuristic::Sampled { k } => write!(f, "sampled:{k}"),
+            Heuristic::Weighted { weight } => write!(f, "weighted:{weight}"),
+            Heuristic::Balanced => write!(f, "balanced"),
+            Heuristic::First => write!(f, "first"),
+            Heuristic::Random => write!(f, "random"),
+        }
+    }
+}
+
+/// A heuristic name that [`Heuristic::from_str`] does not know.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "unknown heuristic {0:?}: expected fewest-splits, sampled:K, weighted:W, balanced, first or random"
+)]
+pub struct ParseHeuristicError(String);
+
+impl FromStr for Heuristic {
+    type Err = ParseHeuristicError;
+
+    /// Parses the names [`Display`](fmt::Display) writes: `fewest-splits`, `sampled:K`
+    /// (K a positive integer), `weighted:W` (W a finite non-negative number), `balanced`,
+    /// `first`, `random`.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let bad = || ParseHeuristicError(s.to_owned());
+        let (name, parameter) = match s.split_once(':') {
+            Some((name, p)) => (name, Some(p)),
+            None => (s, None),
+        };
+        match (name, parameter) {
+            ("fewest-splits", None) => Ok(Heuristic::FewestSplits),
+            ("balanced", None) => Ok(Heuristic::Balanced),
+            ("first", None) => Ok(Heuristic::First),
+            ("random", None) => Ok(Heuristic::Random),
+            ("sampled", Some(k)) => match k.parse::<u32>() {
+                Ok(k) if k > 0 => Ok(Heuristic::Sampled { k }),
+                _ => Err(bad()),
+            },
+            ("weighted", Some(w)) => match w.parse::<f64>() {
+                Ok(weight) if weight.is_finite() && weight >= 0.0 => {
+                    Ok(Heuristic::Weighted { weight })
+                }
+                _ => Err(bad()),
+            },
+            _ => Err(bad()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip() {
+        for h in Heuristic::catalogue() {
+            assert_eq!(h.to_string().parse::<Heuristic>(), Ok(h));
+        }
+        assert_eq!(
+            "weighted:8".parse(),
+            Ok(Heuristic::Weighted { weight: 8.0 })
+        );
+    }
+
+    #[test]
+    fn rejects_bad_names_and_parameters() {
+        for bad in [
+            "",
+            "fewest",
+            "sampled",
+            "sampled:0",
+            "sampled:-1",
+            "weighted:nan",
+            "first:3",
+        ] {
+            assert!(bad.parse::<Heuristic>().is_err(), "{bad}");
+        }
+    }
+}

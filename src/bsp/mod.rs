@@ -1,0 +1,160 @@
+//! The BSP tree: storage here, one file per operation (`build`, `traverse`, `validate`,
+//! `stats`), each an `impl` block on [`BspTree`].
+//!
+//! Nodes live in one arena (`Vec<Node>`) and refer to their children by index, so neither
+//! building, walking nor dropping a tree thousands of levels deep touches the call stack
+//! more than once per operation. Each node's fragments are a contiguous run of one shared
+//! fragment array: first those facing the same way as the node's plane, then those facing
+//! the other way.
+
+mod build;
+mod heuristic;
+mod stats;
+mod traverse;
+mod validate;
+
+pub use build::{BuildError, BuildOptions, BuildProgress};
+pub use heuristic::{Heuristic, ParseHeuristicError};
+pub use stats::TreeStats;
+pub use traverse::{Order, Traversal};
+pub use validate::ValidationError;
+
+use std::ops::Range;
+
+use crate::geom::{Plane, Polygon, Tolerance};
+
+/// The index of a node in its tree.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct NodeId(pub u32);
+
+impl NodeId {
+    fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// One node: a splitting plane, the fragments lying in it, and the subtrees on each side.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Node {
+    plane: Plane,
+    /// `start..same_end` face the plane's way, `same_end..end` face the other way.
+    start: u32,
+    same_end: u32,
+    end: u32,
+    front: Option<NodeId>,
+    back: Option<NodeId>,
+    depth: u32,
+}
+
+impl Node {
+    /// The splitting plane (the plane of the polygon chosen as splitter).
+    #[must_use]
+    pub fn plane(&self) -> &Plane {
+        &self.plane
+    }
+
+    /// The subtree in front of the plane, if any.
+    #[must_use]
+    pub fn front(&self) -> Option<NodeId> {
+        self.front
+    }
+
+    /// The subtree behind the plane, if any.
+    #[must_use]
+    pub fn back(&self) -> Option<NodeId> {
+        self.back
+    }
+
+    /// The node's depth: 0 for the root.
+    #[must_use]
+    pub fn depth(&self) -> u32 {
+        self.depth
+    }
+
+    /// How many fragments lie in the node's plane.
+    #[must_use]
+    pub fn fragment_count(&self) -> usize {
+        (self.end - self.start) as usize
+    }
+
+    fn same_facing(&self) -> Range<usize> {
+        self.start as usize..self.same_end as usize
+    }
+
+    fn opposite_facing(&self) -> Range<usize> {
+        self.same_end as usize..self.end as usize
+    }
+}
+
+/// A binary space partitioning tree over convex polygons.
+///
+/// Build it with [`BspTree::build`], walk it with [`BspTree::traverse`], check it with
+/// [`BspTree::validate`].
+#[derive(Clone, Debug)]
+pub struct BspTree {
+    nodes: Vec<Node>,
+    fragments: Vec<Polygon>,
+    tolerance: Tolerance,
+    heuristic: Heuristic,
+    input_polygons: usize,
+}
+
+impl BspTree {
+    /// The root node, or `None` for a tree over no polygons.
+    #[must_use]
+    pub fn root(&self) -> Option<NodeId> {
+        (!self.nodes.is_empty()).then_some(NodeId(0))
+    }
+
+    /// The node with this id.
+    ///
+    /// # Panics
+    /// If the id is not from this tree.
+    #[must_use]
+    pub fn node(&self, id: NodeId) -> &Node {
+        &self.nodes[id.index()]
+    }
+
+    /// All nodes, in the order they were made (the root first).
+    #[must_use]
+    pub fn nodes(&self) -> &[Node] {
+        &self.nodes
+    }
+
+    /// The fragments lying in a node's plane: same-facing ones first.
+    #[must_use]
+    pub fn node_fragments(&self, id: NodeId) -> &[Polygon] {
+        let node = self.node(id);
+        &self.fragments[node.start as usize..node.end as usize]
+    }
+
+    /// Every fragment of the tree, node by node in node order.
+    #[must_use]
+    pub fn fragments(&self) -> &[Polygon] {
+        &self.fragments
+    }
+
+    /// The tolerance the tree was built with.
+    #[must_use]
+    pub fn tolerance(&self) -> Tolerance {
+        self.tolerance
+    }
+
+    /// The heuristic the tree was built with.
+    #[must_use]
+    pub fn heuristic(&self) -> Heuristic {
+        self.heuristic
+    }
+
+    /// How many polygons went into the build.
+    #[must_use]
+    pub fn input_polygons(&self) -> usize {
+        self.input_polygons
+    }
+
+    /// Fragments made by splitting: fragments minus input polygons.
+    #[must_use]
+    pub fn splits(&self) -> usize {
+        self.fragments.len().saturating_sub(self.input_polygons)
+    }
+}

@@ -1,0 +1,153 @@
+//! View-dependent in-order traversal: the painter's order for an eye point.
+
+use std::ops::Range;
+
+use glam::DVec3;
+
+use super::{BspTree, NodeId};
+use crate::geom::{Plane, PointSide, Polygon, Tolerance};
+
+/// Which way to walk the tree for an eye point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Order {
+    /// Farthest first: the painter's order. A fragment comes after every fragment it may
+    /// hide.
+    #[default]
+    BackToFront,
+    /// Nearest first: the exact reverse of [`BackToFront`](Order::BackToFront).
+    FrontToBack,
+}
+
+/// An iterator over a tree's fragments in view order, with the node each lies in.
+///
+/// At each node it visits the subtree on the far side of the plane from the eye, then the
+/// node's own fragments, then the near subtree (reversed for front-to-back). An eye within
+/// tolerance of a plane counts as in front of it: from there the two subtrees project to
+/// opposite sides of the plane's edge-on line, so either order is right, and this one is
+/// consistent.
+///
+/// Within a node, fragments facing away from the eye come before those facing it, each
+/// group in build order. Where coplanar polygons overlap (which no depth test can order
+/// either), the one facing the eye and then the later one in input order is drawn on top.
+///
+/// The walk keeps an explicit stack: its depth is the tree's, not the call stack's.
+#[derive(Clone, Debug)]
+pub struct Traversal<'a> {
+    tree: &'a BspTree,
+    eye: DVec3,
+    order: Order,
+    cull_back_faces: bool,
+    stack: Vec<Step>,
+    current: Option<(NodeId, Range<usize>, Option<Range<usize>>)>,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Step {
+    Visit(NodeId),
+    Emit(NodeId),
+}
+
+impl BspTree {
+    /// The fragments in `order` for an eye at `eye`, with the node each lies in.
+    #[must_use]
+    pub fn traverse(&self, eye: DVec3, order: Order) -> Traversal<'_> {
+        Traversal {
+            tree: self,
+            eye,
+            order,
+            cull_back_faces: false,
+            stack: self.root().map(Step::Visit).into_iter().collect(),
+            current: None,
+        }
+    }
+
+    /// The fragments back to front for an eye at `eye`: the painter's order.
+    pub fn back_to_front(&self, eye: DVec3) -> impl Iterator<Item = &Polygon> {
+        self.traverse(eye, Order::BackToFront).map(|(_, p)| p)
+    }
+
+    /// The fragments front to back for an eye at `eye`.
+    pub fn front_to_back(&self, eye: DVec3) -> impl Iterator<Item = &Polygon> {
+        self.traverse(eye, Order::FrontToBack).map(|(_, p)| p)
+    }
+}
+
+impl Traversal<'_> {
+    /// Skips fragments whose front faces away from the eye (back-face culling).
+    #[must_use]
+    pub fn cull_back_faces(mut self, cull: bool) -> Self {
+        self.cull_back_faces = cull;
+        self
+    }
+
+    fn eye_in_front(&self, plane: &Plane, tolerance: Tolerance) -> bool {
+        plane.side_of(self.eye, tolerance) != PointSide::Back
+    }
+
+    /// The node's fragment ranges in drawing order: facing away first, then facing the eye
+    /// (reversed as a whole for front-to-back).
+    fn node_ranges(&self, id: NodeId) -> (Range<usize>, Option<Range<usize>>) {
+        let node = self.tree.node(id);
+        let (facing_eye, facing_away) = if self.eye_in_front(&node.plane, self.tree.tolerance) {
+            (node.same_facing(), node.opposite_facing())
+        } else {
+            (node.opposite_facing(), node.same_facing())
+        };
+        let away = (!self.cull_back_faces).then_some(facing_away);
+        match self.order {
+            Order::BackToFront => match away {
+                Some(away) => (away, Some(facing_eye)),
+                None => (facing_eye, None),
+            },
+            Order::FrontToBack => (facing_eye, away),
+        }
+    }
+
+    fn expand(&mut self, id: NodeId) {
+        let node = self.tree.node(id);
+        let (near, far) = if self.eye_in_front(&node.plane, self.tree.tolerance) {
+            (node.front, node.back)
+        } else {
+            (node.back, node.front)
+        };
+        let (first, last) = match self.order {
+            Order::BackToFront => (far, near),
+            Order::FrontToBack => (near, far),
+        };
+        // Pushed in reverse: `first` is popped first.
+        self.stack.extend(last.map(Step::Visit));
+        self.stack.push(Step::Emit(id));
+        self.stack.extend(first.map(Step::Visit));
+    }
+}
+
+impl<'a> Iterator for Traversal<'a> {
+    type Item = (NodeId, &'a Polygon);
+
+    fn next(&mut self) -> Option<Self::Item> {
+        loop {
+            if let Some((id, range, then)) = &mut self.current {
+                let id = *id;
+                let index = match self.order {
+                    Order::BackToFront => range.next(),
+                    Order::FrontToBack => range.next_back(),
+                };
+                if let Some(index) = index {
+                    return Some((id, &self.tree.fragments[index]));
+                }
+                match then.take() {
+                    Some(next_range) => *range = next_range,
+                    None => self.current = None,
+                }
+                continue;
+            }
+            match self.stack.pop()? {
+                Step::Visit(id) => self.expand(id),
+                Step::Emit(id) => {
+                    let (first, then) = self.node_ranges(id);
+                    self.current = Some((id, first, then));
+                }
+            }
+        }
+    }
+}

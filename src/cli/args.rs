@@ -1,0 +1,222 @@
+//! Arguments shared by several subcommands, and their value parsers.
+
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+use glam::DVec3;
+
+use bspaint::bsp::BuildOptions;
+use bspaint::camera::{CameraError, DEFAULT_FOV_Y};
+use bspaint::{Camera, CameraSettings, Heuristic, Scene, SceneOptions, Shading, Tolerance};
+
+use super::CliError;
+
+/// The scene to load and how to prepare it.
+#[derive(Args, Debug, Clone)]
+pub struct SceneArgs {
+    /// An OBJ file, or a built-in scene: teapot, bunny, cube, cyclic, crossing, seed.
+    #[arg(default_value = "teapot", value_name = "SCENE")]
+    pub scene: String,
+
+    /// The "on the plane" tolerance in scene units [default: 1e-6 of the scene's
+    /// bounding-box diagonal].
+    #[arg(long, value_name = "EPS", value_parser = parse_positive)]
+    pub tolerance: Option<f64>,
+}
+
+impl SceneArgs {
+    /// Loads the scene, printing its warnings to stderr.
+    pub fn load(&self) -> Result<Scene, CliError> {
+        load_scene(&self.scene, self.tolerance)
+    }
+}
+
+/// Loads a scene by name or path with an optional absolute tolerance; warnings to stderr.
+pub fn load_scene(scene: &str, tolerance: Option<f64>) -> Result<Scene, CliError> {
+    let options = SceneOptions {
+        tolerance: tolerance.and_then(Tolerance::new),
+    };
+    let scene = bspaint::scene::load(scene, &options)?;
+    for warning in scene.warnings() {
+        eprintln!("warning: {warning}");
+    }
+    Ok(scene)
+}
+
+/// How the tree is built.
+#[derive(Args, Debug, Clone)]
+pub struct BuildArgs {
+    /// Splitter heuristic: fewest-splits, sampled:K, weighted:W, balanced, first, random.
+    #[arg(long, default_value = "fewest-splits", value_name = "H")]
+    pub heuristic: Heuristic,
+
+    /// Seed for the heuristics that draw random candidates.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+
+    /// Stop with an error rather than make more fragments than this.
+    #[arg(long, value_name = "N", default_value_t = BuildOptions::DEFAULT_MAX_FRAGMENTS)]
+    pub max_fragments: usize,
+}
+
+impl BuildArgs {
+    /// The build options for a scene.
+    pub fn options(&self, scene: &Scene) -> BuildOptions {
+        BuildOptions {
+            heuristic: self.heuristic,
+            seed: self.seed,
+            max_fragments: self.max_fragments,
+            ..BuildOptions::for_scene(scene)
+        }
+    }
+}
+
+/// Camera flags, shared by every subcommand that draws. Anything not given is chosen to
+/// frame the scene.
+#[derive(Args, Debug, Clone, Default)]
+pub struct CameraArgs {
+    /// Eye position [default: in front, right and above the scene, framing it].
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub eye: Option<DVec3>,
+
+    /// The point looked at [default: the centre of the scene's bounding box].
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub target: Option<DVec3>,
+
+    /// The direction that points to the top of the image [default: 0,1,0].
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub up: Option<DVec3>,
+
+    /// Vertical field of view in degrees.
+    #[arg(long, value_name = "DEG", default_value_t = DEFAULT_FOV_Y)]
+    pub fov: f64,
+
+    /// Image size in pixels.
+    #[arg(long, value_name = "WxH", value_parser = parse_size, default_value = "800x600")]
+    pub size: (u32, u32),
+
+    /// Near clipping distance [default: just before the scene as seen from the eye].
+    #[arg(long, value_name = "N", value_parser = parse_positive)]
+    pub near: Option<f64>,
+
+    /// Far clipping distance [default: just past the scene as seen from the eye].
+    #[arg(long, value_name = "F", value_parser = parse_positive)]
+    pub far: Option<f64>,
+}
+
+impl CameraArgs {
+    /// The settings these flags give.
+    pub fn settings(&self) -> CameraSettings {
+        CameraSettings {
+            eye: self.eye,
+            target: self.target,
+            up: self.up,
+            fov_y_degrees: Some(self.fov),
+            size: Some(self.size),
+            near: self.near,
+            far: self.far,
+        }
+    }
+
+    /// The camera for a scene.
+    pub fn camera(&self, scene: &Scene) -> Result<Camera, CameraError> {
+        self.settings().resolve(scene.bounds())
+    }
+}
+
+/// `--shade`.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ShadeArg {
+    /// Material colour times a two-sided headlight Lambert term.
+    Flat,
+    /// Face-id colours (id + 1 as 24-bit RGB) on black, no anti-aliasing.
+    Id,
+}
+
+impl From<ShadeArg> for Shading {
+    fn from(s: ShadeArg) -> Self {
+        match s {
+            ShadeArg::Flat => Shading::Flat,
+            ShadeArg::Id => Shading::FaceId,
+        }
+    }
+}
+
+/// Output file flag.
+#[derive(Args, Debug, Clone)]
+pub struct OutputArg {
+    /// The PNG file to write.
+    #[arg(short, long, default_value = "out.png", value_name = "FILE")]
+    pub output: PathBuf,
+}
+
+/// `X,Y,Z` with any real numbers, e.g. `-4,2,10`.
+pub fn parse_vec3(s: &str) -> Result<DVec3, String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    let [x, y, z] = parts[..] else {
+        return Err(format!("expected X,Y,Z (three numbers), got {s:?}"));
+    };
+    let number = |t: &str| {
+        t.parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("{t:?} is not a finite number"))
+    };
+    Ok(DVec3::new(number(x)?, number(y)?, number(z)?))
+}
+
+/// `WxH`, e.g. `1280x720`.
+pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("expected WxH, e.g. 800x600, got {s:?}"))?;
+    let side = |t: &str| {
+        t.trim()
+            .parse::<u32>()
+            .ok()
+            .filter(|&v| (1..=Camera::MAX_SIDE).contains(&v))
+            .ok_or_else(|| format!("{t:?} is not a size from 1 to {}", Camera::MAX_SIDE))
+    };
+    Ok((side(w)?, side(h)?))
+}
+
+/// A finite positive number.
+pub fn parse_positive(s: &str) -> Result<f64, String> {
+    s.parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .ok_or_else(|| format!("{s:?} is not a positive number"))
+}
+
+/// `RRGGBB` in hex, with or without a leading `#`.
+pub fn parse_colour(s: &str) -> Result<[u8; 3], String> {
+    let hex = s.strip_prefix('#').unwrap_or(s);
+    let bad = || format!("expected a colour as RRGGBB hex, e.g. FFFFFF, got {s:?}");
+    if hex.len() != 6 || !hex.is_ascii() {
+        return Err(bad());
+    }
+    let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).map_err(|_| bad());
+    Ok([byte(0)?, byte(2)?, byte(4)?])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_values_as_typed() {
+        assert_eq!(parse_vec3("-4,2,10"), Ok(DVec3::new(-4.0, 2.0, 10.0)));
+        assert_eq!(
+            parse_vec3(" 1e3, -0.5 ,0"),
+            Ok(DVec3::new(1000.0, -0.5, 0.0))
+        );
+        assert!(parse_vec3("1,2").is_err());
+        assert!(parse_vec3("1,2,nan").is_err());
+        assert_eq!(parse_size("1280x720"), Ok((1280, 720)));
+        assert!(parse_size("0x10").is_err());
+        assert!(parse_size("12").is_err());
+        assert_eq!(parse_colour("#10FFa0"), Ok([0x10, 0xFF, 0xA0]));
+        assert!(parse_colour("FFF").is_err());
+        assert!(parse_positive("-1").is_err());
+    }
+}

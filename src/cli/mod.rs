@@ -1,0 +1,63 @@
+//! Argument parsing and subcommands. Thin: no algorithm lives here.
+
+mod args;
+mod progress;
+mod render;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Hidden-surface removal by the painter's algorithm over a BSP tree.
+///
+/// A scene is an OBJ file or a built-in scene (teapot, bunny, cube, cyclic, crossing,
+/// seed). Its polygons are split into a BSP tree by planes Ax+By+Cz+D = 0; for each eye
+/// position an in-order walk of the tree gives the fragments back to front, and painting
+/// them in that order onto a canvas hides what lies behind, with no depth buffer.
+#[derive(Parser, Debug)]
+#[command(name = "bspaint", version, about, long_about, max_term_width = 100)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Draw a scene to a PNG with the BSP painter.
+    ///
+    /// Prints one summary line of key=value pairs: polygons in, dropped faces, fragments,
+    /// splits, nodes, max depth, build and draw times.
+    Render(render::RenderArgs),
+}
+
+/// Everything a subcommand can fail with; each message names what it is about.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// A scene could not be loaded.
+    #[error(transparent)]
+    Load(#[from] bspaint::scene::LoadError),
+    /// The camera flags do not make a camera.
+    #[error("camera: {0}")]
+    Camera(#[from] bspaint::camera::CameraError),
+    /// The tree could not be built.
+    #[error(transparent)]
+    Build(#[from] bspaint::bsp::BuildError),
+    /// An output file could not be written.
+    #[error(transparent)]
+    Output(#[from] bspaint::output::OutputError),
+}
+
+/// Parses the command line and runs the subcommand; errors go to stderr as one line.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Render(args) => render::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("bspaint: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,35 @@
+//! Progress bars on stderr for long work (hidden when stderr is not a terminal).
+
+use std::time::{Duration, Instant};
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use bspaint::bsp::{BuildError, BuildOptions};
+use bspaint::{BspTree, Scene};
+
+/// A bar counting up to `len` items of `what`, drawn on stderr only if it is a terminal.
+pub fn bar(len: u64, what: &str) -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr_with_hz(8));
+    let template = format!("{{msg}} [{{bar:30}}] {{pos}}/{{len}} {what} ({{eta}} left)");
+    if let Ok(style) = ProgressStyle::with_template(&template) {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
+}
+
+/// Builds the scene's tree with a progress bar; returns the tree and the build time.
+pub fn build_tree(
+    scene: &Scene,
+    options: &BuildOptions,
+) -> Result<(BspTree, Duration), BuildError> {
+    let progress = bar(scene.polygons().len() as u64, "fragments placed");
+    progress.set_message(format!("building {} ({})", scene.name(), options.heuristic));
+    let start = Instant::now();
+    let tree = BspTree::build_with_progress(scene.polygons().to_vec(), options, |p| {
+        progress.set_length(p.total as u64);
+        progress.set_position(p.placed as u64);
+    });
+    let elapsed = start.elapsed();
+    progress.finish_and_clear();
+    Ok((tree?, elapsed))
+}

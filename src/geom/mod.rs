@@ -1,0 +1,19 @@
+//! Geometry in `f64`: planes, convex polygons, classification and splitting.
+//!
+//! This is the only module that makes "on the plane" decisions; it makes them all with one
+//! explicit [`Tolerance`].
+
+mod aabb;
+mod plane;
+mod polygon;
+mod tolerance;
+mod triangulate;
+
+pub use aabb::Aabb;
+pub use plane::{Plane, PointSide, side_of_distance};
+pub use polygon::{
+    Classification, FaceId, Facing, MaterialId, Polygon, PolygonError, Split, polygon_area,
+};
+pub(crate) use polygon::{dedup_ring, face_plane};
+pub use tolerance::Tolerance;
+pub use triangulate::ear_clip;

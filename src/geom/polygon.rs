@@ -1,0 +1,551 @@
+//! Convex planar polygons, their classification against a plane, and splitting.
+
+use glam::DVec3;
+
+use super::plane::{PointSide, newell_normal, side_of_distance};
+use super::{Plane, Tolerance};
+
+/// The id of an input face: the index of its `f` statement in the OBJ file (from 0, in
+/// file order across all objects and groups), or the polygon's index in a built-in scene.
+/// Every fragment made from a face by triangulation or splitting keeps its id.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct FaceId(pub u32);
+
+/// An index into a scene's material list.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
+pub struct MaterialId(pub u32);
+
+/// Whether a coplanar polygon faces the same way as the plane it lies in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Facing {
+    /// Its normal points to the plane's front.
+    Same,
+    /// Its normal points to the plane's back.
+    Opposite,
+}
+
+/// Where a polygon lies relative to a plane, decided with a [`Tolerance`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Classification {
+    /// No vertex behind the plane, at least one in front.
+    Front,
+    /// No vertex in front of the plane, at least one behind.
+    Back,
+    /// Every vertex within tolerance of the plane.
+    Coplanar(Facing),
+    /// Vertices strictly on both sides: splitting is needed.
+    Spanning,
+}
+
+/// The result of splitting a polygon by a plane.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Split {
+    /// The polygon lies in front; it was not cut.
+    Front,
+    /// The polygon lies behind; it was not cut.
+    Back,
+    /// The polygon lies in the plane; it was not cut.
+    Coplanar(Facing),
+    /// The polygon was cut into a piece on each side. Vertices within tolerance of the
+    /// plane belong to both pieces; new vertices lie on the plane.
+    Spanning {
+        /// The piece in front of the plane.
+        front: Polygon,
+        /// The piece behind the plane.
+        back: Polygon,
+    },
+}
+
+/// Why a list of points is not a valid [`Polygon`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, thiserror::Error)]
+pub enum PolygonError {
+    /// Fewer than three distinct points, or a coordinate that is not finite.
+    #[error("fewer than three distinct finite points")]
+    TooFewPoints,
+    /// The points are (within tolerance) on one line: the polygon has no area.
+    #[error("zero area")]
+    ZeroArea,
+    /// Some vertex is farther than the tolerance from the polygon's Newell plane.
+    #[error("not planar within tolerance")]
+    NotPlanar,
+    /// The polygon turns the wrong way at some vertex, or winds more than once.
+    #[error("not convex")]
+    NotConvex,
+}
+
+/// A convex planar polygon: at least three vertices, its plane, its face id and material.
+///
+/// The plane comes from the vertices by Newell's method; the vertices wind
+/// counter-clockwise around the plane's normal. Fragments cut from a polygon keep its
+/// plane exactly, so every fragment of a face classifies the same way against any plane
+/// the face itself lies in.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Polygon {
+    vertices: Vec<DVec3>,
+    plane: Plane,
+    face: FaceId,
+    material: MaterialId,
+}
+
+impl Polygon {
+    /// A polygon from its vertices in order, checked to be a non-degenerate convex planar
+    /// polygon within `tolerance`. Consecutive vertices closer than the tolerance are merged.
+    pub fn new(
+        vertices: Vec<DVec3>,
+        face: FaceId,
+        material: MaterialId,
+        tolerance: Tolerance,
+    ) -> Result<Self, PolygonError> {
+        let vertices = dedup_ring(vertices, tolerance.get());
+        let plane = checked_plane(&vertices, tolerance)?;
+        if vertices
+            .iter()
+            .any(|&v| plane.signed_distance(v).abs() > tolerance.get())
+        {
+            return Err(PolygonError::NotPlanar);
+        }
+        if !is_convex(&vertices, plane.normal(), tolerance) {
+            return Err(PolygonError::NotConvex);
+        }
+        Ok(Self {
+            vertices,
+            plane,
+            face,
+            material,
+        })
+    }
+
+    /// A piece of `parent` with the given vertices, keeping the parent's plane, face and
+    /// material. The caller guarantees the vertices are a convex part of the parent.
+    fn piece_of(parent: &Polygon, vertices: Vec<DVec3>) -> Self {
+        Self {
+            vertices,
+            plane: parent.plane,
+            face: parent.face,
+            material: parent.material,
+        }
+    }
+
+    /// The vertices, counter-clockwise around the plane's normal.
+    #[must_use]
+    pub fn vertices(&self) -> &[DVec3] {
+        &self.vertices
+    }
+
+    /// The polygon's plane.
+    #[must_use]
+    pub fn plane(&self) -> &Plane {
+        &self.plane
+    }
+
+    /// The id of the input face this polygon came from.
+    #[must_use]
+    pub fn face(&self) -> FaceId {
+        self.face
+    }
+
+    /// The polygon's material.
+    #[must_use]
+    pub fn material(&self) -> MaterialId {
+        self.material
+    }
+
+    /// The polygon's area.
+    #[must_use]
+    pub fn area(&self) -> f64 {
+        polygon_area(&self.vertices)
+    }
+
+    /// The average of the vertices.
+    #[must_use]
+    pub fn centroid(&self) -> DVec3 {
+        self.vertices.iter().copied().sum::<DVec3>() / self.vertices.len() as f64
+    }
+
+    /// A sphere holding every vertex: centre and radius.
+    #[must_use]
+    pub fn bounding_sphere(&self) -> (DVec3, f64) {
+        let center = self.centroid();
+        let radius = self
+            .vertices
+            .iter()
+            .map(|v| v.distance_squared(center))
+            .fold(0.0, f64::max)
+            .sqrt();
+        (center, radius)
+    }
+
+    /// Where the polygon lies relative to `plane`.
+    #[must_use]
+    pub fn classify(&self, plane: &Plane, tolerance: Tolerance) -> Classification {
+        let (mut front, mut back) = (false, false);
+        for &v in &self.vertices {
+            match plane.side_of(v, tolerance) {
+                PointSide::Front => front = true,
+                PointSide::Back => back = true,
+                PointSide::On => {}
+            }
+            if front && back {
+                return Classification::Spanning;
+            }
+        }
+        match (front, back) {
+            (true, _) => Classification::Front,
+            (false, true) => Classification::Back,
+            (false, false) => Classification::Coplanar(self.facing(plane)),
+        }
+    }
+
+    /// Which way the polygon faces relative to `plane`.
+    #[must_use]
+    pub fn facing(&self, plane: &Plane) -> Facing {
+        if self.plane.normal().dot(plane.normal()) >= 0.0 {
+            Facing::Same
+        } else {
+            Facing::Opposite
+        }
+    }
+
+    /// Splits the polygon by `plane`.
+    ///
+    /// A polygon that is not [`Spanning`](Classification::Spanning) comes back uncut as
+    /// its classification. A spanning one is cut into two convex pieces: vertices within
+    /// tolerance go to both, and each edge from a vertex strictly in front to one strictly
+    /// behind gets a new vertex where the interpolated signed distance is zero. Each piece
+    /// keeps a vertex farther than the tolerance from the plane and two distinct points on
+    /// it, so neither is a zero-area sliver.
+    #[must_use]
+    pub fn split(&self, plane: &Plane, tolerance: Tolerance) -> Split {
+        let distances: Vec<f64> = self
+            .vertices
+            .iter()
+            .map(|&v| plane.signed_distance(v))
+            .collect();
+        let sides: Vec<PointSide> = distances
+            .iter()
+            .map(|&d| side_of_distance(d, tolerance))
+            .collect();
+        let has_front = sides.contains(&PointSide::Front);
+        let has_back = sides.contains(&PointSide::Back);
+        match (has_front, has_back) {
+            (true, false) => return Split::Front,
+            (false, true) => return Split::Back,
+            (false, false) => return Split::Coplanar(self.facing(plane)),
+            (true, true) => {}
+        }
+        let n = self.vertices.len();
+        let mut front = Vec::with_capacity(n + 1);
+        let mut back = Vec::with_capacity(n + 1);
+        for i in 0..n {
+            let j = (i + 1) % n;
+            let (a, side_a, dist_a) = (self.vertices[i], sides[i], distances[i]);
+            match side_a {
+                PointSide::Front => front.push(a),
+                PointSide::Back => back.push(a),
+                PointSide::On => {
+                    front.push(a);
+                    back.push(a);
+                }
+            }
+            let crosses = matches!(
+                (side_a, sides[j]),
+                (PointSide::Front, PointSide::Back) | (PointSide::Back, PointSide::Front)
+            );
+            if crosses {
+                let b = self.vertices[j];
+                let t = dist_a / (dist_a - distances[j]);
+                let p = a + (b - a) * t;
+                front.push(p);
+                back.push(p);
+            }
+        }
+        let front = dedup_ring(front, 0.0);
+        let back = dedup_ring(back, 0.0);
+        // Defensive: with a vertex strictly on each side both pieces have three distinct
+        // points; should rounding ever collapse one, keep the polygon whole on the other side.
+        match (front.len() >= 3, back.len() >= 3) {
+            (true, true) => Split::Spanning {
+                front: Polygon::piece_of(self, front),
+                back: Polygon::piece_of(self, back),
+            },
+            (true, false) => Split::Front,
+            _ => Split::Back,
+        }
+    }
+}
+
+/// The area of a planar polygon (half the length of its Newell normal).
+#[must_use]
+pub fn polygon_area(points: &[DVec3]) -> f64 {
+    newell_normal(points).map_or(0.0, |(n, _)| 0.5 * n.length())
+}
+
+/// The Newell plane of `points`, rejecting too few points and zero-area shapes.
+///
+/// "Zero area" means thinner than the tolerance: twice the area over the extent of the
+/// points is the polygon's mean width, and a polygon whose width is within the tolerance of
+/// zero would be classified as lying on its own edge line by every plane through it.
+fn checked_plane(points: &[DVec3], tolerance: Tolerance) -> Result<Plane, PolygonError> {
+    if points.len() < 3 || points.iter().any(|p| !p.is_finite()) {
+        return Err(PolygonError::TooFewPoints);
+    }
+    let Some((normal, centroid)) = newell_normal(points) else {
+        return Err(PolygonError::ZeroArea);
+    };
+    let extent = super::Aabb::from_points(points.iter().copied()).map_or(0.0, |b| b.diagonal());
+    if normal.length() <= tolerance.get() * extent {
+        return Err(PolygonError::ZeroArea);
+    }
+    Plane::from_point_normal(centroid, normal).ok_or(PolygonError::ZeroArea)
+}
+
+/// The Newell plane of a face if it is not degenerate, whether or not it is planar or convex.
+pub(crate) fn face_plane(points: &[DVec3], tolerance: Tolerance) -> Result<Plane, PolygonError> {
+    checked_plane(points, tolerance)
+}
+
+/// Removes consecutive vertices (including last-to-first) closer than `min_distance`.
+/// With `min_distance == 0` only exact duplicates go.
+pub(crate) fn dedup_ring(mut points: Vec<DVec3>, min_distance: f64) -> Vec<DVec3> {
+    let limit = min_distance * min_distance;
+    points.dedup_by(|b, a| a.distance_squared(*b) <= limit);
+    while points.len() > 1 {
+        let (first, last) = (points[0], points[points.len() - 1]);
+        if first.distance_squared(last) <= limit {
+            points.pop();
+        } else {
+            break;
+        }
+    }
+    points
+}
+
+/// Whether the ring turns left (around `normal`) at every vertex, up to the tolerance, and
+/// winds exactly once: a pentagram turns left everywhere but winds twice.
+pub(crate) fn is_convex(points: &[DVec3], normal: DVec3, tolerance: Tolerance) -> bool {
+    let n = points.len();
+    let mut turning = 0.0;
+    for i in 0..n {
+        let prev = points[(i + n - 1) % n];
+        let here = points[i];
+        let next = points[(i + 1) % n];
+        let (incoming, outgoing) = (here - prev, next - here);
+        let sine = incoming.cross(outgoing).dot(normal);
+        // `sine / |incoming|` is how far `next` lies left of the incoming edge's line.
+        if sine < -tolerance.get() * incoming.length() {
+            return false;
+        }
+        turning += sine.atan2(incoming.dot(outgoing));
+    }
+    (turning - std::f64::consts::TAU).abs() < 1e-6
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const EPS: f64 = 1e-9;
+
+    fn eps() -> Tolerance {
+        Tolerance::new(EPS).unwrap()
+    }
+
+    fn poly(points: &[[f64; 3]]) -> Polygon {
+        let vertices = points.iter().map(|&p| DVec3::from(p)).collect();
+        Polygon::new(vertices, FaceId(7), MaterialId(2), eps()).unwrap()
+    }
+
+    fn unit_square() -> Polygon {
+        poly(&[
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+        ])
+    }
+
+    fn x_plane(x: f64) -> Plane {
+        Plane::new(DVec3::X, -x).unwrap()
+    }
+
+    fn pieces(split: Split) -> (Polygon, Polygon) {
+        match split {
+            Split::Spanning { front, back } => (front, back),
+            other => panic!("expected a split, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn rejects_degenerate_input() {
+        let t = eps();
+        let collinear = vec![DVec3::ZERO, DVec3::X, DVec3::X * 2.0];
+        assert_eq!(
+            Polygon::new(collinear, FaceId(0), MaterialId(0), t),
+            Err(PolygonError::ZeroArea)
+        );
+        let repeated = vec![DVec3::ZERO, DVec3::X, DVec3::X, DVec3::ZERO];
+        assert_eq!(
+            Polygon::new(repeated, FaceId(0), MaterialId(0), t),
+            Err(PolygonError::TooFewPoints)
+        );
+        let nan = vec![DVec3::ZERO, DVec3::X, DVec3::new(f64::NAN, 1.0, 0.0)];
+        assert_eq!(
+            Polygon::new(nan, FaceId(0), MaterialId(0), t),
+            Err(PolygonError::TooFewPoints)
+        );
+    }
+
+    #[test]
+    fn rejects_non_planar_and_non_convex() {
+        let t = eps();
+        let bent = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.1],
+            [0.0, 1.0, 0.0],
+        ];
+        let bent = bent.iter().map(|&p| DVec3::from(p)).collect();
+        assert_eq!(
+            Polygon::new(bent, FaceId(0), MaterialId(0), t),
+            Err(PolygonError::NotPlanar)
+        );
+        let dart = [
+            [0.0, 0.0, 0.0],
+            [2.0, 1.0, 0.0],
+            [0.0, 2.0, 0.0],
+            [0.5, 1.0, 0.0],
+        ];
+        let dart = dart.iter().map(|&p| DVec3::from(p)).collect();
+        assert_eq!(
+            Polygon::new(dart, FaceId(0), MaterialId(0), t),
+            Err(PolygonError::NotConvex)
+        );
+        // A pentagram turns left at every vertex but winds twice.
+        let star: Vec<DVec3> = (0..5)
+            .map(|i| {
+                let a = f64::from(i) * 2.0 * std::f64::consts::TAU / 5.0;
+                DVec3::new(a.cos(), a.sin(), 0.0)
+            })
+            .collect();
+        assert_eq!(
+            Polygon::new(star, FaceId(0), MaterialId(0), t),
+            Err(PolygonError::NotConvex)
+        );
+    }
+
+    #[test]
+    fn collinear_vertices_are_still_convex() {
+        let p = poly(&[
+            [0.0, 0.0, 0.0],
+            [0.5, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+        ]);
+        assert_eq!(p.vertices().len(), 5);
+        assert!((p.area() - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn classifies_all_cases() {
+        let sq = unit_square();
+        let t = eps();
+        assert_eq!(sq.classify(&x_plane(-1.0), t), Classification::Front);
+        assert_eq!(sq.classify(&x_plane(2.0), t), Classification::Back);
+        assert_eq!(sq.classify(&x_plane(0.5), t), Classification::Spanning);
+        let z = Plane::new(DVec3::Z, 0.0).unwrap();
+        assert_eq!(sq.classify(&z, t), Classification::Coplanar(Facing::Same));
+        assert_eq!(
+            sq.classify(&z.flipped(), t),
+            Classification::Coplanar(Facing::Opposite)
+        );
+    }
+
+    #[test]
+    fn touching_at_a_vertex_or_an_edge_is_not_spanning() {
+        let sq = unit_square();
+        let t = eps();
+        // The plane x = 0 contains the left edge: the square is in front, uncut.
+        assert_eq!(sq.classify(&x_plane(0.0), t), Classification::Front);
+        assert_eq!(sq.split(&x_plane(0.0), t), Split::Front);
+        assert_eq!(sq.split(&x_plane(1.0), t), Split::Back);
+        // A diagonal plane through the corner (1, 0) only touches it.
+        let corner = Plane::from_point_normal(DVec3::X, DVec3::new(1.0, -1.0, 0.0)).unwrap();
+        assert_eq!(sq.classify(&corner, t), Classification::Back);
+    }
+
+    #[test]
+    fn tolerance_boundary_decides_on_the_plane() {
+        let sq = unit_square();
+        let wide = Tolerance::new(0.1).unwrap();
+        // Vertices at x = 0 are 0.1 behind x = 0.1: exactly the tolerance, so "on".
+        assert_eq!(sq.classify(&x_plane(0.1), wide), Classification::Front);
+        assert_eq!(
+            sq.classify(&x_plane(0.1 + 1e-9), wide),
+            Classification::Spanning
+        );
+    }
+
+    #[test]
+    fn split_conserves_area_and_places_new_vertices_on_the_plane() {
+        let sq = unit_square();
+        let t = eps();
+        let plane =
+            Plane::from_point_normal(DVec3::new(0.3, 0.0, 0.0), DVec3::new(1.0, 0.4, 0.0)).unwrap();
+        let (front, back) = pieces(sq.split(&plane, t));
+        assert!((front.area() + back.area() - sq.area()).abs() < 1e-12);
+        assert_eq!(front.classify(&plane, t), Classification::Front);
+        assert_eq!(back.classify(&plane, t), Classification::Back);
+        let on_plane: Vec<_> = front
+            .vertices()
+            .iter()
+            .filter(|&&v| plane.signed_distance(v).abs() <= EPS)
+            .collect();
+        assert_eq!(on_plane.len(), 2);
+        for v in on_plane {
+            assert!(back.vertices().contains(v));
+        }
+        assert_eq!(front.face(), FaceId(7));
+        assert_eq!(back.material(), MaterialId(2));
+        assert_eq!(front.plane(), sq.plane());
+    }
+
+    #[test]
+    fn split_through_a_vertex_shares_it() {
+        let sq = unit_square();
+        let t = eps();
+        // The diagonal from (0,0) to (1,1) passes through two vertices: no new vertices.
+        let diagonal = Plane::from_point_normal(DVec3::ZERO, DVec3::new(1.0, -1.0, 0.0)).unwrap();
+        let (front, back) = pieces(sq.split(&diagonal, t));
+        assert_eq!(front.vertices().len(), 3);
+        assert_eq!(back.vertices().len(), 3);
+        assert!((front.area() - 0.5).abs() < 1e-15);
+        assert!((back.area() - 0.5).abs() < 1e-15);
+        for corner in [DVec3::ZERO, DVec3::new(1.0, 1.0, 0.0)] {
+            assert!(front.vertices().contains(&corner));
+            assert!(back.vertices().contains(&corner));
+        }
+    }
+
+    #[test]
+    fn vertex_within_tolerance_is_shared_not_cut() {
+        let sq = unit_square();
+        let wide = Tolerance::new(0.01).unwrap();
+        // The line x + y/2 = 1.005 passes 0.0045 from the corner (1, 0), which is therefore
+        // "on" the plane, and cuts the top edge at x = 0.505.
+        let plane =
+            Plane::from_point_normal(DVec3::new(1.005, 0.0, 0.0), DVec3::new(1.0, 0.5, 0.0))
+                .unwrap();
+        let (front, back) = pieces(sq.split(&plane, wide));
+        assert!(front.vertices().contains(&DVec3::X));
+        assert!(back.vertices().contains(&DVec3::X));
+        assert!((front.area() + back.area() - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn split_of_coplanar_polygon_reports_facing() {
+        let sq = unit_square();
+        let z = Plane::new(-DVec3::Z, 0.0).unwrap();
+        assert_eq!(sq.split(&z, eps()), Split::Coplanar(Facing::Opposite));
+    }
+}

@@ -1,0 +1,297 @@
+//! From world polygons to clipped screen polygons.
+//!
+//! Each polygon is clipped against the near plane in view space (`z <= -near`), then in
+//! clip space against the far plane and a guard band: four side planes at
+//! `|x|, |y| <= GUARD_BAND * w`. The guard band leaves everything inside the viewport as it
+//! was while keeping the pixel coordinates handed to the canvas small: tiny-skia drops or
+//! mis-draws paths with huge coordinates, which appear when a vertex is close to the eye
+//! plane far off to the side.
+
+use glam::{DMat4, DVec3, DVec4};
+
+use crate::camera::Camera;
+use crate::geom::{FaceId, Polygon};
+
+/// The guard band as a multiple of the viewport's half-size in NDC: clipped polygons stay
+/// within `[-GUARD_BAND, GUARD_BAND]` in NDC, about three image sizes beyond each border.
+pub const GUARD_BAND: f64 = 8.0;
+
+/// A vertex on the screen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ScreenVertex {
+    /// Pixel column (0 at the left edge of the image).
+    pub x: f64,
+    /// Pixel row (0 at the top edge of the image).
+    pub y: f64,
+    /// NDC depth: -1 on the near plane, 1 on the far plane.
+    pub z: f64,
+    /// `1 / w` in clip space: linear across the screen, larger nearer the eye.
+    pub inv_w: f64,
+}
+
+/// One projected polygon: a run of vertices in a [`ProjectedFrame`], its face and colour.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ProjectedPolygon {
+    start: u32,
+    end: u32,
+    /// The face the polygon came from.
+    pub face: FaceId,
+    /// The colour to fill it with.
+    pub colour: [u8; 3],
+}
+
+/// Projected polygons in drawing order, their vertices in one buffer (no allocation per
+/// polygon once the buffers have grown).
+#[derive(Clone, Debug, Default)]
+pub struct ProjectedFrame {
+    vertices: Vec<ScreenVertex>,
+    polygons: Vec<ProjectedPolygon>,
+}
+
+impl ProjectedFrame {
+    /// An empty frame.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Removes every polygon, keeping the buffers.
+    pub fn clear(&mut self) {
+        self.vertices.clear();
+        self.polygons.clear();
+    }
+
+    /// The polygons in drawing order.
+    #[must_use]
+    pub fn polygons(&self) -> &[ProjectedPolygon] {
+        &self.polygons
+    }
+
+    /// The vertices of one polygon.
+    #[must_use]
+    pub fn vertices(&self, polygon: &ProjectedPolygon) -> &[ScreenVertex] {
+        &self.vertices[polygon.start as usize..polygon.end as usize]
+    }
+
+    /// Keeps only the first `n` polygons.
+    pub fn truncate(&mut self, n: usize) {
+        if let Some(p) = self.polygons.get(n) {
+            self.vertices.truncate(p.start as usize);
+        }
+        self.polygons.truncate(n);
+    }
+}
+
+/// Clips and projects polygons for one camera, reusing its scratch buffers.
+#[derive(Clone, Debug)]
+pub struct Projector {
+    view: DMat4,
+    projection: DMat4,
+    near: f64,
+    width: f64,
+    height: f64,
+    view_space: Vec<DVec3>,
+    clipped: Vec<DVec3>,
+    clip_space: Vec<DVec4>,
+    clip_scratch: Vec<DVec4>,
+}
+
+impl Projector {
+    /// A projector for `camera`.
+    #[must_use]
+    pub fn new(camera: &Camera) -> Self {
+        Self {
+            view: camera.view(),
+            projection: camera.projection(),
+            near: camera.near(),
+            width: f64::from(camera.width()),
+            height: f64::from(camera.height()),
+            view_space: Vec::new(),
+            clipped: Vec::new(),
+            clip_space: Vec::new(),
+            clip_scratch: Vec::new(),
+        }
+    }
+
+    /// Clips `polygon` to the view volume (near, far, guard band) and appends its screen
+    /// polygon to `frame`. Returns `false` (appending nothing) if nothing is left.
+    pub fn project(
+        &mut self,
+        polygon: &Polygon,
+        colour: [u8; 3],
+        frame: &mut ProjectedFrame,
+    ) -> bool {
+        self.view_space.clear();
+        self.view_space.extend(
+            polygon
+                .vertices()
+                .iter()
+                .map(|&v| self.view.transform_point3(v)),
+        );
+        // Near plane in view space: inside where -z - near >= 0.
+        let near = self.near;
+        clip_ring(&self.view_space, &mut self.clipped, |p| -p.z - near);
+        if self.clipped.len() < 3 {
+            return false;
+        }
+        self.clip_space.clear();
+        self.clip_space
+            .extend(self.clipped.iter().map(|p| self.projection * p.extend(1.0)));
+        let planes: [fn(DVec4) -> f64; 5] = [
+            |c| c.w - c.z,
+            |c| GUARD_BAND * c.w - c.x,
+            |c| GUARD_BAND * c.w + c.x,
+            |c| GUARD_BAND * c.w - c.y,
+            |c| GUARD_BAND * c.w + c.y,
+        ];
+        for inside in planes {
+            clip_ring(&self.clip_space, &mut self.clip_scratch, inside);
+            std::mem::swap(&mut self.clip_space, &mut self.clip_scratch);
+            if self.clip_space.len() < 3 {
+                return false;
+            }
+        }
+        let start = frame.vertices.len() as u32;
+        let (w, h) = (self.width, self.height);
+        frame.vertices.extend(self.clip_space.iter().map(|c| {
+            let inv_w = 1.0 / c.w;
+            ScreenVertex {
+                x: (c.x * inv_w + 1.0) * 0.5 * w,
+                y: (1.0 - c.y * inv_w) * 0.5 * h,
+                z: c.z * inv_w,
+                inv_w,
+            }
+        }));
+        frame.polygons.push(ProjectedPolygon {
+            start,
+            end: frame.vertices.len() as u32,
+            face: polygon.face(),
+            colour,
+        });
+        true
+    }
+}
+
+/// Sutherland–Hodgman clipping of a convex ring against one plane, given as a function
+/// that is non-negative inside. New vertices interpolate linearly, which is exact here
+/// because every plane is linear in the space it is applied in.
+fn clip_ring<P>(input: &[P], output: &mut Vec<P>, inside: impl Fn(P) -> f64)
+where
+    P: Copy
+        + std::ops::Add<Output = P>
+        + std::ops::Sub<Output = P>
+        + std::ops::Mul<f64, Output = P>,
+{
+    output.clear();
+    let n = input.len();
+    for i in 0..n {
+        let (a, b) = (input[i], input[(i + 1) % n]);
+        let (da, db) = (inside(a), inside(b));
+        if da >= 0.0 {
+            output.push(a);
+        }
+        if (da >= 0.0) != (db >= 0.0) {
+            let t = da / (da - db);
+            output.push(a + (b - a) * t);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::{MaterialId, Tolerance};
+
+    fn camera() -> Camera {
+        Camera::new(
+            DVec3::ZERO,
+            DVec3::new(0.0, 0.0, -1.0),
+            DVec3::Y,
+            90.0,
+            (100, 100),
+            1.0,
+            100.0,
+        )
+        .unwrap()
+    }
+
+    fn quad(points: [[f64; 3]; 4]) -> Polygon {
+        let vertices = points.iter().map(|&p| DVec3::from(p)).collect();
+        Polygon::new(
+            vertices,
+            FaceId(3),
+            MaterialId(0),
+            Tolerance::new(1e-9).unwrap(),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn polygon_crossing_the_near_plane_is_cut_at_it() {
+        // A floor quad from z = +5 (behind the eye) to z = -5, below the eye.
+        let floor = quad([
+            [-1., -1., 5.],
+            [1., -1., 5.],
+            [1., -1., -5.],
+            [-1., -1., -5.],
+        ]);
+        let mut projector = Projector::new(&camera());
+        let mut frame = ProjectedFrame::new();
+        assert!(projector.project(&floor, [1, 2, 3], &mut frame));
+        let p = frame.polygons()[0];
+        assert_eq!(p.face, FaceId(3));
+        let vs = frame.vertices(&p);
+        assert!(vs.iter().all(|v| v.z >= -1.0 - 1e-12 && v.inv_w > 0.0));
+        assert!(
+            vs.iter().any(|v| (v.z + 1.0).abs() < 1e-12),
+            "cut at the near plane"
+        );
+        assert!(vs.iter().all(|v| v.x.abs() < 1e4 && v.y.abs() < 1e4));
+    }
+
+    #[test]
+    fn polygon_behind_the_eye_vanishes() {
+        let behind = quad([[-1., -1., 2.], [1., -1., 2.], [1., 1., 2.], [-1., 1., 2.]]);
+        let mut frame = ProjectedFrame::new();
+        assert!(!Projector::new(&camera()).project(&behind, [0; 3], &mut frame));
+        assert!(frame.polygons().is_empty());
+    }
+
+    #[test]
+    fn guard_band_bounds_huge_coordinates() {
+        // Just beyond the near plane and far to the side: unclipped, x/w would be ~1e6.
+        let grazing = quad([
+            [-1e6, -1., -1.0001],
+            [1e6, -1., -1.0001],
+            [1e6, 1., -1.0001],
+            [-1e6, 1., -1.0001],
+        ]);
+        let mut frame = ProjectedFrame::new();
+        assert!(Projector::new(&camera()).project(&grazing, [0; 3], &mut frame));
+        let limit = (GUARD_BAND + 1.0) * 50.0;
+        for v in frame.vertices(&frame.polygons()[0]) {
+            assert!(
+                v.x.abs() <= limit + 1e-6 && v.y.abs() <= limit + 1e-6,
+                "{v:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn truncate_keeps_a_prefix() {
+        let q = quad([
+            [-1., -1., -3.],
+            [1., -1., -3.],
+            [1., 1., -3.],
+            [-1., 1., -3.],
+        ]);
+        let mut projector = Projector::new(&camera());
+        let mut frame = ProjectedFrame::new();
+        for _ in 0..3 {
+            projector.project(&q, [0; 3], &mut frame);
+        }
+        frame.truncate(1);
+        assert_eq!(frame.polygons().len(), 1);
+        assert_eq!(frame.vertices(&frame.polygons()[0]).len(), 4);
+    }
+}
