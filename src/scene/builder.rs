@@ -41,6 +41,11 @@ impl SceneBuilder {
         }
     }
 
+    /// Renames the scene.
+    pub fn rename(&mut self, name: impl Into<String>) {
+        self.name = name.into();
+    }
+
     /// Adds a material and returns its id.
     pub fn material(&mut self, name: impl Into<String>, diffuse: [f32; 3]) -> MaterialId {
         self.materials.push(Material {

@@ -31,8 +31,12 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
 const TEAPOT_OBJ: &str = include_str!("../../data/teapot.obj");
 const BUNNY_OBJ: &str = include_str!("../../data/bunny.obj");
 
-/// The built-in scene called `name`, or `None` if there is none of that name.
+/// The built-in scene called `name` (or a generated one, `family:parameters`, see
+/// [`GENERATED_SCENES`](super::GENERATED_SCENES)), or `None` if there is none of that name.
 pub fn builtin(name: &str, options: &SceneOptions) -> Option<Result<Scene, LoadError>> {
+    if let Some(generated) = super::generate::generated(name) {
+        return Some(generated.and_then(|b| b.finish(options)));
+    }
     let scene = match name {
         "teapot" => return Some(load_obj_str(TEAPOT_OBJ, "teapot", None, options)),
         "bunny" => return Some(load_obj_str(BUNNY_OBJ, "bunny", None, options)),

@@ -7,6 +7,7 @@
 mod builder;
 mod builtin;
 mod error;
+mod generate;
 mod mtl;
 mod obj;
 mod obj_scan;
@@ -14,6 +15,7 @@ mod obj_scan;
 pub use builder::SceneBuilder;
 pub use builtin::{BUILTIN_SCENES, builtin};
 pub use error::{LoadError, LoadErrorKind};
+pub use generate::{GENERATED_SCENES, soup, sphere, staircase, terrain};
 pub use obj::{load_obj, load_obj_str};
 
 use std::path::Path;

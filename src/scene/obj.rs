@@ -167,10 +167,7 @@ fn decode_text(bytes: &[u8]) -> Result<&str, (Option<usize>, LoadErrorKind)> {
     }
     let line_of = |offset: usize| bytes[..offset].iter().filter(|&&b| b == b'\n').count() + 1;
     if let Some(nul) = bytes.iter().position(|&b| b == 0) {
-        // ASCII saved as UTF-16 without a byte-order mark: every other byte is zero.
-        let sample = &bytes[..bytes.len().min(256)];
-        let zeros = sample.iter().filter(|&&b| b == 0).count();
-        let kind = if zeros * 3 >= sample.len() {
+        let kind = if looks_like_utf16(&bytes[..bytes.len().min(512)]) {
             LoadErrorKind::Utf16
         } else {
             LoadErrorKind::Binary
@@ -180,6 +177,24 @@ fn decode_text(bytes: &[u8]) -> Result<&str, (Option<usize>, LoadErrorKind)> {
     let text = std::str::from_utf8(bytes)
         .map_err(|e| (Some(line_of(e.valid_up_to())), LoadErrorKind::NotUtf8))?;
     Ok(text.strip_prefix('\u{feff}').unwrap_or(text))
+}
+
+/// ASCII text saved as UTF-16 without a byte-order mark: zero bytes at every other
+/// position (odd for little-endian, even for big-endian) and text bytes between them.
+fn looks_like_utf16(sample: &[u8]) -> bool {
+    let pairs = sample.len() / 2;
+    if pairs < 2 {
+        return false;
+    }
+    let text_byte = |b: u8| b.is_ascii_graphic() || b.is_ascii_whitespace();
+    let matches = |zero: usize| {
+        let fits = sample
+            .chunks_exact(2)
+            .filter(|pair| pair[zero] == 0 && text_byte(pair[1 - zero]))
+            .count();
+        fits * 10 >= pairs * 9
+    };
+    matches(1) || matches(0)
 }
 
 #[cfg(test)]
@@ -236,5 +251,9 @@ o first\nf 1 2 3\nl 1 2 3\ng second\nf 1 2\nf 1 2 3 4\np 1\nf 1 2 5\n";
             Err((Some(2), LoadErrorKind::NotUtf8))
         ));
         assert_eq!(decode_text(b"\xEF\xBB\xBFv 0 0 0").unwrap(), "v 0 0 0");
+        assert!(matches!(
+            decode_text(b"\x7fELF\x02\x01\x01\x00\x00\x00\x00\x00\x00"),
+            Err((_, LoadErrorKind::Binary))
+        ));
     }
 }

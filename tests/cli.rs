@@ -1,0 +1,268 @@
+//! The `bspaint` binary: what it writes and prints, and how it refuses bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bspaint(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_bspaint"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run bspaint")
+}
+
+/// A fresh directory for one test, under the target directory.
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("cli")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// The `key=value` pairs of the last line printed.
+fn summary(o: &Output) -> std::collections::HashMap<String, String> {
+    let text = stdout(o);
+    let last = text.lines().last().unwrap_or_default().to_owned();
+    last.split_whitespace()
+        .filter_map(|kv| kv.split_once('='))
+        .map(|(k, v)| (k.to_owned(), v.to_owned()))
+        .collect()
+}
+
+#[test]
+fn render_with_no_arguments_draws_the_teapot_to_out_png() {
+    let dir = scratch("default");
+    let o = bspaint(&["render"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let image = image::open(dir.join("out.png")).expect("a valid PNG");
+    assert_eq!((image.width(), image.height()), (800, 600));
+    let s = summary(&o);
+    assert_eq!(s["scene"], "teapot");
+    assert_eq!(s["polygons"], "992");
+    assert_eq!(s["dropped"], "0");
+    for key in [
+        "fragments",
+        "splits",
+        "nodes",
+        "max_depth",
+        "build_ms",
+        "draw_ms",
+    ] {
+        assert!(s.contains_key(key), "missing {key} in {s:?}");
+    }
+    let (fragments, splits): (usize, usize) = (
+        s["fragments"].parse().unwrap(),
+        s["splits"].parse().unwrap(),
+    );
+    assert_eq!(fragments, 992 + splits);
+}
+
+#[test]
+fn render_writes_the_requested_size_and_takes_negative_coordinates() {
+    let dir = scratch("size");
+    let o = bspaint(
+        &[
+            "render", "cube", "-o", "cube.png", "--size", "123x45", "--eye", "-4,2,-10", "--shade",
+            "id",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let image = image::open(dir.join("cube.png")).unwrap().to_rgb8();
+    assert_eq!(image.dimensions(), (123, 45));
+    // An id image: the centre shows a face of the cube (ids 0 to 5, colours 1 to 6).
+    let centre = image.get_pixel(61, 22).0;
+    assert!(
+        centre[0] == 0 && centre[1] == 0 && (1..=6).contains(&centre[2]),
+        "{centre:?}"
+    );
+}
+
+#[test]
+fn help_explains_the_camera_flags() {
+    let o = bspaint(&["render", "--help"], &scratch("help"));
+    assert!(o.status.success());
+    let help = stdout(&o);
+    for flag in [
+        "--eye",
+        "--target",
+        "--up",
+        "--fov",
+        "--size",
+        "--near",
+        "--far",
+        "--shade",
+        "--no-aa",
+        "--background",
+    ] {
+        assert!(help.contains(flag), "--help lacks {flag}");
+    }
+}
+
+/// Runs `render` on an OBJ with the given text; expects failure, no output, and a message
+/// containing every one of `needles`.
+fn refuses(name: &str, obj: &[u8], needles: &[&str]) {
+    let dir = scratch(name);
+    std::fs::write(dir.join("scene.obj"), obj).unwrap();
+    let o = bspaint(&["render", "scene.obj", "-o", "out.png"], &dir);
+    let err = stderr(&o);
+    assert!(!o.status.success(), "{name}: should fail");
+    assert_eq!(o.status.code(), Some(1), "{name}: {err}");
+    assert!(!dir.join("out.png").exists(), "{name}: left an output file");
+    assert!(
+        err.lines().count() == 1,
+        "{name}: one line expected, got {err:?}"
+    );
+    assert!(!err.contains("panicked"), "{name}: {err}");
+    for needle in needles {
+        assert!(err.contains(needle), "{name}: {err:?} lacks {needle:?}");
+    }
+    // Nothing else (no temporary file) is left behind either.
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left.len(), 1, "{name}: {left:?}");
+}
+
+const TRIANGLE: &str = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+
+#[test]
+fn bad_input_gives_one_clear_line_and_no_output() {
+    refuses(
+        "no-faces",
+        b"v 0 0 0\nv 1 0 0\n",
+        &["scene.obj", "no faces"],
+    );
+    refuses(
+        "nan",
+        format!("{TRIANGLE}v nan 0 0\nf 1 2 3\n").as_bytes(),
+        &["scene.obj:4:", "not finite"],
+    );
+    refuses(
+        "inf",
+        format!("{TRIANGLE}v 0 -inf 0\nf 1 2 3\n").as_bytes(),
+        &["scene.obj:4:", "not finite"],
+    );
+    refuses(
+        "malformed",
+        b"v 0 0 0\nv 1 0.0.0 0\nv 0 1 0\nf 1 2 3\n",
+        &["scene.obj:2:", "malformed number"],
+    );
+    refuses(
+        "index",
+        format!("{TRIANGLE}f 1 2 9\n").as_bytes(),
+        &["scene.obj:4:", "out of range"],
+    );
+    refuses(
+        "relative",
+        format!("{TRIANGLE}f -1 -2 -4\n").as_bytes(),
+        &["scene.obj:4:", "out of range"],
+    );
+    let utf16: Vec<u8> = [0xFF, 0xFE]
+        .into_iter()
+        .chain(TRIANGLE.encode_utf16().flat_map(u16::to_le_bytes))
+        .collect();
+    refuses("utf16", &utf16, &["scene.obj", "UTF-16"]);
+    refuses(
+        "latin1",
+        b"v 0 0 0\n# caf\xe9\nv 1 0 0\n",
+        &["scene.obj:2:", "UTF-8"],
+    );
+    refuses(
+        "binary",
+        b"\x7fELF\x02\x01\x01\x00\x00\x00\x00\x00\x00\x00\x00\x00",
+        &["scene.obj", "not an OBJ"],
+    );
+    refuses(
+        "degenerate",
+        format!("{TRIANGLE}f 1 2 2\nf 1 1 1\n").as_bytes(),
+        &["scene.obj", "degenerate"],
+    );
+}
+
+#[test]
+fn a_missing_file_is_named() {
+    let dir = scratch("missing");
+    let o = bspaint(&["render", "no/such/file.obj"], &dir);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("no/such/file.obj"), "{}", stderr(&o));
+    assert!(!dir.join("out.png").exists());
+}
+
+#[test]
+fn an_unwritable_output_is_named_and_nothing_is_left() {
+    let dir = scratch("unwritable");
+    let o = bspaint(&["render", "cube", "-o", "missing-dir/out.png"], &dir);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("missing-dir/out.png"), "{}", stderr(&o));
+    std::fs::create_dir(dir.join("adir")).unwrap();
+    let o = bspaint(&["render", "cube", "-o", "adir"], &dir);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("adir"), "{}", stderr(&o));
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left, ["adir"]);
+    assert_eq!(std::fs::read_dir(dir.join("adir")).unwrap().count(), 0);
+}
+
+#[test]
+fn a_bad_camera_is_refused() {
+    let dir = scratch("camera");
+    let o = bspaint(
+        &["render", "cube", "--eye", "0,0,0", "--target", "0,0,0"],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("camera"), "{}", stderr(&o));
+    let o = bspaint(&["render", "cube", "--eye", "1,2"], &dir);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("X,Y,Z"), "{}", stderr(&o));
+    assert!(!dir.join("out.png").exists());
+}
+
+#[test]
+fn a_missing_material_library_is_a_warning() {
+    let dir = scratch("mtl");
+    std::fs::write(
+        dir.join("scene.obj"),
+        format!("mtllib nowhere.mtl\nusemtl red\n{TRIANGLE}f 1 2 3\n"),
+    )
+    .unwrap();
+    let o = bspaint(&["render", "scene.obj"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("warning:") && stderr(&o).contains("nowhere.mtl"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(dir.join("out.png").exists());
+}
+
+#[test]
+fn materials_colour_the_faces() {
+    let dir = scratch("kd");
+    std::fs::write(dir.join("red.mtl"), "newmtl red\nKd 1 0 0\n").unwrap();
+    let obj = "mtllib red.mtl\nv -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nusemtl red\nf 1 2 3 4\n";
+    std::fs::write(dir.join("scene.obj"), obj).unwrap();
+    let o = bspaint(
+        &["render", "scene.obj", "--eye", "0,0,3", "--size", "64x64"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let image = image::open(dir.join("out.png")).unwrap().to_rgb8();
+    // Head-on, Lambert is 1: pure red.
+    assert_eq!(image.get_pixel(32, 32).0, [255, 0, 0]);
+}
