@@ -63,6 +63,7 @@
 
 pub mod bsp;
 pub mod camera;
+pub mod check;
 pub mod geom;
 pub mod output;
 pub mod raster;

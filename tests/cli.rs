@@ -252,6 +252,82 @@ fn a_missing_material_library_is_a_warning() {
 }
 
 #[test]
+fn compare_ends_with_the_interior_mismatch_and_writes_a_diff() {
+    let dir = scratch("compare");
+    let o = bspaint(
+        &[
+            "compare",
+            "crossing",
+            "--views",
+            "20",
+            "--diff",
+            "diff.png",
+            "--max-interior",
+            "0",
+            "--size",
+            "200x150",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert_eq!(text.lines().last(), Some("interior_mismatch=0"));
+    assert!(
+        text.contains("worst view:") && text.contains("--eye "),
+        "{text}"
+    );
+    assert!(text.lines().filter(|l| l.contains("near-crossing")).count() >= 4);
+    let diff = image::open(dir.join("diff.png")).unwrap();
+    assert_eq!((diff.width(), diff.height()), (200, 150));
+}
+
+#[test]
+fn compare_reproduces_a_view_from_its_flags() {
+    let dir = scratch("compare-one");
+    let o = bspaint(
+        &[
+            "compare", "teapot", "--eye", "0,2,1", "--target", "8,1,0", "--fov", "80", "--size",
+            "160x120",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&o);
+    assert_eq!(s["interior_mismatch"], "0");
+    let o = bspaint(
+        &["compare", "teapot", "--size", "160x120", "--depth", "f64"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn render_can_use_the_zbuffer() {
+    let dir = scratch("zbuffer");
+    let o = bspaint(
+        &[
+            "render", "cube", "--method", "zbuffer", "--shade", "id", "-o", "z.png", "--size",
+            "90x60",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o2 = bspaint(
+        &[
+            "render", "cube", "--shade", "id", "-o", "b.png", "--size", "90x60",
+        ],
+        &dir,
+    );
+    assert!(o2.status.success());
+    let (z, b) = (
+        image::open(dir.join("z.png")).unwrap().to_rgb8(),
+        image::open(dir.join("b.png")).unwrap().to_rgb8(),
+    );
+    // The same face in the middle of the picture.
+    assert_eq!(z.get_pixel(45, 30), b.get_pixel(45, 30));
+}
+
+#[test]
 fn materials_colour_the_faces() {
     let dir = scratch("kd");
     std::fs::write(dir.join("red.mtl"), "newmtl red\nKd 1 0 0\n").unwrap();

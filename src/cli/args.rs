@@ -7,6 +7,7 @@ use glam::DVec3;
 
 use bspaint::bsp::BuildOptions;
 use bspaint::camera::{CameraError, DEFAULT_FOV_Y};
+use bspaint::raster::DepthPrecision;
 use bspaint::{Camera, CameraSettings, Heuristic, Scene, SceneOptions, Shading, Tolerance};
 
 use super::CliError;
@@ -138,6 +139,24 @@ impl From<ShadeArg> for Shading {
         match s {
             ShadeArg::Flat => Shading::Flat,
             ShadeArg::Id => Shading::FaceId,
+        }
+    }
+}
+
+/// `--depth`: the z-buffer's depth precision.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DepthArg {
+    /// 32-bit float depth, as a typical GPU depth buffer.
+    F32,
+    /// 64-bit float depth.
+    F64,
+}
+
+impl From<DepthArg> for DepthPrecision {
+    fn from(d: DepthArg) -> Self {
+        match d {
+            DepthArg::F32 => DepthPrecision::F32,
+            DepthArg::F64 => DepthPrecision::F64,
         }
     }
 }

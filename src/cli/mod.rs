@@ -1,6 +1,7 @@
 //! Argument parsing and subcommands. Thin: no algorithm lives here.
 
 mod args;
+mod compare;
 mod progress;
 mod render;
 
@@ -28,6 +29,15 @@ enum Command {
     /// Prints one summary line of key=value pairs: polygons in, dropped faces, fragments,
     /// splits, nodes, max depth, build and draw times.
     Render(render::RenderArgs),
+
+    /// Check the BSP painter against the z-buffer reference, pixel by pixel.
+    ///
+    /// Draws both face-id images and prints the pixels covered in each, the pixels whose
+    /// face differs, and the interior mismatch: differing pixels whose 3x3 neighbourhood
+    /// holds a single face in both images, as a fraction of such pixels. Edge pixels may
+    /// differ by coverage rules; interior pixels may not. The last line printed is
+    /// interior_mismatch=<fraction>.
+    Compare(compare::CompareArgs),
 }
 
 /// Everything a subcommand can fail with; each message names what it is about.
@@ -45,6 +55,12 @@ pub enum CliError {
     /// An output file could not be written.
     #[error(transparent)]
     Output(#[from] bspaint::output::OutputError),
+    /// A check failed (e.g. a mismatch above its limit).
+    #[error("{0}")]
+    Check(String),
+    /// The arguments cannot be used together.
+    #[error("{0}")]
+    Usage(String),
 }
 
 /// Parses the command line and runs the subcommand; errors go to stderr as one line.
@@ -52,6 +68,7 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Render(args) => render::run(&args),
+        Command::Compare(args) => compare::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -5,11 +5,11 @@ use std::time::Instant;
 use clap::Args;
 
 use bspaint::output::write_png;
-use bspaint::raster::paint_bsp;
+use bspaint::raster::{paint_bsp, render_zbuffer};
 use bspaint::{PaintOptions, Shading};
 
 use super::CliError;
-use super::args::{BuildArgs, CameraArgs, OutputArg, SceneArgs, ShadeArg, parse_colour};
+use super::args::{BuildArgs, CameraArgs, DepthArg, OutputArg, SceneArgs, ShadeArg, parse_colour};
 use super::progress::build_tree;
 
 /// Arguments of `bspaint render`.
@@ -46,6 +46,23 @@ pub struct RenderArgs {
     /// Skip polygons facing away from the eye.
     #[arg(long)]
     cull_back_faces: bool,
+
+    /// Drawing method: the BSP painter, or the z-buffer reference (no anti-aliasing).
+    #[arg(long, value_enum, default_value = "bsp")]
+    method: MethodArg,
+
+    /// Depth precision for --method zbuffer.
+    #[arg(long, value_enum, default_value = "f32")]
+    depth: DepthArg,
+}
+
+/// `--method`.
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MethodArg {
+    /// Painter's algorithm over the BSP tree.
+    Bsp,
+    /// Software z-buffer over the scene's polygons (the reference).
+    Zbuffer,
 }
 
 /// Loads, builds, paints, writes, and prints the summary line.
@@ -61,7 +78,16 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
         cull_back_faces: args.cull_back_faces,
     };
     let start = Instant::now();
-    let pixmap = paint_bsp(&tree, &scene, &camera, &options);
+    let pixmap = match args.method {
+        MethodArg::Bsp => paint_bsp(&tree, &scene, &camera, &options),
+        MethodArg::Zbuffer => {
+            let zbuffer = render_zbuffer(&scene, &camera, shading, args.depth.into());
+            match shading {
+                Shading::Flat => zbuffer.colour_pixmap(args.background),
+                Shading::FaceId => zbuffer.ids().to_pixmap(),
+            }
+        }
+    };
     let draw_time = start.elapsed();
     write_png(&pixmap, &args.output.output)?;
     let stats = tree.stats();

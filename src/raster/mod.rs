@@ -7,10 +7,12 @@
 mod canvas;
 mod project;
 mod shade;
+mod zbuffer;
 
 pub use canvas::Canvas;
 pub use project::{GUARD_BAND, ProjectedFrame, ProjectedPolygon, Projector, ScreenVertex};
 pub use shade::{Shader, Shading, face_at, face_colour};
+pub use zbuffer::{DepthPrecision, IdImage, ZBuffer};
 
 use tiny_skia::Pixmap;
 
@@ -103,6 +105,22 @@ pub fn paint_in_order<'a>(
     canvas.begin(options.anti_alias, options.background);
     canvas.fill_frame(&frame);
     canvas.into_pixmap()
+}
+
+/// Draws the scene with the z-buffer reference: every polygon in scene order, depth-tested.
+/// Returns the buffer, from which both the colour and the face-id image can be read.
+#[must_use]
+pub fn render_zbuffer(
+    scene: &Scene,
+    camera: &Camera,
+    shading: Shading,
+    precision: DepthPrecision,
+) -> ZBuffer {
+    let mut frame = ProjectedFrame::new();
+    project_fragments(scene.polygons(), scene, camera, shading, &mut frame);
+    let mut zbuffer = ZBuffer::new(camera.width(), camera.height(), precision);
+    zbuffer.draw_frame(&frame);
+    zbuffer
 }
 
 /// Paints the tree's fragments back to front from the camera's eye: the BSP painter.

@@ -1,0 +1,227 @@
+//! Checking a picture against the z-buffer reference, pixel by pixel, by which face is
+//! visible.
+//!
+//! Two face-id images are compared. Along polygon edges the two rasterisers may disagree
+//! by their coverage rules (tiny-skia's scan converter against the reference's top-left
+//! rule), so the decisive figure is the **interior mismatch**: among *interior* pixels,
+//! those whose 3x3 neighbourhood holds a single face (or only background) in both images
+//! and that show a face in at least one, the fraction whose faces differ. A wrong drawing
+//! order shows up there; coverage rules cannot.
+
+mod views;
+
+pub use views::{View, ViewKind, check_views};
+
+use tiny_skia::{Pixmap, PremultipliedColorU8};
+
+use crate::bsp::BspTree;
+use crate::camera::Camera;
+use crate::raster::{DepthPrecision, IdImage, PaintOptions, Shading, paint_bsp, render_zbuffer};
+use crate::scene::Scene;
+
+/// The BSP painter's face-id image for a camera.
+#[must_use]
+pub fn bsp_ids(tree: &BspTree, scene: &Scene, camera: &Camera) -> IdImage {
+    IdImage::from_pixmap(&paint_bsp(tree, scene, camera, &PaintOptions::face_ids()))
+}
+
+/// The z-buffer reference's face-id image for a camera.
+#[must_use]
+pub fn reference_ids(scene: &Scene, camera: &Camera, precision: DepthPrecision) -> IdImage {
+    render_zbuffer(scene, camera, Shading::FaceId, precision)
+        .ids()
+        .clone()
+}
+
+/// Compares the BSP painter with the z-buffer reference for one camera.
+#[must_use]
+pub fn compare_bsp(
+    tree: &BspTree,
+    scene: &Scene,
+    camera: &Camera,
+    precision: DepthPrecision,
+) -> Comparison {
+    Comparison::new(
+        &bsp_ids(tree, scene, camera),
+        &reference_ids(scene, camera, precision),
+    )
+}
+
+/// How two face-id images differ.
+#[derive(Clone, Debug)]
+pub struct Comparison {
+    width: u32,
+    height: u32,
+    /// Pixels showing a face in the first image (the one under test).
+    pub covered_test: usize,
+    /// Pixels showing a face in the reference image.
+    pub covered_reference: usize,
+    /// Pixels whose visible face (or background) differs.
+    pub differing: usize,
+    /// Interior pixels (see the module docs).
+    pub interior: usize,
+    /// Interior pixels whose faces differ.
+    pub interior_differing: usize,
+    marks: Vec<Mark>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Mark {
+    Same,
+    EdgeDiffers,
+    InteriorDiffers,
+}
+
+impl Comparison {
+    /// Compares the image under test with the reference. Both must have the same size.
+    ///
+    /// # Panics
+    /// If the sizes differ.
+    #[must_use]
+    pub fn new(test: &IdImage, reference: &IdImage) -> Self {
+        assert_eq!(
+            (test.width(), test.height()),
+            (reference.width(), reference.height()),
+            "images to compare must have the same size"
+        );
+        let (w, h) = (test.width() as usize, test.height() as usize);
+        let (a, b) = (test.raw(), reference.raw());
+        let uniform_a = uniform_neighbourhoods(a, w, h);
+        let uniform_b = uniform_neighbourhoods(b, w, h);
+        let mut c = Comparison {
+            width: test.width(),
+            height: test.height(),
+            covered_test: a.iter().filter(|&&v| v != 0).count(),
+            covered_reference: b.iter().filter(|&&v| v != 0).count(),
+            differing: 0,
+            interior: 0,
+            interior_differing: 0,
+            marks: vec![Mark::Same; w * h],
+        };
+        for i in 0..w * h {
+            let interior = uniform_a[i] && uniform_b[i] && (a[i] != 0 || b[i] != 0);
+            c.interior += usize::from(interior);
+            if a[i] != b[i] {
+                c.differing += 1;
+                if interior {
+                    c.interior_differing += 1;
+                    c.marks[i] = Mark::InteriorDiffers;
+                } else {
+                    c.marks[i] = Mark::EdgeDiffers;
+                }
+            }
+        }
+        c
+    }
+
+    /// Interior pixels whose faces differ, as a fraction of interior pixels (0 if none).
+    #[must_use]
+    pub fn interior_mismatch(&self) -> f64 {
+        ratio(self.interior_differing, self.interior)
+    }
+
+    /// All differing pixels as a fraction of the pixels covered in either image.
+    #[must_use]
+    pub fn total_mismatch(&self) -> f64 {
+        ratio(
+            self.differing,
+            self.covered_test.max(self.covered_reference),
+        )
+    }
+
+    /// `picture` in grey with differing pixels marked: interior mismatches red, edge-only
+    /// differences light red.
+    #[must_use]
+    pub fn diff_image(&self, picture: &Pixmap) -> Pixmap {
+        let mut out = picture.clone();
+        for (pixel, mark) in out.pixels_mut().iter_mut().zip(&self.marks) {
+            let c = pixel.demultiply();
+            let grey = ((u32::from(c.red()) * 3 + u32::from(c.green()) * 6 + u32::from(c.blue()))
+                / 10) as u8;
+            let grey = 128 + grey / 2;
+            let [r, g, b] = match mark {
+                Mark::Same => [grey, grey, grey],
+                Mark::EdgeDiffers => [255, 170, 170],
+                Mark::InteriorDiffers => [230, 0, 0],
+            };
+            if let Some(p) = PremultipliedColorU8::from_rgba(r, g, b, 255) {
+                *pixel = p;
+            }
+        }
+        out
+    }
+
+    /// The image size compared.
+    #[must_use]
+    pub fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+}
+
+fn ratio(part: usize, whole: usize) -> f64 {
+    if whole == 0 {
+        0.0
+    } else {
+        part as f64 / whole as f64
+    }
+}
+
+/// For each pixel, whether its 3x3 neighbourhood holds one value. Border pixels, whose
+/// neighbourhood is incomplete, count as not uniform.
+fn uniform_neighbourhoods(ids: &[u32], w: usize, h: usize) -> Vec<bool> {
+    let mut out = vec![false; w * h];
+    for y in 1..h.saturating_sub(1) {
+        for x in 1..w.saturating_sub(1) {
+            let v = ids[y * w + x];
+            out[y * w + x] = (y - 1..=y + 1)
+                .all(|yy| ids[yy * w + x - 1..=yy * w + x + 1].iter().all(|&u| u == v));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::FaceId;
+    use crate::raster::{DepthPrecision, ScreenVertex, ZBuffer};
+
+    fn square_image(face: u32, x0: f64, x1: f64) -> IdImage {
+        let mut z = ZBuffer::new(10, 10, DepthPrecision::F64);
+        let v = |x, y| ScreenVertex {
+            x,
+            y,
+            z: 0.0,
+            inv_w: 1.0,
+        };
+        z.draw_polygon(
+            &[v(x0, 1.0), v(x1, 1.0), v(x1, 9.0), v(x0, 9.0)],
+            FaceId(face),
+            [0; 3],
+        );
+        z.ids().clone()
+    }
+
+    #[test]
+    fn identical_images_do_not_differ() {
+        let a = square_image(0, 1.0, 9.0);
+        let c = Comparison::new(&a, &a);
+        assert_eq!((c.differing, c.interior_differing), (0, 0));
+        assert_eq!(c.covered_test, 64);
+        // Interior: covered pixels at least one pixel inside the square: 6x6.
+        assert_eq!(c.interior, 36);
+    }
+
+    #[test]
+    fn a_shifted_edge_is_not_interior_but_a_wrong_face_is() {
+        let a = square_image(0, 1.0, 9.0);
+        let shifted = square_image(0, 2.0, 9.0);
+        let c = Comparison::new(&shifted, &a);
+        assert_eq!(c.differing, 8);
+        assert_eq!(c.interior_differing, 0);
+        let wrong = square_image(1, 1.0, 9.0);
+        let c = Comparison::new(&wrong, &a);
+        assert_eq!(c.interior_differing, c.interior);
+        assert!((c.interior_mismatch() - 1.0).abs() < 1e-12);
+    }
+}

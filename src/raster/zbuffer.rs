@@ -1,0 +1,468 @@
+//! The reference renderer: a software z-buffer, independent of the BSP tree.
+//!
+//! It shares the scene, the camera, the clipping and projection ([`Projector`]) and the
+//! shading with the painter, and nothing else. Polygons are rasterised with edge functions
+//! at pixel centres `(i + 0.5, j + 0.5)`, with the top-left fill rule so that a pixel on an
+//! edge shared by two polygons belongs to exactly one. Vertex positions are snapped to
+//! 1/256 pixel and the edge functions evaluated in exact integer arithmetic, stepped
+//! incrementally across each polygon's bounding box.
+//!
+//! Depth is NDC `z` mapped to `[0, 1]` (OpenGL's window depth). NDC `z` is an affine
+//! function of `1 / w`, and `1 / w` is linear across the screen, so interpolating window
+//! depth linearly in screen space is perspective-correct. The buffer stores it as `f32`
+//! (like a 32-bit float depth buffer) or, as an option, `f64`; the depth test is "less",
+//! so among polygons at equal depth the one drawn first (earlier in the scene) stays.
+//!
+//! [`Projector`]: super::Projector
+
+use tiny_skia::{Pixmap, PremultipliedColorU8};
+
+use super::project::{ProjectedFrame, ScreenVertex};
+use crate::geom::FaceId;
+
+/// The precision of stored depth values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum DepthPrecision {
+    /// 32-bit floats, as a typical GPU depth buffer.
+    #[default]
+    F32,
+    /// 64-bit floats.
+    F64,
+}
+
+/// Sub-pixel precision of snapped vertex positions: 1/256 pixel.
+const SUBPIXEL_BITS: u32 = 8;
+const SUBPIXEL: f64 = (1u32 << SUBPIXEL_BITS) as f64;
+
+/// A face-id image: per pixel `0` for background, else face id + 1.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct IdImage {
+    width: u32,
+    height: u32,
+    ids: Vec<u32>,
+}
+
+impl IdImage {
+    /// An all-background image.
+    #[must_use]
+    pub fn new(width: u32, height: u32) -> Self {
+        Self {
+            width,
+            height,
+            ids: vec![0; width as usize * height as usize],
+        }
+    }
+
+    /// Reads an id image back from a face-id pixmap ([`Shading::FaceId`](super::Shading)).
+    #[must_use]
+    pub fn from_pixmap(pixmap: &Pixmap) -> Self {
+        let ids = pixmap
+            .pixels()
+            .iter()
+            .map(|p| {
+                let c = p.demultiply();
+                super::face_at([c.red(), c.green(), c.blue()]).map_or(0, |f| f.0 + 1)
+            })
+            .collect();
+        Self {
+            width: pixmap.width(),
+            height: pixmap.height(),
+            ids,
+        }
+    }
+
+    /// Width in pixels.
+    #[must_use]
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Height in pixels.
+    #[must_use]
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// The raw values, row by row: 0 for background, else face id + 1.
+    #[must_use]
+    pub fn raw(&self) -> &[u32] {
+        &self.ids
+    }
+
+    /// The face visible at a pixel, if any.
+    #[must_use]
+    pub fn face(&self, x: u32, y: u32) -> Option<FaceId> {
+        let v = self.ids[y as usize * self.width as usize + x as usize];
+        v.checked_sub(1).map(FaceId)
+    }
+
+    /// The image as a face-id pixmap (colour `id + 1`, black background).
+    #[must_use]
+    pub fn to_pixmap(&self) -> Pixmap {
+        let colours = self.ids.iter().map(|&v| {
+            v.checked_sub(1)
+                .map_or([0; 3], |f| super::face_colour(FaceId(f)))
+        });
+        pixmap_from_colours(self.width, self.height, colours)
+    }
+}
+
+/// The z-buffer renderer's state: depth, colour and face per pixel.
+#[derive(Clone, Debug)]
+pub struct ZBuffer {
+    width: u32,
+    height: u32,
+    precision: DepthPrecision,
+    depth32: Vec<f32>,
+    depth64: Vec<f64>,
+    colour: Vec<[u8; 3]>,
+    ids: IdImage,
+}
+
+impl ZBuffer {
+    /// A cleared buffer of the given size.
+    #[must_use]
+    pub fn new(width: u32, height: u32, precision: DepthPrecision) -> Self {
+        let pixels = width as usize * height as usize;
+        let (depth32, depth64) = match precision {
+            DepthPrecision::F32 => (vec![f32::INFINITY; pixels], Vec::new()),
+            DepthPrecision::F64 => (Vec::new(), vec![f64::INFINITY; pixels]),
+        };
+        Self {
+            width,
+            height,
+            precision,
+            depth32,
+            depth64,
+            colour: vec![[0; 3]; pixels],
+            ids: IdImage::new(width, height),
+        }
+    }
+
+    /// Clears depth, colour and ids for a new picture.
+    pub fn clear(&mut self) {
+        self.depth32.fill(f32::INFINITY);
+        self.depth64.fill(f64::INFINITY);
+        self.ids.ids.fill(0);
+    }
+
+    /// Rasterises every polygon of the frame (order matters only for equal depths).
+    pub fn draw_frame(&mut self, frame: &ProjectedFrame) {
+        for polygon in frame.polygons() {
+            self.draw_polygon(frame.vertices(polygon), polygon.face, polygon.colour);
+        }
+    }
+
+    /// Rasterises one convex screen polygon.
+    pub fn draw_polygon(&mut self, vertices: &[ScreenVertex], face: FaceId, colour: [u8; 3]) {
+        let Some(setup) = Setup::new(vertices, self.width, self.height) else {
+            return;
+        };
+        match self.precision {
+            DepthPrecision::F32 => {
+                let depth = std::mem::take(&mut self.depth32);
+                let mut depth = depth;
+                self.scan(&setup, face, colour, |i, z| {
+                    test_and_set(&mut depth[i], z as f32)
+                });
+                self.depth32 = depth;
+            }
+            DepthPrecision::F64 => {
+                let mut depth = std::mem::take(&mut self.depth64);
+                self.scan(&setup, face, colour, |i, z| test_and_set(&mut depth[i], z));
+                self.depth64 = depth;
+            }
+        }
+    }
+
+    /// Walks the pixels inside the polygon, row by row, with incremental edge functions.
+    fn scan(
+        &mut self,
+        s: &Setup,
+        face: FaceId,
+        colour: [u8; 3],
+        mut depth_test: impl FnMut(usize, f64) -> bool,
+    ) {
+        let id = face.0 + 1;
+        let width = self.width as usize;
+        let mut row_start = s.edges_at_origin;
+        for y in s.y0..s.y1 {
+            let mut e = row_start;
+            let mut entered = false;
+            let mut z = s.depth_at(s.x0, y);
+            for x in s.x0..s.x1 {
+                let inside = (0..s.count).all(|k| e[k] > s.bias[k]);
+                if inside {
+                    entered = true;
+                    let index = y as usize * width + x as usize;
+                    if depth_test(index, z) {
+                        self.colour[index] = colour;
+                        self.ids.ids[index] = id;
+                    }
+                } else if entered {
+                    break; // Convex: once out of the span, out for the rest of the row.
+                }
+                for k in 0..s.count {
+                    e[k] += s.step_x[k];
+                }
+                z += s.dz_dx;
+            }
+            for k in 0..s.count {
+                row_start[k] += s.step_y[k];
+            }
+        }
+    }
+
+    /// The face-id image.
+    #[must_use]
+    pub fn ids(&self) -> &IdImage {
+        &self.ids
+    }
+
+    /// The colour image over `background`.
+    #[must_use]
+    pub fn colour_pixmap(&self, background: [u8; 3]) -> Pixmap {
+        let colours = self
+            .colour
+            .iter()
+            .zip(&self.ids.ids)
+            .map(|(&c, &id)| if id == 0 { background } else { c });
+        pixmap_from_colours(self.width, self.height, colours)
+    }
+}
+
+/// The depth test "less": stores and accepts `z` if it is nearer than what is there.
+#[inline]
+fn test_and_set<T: PartialOrd + Copy>(stored: &mut T, z: T) -> bool {
+    if z < *stored {
+        *stored = z;
+        true
+    } else {
+        false
+    }
+}
+
+/// Most vertices a clipped polygon can have: a triangle gains one per clip plane.
+const MAX_EDGES: usize = 32;
+
+/// Rasterisation set-up for one polygon: integer edge functions, their steps, the fill
+/// rule's bias, the bounding box and the depth plane.
+struct Setup {
+    count: usize,
+    edges_at_origin: [i64; MAX_EDGES],
+    step_x: [i64; MAX_EDGES],
+    step_y: [i64; MAX_EDGES],
+    /// A pixel is inside when `E > bias`: bias -1 admits `E == 0` (top and left edges).
+    bias: [i64; MAX_EDGES],
+    x0: u32,
+    x1: u32,
+    y0: u32,
+    y1: u32,
+    /// Window depth `z = z0 + dz_dx * x + dz_dy * y` at pixel centres.
+    z0: f64,
+    dz_dx: f64,
+    dz_dy: f64,
+}
+
+impl Setup {
+    fn new(vertices: &[ScreenVertex], width: u32, height: u32) -> Option<Self> {
+        let n = vertices.len();
+        if !(3..=MAX_EDGES).contains(&n) {
+            return None;
+        }
+        let snap = |v: f64| (v * SUBPIXEL).round() as i64;
+        let points: Vec<(i64, i64)> = vertices.iter().map(|v| (snap(v.x), snap(v.y))).collect();
+        let doubled_area: i64 = (0..n)
+            .map(|i| {
+                let (a, b) = (points[i], points[(i + 1) % n]);
+                a.0 * b.1 - b.0 * a.1
+            })
+            .sum();
+        if doubled_area == 0 {
+            return None;
+        }
+        // Orient so the interior is where every edge function is positive.
+        let orient = doubled_area.signum();
+        let (min_x, max_x) = min_max(points.iter().map(|p| p.0));
+        let (min_y, max_y) = min_max(points.iter().map(|p| p.1));
+        let x0 = pixel_floor(min_x).clamp(0, i64::from(width)) as u32;
+        let x1 = (pixel_floor(max_x) + 1).clamp(0, i64::from(width)) as u32;
+        let y0 = pixel_floor(min_y).clamp(0, i64::from(height)) as u32;
+        let y1 = (pixel_floor(max_y) + 1).clamp(0, i64::from(height)) as u32;
+        if x0 >= x1 || y0 >= y1 {
+            return None;
+        }
+        let half = (SUBPIXEL as i64) / 2;
+        let (origin_x, origin_y) = (
+            i64::from(x0) * SUBPIXEL as i64 + half,
+            i64::from(y0) * SUBPIXEL as i64 + half,
+        );
+        let mut s = Setup {
+            count: n,
+            edges_at_origin: [0; MAX_EDGES],
+            step_x: [0; MAX_EDGES],
+            step_y: [0; MAX_EDGES],
+            bias: [0; MAX_EDGES],
+            x0,
+            x1,
+            y0,
+            y1,
+            z0: 0.0,
+            dz_dx: 0.0,
+            dz_dy: 0.0,
+        };
+        let one = SUBPIXEL as i64;
+        for k in 0..n {
+            let (a, b) = if orient > 0 {
+                (points[k], points[(k + 1) % n])
+            } else {
+                (points[(k + 1) % n], points[k])
+            };
+            let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+            // E(p) = dx * (p.y - a.y) - dy * (p.x - a.x), positive inside.
+            s.edges_at_origin[k] = dx * (origin_y - a.1) - dy * (origin_x - a.0);
+            s.step_x[k] = -dy * one;
+            s.step_y[k] = dx * one;
+            // With y down and this orientation, left edges go up (dy < 0) and top edges
+            // run horizontally to the right (dy == 0, dx > 0).
+            let top_left = dy < 0 || (dy == 0 && dx > 0);
+            s.bias[k] = if top_left { -1 } else { 0 };
+        }
+        s.set_depth_plane(vertices)?;
+        Some(s)
+    }
+
+    /// Fits window depth as a plane over screen space through the polygon's projected
+    /// vertices, using the three that span the largest triangle (the best conditioned).
+    fn set_depth_plane(&mut self, vertices: &[ScreenVertex]) -> Option<()> {
+        let n = vertices.len();
+        let window_z = |v: &ScreenVertex| v.z * 0.5 + 0.5;
+        let mut best = (0.0, 0, 1, 2);
+        for j in 1..n - 1 {
+            for k in j + 1..n {
+                let (a, b, c) = (vertices[0], vertices[j], vertices[k]);
+                let area = ((b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y)).abs();
+                if area > best.0 {
+                    best = (area, 0, j, k);
+                }
+            }
+        }
+        let (_, i, j, k) = best;
+        let (a, b, c) = (vertices[i], vertices[j], vertices[k]);
+        let det = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
+        if det == 0.0 || !det.is_finite() {
+            return None;
+        }
+        let (za, zb, zc) = (window_z(&a), window_z(&b), window_z(&c));
+        self.dz_dx = ((zb - za) * (c.y - a.y) - (zc - za) * (b.y - a.y)) / det;
+        self.dz_dy = ((zc - za) * (b.x - a.x) - (zb - za) * (c.x - a.x)) / det;
+        self.z0 = za - self.dz_dx * a.x - self.dz_dy * a.y;
+        Some(())
+    }
+
+    /// Window depth at the centre of pixel `(x, y)`.
+    fn depth_at(&self, x: u32, y: u32) -> f64 {
+        self.z0 + self.dz_dx * (f64::from(x) + 0.5) + self.dz_dy * (f64::from(y) + 0.5)
+    }
+}
+
+fn min_max(values: impl Iterator<Item = i64>) -> (i64, i64) {
+    values.fold((i64::MAX, i64::MIN), |(lo, hi), v| (lo.min(v), hi.max(v)))
+}
+
+/// The pixel index containing a snapped coordinate.
+fn pixel_floor(v: i64) -> i64 {
+    v.div_euclid(SUBPIXEL as i64)
+}
+
+fn pixmap_from_colours(width: u32, height: u32, colours: impl Iterator<Item = [u8; 3]>) -> Pixmap {
+    let mut pixmap = Pixmap::new(width.max(1), height.max(1))
+        .unwrap_or_else(|| Pixmap::new(1, 1).expect("a 1x1 pixmap"));
+    for (pixel, [r, g, b]) in pixmap.pixels_mut().iter_mut().zip(colours) {
+        if let Some(p) = PremultipliedColorU8::from_rgba(r, g, b, 255) {
+            *pixel = p;
+        }
+    }
+    pixmap
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn v(x: f64, y: f64, z: f64) -> ScreenVertex {
+        ScreenVertex {
+            x,
+            y,
+            z,
+            inv_w: 1.0,
+        }
+    }
+
+    fn draw(vertices: &[ScreenVertex], face: u32, z: &mut ZBuffer) {
+        z.draw_polygon(vertices, FaceId(face), [9, 9, 9]);
+    }
+
+    #[test]
+    fn abutting_triangles_cover_each_pixel_exactly_once() {
+        // Two triangles sharing the diagonal of an 8x8 square, pixel centres on it.
+        let mut a = ZBuffer::new(8, 8, DepthPrecision::F64);
+        let corners = [v(0., 0., 0.), v(8., 0., 0.), v(8., 8., 0.), v(0., 8., 0.)];
+        draw(&[corners[0], corners[1], corners[2]], 0, &mut a);
+        let mut b = ZBuffer::new(8, 8, DepthPrecision::F64);
+        draw(&[corners[0], corners[2], corners[3]], 1, &mut b);
+        for y in 0..8 {
+            for x in 0..8 {
+                let covered = usize::from(a.ids().face(x, y).is_some())
+                    + usize::from(b.ids().face(x, y).is_some());
+                assert_eq!(covered, 1, "pixel ({x}, {y})");
+            }
+        }
+    }
+
+    #[test]
+    fn top_left_rule_on_a_pixel_aligned_square() {
+        // The square [1, 3] x [1, 3] has pixel centres at 1.5 and 2.5 inside, and its edges
+        // between pixels: exactly the 2x2 pixels (1..3, 1..3).
+        let mut z = ZBuffer::new(5, 5, DepthPrecision::F32);
+        draw(
+            &[v(1., 1., 0.), v(3., 1., 0.), v(3., 3., 0.), v(1., 3., 0.)],
+            4,
+            &mut z,
+        );
+        let covered: Vec<(u32, u32)> = (0..5)
+            .flat_map(|y| (0..5).map(move |x| (x, y)))
+            .filter(|&(x, y)| z.ids().face(x, y).is_some())
+            .collect();
+        assert_eq!(covered, [(1, 1), (2, 1), (1, 2), (2, 2)]);
+        // Edges through pixel centres: x = 0.5 (left, included) and x = 2.5 (right, not).
+        let mut z = ZBuffer::new(5, 5, DepthPrecision::F32);
+        draw(
+            &[
+                v(0.5, 0.5, 0.),
+                v(2.5, 0.5, 0.),
+                v(2.5, 2.5, 0.),
+                v(0.5, 2.5, 0.),
+            ],
+            0,
+            &mut z,
+        );
+        let covered: Vec<(u32, u32)> = (0..5)
+            .flat_map(|y| (0..5).map(move |x| (x, y)))
+            .filter(|&(x, y)| z.ids().face(x, y).is_some())
+            .collect();
+        assert_eq!(covered, [(0, 0), (1, 0), (0, 1), (1, 1)]);
+    }
+
+    #[test]
+    fn nearer_wins_whatever_the_order() {
+        let square = |z: f64| [v(0., 0., z), v(4., 0., z), v(4., 4., z), v(0., 4., z)];
+        for precision in [DepthPrecision::F32, DepthPrecision::F64] {
+            let mut zb = ZBuffer::new(4, 4, precision);
+            draw(&square(0.5), 1, &mut zb);
+            draw(&square(-0.5), 2, &mut zb);
+            draw(&square(0.9), 3, &mut zb);
+            assert_eq!(zb.ids().face(2, 2), Some(FaceId(2)));
+        }
+    }
+}
