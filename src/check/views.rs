@@ -64,7 +64,7 @@ pub fn check_views(scene: &Scene, planes: &[Plane], count: usize, size: (u32, u3
     let mut attempt = 0u64;
     while views.len() < count && attempt < 20 * count as u64 + 20 {
         let kind = ViewKind::ALL[views.len() % ViewKind::ALL.len()];
-        let mut rng = SplitMix64::for_stream(0x5EED_0F_5EE5, attempt);
+        let mut rng = SplitMix64::for_stream(0x5EED_0F5E_E5C0, attempt);
         attempt += 1;
         let orbit_index = (
             views.len() / ViewKind::ALL.len(),

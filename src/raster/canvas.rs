@@ -212,6 +212,10 @@ impl Canvas {
         let Some(region) = Region::around(&self.clipped, width, height) else {
             return;
         };
+        if self.accumulation.saturated(&region, width) {
+            // Everything it could touch is already fully covered by nearer fragments.
+            return;
+        }
         let mut builder = self.scratch.take().unwrap_or_default();
         let origin = (f64::from(region.x0), f64::from(region.y0));
         push_ring(&mut builder, self.clipped.iter().copied(), origin);
@@ -247,17 +251,35 @@ impl Canvas {
     fn resolve(&mut self) {
         let background = self.background.map(u32::from);
         let acc = &self.accumulation;
-        let pixels = self.pixmap.pixels_mut();
-        for ((pixel, &used), sum) in pixels.iter_mut().zip(&acc.coverage).zip(&acc.colour) {
+        // The pixmap is opaque RGBA8, so premultiplied bytes are plain colour bytes.
+        let bytes = self.pixmap.data_mut();
+        for ((pixel, &used), sum) in bytes.chunks_exact_mut(4).zip(&acc.coverage).zip(&acc.colour) {
             let free = 255 - u32::from(used);
-            let channel = |c: usize| ((u32::from(sum[c]) + free * background[c] + 127) / 255) as u8;
-            if let Some(p) =
-                PremultipliedColorU8::from_rgba(channel(0), channel(1), channel(2), 255)
-            {
-                *pixel = p;
+            for c in 0..3 {
+                pixel[c] = div_255(u32::from(sum[c]) + free * background[c]);
             }
+            pixel[3] = 255;
         }
     }
+}
+
+impl Accumulation {
+    /// Whether every pixel of the region is already fully covered.
+    fn saturated(&self, region: &Region, width: u32) -> bool {
+        (region.y0..region.y1).all(|y| {
+            let first = y as usize * width as usize + region.x0 as usize;
+            self.coverage[first..first + region.width()]
+                .iter()
+                .all(|&c| c == 255)
+        })
+    }
+}
+
+/// `round(v / 255)` for `v <= 255 * 255`, without a division.
+#[inline]
+fn div_255(v: u32) -> u8 {
+    let v = v + 128;
+    ((v + (v >> 8)) >> 8) as u8
 }
 
 /// The whole pixels a clipped polygon touches, as a rectangle within the canvas.
@@ -358,4 +380,16 @@ fn push_ring(
         builder.line_to(x, y);
     }
     builder.close();
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn div_255_rounds_like_division() {
+        for v in 0..=(255 * 255) {
+            assert_eq!(u32::from(div_255(v)), (v + 127) / 255, "{v}");
+        }
+    }
 }

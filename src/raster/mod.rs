@@ -14,6 +14,8 @@ pub use project::{GUARD_BAND, ProjectedFrame, ProjectedPolygon, Projector, Scree
 pub use shade::{Shader, Shading, face_at, face_colour};
 pub use zbuffer::{DepthPrecision, IdImage, ZBuffer};
 
+use std::time::{Duration, Instant};
+
 use tiny_skia::Pixmap;
 
 use crate::bsp::BspTree;
@@ -86,10 +88,129 @@ pub fn project_fragments<'a>(
     }
 }
 
-/// Paints fragments in the order given (the painter's algorithm: later ones on top).
+/// How long the stages of one painted frame took.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FrameTimes {
+    /// Putting the fragments in drawing order (the BSP walk, or a sort).
+    pub order: Duration,
+    /// Clipping, projection and shading.
+    pub project: Duration,
+    /// Filling the canvas (and resolving anti-aliasing).
+    pub fill: Duration,
+}
+
+impl FrameTimes {
+    /// The whole frame.
+    #[must_use]
+    pub fn total(&self) -> Duration {
+        self.order + self.project + self.fill
+    }
+}
+
+/// A painter that keeps its canvas and buffers from frame to frame.
+#[derive(Clone, Debug, Default)]
+pub struct Painter {
+    frame: ProjectedFrame,
+    canvas: Option<Canvas>,
+    times: FrameTimes,
+}
+
+impl Painter {
+    /// A painter with no buffers yet.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Paints fragments given back to front (the painter's order: later ones on top).
+    pub fn paint<'a>(
+        &mut self,
+        fragments: impl IntoIterator<Item = &'a Polygon>,
+        scene: &Scene,
+        camera: &Camera,
+        options: &PaintOptions,
+    ) -> &Pixmap {
+        let start = Instant::now();
+        let order: Vec<&Polygon> = fragments.into_iter().collect();
+        self.paint_timed(order, start, scene, camera, options)
+    }
+
+    /// Paints the tree back to front from the camera's eye: the BSP painter.
+    pub fn paint_bsp(
+        &mut self,
+        tree: &BspTree,
+        scene: &Scene,
+        camera: &Camera,
+        options: &PaintOptions,
+    ) -> &Pixmap {
+        let start = Instant::now();
+        let order: Vec<&Polygon> = tree
+            .traverse(camera.eye(), crate::bsp::Order::BackToFront)
+            .cull_back_faces(options.cull_back_faces)
+            .map(|(_, p)| p)
+            .collect();
+        self.paint_timed(order, start, scene, camera, options)
+    }
+
+    fn paint_timed(
+        &mut self,
+        order: Vec<&Polygon>,
+        start: Instant,
+        scene: &Scene,
+        camera: &Camera,
+        options: &PaintOptions,
+    ) -> &Pixmap {
+        let options = options.effective();
+        let ordered = Instant::now();
+        self.frame.clear();
+        project_fragments(order, scene, camera, options.shading, &mut self.frame);
+        let projected = Instant::now();
+        let canvas = canvas_for(&mut self.canvas, camera);
+        canvas.begin(options.anti_alias, options.background);
+        canvas.fill_frame(&self.frame);
+        canvas.finish();
+        self.times = FrameTimes {
+            order: ordered - start,
+            project: projected - ordered,
+            fill: projected.elapsed(),
+        };
+        canvas_for(&mut self.canvas, camera).pixmap()
+    }
+
+    /// The projected polygons of the last frame, in drawing (back-to-front) order.
+    #[must_use]
+    pub fn frame(&self) -> &ProjectedFrame {
+        &self.frame
+    }
+
+    /// The canvas of the last frame, for drawing over it.
+    pub fn canvas_mut(&mut self) -> Option<&mut Canvas> {
+        self.canvas.as_mut()
+    }
+
+    /// How long the stages of the last frame took.
+    #[must_use]
+    pub fn times(&self) -> FrameTimes {
+        self.times
+    }
+}
+
+/// A canvas of the camera's size, reusing the one in `slot` when the size is the same.
 ///
 /// # Panics
 /// Never for a valid [`Camera`], whose size tiny-skia always accepts.
+fn canvas_for<'a>(slot: &'a mut Option<Canvas>, camera: &Camera) -> &'a mut Canvas {
+    let size = (camera.width(), camera.height());
+    let reusable = slot
+        .as_ref()
+        .is_some_and(|c| (c.width(), c.height()) == size);
+    if !reusable {
+        *slot = Canvas::new(size.0, size.1);
+    }
+    slot.get_or_insert_with(|| Canvas::new(1, 1).expect("a 1x1 canvas"))
+}
+
+/// Paints fragments in the order given (the painter's algorithm: later ones on top).
 #[must_use]
 pub fn paint_in_order<'a>(
     fragments: impl IntoIterator<Item = &'a Polygon>,
@@ -97,14 +218,49 @@ pub fn paint_in_order<'a>(
     camera: &Camera,
     options: &PaintOptions,
 ) -> Pixmap {
-    let options = options.effective();
-    let mut frame = ProjectedFrame::new();
-    project_fragments(fragments, scene, camera, options.shading, &mut frame);
-    let mut canvas =
-        Canvas::new(camera.width(), camera.height()).expect("a valid camera's size fits a canvas");
-    canvas.begin(options.anti_alias, options.background);
-    canvas.fill_frame(&frame);
-    canvas.into_pixmap()
+    Painter::new()
+        .paint(fragments, scene, camera, options)
+        .clone()
+}
+
+/// The z-buffer reference renderer, keeping its buffers from frame to frame.
+#[derive(Clone, Debug)]
+pub struct ReferenceRenderer {
+    precision: DepthPrecision,
+    frame: ProjectedFrame,
+    zbuffer: Option<ZBuffer>,
+}
+
+impl ReferenceRenderer {
+    /// A renderer storing depth with the given precision.
+    #[must_use]
+    pub fn new(precision: DepthPrecision) -> Self {
+        Self {
+            precision,
+            frame: ProjectedFrame::new(),
+            zbuffer: None,
+        }
+    }
+
+    /// Draws every polygon of the scene in scene order, depth-tested. The buffer holds
+    /// both the colour and the face-id image.
+    pub fn render(&mut self, scene: &Scene, camera: &Camera, shading: Shading) -> &ZBuffer {
+        self.frame.clear();
+        project_fragments(scene.polygons(), scene, camera, shading, &mut self.frame);
+        let size = (camera.width(), camera.height());
+        if self.zbuffer.as_ref().is_some_and(|z| z.size() == size) {
+            if let Some(z) = &mut self.zbuffer {
+                z.clear();
+            }
+        } else {
+            self.zbuffer = Some(ZBuffer::new(size.0, size.1, self.precision));
+        }
+        let zbuffer = self
+            .zbuffer
+            .get_or_insert_with(|| ZBuffer::new(size.0, size.1, self.precision));
+        zbuffer.draw_frame(&self.frame);
+        zbuffer
+    }
 }
 
 /// Draws the scene with the z-buffer reference: every polygon in scene order, depth-tested.
@@ -116,19 +272,17 @@ pub fn render_zbuffer(
     shading: Shading,
     precision: DepthPrecision,
 ) -> ZBuffer {
-    let mut frame = ProjectedFrame::new();
-    project_fragments(scene.polygons(), scene, camera, shading, &mut frame);
-    let mut zbuffer = ZBuffer::new(camera.width(), camera.height(), precision);
-    zbuffer.draw_frame(&frame);
-    zbuffer
+    let mut renderer = ReferenceRenderer::new(precision);
+    renderer.render(scene, camera, shading);
+    renderer
+        .zbuffer
+        .unwrap_or_else(|| ZBuffer::new(1, 1, precision))
 }
 
 /// Paints the tree's fragments back to front from the camera's eye: the BSP painter.
 #[must_use]
 pub fn paint_bsp(tree: &BspTree, scene: &Scene, camera: &Camera, options: &PaintOptions) -> Pixmap {
-    let order = tree
-        .traverse(camera.eye(), crate::bsp::Order::BackToFront)
-        .cull_back_faces(options.cull_back_faces)
-        .map(|(_, p)| p);
-    paint_in_order(order, scene, camera, options)
+    Painter::new()
+        .paint_bsp(tree, scene, camera, options)
+        .clone()
 }

@@ -139,6 +139,12 @@ impl ZBuffer {
         }
     }
 
+    /// The buffer's width and height.
+    #[must_use]
+    pub fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
     /// Clears depth, colour and ids for a new picture.
     pub fn clear(&mut self) {
         self.depth32.fill(f32::INFINITY);
@@ -202,13 +208,13 @@ impl ZBuffer {
                 } else if entered {
                     break; // Convex: once out of the span, out for the rest of the row.
                 }
-                for k in 0..s.count {
-                    e[k] += s.step_x[k];
+                for (e, step) in e[..s.count].iter_mut().zip(&s.step_x) {
+                    *e += step;
                 }
                 z += s.dz_dx;
             }
-            for k in 0..s.count {
-                row_start[k] += s.step_y[k];
+            for (e, step) in row_start[..s.count].iter_mut().zip(&s.step_y) {
+                *e += step;
             }
         }
     }
