@@ -24,7 +24,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ..PaintOptions::default()
         };
         let mut best = None;
-        let repeats: usize = std::env::var("REPEATS").ok().and_then(|r| r.parse().ok()).unwrap_or(20);
+        let repeats: usize = std::env::var("REPEATS")
+            .ok()
+            .and_then(|r| r.parse().ok())
+            .unwrap_or(20);
         for _ in 0..repeats {
             painter.paint_bsp(&tree, &scene, &camera, &options);
             let t = painter.times();

@@ -1,13 +1,11 @@
 //! Building a tree: an explicit work stack, never recursion, so a scene that makes a tree
 //! thousands of levels deep builds in constant call-stack depth.
 
-use std::collections::HashSet;
-
 use glam::DVec3;
 
+use super::select::{Geometry, NodeView, Witnesses, choose_splitter};
 use super::{BspTree, Heuristic, Node, NodeId};
-use crate::geom::{Classification, Facing, Plane, Polygon, Split, Tolerance};
-use crate::rng::SplitMix64;
+use crate::geom::{Facing, Plane, Polygon, Split, Tolerance};
 use crate::scene::Scene;
 
 /// How to build a tree.
@@ -80,42 +78,12 @@ pub struct BuildProgress {
     pub total: usize,
 }
 
-/// A polygon waiting to be placed, with its bounding sphere for quick rejection.
-struct Item {
-    polygon: Polygon,
-    center: DVec3,
-    radius: f64,
-}
-
-impl Item {
-    fn new(polygon: Polygon) -> Self {
-        let (center, radius) = polygon.bounding_sphere();
-        Self {
-            polygon,
-            center,
-            radius,
-        }
-    }
-
-    /// The classification, answered from the bounding sphere when the whole sphere is
-    /// farther than the tolerance from the plane (the common case), else from the vertices.
-    #[inline]
-    fn classify(&self, plane: &Plane, tolerance: Tolerance) -> Classification {
-        let distance = plane.signed_distance(self.center);
-        let reach = self.radius + tolerance.get();
-        if distance > reach {
-            Classification::Front
-        } else if distance < -reach {
-            Classification::Back
-        } else {
-            self.polygon.classify(plane, tolerance)
-        }
-    }
-}
-
-/// A subtree still to build: its polygons and where to attach it.
+/// A subtree still to build: its polygons (a range of the builder's index stack) and
+/// where to attach it.
+#[derive(Clone, Copy, Debug)]
 struct Task {
-    items: Vec<Item>,
+    start: usize,
+    end: usize,
     parent: Option<(NodeId, Side)>,
     depth: u32,
 }
@@ -144,6 +112,12 @@ impl BspTree {
         mut progress: impl FnMut(BuildProgress),
     ) -> Result<BspTree, BuildError> {
         let input_polygons = polygons.len();
+        if input_polygons > options.max_fragments {
+            return Err(BuildError::TooManyFragments {
+                limit: options.max_fragments,
+            });
+        }
+        let mut builder = Builder::new(polygons, options);
         let mut tree = BspTree {
             nodes: Vec::new(),
             fragments: Vec::with_capacity(input_polygons),
@@ -151,52 +125,14 @@ impl BspTree {
             heuristic: options.heuristic,
             input_polygons,
         };
-        if polygons.is_empty() {
-            return Ok(tree);
-        }
-        if input_polygons > options.max_fragments {
-            return Err(BuildError::TooManyFragments {
-                limit: options.max_fragments,
-            });
-        }
-        let mut total = input_polygons;
-        let mut stack = vec![Task {
-            items: polygons.into_iter().map(Item::new).collect(),
-            parent: None,
-            depth: 0,
-        }];
-        while let Some(task) = stack.pop() {
+        while let Some(task) = builder.tasks.pop() {
             let id = NodeId(tree.nodes.len() as u32);
-            let splitter = match (id.0, options.root_splitter) {
-                (0, Some(forced)) => forced.min(task.items.len() - 1),
-                _ => choose_splitter(&task.items, options, u64::from(id.0)),
-            };
-            let plane = *task.items[splitter].polygon.plane();
-            let Task {
-                items,
-                parent,
-                depth,
-            } = task;
-            let parts = partition(items, &plane, options.tolerance);
-            total += parts.splits;
-            if total > options.max_fragments {
-                return Err(BuildError::TooManyFragments {
-                    limit: options.max_fragments,
-                });
-            }
-            tree.add_node(id, plane, parts.same, parts.opposite, parent, depth);
-            for (items, side) in [(parts.back, Side::Back), (parts.front, Side::Front)] {
-                if !items.is_empty() {
-                    stack.push(Task {
-                        items,
-                        parent: Some((id, side)),
-                        depth: depth + 1,
-                    });
-                }
-            }
+            let plane = builder.choose_plane(&task, id);
+            let (same, opposite) = builder.partition(&task, &plane, id)?;
+            tree.add_node(id, plane, same, opposite, task.parent, task.depth);
             progress(BuildProgress {
                 placed: tree.fragments.len(),
-                total,
+                total: builder.total,
             });
         }
         Ok(tree)
@@ -234,169 +170,255 @@ impl BspTree {
     }
 }
 
-/// A node's polygons sorted by side of its plane, input order kept within each list.
-struct Partition {
-    same: Vec<Polygon>,
-    opposite: Vec<Polygon>,
-    front: Vec<Item>,
-    back: Vec<Item>,
-    splits: usize,
+/// The build's working state.
+///
+/// Polygons waiting to be placed live in `polygons` (taken out when placed or split),
+/// with their bounding spheres and input order alongside. Each waiting subtree is a
+/// range of `indices`, used as a stack: the task on top always owns the end of it, so a
+/// node partitions its range in place and the pieces of its splits simply grow the end.
+/// Depth-first order guarantees that when a task is popped, everything after its range
+/// belongs to finished subtrees and can be dropped.
+struct Builder<'o> {
+    options: &'o BuildOptions,
+    polygons: Vec<Option<Polygon>>,
+    spheres: Vec<(DVec3, f64)>,
+    order: Vec<u32>,
+    witnesses: Witnesses,
+    geometry: Geometry,
+    view: NodeView,
+    indices: Vec<u32>,
+    tasks: Vec<Task>,
+    /// Fragments made so far, placed or waiting.
+    total: usize,
+    scratch: Vec<u32>,
+    front: Vec<u32>,
+    back: Vec<u32>,
 }
 
-fn partition(items: Vec<Item>, plane: &Plane, tolerance: Tolerance) -> Partition {
-    let mut parts = Partition {
-        same: Vec::new(),
-        opposite: Vec::new(),
-        front: Vec::new(),
-        back: Vec::new(),
-        splits: 0,
-    };
-    for item in items {
-        match item.classify(plane, tolerance) {
-            Classification::Front => parts.front.push(item),
-            Classification::Back => parts.back.push(item),
-            Classification::Coplanar(Facing::Same) => parts.same.push(item.polygon),
-            Classification::Coplanar(Facing::Opposite) => parts.opposite.push(item.polygon),
-            Classification::Spanning => match item.polygon.split(plane, tolerance) {
-                Split::Spanning { front, back } => {
-                    parts.front.push(Item::new(front));
-                    parts.back.push(Item::new(back));
-                    parts.splits += 1;
-                }
-                Split::Front => parts.front.push(item),
-                Split::Back => parts.back.push(item),
-                Split::Coplanar(Facing::Same) => parts.same.push(item.polygon),
-                Split::Coplanar(Facing::Opposite) => parts.opposite.push(item.polygon),
-            },
+impl<'o> Builder<'o> {
+    fn new(polygons: Vec<Polygon>, options: &'o BuildOptions) -> Self {
+        let n = polygons.len();
+        // Store the polygons in Morton order (remembering each one's input index), so that
+        // every node's polygons, kept in that order, sit close together in memory too.
+        let spheres: Vec<_> = polygons.iter().map(Polygon::bounding_sphere).collect();
+        let permutation = morton_order(&spheres);
+        let mut slots: Vec<Option<Polygon>> = polygons.into_iter().map(Some).collect();
+        let polygons: Vec<Option<Polygon>> = permutation
+            .iter()
+            .map(|&i| slots[i as usize].take())
+            .collect();
+        let spheres = permutation.iter().map(|&i| spheres[i as usize]).collect();
+        let mut geometry = Geometry::default();
+        for p in polygons.iter().flatten() {
+            geometry.push(p);
+        }
+        let tasks = if n == 0 {
+            Vec::new()
+        } else {
+            vec![Task {
+                start: 0,
+                end: n,
+                parent: None,
+                depth: 0,
+            }]
+        };
+        Self {
+            options,
+            polygons,
+            spheres,
+            order: permutation,
+            witnesses: Witnesses::new(n),
+            geometry,
+            view: NodeView::default(),
+            indices: (0..n as u32).collect(),
+            tasks,
+            total: n,
+            scratch: Vec::new(),
+            front: Vec::new(),
+            back: Vec::new(),
         }
     }
-    parts
-}
 
-/// How a candidate plane divides a node's polygons.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-struct PlaneScore {
-    splits: usize,
-    /// Fragments in front, counting both pieces of split polygons on their sides.
-    front: usize,
-    back: usize,
-}
-
-impl PlaneScore {
-    fn imbalance(&self) -> usize {
-        self.front.abs_diff(self.back)
+    /// The splitting plane for a task: the forced root, or the heuristic's choice.
+    fn choose_plane(&mut self, task: &Task, id: NodeId) -> Plane {
+        self.indices.truncate(task.end);
+        let items = &self.indices[task.start..task.end];
+        let item = match (id.0, self.options.root_splitter) {
+            (0, Some(forced)) => {
+                let wanted = forced.min(self.polygons.len() - 1) as u32;
+                let at = items.iter().position(|&i| self.order[i as usize] == wanted);
+                items[at.unwrap_or(0)]
+            }
+            _ => {
+                let o = self.options;
+                let exhaustive = o.heuristic.is_exhaustive(items.len());
+                self.witnesses.enter(id.0, items, &self.order, exhaustive);
+                self.view.fill(items, &self.spheres, &self.order);
+                let at = choose_splitter(
+                    &self.view,
+                    &self.geometry,
+                    &self.witnesses,
+                    o.heuristic,
+                    o.tolerance,
+                    o.seed,
+                    id.0,
+                );
+                items[at]
+            }
+        };
+        match &self.polygons[item as usize] {
+            Some(p) => *p.plane(),
+            None => unreachable!("waiting polygons are present"),
+        }
     }
-}
 
-/// Counts what `plane` would do to the polygons, giving up (`None`) as soon as it would
-/// split more than `split_limit` of them.
-fn score_plane(
-    plane: &Plane,
-    items: &[Item],
-    tolerance: Tolerance,
-    split_limit: usize,
-) -> Option<PlaneScore> {
-    let mut score = PlaneScore {
-        splits: 0,
-        front: 0,
-        back: 0,
-    };
-    for item in items {
-        match item.classify(plane, tolerance) {
-            Classification::Front => score.front += 1,
-            Classification::Back => score.back += 1,
-            Classification::Coplanar(_) => {}
-            Classification::Spanning => {
-                score.splits += 1;
-                if score.splits > split_limit {
-                    return None;
+    /// Sorts the task's polygons by the plane: coplanar ones are returned (same facing,
+    /// opposite facing, each in input order), spanning ones split, and the front and back
+    /// subtrees pushed as new tasks.
+    fn partition(
+        &mut self,
+        task: &Task,
+        plane: &Plane,
+        id: NodeId,
+    ) -> Result<(Vec<Polygon>, Vec<Polygon>), BuildError> {
+        let tolerance = self.options.tolerance;
+        let mut items = std::mem::take(&mut self.scratch);
+        items.clear();
+        items.extend_from_slice(&self.indices[task.start..task.end]);
+        self.indices.truncate(task.start);
+        self.front.clear();
+        self.back.clear();
+        let (mut same, mut opposite) = (Vec::new(), Vec::new());
+        let mut splits = 0;
+        for &item in &items {
+            let i = item as usize;
+            let (center, radius) = self.spheres[i];
+            let distance = plane.signed_distance(center);
+            let reach = radius + tolerance.get();
+            if distance > reach {
+                self.front.push(item);
+                continue;
+            }
+            if distance < -reach {
+                self.back.push(item);
+                continue;
+            }
+            let Some(polygon) = self.polygons[i].take() else {
+                continue;
+            };
+            match polygon.split(plane, tolerance) {
+                Split::Front => self.keep(i, polygon, Side::Front),
+                Split::Back => self.keep(i, polygon, Side::Back),
+                Split::Coplanar(Facing::Same) => same.push((self.order[i], polygon)),
+                Split::Coplanar(Facing::Opposite) => opposite.push((self.order[i], polygon)),
+                Split::Spanning { front, back } => {
+                    splits += 1;
+                    let f = self.add_piece(front, i);
+                    let b = self.add_piece(back, i);
+                    self.front.push(f);
+                    self.back.push(b);
                 }
-                score.front += 1;
-                score.back += 1;
             }
         }
+        self.scratch = items;
+        self.total += splits;
+        if self.total > self.options.max_fragments {
+            return Err(BuildError::TooManyFragments {
+                limit: self.options.max_fragments,
+            });
+        }
+        self.push_child(Side::Back, id, task.depth);
+        self.push_child(Side::Front, id, task.depth);
+        Ok((in_input_order(same), in_input_order(opposite)))
     }
-    Some(score)
-}
 
-/// The cost a heuristic minimises, as a pair compared lexicographically, and the most
-/// splits a candidate may have and still beat `best`.
-fn cost(heuristic: Heuristic, score: &PlaneScore) -> (f64, f64) {
-    let (splits, imbalance) = (score.splits as f64, score.imbalance() as f64);
-    match heuristic {
-        Heuristic::Balanced => (imbalance, splits),
-        Heuristic::Weighted { weight } => (weight * splits + imbalance, 0.0),
-        _ => (splits, imbalance),
+    /// Puts an unsplit polygon back, on one side.
+    fn keep(&mut self, i: usize, polygon: Polygon, side: Side) {
+        self.polygons[i] = Some(polygon);
+        match side {
+            Side::Front => self.front.push(i as u32),
+            Side::Back => self.back.push(i as u32),
+        }
     }
-}
 
-fn split_limit(heuristic: Heuristic, best: (f64, f64)) -> usize {
-    match heuristic {
-        Heuristic::Balanced => usize::MAX,
-        Heuristic::Weighted { weight } if weight > 0.0 => (best.0 / weight).floor() as usize,
-        Heuristic::Weighted { .. } => usize::MAX,
-        _ => best.0 as usize,
+    /// Stores a new piece of polygon `parent` and returns its index.
+    fn add_piece(&mut self, polygon: Polygon, parent: usize) -> u32 {
+        self.spheres.push(polygon.bounding_sphere());
+        self.geometry.push(&polygon);
+        self.polygons.push(Some(polygon));
+        self.order.push(self.order[parent]);
+        self.witnesses.push_piece(parent as u32);
+        (self.polygons.len() - 1) as u32
     }
-}
 
-/// The index of the polygon whose plane splits this node.
-fn choose_splitter(items: &[Item], options: &BuildOptions, node: u64) -> usize {
-    let n = items.len();
-    if n == 1 {
-        return 0;
-    }
-    let mut rng = SplitMix64::for_stream(options.seed, node);
-    let candidates: Vec<usize> = match options.heuristic {
-        Heuristic::First => return 0,
-        Heuristic::Random => return rng.below(n),
-        Heuristic::Sampled { k } if (k as usize) < n => sample_indices(n, k as usize, &mut rng),
-        _ => distinct_planes(items),
-    };
-    best_candidate(items, &candidates, options)
-}
-
-/// The candidate with the lowest cost; ties to the earliest. Candidates are scored in
-/// order, each abandoned once it cannot beat the best so far.
-fn best_candidate(items: &[Item], candidates: &[usize], options: &BuildOptions) -> usize {
-    let mut best: Option<((f64, f64), usize)> = None;
-    for &index in candidates {
-        let limit = best.map_or(usize::MAX, |(c, _)| split_limit(options.heuristic, c));
-        let plane = items[index].polygon.plane();
-        let Some(score) = score_plane(plane, items, options.tolerance, limit) else {
-            continue;
+    /// Pushes the polygons gathered for one side as a new task on top of the stack.
+    fn push_child(&mut self, side: Side, parent: NodeId, depth: u32) {
+        let items = match side {
+            Side::Front => &self.front,
+            Side::Back => &self.back,
         };
-        let c = cost(options.heuristic, &score);
-        if best.is_none_or(|(b, _)| c < b) {
-            best = Some((c, index));
+        if items.is_empty() {
+            return;
         }
+        let start = self.indices.len();
+        self.indices.extend_from_slice(items);
+        self.tasks.push(Task {
+            start,
+            end: self.indices.len(),
+            parent: Some((parent, side)),
+            depth: depth + 1,
+        });
     }
-    best.map_or(0, |(_, index)| index)
 }
 
-/// The first polygon of each distinct plane. Fragments of one face share its plane
-/// exactly, so exact equality finds the common duplicates without a tolerance.
-fn distinct_planes(items: &[Item]) -> Vec<usize> {
-    let mut seen = HashSet::with_capacity(items.len());
-    (0..items.len())
-        .filter(|&i| {
-            let p = items[i].polygon.plane();
-            let n = p.normal();
-            seen.insert([n.x.to_bits(), n.y.to_bits(), n.z.to_bits(), p.d().to_bits()])
+fn in_input_order(mut polygons: Vec<(u32, Polygon)>) -> Vec<Polygon> {
+    polygons.sort_by_key(|(order, _)| *order);
+    polygons.into_iter().map(|(_, p)| p).collect()
+}
+
+/// Item indices sorted along a Morton (Z-order) curve through their sphere centres, so
+/// that runs of consecutive items are spatially compact.
+fn morton_order(spheres: &[(DVec3, f64)]) -> Vec<u32> {
+    let (lo, hi) = spheres.iter().fold(
+        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+        |(lo, hi), (c, _)| (lo.min(*c), hi.max(*c)),
+    );
+    let cells = f64::from((1u32 << 21) - 1);
+    let scale = (hi - lo).max(DVec3::splat(f64::MIN_POSITIVE));
+    let mut keyed: Vec<(u64, u32)> = spheres
+        .iter()
+        .enumerate()
+        .map(|(i, (c, _))| {
+            let q = ((*c - lo) / scale * cells).clamp(DVec3::ZERO, DVec3::splat(cells));
+            let key =
+                interleave(q.x as u64) | interleave(q.y as u64) << 1 | interleave(q.z as u64) << 2;
+            (key, i as u32)
         })
-        .collect()
+        .collect();
+    keyed.sort_unstable();
+    keyed.into_iter().map(|(_, i)| i).collect()
 }
 
-/// `k` distinct indices below `n`, drawn uniformly, returned in increasing order.
-fn sample_indices(n: usize, k: usize, rng: &mut SplitMix64) -> Vec<usize> {
-    // Floyd's algorithm: k draws, no O(n) shuffle.
-    let mut chosen = HashSet::with_capacity(k);
-    for j in n - k..n {
-        let t = rng.below(j + 1);
-        if !chosen.insert(t) {
-            chosen.insert(j);
-        }
+/// Spreads the low 21 bits of `v` to every third bit.
+fn interleave(v: u64) -> u64 {
+    let mut x = v & 0x1F_FFFF;
+    x = (x | x << 32) & 0x001F_0000_0000_FFFF;
+    x = (x | x << 16) & 0x001F_0000_FF00_00FF;
+    x = (x | x << 8) & 0x100F_00F0_0F00_F00F;
+    x = (x | x << 4) & 0x10C3_0C30_C30C_30C3;
+    x = (x | x << 2) & 0x1249_2492_4924_9249;
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interleave_spreads_bits() {
+        assert_eq!(interleave(0b1), 0b1);
+        assert_eq!(interleave(0b11), 0b1001);
+        assert_eq!(interleave(0b111), 0b1001001);
+        assert_eq!(interleave(0x1F_FFFF).count_ones(), 21);
     }
-    let mut out: Vec<usize> = chosen.into_iter().collect();
-    out.sort_unstable();
-    out
 }

@@ -37,6 +37,16 @@ pub enum Heuristic {
 }
 
 impl Heuristic {
+    /// Whether a node of `n` polygons scores every distinct plane among them.
+    #[must_use]
+    pub fn is_exhaustive(self, n: usize) -> bool {
+        match self {
+            Heuristic::FewestSplits | Heuristic::Weighted { .. } | Heuristic::Balanced => true,
+            Heuristic::Sampled { k } => k as usize >= n,
+            Heuristic::First | Heuristic::Random => false,
+        }
+    }
+
     /// The heuristics with the parameters a comparison table shows, in a fixed order.
     #[must_use]
     pub fn catalogue() -> Vec<Heuristic> {

@@ -9,6 +9,7 @@
 
 mod build;
 mod heuristic;
+mod select;
 mod stats;
 mod traverse;
 mod validate;

@@ -12,7 +12,8 @@ mod triangulate;
 pub use aabb::Aabb;
 pub use plane::{Plane, PointSide, side_of_distance};
 pub use polygon::{
-    Classification, FaceId, Facing, MaterialId, Polygon, PolygonError, Split, polygon_area,
+    Classification, FaceId, Facing, MaterialId, PointSides, Polygon, PolygonError, Split,
+    polygon_area, sides_of,
 };
 pub(crate) use polygon::{dedup_ring, face_plane};
 pub use tolerance::Tolerance;

@@ -178,21 +178,11 @@ impl Polygon {
     /// Where the polygon lies relative to `plane`.
     #[must_use]
     pub fn classify(&self, plane: &Plane, tolerance: Tolerance) -> Classification {
-        let (mut front, mut back) = (false, false);
-        for &v in &self.vertices {
-            match plane.side_of(v, tolerance) {
-                PointSide::Front => front = true,
-                PointSide::Back => back = true,
-                PointSide::On => {}
-            }
-            if front && back {
-                return Classification::Spanning;
-            }
-        }
-        match (front, back) {
-            (true, _) => Classification::Front,
-            (false, true) => Classification::Back,
-            (false, false) => Classification::Coplanar(self.facing(plane)),
+        match sides_of(&self.vertices, plane, tolerance) {
+            PointSides::Both => Classification::Spanning,
+            PointSides::Front => Classification::Front,
+            PointSides::Back => Classification::Back,
+            PointSides::On => Classification::Coplanar(self.facing(plane)),
         }
     }
 
@@ -216,6 +206,12 @@ impl Polygon {
     /// it, so neither is a zero-area sliver.
     #[must_use]
     pub fn split(&self, plane: &Plane, tolerance: Tolerance) -> Split {
+        match self.classify(plane, tolerance) {
+            Classification::Front => return Split::Front,
+            Classification::Back => return Split::Back,
+            Classification::Coplanar(facing) => return Split::Coplanar(facing),
+            Classification::Spanning => {}
+        }
         let distances: Vec<f64> = self
             .vertices
             .iter()
@@ -225,14 +221,6 @@ impl Polygon {
             .iter()
             .map(|&d| side_of_distance(d, tolerance))
             .collect();
-        let has_front = sides.contains(&PointSide::Front);
-        let has_back = sides.contains(&PointSide::Back);
-        match (has_front, has_back) {
-            (true, false) => return Split::Front,
-            (false, true) => return Split::Back,
-            (false, false) => return Split::Coplanar(self.facing(plane)),
-            (true, true) => {}
-        }
         let n = self.vertices.len();
         let mut front = Vec::with_capacity(n + 1);
         let mut back = Vec::with_capacity(n + 1);
@@ -271,6 +259,42 @@ impl Polygon {
             (true, false) => Split::Front,
             _ => Split::Back,
         }
+    }
+}
+
+/// Which sides of a plane a set of points reaches, decided with a [`Tolerance`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum PointSides {
+    /// Some point strictly in front, none strictly behind.
+    Front,
+    /// Some point strictly behind, none strictly in front.
+    Back,
+    /// Every point within tolerance of the plane.
+    On,
+    /// Points strictly on both sides.
+    Both,
+}
+
+/// Which sides of `plane` the points reach: the classification of a polygon with these
+/// vertices, without the facing of a coplanar one.
+#[must_use]
+#[inline]
+pub fn sides_of(points: &[DVec3], plane: &Plane, tolerance: Tolerance) -> PointSides {
+    let (mut front, mut back) = (false, false);
+    for &v in points {
+        match plane.side_of(v, tolerance) {
+            PointSide::Front => front = true,
+            PointSide::Back => back = true,
+            PointSide::On => {}
+        }
+        if front && back {
+            return PointSides::Both;
+        }
+    }
+    match (front, back) {
+        (true, _) => PointSides::Front,
+        (false, true) => PointSides::Back,
+        (false, false) => PointSides::On,
     }
 }
 

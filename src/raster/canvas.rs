@@ -25,9 +25,7 @@
 //! Each fragment's coverage comes from tiny-skia's anti-aliased rasteriser, into a mask
 //! region the size of the fragment's bounding box that is cleared again after use.
 
-use tiny_skia::{
-    FillRule, Mask, Paint, PathBuilder, Pixmap, PremultipliedColorU8, Shader, Transform,
-};
+use tiny_skia::{FillRule, Mask, Paint, PathBuilder, Pixmap, Shader, Transform};
 
 use super::project::{ProjectedFrame, ScreenVertex};
 
@@ -253,7 +251,11 @@ impl Canvas {
         let acc = &self.accumulation;
         // The pixmap is opaque RGBA8, so premultiplied bytes are plain colour bytes.
         let bytes = self.pixmap.data_mut();
-        for ((pixel, &used), sum) in bytes.chunks_exact_mut(4).zip(&acc.coverage).zip(&acc.colour) {
+        for ((pixel, &used), sum) in bytes
+            .chunks_exact_mut(4)
+            .zip(&acc.coverage)
+            .zip(&acc.colour)
+        {
             let free = 255 - u32::from(used);
             for c in 0..3 {
                 pixel[c] = div_255(u32::from(sum[c]) + free * background[c]);

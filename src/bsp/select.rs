@@ -1,0 +1,531 @@
+//! Choosing a node's splitting plane: scoring candidate planes, fast.
+//!
+//! Counting what a plane does to a node's polygons is the build's hot loop (the exhaustive
+//! heuristics make it quadratic per level), so it is made cheap in four ways:
+//!
+//! 1. **Bounds first.** The node's polygons are kept in a spatially coherent order
+//!    (Morton order of their centres, set once at the root and kept by every partition),
+//!    and grouped into a two-level hierarchy of bounding boxes: groups of [`LEAF_GROUP`]
+//!    polygons, and groups of [`LEAF_GROUP`] of those. A box wholly on one side of the
+//!    plane counts all its polygons at once; only polygons in boxes the plane cuts are
+//!    tested, and of those only the ones whose own bounding sphere it cuts have their
+//!    vertices tested (read from one flat array, in memory order).
+//! 2. **Early out, with witnesses.** A candidate is abandoned as soon as it splits more
+//!    polygons than the best candidate so far allows. The last polygons it split before
+//!    giving up are remembered as its *witnesses*; in later nodes they are tested first,
+//!    and when more of them still span the plane than the bound allows, the candidate
+//!    ends at once. Witnesses only ever speed up rejecting a candidate that really is
+//!    worse: results do not change.
+//! 3. **Each distinct plane once.** Fragments of one face share its plane exactly, so
+//!    one candidate per input face is scored.
+//! 4. **Likely winners first.** A plane can only split fewer polygons in a child node than
+//!    in its parent (every polygon it spans there is a piece of one it spanned above), so a
+//!    candidate's last exact count is an upper bound on its count now. The candidate with
+//!    the lowest bound is scored first, and its cost becomes the others' early-out limit.
+//! 5. **Both cores.** Large nodes score their candidates in parallel (rayon). The bound
+//!    for early outs is shared, but a candidate is only ever abandoned when it is strictly
+//!    worse than one actually scored, and the winner is the minimum of
+//!    (cost, input order), so the result never depends on thread timing.
+
+use std::collections::HashSet;
+use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
+
+use glam::DVec3;
+use rayon::prelude::*;
+
+use super::Heuristic;
+use crate::geom::{Plane, PointSides, Polygon, Tolerance, sides_of};
+use crate::rng::SplitMix64;
+
+/// Polygons per bounding-sphere group at the hierarchy's lower level (and groups per
+/// group at the upper level).
+pub(crate) const LEAF_GROUP: usize = 16;
+
+/// Nodes where candidates times polygons is below this are scored on one thread: below
+/// it waking the other core costs more than it saves.
+const PARALLEL_MIN_WORK: usize = 2_000_000;
+
+/// What a candidate plane does to a node's polygons.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct PlaneScore {
+    pub splits: usize,
+    /// Fragments in front, counting both pieces of split polygons on their sides.
+    pub front: usize,
+    pub back: usize,
+}
+
+impl PlaneScore {
+    fn imbalance(&self) -> usize {
+        self.front.abs_diff(self.back)
+    }
+}
+
+/// A box bounding a run of the node's polygons (centre and half-size): `start..end`
+/// indexes polygons for a lower-level group and lower-level groups for an upper-level
+/// one; `count` is always the number of polygons inside.
+#[derive(Clone, Copy, Debug)]
+struct Group {
+    center: DVec3,
+    half: DVec3,
+    start: u32,
+    end: u32,
+    count: u32,
+}
+
+/// How many witnesses are kept per candidate.
+const WITNESSES: usize = 16;
+
+/// For every polygon of the build (by the builder's index): polygons known to span its
+/// plane (its witnesses), and where it sits in the current node's view.
+pub(crate) struct Witnesses {
+    witness: Vec<[AtomicU32; WITNESSES]>,
+    node: Vec<u32>,
+    position: Vec<u32>,
+    current: u32,
+    /// Per input face, the last node that took one of its fragments as a candidate.
+    face_seen: Vec<u32>,
+    /// Per polygon, the exact split count of its plane when last fully scored: an upper
+    /// bound on the count in any node below.
+    split_bound: Vec<AtomicU32>,
+    /// The current node's first polygon (view position) of each input face. Fragments of
+    /// one face share its plane exactly, so scoring these scores each distinct plane once
+    /// (and a plane shared by two faces twice, with equal scores).
+    one_per_face: Vec<usize>,
+}
+
+const NO_WITNESS: u32 = u32::MAX;
+/// A `current` node that no polygon is ever in: no witness applies.
+const NOT_A_NODE: u32 = u32::MAX - 1;
+
+impl Witnesses {
+    /// Room for `n` polygons, none with a witness yet.
+    pub(crate) fn new(n: usize) -> Self {
+        Self {
+            witness: (0..n).map(|_| no_witnesses()).collect(),
+            node: vec![u32::MAX; n],
+            position: vec![0; n],
+            current: u32::MAX,
+            face_seen: vec![u32::MAX; n],
+            split_bound: (0..n).map(|_| AtomicU32::new(u32::MAX)).collect(),
+            one_per_face: Vec::new(),
+        }
+    }
+
+    /// Room for one more polygon: a piece of `parent`, whose plane it shares and whose
+    /// split bound it inherits.
+    pub(crate) fn push_piece(&mut self, parent: u32) {
+        self.witness.push(no_witnesses());
+        self.node.push(u32::MAX);
+        self.position.push(0);
+        let bound = self.split_bound[parent as usize].load(Ordering::Relaxed);
+        self.split_bound.push(AtomicU32::new(bound));
+    }
+
+    fn split_bound(&self, item: u32) -> u32 {
+        self.split_bound[item as usize].load(Ordering::Relaxed)
+    }
+
+    /// Records which polygons make up the node about to be scored, where they sit, and
+    /// the first of each input face (`order` gives each polygon's face).
+    pub(crate) fn enter(&mut self, node: u32, items: &[u32], order: &[u32], exhaustive: bool) {
+        self.one_per_face.clear();
+        if !exhaustive {
+            // Sampling scores too few candidates per node for witnesses to pay off.
+            self.current = NOT_A_NODE;
+            return;
+        }
+        self.current = node;
+        for (position, &item) in items.iter().enumerate() {
+            self.node[item as usize] = node;
+            self.position[item as usize] = position as u32;
+            let face = order[item as usize] as usize;
+            if self.face_seen[face] != node {
+                self.face_seen[face] = node;
+                self.one_per_face.push(position);
+            }
+        }
+    }
+
+    /// How many of `item`'s witnesses in the current node span `plane`.
+    fn spanning_witnesses(
+        &self,
+        item: u32,
+        view: &NodeView,
+        geometry: &Geometry,
+        plane: &Plane,
+        tolerance: Tolerance,
+    ) -> usize {
+        self.witness[item as usize]
+            .iter()
+            .filter(|w| {
+                let w = w.load(Ordering::Relaxed);
+                w != NO_WITNESS
+                    && self.node[w as usize] == self.current
+                    && view.spans(
+                        geometry,
+                        self.position[w as usize] as usize,
+                        plane,
+                        tolerance,
+                    )
+            })
+            .count()
+    }
+
+    fn record(&self, item: u32, witnesses: &[u32; WITNESSES]) {
+        for (slot, &w) in self.witness[item as usize].iter().zip(witnesses) {
+            slot.store(w, Ordering::Relaxed);
+        }
+    }
+}
+
+fn no_witnesses() -> [AtomicU32; WITNESSES] {
+    std::array::from_fn(|_| AtomicU32::new(NO_WITNESS))
+}
+
+/// The planes and vertices of every polygon of the build (by the builder's index), in
+/// flat arrays: scoring reads them in node order, which is memory order, instead of
+/// following each polygon's own allocation.
+#[derive(Default)]
+pub(crate) struct Geometry {
+    planes: Vec<Plane>,
+    points: Vec<DVec3>,
+    ranges: Vec<(u32, u32)>,
+}
+
+impl Geometry {
+    /// Appends a polygon's plane and vertices; its index is the number added before.
+    pub(crate) fn push(&mut self, polygon: &Polygon) {
+        let start = self.points.len() as u32;
+        self.points.extend_from_slice(polygon.vertices());
+        self.ranges.push((start, self.points.len() as u32));
+        self.planes.push(*polygon.plane());
+    }
+
+    fn vertices(&self, item: u32) -> &[DVec3] {
+        let (start, end) = self.ranges[item as usize];
+        &self.points[start as usize..end as usize]
+    }
+
+    fn plane(&self, item: u32) -> &Plane {
+        &self.planes[item as usize]
+    }
+}
+
+/// The polygons of one node as the scorer sees them: in node order, with their bounding
+/// spheres and the two-level sphere hierarchy. The buffers are kept from node to node.
+#[derive(Default)]
+pub(crate) struct NodeView {
+    items: Vec<u32>,
+    /// The input index of each polygon (pieces inherit their face's): ties go to the lower.
+    order: Vec<u32>,
+    centers: Vec<DVec3>,
+    radii: Vec<f64>,
+    leaves: Vec<Group>,
+    tops: Vec<Group>,
+}
+
+impl NodeView {
+    /// Fills the view with the polygons `items` (indices into the builder's arrays).
+    pub(crate) fn fill(&mut self, items: &[u32], spheres: &[(DVec3, f64)], order: &[u32]) {
+        self.items.clear();
+        self.items.extend_from_slice(items);
+        self.order.clear();
+        self.order.extend(items.iter().map(|&i| order[i as usize]));
+        self.centers.clear();
+        self.centers
+            .extend(items.iter().map(|&i| spheres[i as usize].0));
+        self.radii.clear();
+        self.radii
+            .extend(items.iter().map(|&i| spheres[i as usize].1));
+        let (centers, radii) = (&self.centers, &self.radii);
+        fill_groups(&mut self.leaves, centers.len(), |r| {
+            let count = r.len() as u32;
+            (
+                bound(r.map(|i| (centers[i], DVec3::splat(radii[i])))),
+                count,
+            )
+        });
+        let leaves = &self.leaves;
+        fill_groups(&mut self.tops, leaves.len(), |r| {
+            let count = leaves[r.clone()].iter().map(|g| g.count).sum();
+            (bound(r.map(|i| (leaves[i].center, leaves[i].half))), count)
+        });
+    }
+
+    pub(crate) fn len(&self) -> usize {
+        self.items.len()
+    }
+
+    /// Which sides of `plane` the polygon at a view position reaches.
+    #[inline]
+    fn sides(
+        &self,
+        geometry: &Geometry,
+        position: usize,
+        plane: &Plane,
+        tolerance: Tolerance,
+    ) -> PointSides {
+        sides_of(geometry.vertices(self.items[position]), plane, tolerance)
+    }
+
+    /// Counts what `plane` does, giving up once it splits more than `limit`: then the
+    /// (builder indices of the) last polygons it split come back as the error.
+    fn score(
+        &self,
+        geometry: &Geometry,
+        plane: &Plane,
+        tolerance: Tolerance,
+        limit: usize,
+    ) -> Result<PlaneScore, [u32; WITNESSES]> {
+        let mut last_split = [NO_WITNESS; WITNESSES];
+        let eps = tolerance.get();
+        let mut score = PlaneScore {
+            splits: 0,
+            front: 0,
+            back: 0,
+        };
+        for top in &self.tops {
+            if wholly(plane, top, eps, &mut score) {
+                continue;
+            }
+            for group in &self.leaves[top.start as usize..top.end as usize] {
+                if wholly(plane, group, eps, &mut score) {
+                    continue;
+                }
+                for i in group.start as usize..group.end as usize {
+                    let d = plane.signed_distance(self.centers[i]);
+                    let reach = self.radii[i] + eps;
+                    if d > reach {
+                        score.front += 1;
+                    } else if d < -reach {
+                        score.back += 1;
+                    } else {
+                        match self.sides(geometry, i, plane, tolerance) {
+                            PointSides::Front => score.front += 1,
+                            PointSides::Back => score.back += 1,
+                            PointSides::On => {}
+                            PointSides::Both => {
+                                last_split[score.splits % WITNESSES] = self.items[i];
+                                score.splits += 1;
+                                if score.splits > limit {
+                                    return Err(last_split);
+                                }
+                                score.front += 1;
+                                score.back += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        Ok(score)
+    }
+
+    /// Whether the polygon at `position` spans `plane`.
+    fn spans(
+        &self,
+        geometry: &Geometry,
+        position: usize,
+        plane: &Plane,
+        tolerance: Tolerance,
+    ) -> bool {
+        self.sides(geometry, position, plane, tolerance) == PointSides::Both
+    }
+}
+
+/// If the group's sphere lies wholly on one side, counts its polygons there.
+#[inline]
+fn wholly(plane: &Plane, group: &Group, eps: f64, score: &mut PlaneScore) -> bool {
+    let d = plane.signed_distance(group.center);
+    // The box's extent along the normal: exact for a box, tighter than a sphere.
+    let reach = plane.normal().abs().dot(group.half) + eps;
+    let count = group.count as usize;
+    if d > reach {
+        score.front += count;
+        true
+    } else if d < -reach {
+        score.back += count;
+        true
+    } else {
+        false
+    }
+}
+
+/// Splits `0..len` into runs of [`LEAF_GROUP`] and bounds each with `make`, which gives
+/// the run's box (centre, half-size) and polygon count.
+fn fill_groups(
+    out: &mut Vec<Group>,
+    len: usize,
+    make: impl Fn(std::ops::Range<usize>) -> ((DVec3, DVec3), u32),
+) {
+    out.clear();
+    out.extend((0..len.div_ceil(LEAF_GROUP)).map(|g| {
+        let range = g * LEAF_GROUP..((g + 1) * LEAF_GROUP).min(len);
+        let (start, end) = (range.start as u32, range.end as u32);
+        let ((center, half), count) = make(range);
+        Group {
+            center,
+            half,
+            start,
+            end,
+            count,
+        }
+    }));
+}
+
+/// The box (centre, half-size) holding the given boxes.
+fn bound(boxes: impl Iterator<Item = (DVec3, DVec3)>) -> (DVec3, DVec3) {
+    let (lo, hi) = boxes.fold(
+        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+        |(lo, hi), (c, h)| (lo.min(c - h), hi.max(c + h)),
+    );
+    ((lo + hi) * 0.5, (hi - lo) * 0.5)
+}
+
+/// The cost a heuristic minimises, compared lexicographically.
+fn cost(heuristic: Heuristic, score: &PlaneScore) -> (f64, f64) {
+    let (splits, imbalance) = (score.splits as f64, score.imbalance() as f64);
+    match heuristic {
+        Heuristic::Balanced => (imbalance, splits),
+        Heuristic::Weighted { weight } => (weight * splits + imbalance, 0.0),
+        _ => (splits, imbalance),
+    }
+}
+
+/// The most splits a candidate may have and still not be strictly worse than a candidate
+/// whose cost is `best`.
+fn split_limit(heuristic: Heuristic, best: (f64, f64)) -> usize {
+    match heuristic {
+        Heuristic::Balanced => usize::MAX,
+        Heuristic::Weighted { weight } if weight > 0.0 => (best.0 / weight).floor() as usize,
+        Heuristic::Weighted { .. } => usize::MAX,
+        _ => best.0 as usize,
+    }
+}
+
+/// The position in the view of the polygon whose plane splits the node.
+pub(crate) fn choose_splitter(
+    view: &NodeView,
+    geometry: &Geometry,
+    witnesses: &Witnesses,
+    heuristic: Heuristic,
+    tolerance: Tolerance,
+    seed: u64,
+    node: u32,
+) -> usize {
+    let n = view.len();
+    if n <= 1 {
+        return 0;
+    }
+    let mut rng = SplitMix64::for_stream(seed, u64::from(node));
+    let candidates: Vec<usize> = match heuristic {
+        Heuristic::First => return first_in_input_order(view),
+        Heuristic::Random => return rng.below(n),
+        Heuristic::Sampled { k } if (k as usize) < n => sample_indices(n, k as usize, &mut rng),
+        _ => witnesses.one_per_face.clone(),
+    };
+    best_candidate(view, geometry, witnesses, &candidates, heuristic, tolerance)
+}
+
+fn first_in_input_order(view: &NodeView) -> usize {
+    (0..view.len()).min_by_key(|&i| view.order[i]).unwrap_or(0)
+}
+
+/// A scored candidate: its cost, then its input order for ties, then its position.
+type Scored = ((f64, f64), u32, usize);
+
+fn better(a: Scored, b: Scored) -> Scored {
+    let key = |s: &Scored| (s.0, s.1);
+    match key(&a).partial_cmp(&key(&b)) {
+        Some(std::cmp::Ordering::Greater) => b,
+        _ => a,
+    }
+}
+
+/// The candidate with the lowest cost, ties to the earliest in input order.
+fn best_candidate(
+    view: &NodeView,
+    geometry: &Geometry,
+    witnesses: &Witnesses,
+    candidates: &[usize],
+    heuristic: Heuristic,
+    tolerance: Tolerance,
+) -> usize {
+    // The split limit from the best cost found so far, shared between threads.
+    let shared_limit = AtomicU64::new(u64::MAX);
+    let evaluate = |local: &mut Option<Scored>, &position: &usize| {
+        let limit = shared_limit
+            .load(Ordering::Relaxed)
+            .min(local.map_or(u64::MAX, |(c, _, _)| split_limit(heuristic, c) as u64))
+            as usize;
+        let plane = geometry.plane(view.items[position]);
+        let item = view.items[position];
+        if limit < WITNESSES
+            && witnesses.spanning_witnesses(item, view, geometry, plane, tolerance) > limit
+        {
+            return;
+        }
+        match view.score(geometry, plane, tolerance, limit) {
+            Ok(score) => {
+                witnesses.split_bound[item as usize]
+                    .fetch_min(score.splits as u32, Ordering::Relaxed);
+                let scored = (cost(heuristic, &score), view.order[position], position);
+                let best = local.map_or(scored, |b| better(b, scored));
+                shared_limit.fetch_min(split_limit(heuristic, best.0) as u64, Ordering::Relaxed);
+                *local = Some(best);
+            }
+            Err(split) => witnesses.record(item, &split),
+        }
+    };
+    let mut ordered = candidates.to_vec();
+    ordered.sort_by_key(|&p| (witnesses.split_bound(view.items[p]), p));
+    let Some((&first, rest)) = ordered.split_first() else {
+        return 0;
+    };
+    let mut winner = None;
+    evaluate(&mut winner, &first);
+    let rest = if rest.len() * view.len() >= PARALLEL_MIN_WORK {
+        rest.par_iter()
+            .fold(
+                || None,
+                |mut local, c| {
+                    evaluate(&mut local, c);
+                    local
+                },
+            )
+            .reduce(
+                || None,
+                |a, b| match (a, b) {
+                    (Some(a), Some(b)) => Some(better(a, b)),
+                    (a, None) => a,
+                    (None, b) => b,
+                },
+            )
+    } else {
+        let mut local = None;
+        for c in rest {
+            evaluate(&mut local, c);
+        }
+        local
+    };
+    let winner = match (winner, rest) {
+        (Some(a), Some(b)) => Some(better(a, b)),
+        (a, b) => a.or(b),
+    };
+    winner.map_or(0, |(_, _, position)| position)
+}
+
+/// `k` distinct indices below `n`, drawn uniformly, returned in increasing order.
+fn sample_indices(n: usize, k: usize, rng: &mut SplitMix64) -> Vec<usize> {
+    // Floyd's algorithm: k draws, no O(n) shuffle.
+    let mut chosen = HashSet::with_capacity(k);
+    for j in n - k..n {
+        let t = rng.below(j + 1);
+        if !chosen.insert(t) {
+            chosen.insert(j);
+        }
+    }
+    let mut out: Vec<usize> = chosen.into_iter().collect();
+    out.sort_unstable();
+    out
+}
