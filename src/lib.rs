@@ -67,6 +67,7 @@ pub mod check;
 pub mod geom;
 pub mod output;
 pub mod raster;
+pub mod report;
 mod rng;
 pub mod scene;
 

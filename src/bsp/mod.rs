@@ -1,5 +1,5 @@
 //! The BSP tree: storage here, one file per operation (`build`, `traverse`, `validate`,
-//! `stats`), each an `impl` block on [`BspTree`].
+//! `stats`, `dot`), each an `impl` block on [`BspTree`].
 //!
 //! Nodes live in one arena (`Vec<Node>`) and refer to their children by index, so neither
 //! building, walking nor dropping a tree thousands of levels deep touches the call stack
@@ -8,6 +8,7 @@
 //! the other way.
 
 mod build;
+mod dot;
 mod heuristic;
 mod select;
 mod stats;

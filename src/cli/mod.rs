@@ -4,6 +4,7 @@ mod args;
 mod compare;
 mod progress;
 mod render;
+mod report;
 
 use std::process::ExitCode;
 
@@ -38,6 +39,13 @@ enum Command {
     /// differ by coverage rules; interior pixels may not. The last line printed is
     /// interior_mismatch=<fraction>.
     Compare(compare::CompareArgs),
+
+    /// Split-count and balance report: how much a scene grows under the BSP.
+    ///
+    /// Per scene: input polygons, dropped faces, fragments, splits, nodes, leaves, depth,
+    /// balance, coplanar polygons per node, the tolerance, build time and memory. With
+    /// --all-heuristics, one row per heuristic, sorted by fragments.
+    Report(report::ReportArgs),
 }
 
 /// Everything a subcommand can fail with; each message names what it is about.
@@ -69,6 +77,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Render(args) => render::run(&args),
         Command::Compare(args) => compare::run(&args),
+        Command::Report(args) => report::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

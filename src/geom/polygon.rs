@@ -199,12 +199,13 @@ impl Polygon {
     /// Splits the polygon by `plane`.
     ///
     /// A polygon that is not [`Spanning`](Classification::Spanning) comes back uncut as
-    /// its classification. A spanning one is cut into two convex pieces: vertices within
-    /// tolerance go to both, and each edge from a vertex strictly in front to one strictly
-    /// behind gets a new vertex where the interpolated signed distance is zero. Each piece
-    /// keeps a vertex farther than the tolerance from the plane and two distinct points on
-    /// it, so neither is a zero-area sliver.
-    #[must_use]
+    /// its classification. A spanning one is cut into two convex pieces that partition it
+    /// exactly (their areas add up to its area): an edge from a vertex strictly in front to
+    /// one strictly behind gets a new vertex where the interpolated signed distance is zero,
+    /// and a vertex within tolerance where the polygon passes from one side to the other is
+    /// shared by both pieces instead (of several in a row, the one nearest the plane). Each
+    /// piece keeps a vertex farther than the tolerance from the plane and two distinct
+    /// points on it, so neither is a zero-area sliver.
     pub fn split(&self, plane: &Plane, tolerance: Tolerance) -> Split {
         match self.classify(plane, tolerance) {
             Classification::Front => return Split::Front,
@@ -217,36 +218,8 @@ impl Polygon {
             .iter()
             .map(|&v| plane.signed_distance(v))
             .collect();
-        let sides: Vec<PointSide> = distances
-            .iter()
-            .map(|&d| side_of_distance(d, tolerance))
-            .collect();
-        let n = self.vertices.len();
-        let mut front = Vec::with_capacity(n + 1);
-        let mut back = Vec::with_capacity(n + 1);
-        for i in 0..n {
-            let j = (i + 1) % n;
-            let (a, side_a, dist_a) = (self.vertices[i], sides[i], distances[i]);
-            match side_a {
-                PointSide::Front => front.push(a),
-                PointSide::Back => back.push(a),
-                PointSide::On => {
-                    front.push(a);
-                    back.push(a);
-                }
-            }
-            let crosses = matches!(
-                (side_a, sides[j]),
-                (PointSide::Front, PointSide::Back) | (PointSide::Back, PointSide::Front)
-            );
-            if crosses {
-                let b = self.vertices[j];
-                let t = dist_a / (dist_a - distances[j]);
-                let p = a + (b - a) * t;
-                front.push(p);
-                back.push(p);
-            }
-        }
+        let (front, back) = partition_ring(&self.vertices, &distances, tolerance)
+            .unwrap_or_else(|| share_on_vertices(&self.vertices, &distances, tolerance));
         let front = dedup_ring(front, 0.0);
         let back = dedup_ring(back, 0.0);
         // Defensive: with a vertex strictly on each side both pieces have three distinct
@@ -260,6 +233,105 @@ impl Polygon {
             _ => Split::Back,
         }
     }
+}
+
+/// Cuts a convex ring with vertices on both sides of a plane (beyond the tolerance) into
+/// the ring in front and the ring behind, given each vertex's signed distance.
+///
+/// Along a convex ring the signed distance to a plane rises and falls once, so the
+/// vertices beyond the tolerance form one front arc and one back arc, separated by two
+/// gaps. A gap is either an edge crossing the plane, which gets a new vertex where the
+/// interpolated distance is zero, or a run of vertices within tolerance of the plane: the
+/// one nearest the plane becomes the cut and is shared by both pieces, those before it
+/// stay with the arc before, those after with the arc after. The pieces therefore meet
+/// along one chord and partition the ring exactly: no overlap, no gap, and no sliver.
+///
+/// `None` if the vertices beyond the tolerance do not form exactly two arcs (a ring that is
+/// convex only within tolerance can, in principle, wobble).
+fn partition_ring(
+    vertices: &[DVec3],
+    distances: &[f64],
+    tolerance: Tolerance,
+) -> Option<(Vec<DVec3>, Vec<DVec3>)> {
+    let n = vertices.len();
+    let side = |i: usize| side_of_distance(distances[i % n], tolerance);
+    // Start at the first vertex of the front arc.
+    let start =
+        (0..n).find(|&i| side(i) == PointSide::Front && side(i + n - 1) != PointSide::Front)?;
+    let mut front = Vec::with_capacity(n + 2);
+    let mut back = Vec::with_capacity(n + 2);
+    let mut i = start;
+    // The front arc, then the first gap, the back arc and the second gap; each gap's cut
+    // point closes one piece and opens the other.
+    let mut current = (&mut front, &mut back);
+    for arc in [PointSide::Front, PointSide::Back] {
+        while side(i) == arc {
+            current.0.push(vertices[i % n]);
+            i += 1;
+        }
+        let gap_start = i;
+        while side(i) == PointSide::On {
+            i += 1;
+        }
+        let gap: Vec<usize> = (gap_start..i).map(|k| k % n).collect();
+        if gap.is_empty() {
+            // An edge from the last vertex of the arc straight across the plane.
+            let (a, b) = ((i + n - 1) % n, i % n);
+            let t = distances[a] / (distances[a] - distances[b]);
+            let p = vertices[a] + (vertices[b] - vertices[a]) * t;
+            current.0.push(p);
+            current.1.push(p);
+        } else {
+            let cut = (0..gap.len())
+                .min_by(|&x, &y| distances[gap[x]].abs().total_cmp(&distances[gap[y]].abs()))
+                .unwrap_or(0);
+            current.0.extend(gap[..=cut].iter().map(|&k| vertices[k]));
+            current.1.extend(gap[cut..].iter().map(|&k| vertices[k]));
+        }
+        current = (current.1, current.0);
+    }
+    // Exactly two arcs: the walk came round to where it started.
+    (i == start + n).then_some((front, back))
+}
+
+/// The simpler split (as csg.js does it): every vertex within tolerance goes to both
+/// pieces. Pieces may then overlap by a sliver thinner than the tolerance; used only for
+/// rings whose far vertices do not form two arcs.
+fn share_on_vertices(
+    vertices: &[DVec3],
+    distances: &[f64],
+    tolerance: Tolerance,
+) -> (Vec<DVec3>, Vec<DVec3>) {
+    let n = vertices.len();
+    let sides: Vec<PointSide> = distances
+        .iter()
+        .map(|&d| side_of_distance(d, tolerance))
+        .collect();
+    let mut front = Vec::with_capacity(n + 1);
+    let mut back = Vec::with_capacity(n + 1);
+    for i in 0..n {
+        let j = (i + 1) % n;
+        let (a, side_a, dist_a) = (vertices[i], sides[i], distances[i]);
+        match side_a {
+            PointSide::Front => front.push(a),
+            PointSide::Back => back.push(a),
+            PointSide::On => {
+                front.push(a);
+                back.push(a);
+            }
+        }
+        let crosses = matches!(
+            (side_a, sides[j]),
+            (PointSide::Front, PointSide::Back) | (PointSide::Back, PointSide::Front)
+        );
+        if crosses {
+            let b = vertices[j];
+            let p = a + (b - a) * (dist_a / (dist_a - distances[j]));
+            front.push(p);
+            back.push(p);
+        }
+    }
+    (front, back)
 }
 
 /// Which sides of a plane a set of points reaches, decided with a [`Tolerance`].
@@ -564,6 +636,62 @@ mod tests {
         assert!(front.vertices().contains(&DVec3::X));
         assert!(back.vertices().contains(&DVec3::X));
         assert!((front.area() + back.area() - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_run_of_vertices_within_tolerance_shares_one_and_keeps_the_area() {
+        // A pentagon crossing x = 1.005 through a short edge from (0.995, 0) to (1.01, 0.01)
+        // that lies within the tolerance 0.02 of the plane: two vertices "on" the plane in
+        // a row. Sharing both would overlap the pieces by a sliver; the split shares one
+        // and the areas still add up exactly.
+        let p = poly(&[
+            [0.0, 0.0, 0.0],
+            [0.995, 0.0, 0.0],
+            [1.01, 0.01, 0.0],
+            [2.0, 1.0, 0.0],
+            [0.0, 2.0, 0.0],
+        ]);
+        let wide = Tolerance::new(0.02).unwrap();
+        let (front, back) = pieces(p.split(&x_plane(1.005), wide));
+        assert!((front.area() + back.area() - p.area()).abs() < 1e-12);
+        let shared = front
+            .vertices()
+            .iter()
+            .filter(|v| back.vertices().contains(v))
+            .count();
+        assert_eq!(shared, 2, "one chord: two shared points");
+    }
+
+    #[test]
+    fn random_splits_conserve_area() {
+        let mut rng = crate::rng::SplitMix64::new(11);
+        for _ in 0..2000 {
+            // A random convex polygon: points on a circle at sorted random angles.
+            let k = 3 + rng.below(6);
+            let mut angles: Vec<f64> = (0..k)
+                .map(|_| rng.range(0.0, std::f64::consts::TAU))
+                .collect();
+            angles.sort_by(f64::total_cmp);
+            let ring: Vec<DVec3> = angles
+                .iter()
+                .map(|a| DVec3::new(a.cos(), a.sin(), 0.0))
+                .collect();
+            let Ok(p) = Polygon::new(ring, FaceId(0), MaterialId(0), eps()) else {
+                continue;
+            };
+            let normal = DVec3::new(rng.range(-1., 1.), rng.range(-1., 1.), rng.range(-0.2, 0.2));
+            let point = DVec3::new(rng.range(-0.8, 0.8), rng.range(-0.8, 0.8), 0.0);
+            let Some(plane) = Plane::from_point_normal(point, normal) else {
+                continue;
+            };
+            let tolerance = Tolerance::new(10f64.powf(rng.range(-9.0, -1.0))).unwrap();
+            if let Split::Spanning { front, back } = p.split(&plane, tolerance) {
+                let total = front.area() + back.area();
+                assert!((total - p.area()).abs() < 1e-12, "{total} vs {}", p.area());
+                assert_eq!(front.classify(&plane, tolerance), Classification::Front);
+                assert_eq!(back.classify(&plane, tolerance), Classification::Back);
+            }
+        }
     }
 
     #[test]

@@ -1,0 +1,139 @@
+//! `bspaint report`: how much a scene grows under the BSP, and how balanced the tree is.
+
+use std::time::Instant;
+
+use clap::{Args, ValueEnum};
+
+use bspaint::output::write_atomically;
+use bspaint::report::{TreeReport, best, write_csv, write_json, write_text};
+use bspaint::{BspTree, Heuristic};
+
+use super::CliError;
+use super::args::{BuildArgs, load_scene, parse_positive};
+use super::progress::bar;
+
+/// Arguments of `bspaint report`.
+#[derive(Args, Debug)]
+pub struct ReportArgs {
+    /// OBJ files or built-in scenes [default: teapot].
+    #[arg(value_name = "SCENE")]
+    scenes: Vec<String>,
+
+    #[command(flatten)]
+    build: BuildArgs,
+
+    /// The "on the plane" tolerance in scene units [default: 1e-6 of each scene's
+    /// bounding-box diagonal].
+    #[arg(long, value_name = "EPS", value_parser = parse_positive)]
+    tolerance: Option<f64>,
+
+    /// One row per heuristic (with several K and W), sorted by fragments, and which is
+    /// best on fragments, build time and balance.
+    #[arg(long)]
+    all_heuristics: bool,
+
+    /// Output format. JSON keys and CSV columns are stable (see the README).
+    #[arg(long, value_enum, default_value = "text")]
+    format: Format,
+
+    /// Also write the tree (first scene, --heuristic) as Graphviz DOT to FILE.
+    #[arg(long, value_name = "FILE")]
+    dot: Option<std::path::PathBuf>,
+
+    /// Leave build times out (build_ms = null) so that the output is reproducible byte
+    /// for byte.
+    #[arg(long)]
+    no_timing: bool,
+}
+
+/// `--format`.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+enum Format {
+    /// Aligned tables, one per scene, ending with a key=value line.
+    Text,
+    /// An array of objects, one per scene and heuristic.
+    Json,
+    /// A header row and one row per scene and heuristic.
+    Csv,
+}
+
+/// Builds every requested tree, then prints the reports.
+pub fn run(args: &ReportArgs) -> Result<(), CliError> {
+    let names = if args.scenes.is_empty() {
+        vec!["teapot".to_owned()]
+    } else {
+        args.scenes.clone()
+    };
+    let heuristics = if args.all_heuristics {
+        Heuristic::catalogue()
+    } else {
+        vec![args.build.heuristic]
+    };
+    let progress = bar((names.len() * heuristics.len()) as u64, "builds");
+    let mut reports = Vec::new();
+    for (scene_index, name) in names.iter().enumerate() {
+        let scene = load_scene(name, args.tolerance)?;
+        let mut rows = Vec::new();
+        for heuristic in &heuristics {
+            let options = args.build.options(&scene).with_heuristic(*heuristic);
+            let start = Instant::now();
+            let tree = BspTree::build_with_progress(scene.polygons().to_vec(), &options, |p| {
+                progress.set_message(format!(
+                    "{} {heuristic}: {}/{} fragments",
+                    scene.name(),
+                    p.placed,
+                    p.total
+                ));
+            })?;
+            let elapsed = (!args.no_timing).then(|| start.elapsed());
+            progress.inc(1);
+            if scene_index == 0 && *heuristic == args.build.heuristic {
+                if let Some(path) = &args.dot {
+                    let mut dot = Vec::new();
+                    tree.write_dot(scene.name(), &mut dot)
+                        .map_err(|e| CliError::Usage(e.to_string()))?;
+                    write_atomically(path, &dot)?;
+                }
+            }
+            rows.push(TreeReport::new(&scene, &tree, options.seed, elapsed));
+        }
+        // Stable: equal fragment counts keep the catalogue's order.
+        rows.sort_by_key(|r| r.fragments);
+        reports.extend(rows);
+    }
+    progress.finish_and_clear();
+    print(args.format, &reports)
+}
+
+fn print(format: Format, reports: &[TreeReport]) -> Result<(), CliError> {
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    let io = |e: std::io::Error| CliError::Usage(format!("cannot write the report: {e}"));
+    match format {
+        Format::Json => write_json(reports, &mut out).map_err(io),
+        Format::Csv => write_csv(reports, &mut out).map_err(io),
+        Format::Text => {
+            write_text(reports, &mut out).map_err(io)?;
+            let last_scene = reports.last().map(|r| r.scene.clone()).unwrap_or_default();
+            let rows: Vec<TreeReport> = reports
+                .iter()
+                .filter(|r| r.scene == last_scene)
+                .cloned()
+                .collect();
+            if let (Some(b), true) = (best(&rows), rows.len() > 1) {
+                let build = b.build.map_or("untimed", |r| r.heuristic.as_str());
+                println!(
+                    "best_fragments={} best_build={build} best_balance={}",
+                    b.fragments.heuristic, b.balance.heuristic
+                );
+            } else if let Some(r) = rows.first() {
+                let build = r.build_ms.map_or("null".to_owned(), |b| b.to_string());
+                println!(
+                    "fragments={} splits={} nodes={} max_depth={} balance={} build_ms={build}",
+                    r.fragments, r.splits, r.nodes, r.max_depth, r.balance
+                );
+            }
+            Ok(())
+        }
+    }
+}
