@@ -27,7 +27,6 @@
 //!    worse than one actually scored, and the winner is the minimum of
 //!    (cost, input order), so the result never depends on thread timing.
 
-use std::collections::HashSet;
 use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
 
 use glam::DVec3;
@@ -517,15 +516,15 @@ fn best_candidate(
 
 /// `k` distinct indices below `n`, drawn uniformly, returned in increasing order.
 fn sample_indices(n: usize, k: usize, rng: &mut SplitMix64) -> Vec<usize> {
-    // Floyd's algorithm: k draws, no O(n) shuffle.
-    let mut chosen = HashSet::with_capacity(k);
+    // Floyd's algorithm: k draws, no O(n) shuffle; k is small, so a sorted vector serves
+    // as the set.
+    let mut chosen: Vec<usize> = Vec::with_capacity(k);
     for j in n - k..n {
         let t = rng.below(j + 1);
-        if !chosen.insert(t) {
-            chosen.insert(j);
+        let pick = if chosen.binary_search(&t).is_ok() { j } else { t };
+        if let Err(at) = chosen.binary_search(&pick) {
+            chosen.insert(at, pick);
         }
     }
-    let mut out: Vec<usize> = chosen.into_iter().collect();
-    out.sort_unstable();
-    out
+    chosen
 }

@@ -87,13 +87,13 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
             })?;
             let elapsed = (!args.no_timing).then(|| start.elapsed());
             progress.inc(1);
-            if scene_index == 0 && *heuristic == args.build.heuristic {
-                if let Some(path) = &args.dot {
-                    let mut dot = Vec::new();
-                    tree.write_dot(scene.name(), &mut dot)
-                        .map_err(|e| CliError::Usage(e.to_string()))?;
-                    write_atomically(path, &dot)?;
-                }
+            if let (0, Some(path)) = (scene_index, &args.dot)
+                && *heuristic == args.build.heuristic
+            {
+                let mut dot = Vec::new();
+                tree.write_dot(scene.name(), &mut dot)
+                    .map_err(|e| CliError::Usage(e.to_string()))?;
+                write_atomically(path, &dot)?;
             }
             rows.push(TreeReport::new(&scene, &tree, options.seed, elapsed));
         }
