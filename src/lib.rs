@@ -64,7 +64,9 @@
 pub mod bsp;
 pub mod camera;
 pub mod check;
+pub mod depth_sort;
 pub mod geom;
+pub mod method;
 pub mod output;
 pub mod raster;
 pub mod report;
@@ -74,5 +76,6 @@ pub mod scene;
 pub use bsp::{BspTree, BuildOptions, Heuristic, Order};
 pub use camera::{Camera, CameraSettings};
 pub use geom::{FaceId, Plane, Polygon, Tolerance};
+pub use method::{Method, Renderer};
 pub use raster::{PaintOptions, Shading};
 pub use scene::{Scene, SceneOptions};

@@ -3,7 +3,7 @@
 
 use glam::DVec3;
 
-use super::select::{Geometry, NodeView, Witnesses, choose_splitter};
+use super::select::{Geometry, NodeView, ScoreMemory, choose_splitter};
 use super::{BspTree, Heuristic, Node, NodeId};
 use crate::geom::{Facing, Plane, Polygon, Split, Tolerance};
 use crate::scene::Scene;
@@ -80,13 +80,19 @@ pub struct BuildProgress {
 
 /// A subtree still to build: its polygons (a range of the builder's index stack) and
 /// where to attach it.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 struct Task {
     start: usize,
     end: usize,
     parent: Option<(NodeId, Side)>,
     depth: u32,
+    /// When the parent split nothing and few of its polygons are not here: those.
+    removed: Option<Vec<u32>>,
 }
+
+/// The most polygons a child may lack against its parent for scores to be carried down
+/// rather than scanned afresh.
+const MAX_REMOVED: usize = 64;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Side {
@@ -183,7 +189,7 @@ struct Builder<'o> {
     polygons: Vec<Option<Polygon>>,
     spheres: Vec<(DVec3, f64)>,
     order: Vec<u32>,
-    witnesses: Witnesses,
+    memory: ScoreMemory,
     geometry: Geometry,
     view: NodeView,
     indices: Vec<u32>,
@@ -220,6 +226,7 @@ impl<'o> Builder<'o> {
                 end: n,
                 parent: None,
                 depth: 0,
+                removed: None,
             }]
         };
         Self {
@@ -227,7 +234,7 @@ impl<'o> Builder<'o> {
             polygons,
             spheres,
             order: permutation,
-            witnesses: Witnesses::new(n),
+            memory: ScoreMemory::new(n),
             geometry,
             view: NodeView::default(),
             indices: (0..n as u32).collect(),
@@ -252,12 +259,17 @@ impl<'o> Builder<'o> {
             _ => {
                 let o = self.options;
                 let exhaustive = o.heuristic.is_exhaustive(items.len());
-                self.witnesses.enter(id.0, items, &self.order, exhaustive);
+                let derive = match (&task.parent, &task.removed) {
+                    (Some((parent, _)), Some(removed)) => Some((parent.0, removed.clone())),
+                    _ => None,
+                };
+                self.memory
+                    .enter(id.0, items, &self.order, exhaustive, derive);
                 self.view.fill(items, &self.spheres, &self.order);
                 let at = choose_splitter(
                     &self.view,
                     &self.geometry,
-                    &self.witnesses,
+                    &self.memory,
                     o.heuristic,
                     o.tolerance,
                     o.seed,
@@ -289,6 +301,7 @@ impl<'o> Builder<'o> {
         self.front.clear();
         self.back.clear();
         let (mut same, mut opposite) = (Vec::new(), Vec::new());
+        let mut coplanar_items = Vec::new();
         let mut splits = 0;
         for &item in &items {
             let i = item as usize;
@@ -309,8 +322,14 @@ impl<'o> Builder<'o> {
             match polygon.split(plane, tolerance) {
                 Split::Front => self.keep(i, polygon, Side::Front),
                 Split::Back => self.keep(i, polygon, Side::Back),
-                Split::Coplanar(Facing::Same) => same.push((self.order[i], polygon)),
-                Split::Coplanar(Facing::Opposite) => opposite.push((self.order[i], polygon)),
+                Split::Coplanar(Facing::Same) => {
+                    coplanar_items.push(item);
+                    same.push((self.order[i], polygon));
+                }
+                Split::Coplanar(Facing::Opposite) => {
+                    coplanar_items.push(item);
+                    opposite.push((self.order[i], polygon));
+                }
                 Split::Spanning { front, back } => {
                     splits += 1;
                     let f = self.add_piece(front, i);
@@ -327,8 +346,15 @@ impl<'o> Builder<'o> {
                 limit: self.options.max_fragments,
             });
         }
-        self.push_child(Side::Back, id, task.depth);
-        self.push_child(Side::Front, id, task.depth);
+        // Without splits, each child is the parent less the coplanar polygons and the
+        // other side: when that is little, scores can be carried down (see `select`).
+        let removed = |other: &[u32]| {
+            (splits == 0 && coplanar_items.len() + other.len() <= MAX_REMOVED)
+                .then(|| coplanar_items.iter().chain(other).copied().collect())
+        };
+        let (for_back, for_front) = (removed(&self.front), removed(&self.back));
+        self.push_child(Side::Back, id, task.depth, for_back);
+        self.push_child(Side::Front, id, task.depth, for_front);
         Ok((in_input_order(same), in_input_order(opposite)))
     }
 
@@ -347,12 +373,12 @@ impl<'o> Builder<'o> {
         self.geometry.push(&polygon);
         self.polygons.push(Some(polygon));
         self.order.push(self.order[parent]);
-        self.witnesses.push_piece(parent as u32);
+        self.memory.push_piece(parent as u32);
         (self.polygons.len() - 1) as u32
     }
 
     /// Pushes the polygons gathered for one side as a new task on top of the stack.
-    fn push_child(&mut self, side: Side, parent: NodeId, depth: u32) {
+    fn push_child(&mut self, side: Side, parent: NodeId, depth: u32, removed: Option<Vec<u32>>) {
         let items = match side {
             Side::Front => &self.front,
             Side::Back => &self.back,
@@ -367,6 +393,7 @@ impl<'o> Builder<'o> {
             end: self.indices.len(),
             parent: Some((parent, side)),
             depth: depth + 1,
+            removed,
         });
     }
 }

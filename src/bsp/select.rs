@@ -22,7 +22,12 @@
 //!    in its parent (every polygon it spans there is a piece of one it spanned above), so a
 //!    candidate's last exact count is an upper bound on its count now. The candidate with
 //!    the lowest bound is scored first, and its cost becomes the others' early-out limit.
-//! 5. **Both cores.** Large nodes score their candidates in parallel (rayon). The bound
+//! 5. **Scores carried down.** When a node's partition splits nothing, each child holds
+//!    some of the parent's polygons and nothing new. If only a few were taken away (the
+//!    usual case deep in a list-like tree, say on a convex mesh where every plane splits
+//!    nothing), a candidate's exact score in the child is its parent score minus what the
+//!    removed polygons contributed: a handful of tests instead of a scan.
+//! 6. **Both cores.** Large nodes score their candidates in parallel (rayon). The bound
 //!    for early outs is shared, but a candidate is only ever abandoned when it is strictly
 //!    worse than one actually scored, and the winner is the minimum of
 //!    (cost, input order), so the result never depends on thread timing.
@@ -74,18 +79,29 @@ struct Group {
 /// How many witnesses are kept per candidate.
 const WITNESSES: usize = 16;
 
-/// For every polygon of the build (by the builder's index): polygons known to span its
-/// plane (its witnesses), and where it sits in the current node's view.
-pub(crate) struct Witnesses {
+/// What scoring remembers from node to node, for every polygon of the build (by the
+/// builder's index): polygons known to span its plane (its witnesses), an upper bound on
+/// how many its plane splits, its plane's exact score in the last node that scored it, and
+/// where it sits in the current node's view.
+pub(crate) struct ScoreMemory {
     witness: Vec<[AtomicU32; WITNESSES]>,
     node: Vec<u32>,
     position: Vec<u32>,
+    /// The node whose membership `node` and `position` describe (or [`NOT_A_NODE`]).
     current: u32,
+    /// The node being scored.
+    current_node: u32,
     /// Per input face, the last node that took one of its fragments as a candidate.
     face_seen: Vec<u32>,
     /// Per polygon, the exact split count of its plane when last fully scored: an upper
     /// bound on the count in any node below.
     split_bound: Vec<AtomicU32>,
+    /// Per polygon, its plane's exact score in the node `exact_node` names.
+    exact_node: Vec<AtomicU32>,
+    exact_counts: Vec<AtomicU64>,
+    /// The current node's parent and the polygons the parent had that the current node
+    /// has not, when that is all that changed (the parent split nothing).
+    derive: Option<(u32, Vec<u32>)>,
     /// The current node's first polygon (view position) of each input face. Fragments of
     /// one face share its plane exactly, so scoring these scores each distinct plane once
     /// (and a plane shared by two faces twice, with equal scores).
@@ -96,7 +112,7 @@ const NO_WITNESS: u32 = u32::MAX;
 /// A `current` node that no polygon is ever in: no witness applies.
 const NOT_A_NODE: u32 = u32::MAX - 1;
 
-impl Witnesses {
+impl ScoreMemory {
     /// Room for `n` polygons, none with a witness yet.
     pub(crate) fn new(n: usize) -> Self {
         Self {
@@ -104,8 +120,12 @@ impl Witnesses {
             node: vec![u32::MAX; n],
             position: vec![0; n],
             current: u32::MAX,
+            current_node: u32::MAX,
             face_seen: vec![u32::MAX; n],
             split_bound: (0..n).map(|_| AtomicU32::new(u32::MAX)).collect(),
+            exact_node: (0..n).map(|_| AtomicU32::new(NOT_A_NODE)).collect(),
+            exact_counts: (0..n).map(|_| AtomicU64::new(0)).collect(),
+            derive: None,
             one_per_face: Vec::new(),
         }
     }
@@ -118,6 +138,8 @@ impl Witnesses {
         self.position.push(0);
         let bound = self.split_bound[parent as usize].load(Ordering::Relaxed);
         self.split_bound.push(AtomicU32::new(bound));
+        self.exact_node.push(AtomicU32::new(NOT_A_NODE));
+        self.exact_counts.push(AtomicU64::new(0));
     }
 
     fn split_bound(&self, item: u32) -> u32 {
@@ -126,8 +148,20 @@ impl Witnesses {
 
     /// Records which polygons make up the node about to be scored, where they sit, and
     /// the first of each input face (`order` gives each polygon's face).
-    pub(crate) fn enter(&mut self, node: u32, items: &[u32], order: &[u32], exhaustive: bool) {
+    ///
+    /// `derive` is the parent's node id and the polygons it had that this node has not,
+    /// when the parent's partition split nothing (see the module docs).
+    pub(crate) fn enter(
+        &mut self,
+        node: u32,
+        items: &[u32],
+        order: &[u32],
+        exhaustive: bool,
+        derive: Option<(u32, Vec<u32>)>,
+    ) {
         self.one_per_face.clear();
+        self.derive = derive;
+        self.current_node = node;
         if !exhaustive {
             // Sampling scores too few candidates per node for witnesses to pay off.
             self.current = NOT_A_NODE;
@@ -170,12 +204,68 @@ impl Witnesses {
             .count()
     }
 
+    /// The exact score of `item`'s plane in the current node, worked out from its score
+    /// in the parent, if the parent scored it and only removed polygons since.
+    fn derived_score(
+        &self,
+        item: u32,
+        geometry: &Geometry,
+        plane: &Plane,
+        tolerance: Tolerance,
+    ) -> Option<PlaneScore> {
+        let (parent, removed) = self.derive.as_ref()?;
+        if self.exact_node[item as usize].load(Ordering::Relaxed) != *parent {
+            return None;
+        }
+        let mut score = unpack(self.exact_counts[item as usize].load(Ordering::Relaxed));
+        for &x in removed {
+            match sides_of(geometry.vertices(x), plane, tolerance) {
+                PointSides::Front => score.front -= 1,
+                PointSides::Back => score.back -= 1,
+                PointSides::On => {}
+                PointSides::Both => {
+                    score.splits -= 1;
+                    score.front -= 1;
+                    score.back -= 1;
+                }
+            }
+        }
+        Some(score)
+    }
+
+    /// Remembers `item`'s exact score in the current node (when the counts fit).
+    fn remember(&self, item: u32, score: &PlaneScore) {
+        self.split_bound[item as usize].fetch_min(score.splits as u32, Ordering::Relaxed);
+        let fits = score.splits.max(score.front).max(score.back) <= PACKED_MAX;
+        let node = if fits { self.current_node } else { NOT_A_NODE };
+        self.exact_counts[item as usize].store(pack(score), Ordering::Relaxed);
+        self.exact_node[item as usize].store(node, Ordering::Relaxed);
+    }
+
     fn record(&self, item: u32, witnesses: &[u32; WITNESSES]) {
         for (slot, &w) in self.witness[item as usize].iter().zip(witnesses) {
             slot.store(w, Ordering::Relaxed);
         }
     }
 }
+
+/// Split, front and back counts in one word: 21 bits each (up to two million polygons
+/// per node; beyond that nothing is remembered, see [`ScoreMemory::remember`]).
+fn pack(score: &PlaneScore) -> u64 {
+    (score.splits as u64) << 42 | (score.front as u64) << 21 | score.back as u64
+}
+
+fn unpack(word: u64) -> PlaneScore {
+    let field = |shift: u32| ((word >> shift) & 0x1F_FFFF) as usize;
+    PlaneScore {
+        splits: field(42),
+        front: field(21),
+        back: field(0),
+    }
+}
+
+/// The largest count [`pack`] holds.
+const PACKED_MAX: usize = 0x1F_FFFF;
 
 fn no_witnesses() -> [AtomicU32; WITNESSES] {
     std::array::from_fn(|_| AtomicU32::new(NO_WITNESS))
@@ -406,7 +496,7 @@ fn split_limit(heuristic: Heuristic, best: (f64, f64)) -> usize {
 pub(crate) fn choose_splitter(
     view: &NodeView,
     geometry: &Geometry,
-    witnesses: &Witnesses,
+    memory: &ScoreMemory,
     heuristic: Heuristic,
     tolerance: Tolerance,
     seed: u64,
@@ -421,9 +511,9 @@ pub(crate) fn choose_splitter(
         Heuristic::First => return first_in_input_order(view),
         Heuristic::Random => return rng.below(n),
         Heuristic::Sampled { k } if (k as usize) < n => sample_indices(n, k as usize, &mut rng),
-        _ => witnesses.one_per_face.clone(),
+        _ => memory.one_per_face.clone(),
     };
-    best_candidate(view, geometry, witnesses, &candidates, heuristic, tolerance)
+    best_candidate(view, geometry, memory, &candidates, heuristic, tolerance)
 }
 
 fn first_in_input_order(view: &NodeView) -> usize {
@@ -445,7 +535,7 @@ fn better(a: Scored, b: Scored) -> Scored {
 fn best_candidate(
     view: &NodeView,
     geometry: &Geometry,
-    witnesses: &Witnesses,
+    memory: &ScoreMemory,
     candidates: &[usize],
     heuristic: Heuristic,
     tolerance: Tolerance,
@@ -459,31 +549,46 @@ fn best_candidate(
             as usize;
         let plane = geometry.plane(view.items[position]);
         let item = view.items[position];
-        if limit < WITNESSES
-            && witnesses.spanning_witnesses(item, view, geometry, plane, tolerance) > limit
+        let derived = memory.derived_score(item, geometry, plane, tolerance);
+        if derived.is_none()
+            && limit < WITNESSES
+            && memory.spanning_witnesses(item, view, geometry, plane, tolerance) > limit
         {
             return;
         }
-        match view.score(geometry, plane, tolerance, limit) {
+        let result = match derived {
+            Some(score) => Ok(score),
+            None => view.score(geometry, plane, tolerance, limit),
+        };
+        match result {
             Ok(score) => {
-                witnesses.split_bound[item as usize]
-                    .fetch_min(score.splits as u32, Ordering::Relaxed);
+                memory.remember(item, &score);
                 let scored = (cost(heuristic, &score), view.order[position], position);
                 let best = local.map_or(scored, |b| better(b, scored));
-                shared_limit.fetch_min(split_limit(heuristic, best.0) as u64, Ordering::Relaxed);
+                let limit = split_limit(heuristic, best.0) as u64;
+                // Write only when it tightens: a contended write per candidate costs more
+                // than the scoring it saves.
+                if limit < shared_limit.load(Ordering::Relaxed) {
+                    shared_limit.fetch_min(limit, Ordering::Relaxed);
+                }
                 *local = Some(best);
             }
-            Err(split) => witnesses.record(item, &split),
+            Err(split) => memory.record(item, &split),
         }
     };
     let mut ordered = candidates.to_vec();
-    ordered.sort_by_key(|&p| (witnesses.split_bound(view.items[p]), p));
+    ordered.sort_by_key(|&p| (memory.split_bound(view.items[p]), p));
     let Some((&first, rest)) = ordered.split_first() else {
         return 0;
     };
     let mut winner = None;
     evaluate(&mut winner, &first);
-    let rest = if rest.len() * view.len() >= PARALLEL_MIN_WORK {
+    // Carried-down scores cost a few tests each, scans up to the whole node.
+    let work_per_candidate = memory
+        .derive
+        .as_ref()
+        .map_or(view.len(), |(_, removed)| removed.len());
+    let rest = if rest.len() * work_per_candidate >= PARALLEL_MIN_WORK {
         rest.par_iter()
             .fold(
                 || None,
@@ -521,7 +626,11 @@ fn sample_indices(n: usize, k: usize, rng: &mut SplitMix64) -> Vec<usize> {
     let mut chosen: Vec<usize> = Vec::with_capacity(k);
     for j in n - k..n {
         let t = rng.below(j + 1);
-        let pick = if chosen.binary_search(&t).is_ok() { j } else { t };
+        let pick = if chosen.binary_search(&t).is_ok() {
+            j
+        } else {
+            t
+        };
         if let Err(at) = chosen.binary_search(&pick) {
             chosen.insert(at, pick);
         }

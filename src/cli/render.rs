@@ -1,15 +1,15 @@
-//! `bspaint render`: a scene to a PNG.
+//! `bspaint render`: a scene to a PNG, by any method, optionally timed over many frames.
 
-use std::time::Instant;
+use std::time::Duration;
 
 use clap::Args;
 
 use bspaint::output::write_png;
-use bspaint::raster::{paint_bsp, render_zbuffer};
-use bspaint::{PaintOptions, Shading};
+use bspaint::raster::FrameTimes;
+use bspaint::{Method, PaintOptions, Renderer, Shading};
 
 use super::CliError;
-use super::args::{BuildArgs, CameraArgs, DepthArg, OutputArg, SceneArgs, ShadeArg, parse_colour};
+use super::args::{BuildArgs, CameraArgs, OutputArg, SceneArgs, ShadeArg, parse_colour};
 use super::progress::build_tree;
 
 /// Arguments of `bspaint render`.
@@ -43,67 +43,99 @@ pub struct RenderArgs {
     #[arg(long, value_name = "RRGGBB", value_parser = parse_colour, default_value = "FFFFFF")]
     background: [u8; 3],
 
-    /// Skip polygons facing away from the eye.
+    /// Skip polygons facing away from the eye (painters only).
     #[arg(long)]
     cull_back_faces: bool,
 
-    /// Drawing method: the BSP painter, or the z-buffer reference (no anti-aliasing).
-    #[arg(long, value_enum, default_value = "bsp")]
-    method: MethodArg,
+    /// Drawing method: bsp (painter over the BSP tree, --heuristic chooses the tree),
+    /// centroid-sort or farthest-sort (painter over a depth sort, no tree), newell
+    /// (Newell-Newell-Sancha, no splitting), zbuffer or zbuffer/f64 (the reference; no
+    /// anti-aliasing).
+    #[arg(long, default_value = "bsp", value_name = "METHOD")]
+    method: String,
 
-    /// Depth precision for --method zbuffer.
-    #[arg(long, value_enum, default_value = "f32")]
-    depth: DepthArg,
+    /// Draw N frames and print the minimum and median frame time and its split into
+    /// ordering (BSP walk or sort), clipping/projection and fill.
+    #[arg(long, value_name = "N")]
+    repeat: Option<usize>,
 }
 
-/// `--method`.
-#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum MethodArg {
-    /// Painter's algorithm over the BSP tree.
-    Bsp,
-    /// Software z-buffer over the scene's polygons (the reference).
-    Zbuffer,
-}
-
-/// Loads, builds, paints, writes, and prints the summary line.
+/// Loads, builds, draws, writes, and prints the summary line (then the timing line).
 pub fn run(args: &RenderArgs) -> Result<(), CliError> {
     let scene = args.scene.load()?;
     let camera = args.camera.camera(&scene)?;
-    let (tree, build_time) = build_tree(&scene, &args.build.options(&scene))?;
-    let shading = Shading::from(args.shade);
+    let method = match args.method.as_str() {
+        "bsp" => Method::Bsp(args.build.heuristic),
+        other => other
+            .parse()
+            .map_err(|e: bspaint::method::ParseMethodError| CliError::Usage(e.to_string()))?,
+    };
+    let (mut renderer, build_time) = match method {
+        Method::Bsp(heuristic) => {
+            let options = args.build.options(&scene).with_heuristic(heuristic);
+            let (tree, time) = build_tree(&scene, &options)?;
+            (Renderer::bsp(tree), time)
+        }
+        _ => (
+            Renderer::new(method, &scene, &args.build.options(&scene))?,
+            Duration::ZERO,
+        ),
+    };
     let options = PaintOptions {
-        shading,
+        shading: Shading::from(args.shade),
         anti_alias: !args.no_aa,
         background: args.background,
         cull_back_faces: args.cull_back_faces,
     };
-    let start = Instant::now();
-    let pixmap = match args.method {
-        MethodArg::Bsp => paint_bsp(&tree, &scene, &camera, &options),
-        MethodArg::Zbuffer => {
-            let zbuffer = render_zbuffer(&scene, &camera, shading, args.depth.into());
-            match shading {
-                Shading::Flat => zbuffer.colour_pixmap(args.background),
-                Shading::FaceId => zbuffer.ids().to_pixmap(),
-            }
-        }
-    };
-    let draw_time = start.elapsed();
+    let pixmap = renderer.draw(&scene, &camera, &options);
+    let draw_time = renderer.times().total();
     write_png(&pixmap, &args.output.output)?;
-    let stats = tree.stats();
+    let (fragments, splits, nodes, depth) = match renderer.tree() {
+        Some(tree) => {
+            let s = tree.stats();
+            (s.fragments, s.splits, s.nodes, s.max_depth)
+        }
+        None => (scene.polygons().len(), 0, 0, 0),
+    };
     println!(
-        "scene={} polygons={} dropped={} fragments={} splits={} nodes={} max_depth={} \
-         build_ms={:.1} draw_ms={:.1} output={}",
+        "scene={} method={} polygons={} dropped={} fragments={fragments} splits={splits} \
+         nodes={nodes} max_depth={depth} build_ms={:.1} draw_ms={:.1} output={}",
         scene.name(),
-        stats.input_polygons,
+        renderer.method(),
+        scene.polygons().len(),
         scene.stats().dropped,
-        stats.fragments,
-        stats.splits,
-        stats.nodes,
-        stats.max_depth,
         build_time.as_secs_f64() * 1e3,
         draw_time.as_secs_f64() * 1e3,
         args.output.output.display(),
     );
+    if let Some(n) = args.repeat {
+        let frames: Vec<FrameTimes> = (0..n.max(1))
+            .map(|_| renderer.time_frame(&scene, &camera, &options))
+            .collect();
+        print_timing(&frames);
+    }
     Ok(())
+}
+
+fn print_timing(frames: &[FrameTimes]) {
+    let ms = |d: Duration| d.as_secs_f64() * 1e3;
+    let median = |f: &dyn Fn(&FrameTimes) -> Duration| {
+        let mut v: Vec<Duration> = frames.iter().map(f).collect();
+        v.sort_unstable();
+        v[v.len() / 2]
+    };
+    let min = frames
+        .iter()
+        .map(FrameTimes::total)
+        .min()
+        .unwrap_or_default();
+    println!(
+        "frames={} min_ms={:.3} median_ms={:.3} order_ms={:.3} project_ms={:.3} fill_ms={:.3}",
+        frames.len(),
+        ms(min),
+        ms(median(&|t| t.total())),
+        ms(median(&|t| t.order)),
+        ms(median(&|t| t.project)),
+        ms(median(&|t| t.fill)),
+    );
 }

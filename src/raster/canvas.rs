@@ -184,6 +184,12 @@ impl Canvas {
             vertices.iter().map(|v| (v.x, v.y)),
             (0.0, 0.0),
         );
+        self.fill_path(builder, colour);
+    }
+
+    /// Fills the path built so far, opaque and without anti-aliasing, and keeps the
+    /// builder's allocation for the next path.
+    fn fill_path(&mut self, builder: PathBuilder, colour: [u8; 3]) {
         if let Some(path) = builder.finish() {
             let paint = solid_paint(colour, false);
             self.pixmap.fill_path(

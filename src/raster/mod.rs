@@ -132,7 +132,7 @@ impl Painter {
     ) -> &Pixmap {
         let start = Instant::now();
         let order: Vec<&Polygon> = fragments.into_iter().collect();
-        self.paint_timed(order, start, scene, camera, options)
+        self.paint_ordered(order, start, scene, camera, options)
     }
 
     /// Paints the tree back to front from the camera's eye: the BSP painter.
@@ -149,10 +149,12 @@ impl Painter {
             .cull_back_faces(options.cull_back_faces)
             .map(|(_, p)| p)
             .collect();
-        self.paint_timed(order, start, scene, camera, options)
+        self.paint_ordered(order, start, scene, camera, options)
     }
 
-    fn paint_timed(
+    /// Paints fragments already put in painter's order; the time since `start` counts as
+    /// the ordering stage.
+    pub fn paint_ordered(
         &mut self,
         order: Vec<&Polygon>,
         start: Instant,
@@ -229,6 +231,7 @@ pub struct ReferenceRenderer {
     precision: DepthPrecision,
     frame: ProjectedFrame,
     zbuffer: Option<ZBuffer>,
+    times: FrameTimes,
 }
 
 impl ReferenceRenderer {
@@ -239,14 +242,24 @@ impl ReferenceRenderer {
             precision,
             frame: ProjectedFrame::new(),
             zbuffer: None,
+            times: FrameTimes::default(),
         }
+    }
+
+    /// How long the last frame took: projection, then rasterisation (as the fill stage;
+    /// there is no ordering stage).
+    #[must_use]
+    pub fn times(&self) -> FrameTimes {
+        self.times
     }
 
     /// Draws every polygon of the scene in scene order, depth-tested. The buffer holds
     /// both the colour and the face-id image.
     pub fn render(&mut self, scene: &Scene, camera: &Camera, shading: Shading) -> &ZBuffer {
+        let start = Instant::now();
         self.frame.clear();
         project_fragments(scene.polygons(), scene, camera, shading, &mut self.frame);
+        let projected = Instant::now();
         let size = (camera.width(), camera.height());
         if self.zbuffer.as_ref().is_some_and(|z| z.size() == size) {
             if let Some(z) = &mut self.zbuffer {
@@ -259,6 +272,11 @@ impl ReferenceRenderer {
             .zbuffer
             .get_or_insert_with(|| ZBuffer::new(size.0, size.1, self.precision));
         zbuffer.draw_frame(&self.frame);
+        self.times = FrameTimes {
+            order: Duration::ZERO,
+            project: projected - start,
+            fill: projected.elapsed(),
+        };
         zbuffer
     }
 }

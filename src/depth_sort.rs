@@ -1,0 +1,251 @@
+//! Baseline drawing orders without a tree: depth sorts of the scene's polygons.
+//!
+//! These are what painters without a BSP do, and where they fail is the point of
+//! comparing them: no sort of whole polygons can order cyclic overlaps or polygons that
+//! pierce each other.
+//!
+//! - [`SortKey::Centroid`]: by the distance from the eye to each polygon's centroid, as
+//!   matplotlib's mplot3d and three.js's SVGRenderer do.
+//! - [`SortKey::FarthestVertex`]: by the distance to each polygon's farthest vertex.
+//! - [`newell_order`]: Newell, Newell and Sancha's sort (1972): a depth sort repaired by
+//!   overlap tests, which moves a polygon that must come later behind the one it obscures.
+//!   The original splits polygons to break cycles; this baseline does not split, so on a
+//!   cycle it gives up and keeps the order it has.
+
+use glam::{DVec2, DVec3};
+
+use crate::camera::Camera;
+use crate::geom::{Polygon, Tolerance};
+
+/// What a plain depth sort sorts by.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum SortKey {
+    /// Distance from the eye to the polygon's centroid.
+    Centroid,
+    /// Distance from the eye to the polygon's farthest vertex.
+    FarthestVertex,
+}
+
+/// The polygons farthest first by `key` (ties keep scene order).
+#[must_use]
+pub fn depth_sorted(polygons: &[Polygon], eye: DVec3, key: SortKey) -> Vec<&Polygon> {
+    let distance = |p: &Polygon| match key {
+        SortKey::Centroid => p.centroid().distance_squared(eye),
+        SortKey::FarthestVertex => p
+            .vertices()
+            .iter()
+            .map(|v| v.distance_squared(eye))
+            .fold(0.0, f64::max),
+    };
+    let mut keyed: Vec<(f64, &Polygon)> = polygons.iter().map(|p| (distance(p), p)).collect();
+    keyed.sort_by(|a, b| b.0.total_cmp(&a.0));
+    keyed.into_iter().map(|(_, p)| p).collect()
+}
+
+/// A polygon as Newell's tests see it: depth range along the view direction, screen
+/// bounding box and screen polygon (when it is wholly in front of the eye).
+struct Extent<'a> {
+    polygon: &'a Polygon,
+    near: f64,
+    far: f64,
+    screen: Option<Vec<DVec2>>,
+    lo: DVec2,
+    hi: DVec2,
+}
+
+impl<'a> Extent<'a> {
+    fn new(polygon: &'a Polygon, camera: &Camera, forward: DVec3) -> Self {
+        let depths = polygon
+            .vertices()
+            .iter()
+            .map(|v| (*v - camera.eye()).dot(forward));
+        let (near, far) = depths.fold((f64::INFINITY, f64::NEG_INFINITY), |(n, f), d| {
+            (n.min(d), f.max(d))
+        });
+        let screen: Option<Vec<DVec2>> = polygon
+            .vertices()
+            .iter()
+            .map(|&v| camera.project_point(v).map(|(p, _)| p))
+            .collect();
+        let (lo, hi) = screen
+            .as_ref()
+            .map_or((DVec2::NEG_INFINITY, DVec2::INFINITY), |s| {
+                s.iter()
+                    .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), &p| {
+                        (lo.min(p), hi.max(p))
+                    })
+            });
+        Self {
+            polygon,
+            near,
+            far,
+            screen,
+            lo,
+            hi,
+        }
+    }
+}
+
+/// Newell, Newell and Sancha's order for the camera: farthest first, repaired by the
+/// overlap tests; no polygon is split.
+#[must_use]
+pub fn newell_order<'a>(
+    polygons: &'a [Polygon],
+    camera: &Camera,
+    tolerance: Tolerance,
+) -> Vec<&'a Polygon> {
+    let forward = camera.forward();
+    let mut list: Vec<Extent<'a>> = polygons
+        .iter()
+        .map(|p| Extent::new(p, camera, forward))
+        .collect();
+    // Farthest first by each polygon's farthest point.
+    list.sort_by(|a, b| b.far.total_cmp(&a.far));
+    let mut moved = vec![false; list.len()];
+    let mut out = Vec::with_capacity(list.len());
+    let mut head = 0;
+    while head < list.len() {
+        let mut swapped = false;
+        let mut k = head + 1;
+        // Only polygons whose depth range reaches beyond the head's nearest point matter.
+        while k < list.len() && list[k].far > list[head].near {
+            let (p, q) = (&list[head], &list[k]);
+            if !may_obscure(p, q, camera.eye(), tolerance) {
+                k += 1;
+                continue;
+            }
+            // P may hide part of Q. If Q can go first, move it to the head; a polygon
+            // moved before means a cycle, which only splitting could break: give up.
+            if !moved[k] && !may_obscure(q, p, camera.eye(), tolerance) {
+                let q = list.remove(k);
+                moved.remove(k);
+                list.insert(head, q);
+                moved.insert(head, true);
+                swapped = true;
+                break;
+            }
+            k += 1;
+        }
+        if !swapped {
+            out.push(list[head].polygon);
+            head += 1;
+        }
+    }
+    out
+}
+
+/// Whether `p` may be in front of `q` where they overlap on screen, which would make
+/// drawing `p` before `q` wrong. `false` as soon as one of Newell's tests proves that
+/// drawing `p` first is safe.
+fn may_obscure(p: &Extent<'_>, q: &Extent<'_>, eye: DVec3, tolerance: Tolerance) -> bool {
+    // 1. P entirely farther than Q.
+    if p.near >= q.far {
+        return false;
+    }
+    // 2, 3. Screen boxes apart.
+    if p.hi.x <= q.lo.x || q.hi.x <= p.lo.x || p.hi.y <= q.lo.y || q.hi.y <= p.lo.y {
+        return false;
+    }
+    // 4. P wholly on the far side of Q's plane from the eye.
+    let eps = tolerance.get();
+    let q_plane = q.polygon.plane();
+    let eye_side = q_plane.signed_distance(eye).signum();
+    if p.polygon
+        .vertices()
+        .iter()
+        .all(|&v| q_plane.signed_distance(v) * eye_side <= eps)
+    {
+        return false;
+    }
+    // 5. Q wholly on the eye's side of P's plane.
+    let p_plane = p.polygon.plane();
+    let eye_side = p_plane.signed_distance(eye).signum();
+    if q.polygon
+        .vertices()
+        .iter()
+        .all(|&v| p_plane.signed_distance(v) * eye_side >= -eps)
+    {
+        return false;
+    }
+    // 6. Screen projections apart.
+    match (&p.screen, &q.screen) {
+        (Some(a), Some(b)) => convex_overlap(a, b),
+        _ => true,
+    }
+}
+
+/// Whether two convex screen polygons overlap in their interiors (separating axes).
+fn convex_overlap(a: &[DVec2], b: &[DVec2]) -> bool {
+    let separated_by_edges_of = |poly: &[DVec2], other: &[DVec2]| {
+        (0..poly.len()).any(|i| {
+            let edge = poly[(i + 1) % poly.len()] - poly[i];
+            let axis = edge.perp();
+            let project = |points: &[DVec2]| {
+                points
+                    .iter()
+                    .map(|p| p.dot(axis))
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), d| {
+                        (lo.min(d), hi.max(d))
+                    })
+            };
+            let (a0, a1) = project(poly);
+            let (b0, b1) = project(other);
+            a1 <= b0 || b1 <= a0
+        })
+    };
+    !(separated_by_edges_of(a, b) || separated_by_edges_of(b, a))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{SceneOptions, load};
+
+    #[test]
+    fn sorts_farthest_first() {
+        let scene = load("seed", &SceneOptions::default()).unwrap();
+        let eye = DVec3::new(2.0, 1.0, -6.0);
+        for key in [SortKey::Centroid, SortKey::FarthestVertex] {
+            let order: Vec<u32> = depth_sorted(scene.polygons(), eye, key)
+                .iter()
+                .map(|p| p.face().0)
+                .collect();
+            assert_eq!(order, [1, 2, 0], "{key:?}");
+        }
+    }
+
+    #[test]
+    fn newell_keeps_every_polygon_once() {
+        let scene = load("cyclic", &SceneOptions::default()).unwrap();
+        let camera = crate::camera::CameraSettings::default()
+            .resolve(scene.bounds())
+            .unwrap();
+        let order = newell_order(scene.polygons(), &camera, scene.tolerance());
+        assert_eq!(order.len(), scene.polygons().len());
+        let mut faces: Vec<u32> = order.iter().map(|p| p.face().0).collect();
+        faces.sort_unstable();
+        faces.dedup();
+        assert_eq!(faces.len(), scene.polygons().len());
+    }
+
+    #[test]
+    fn convex_overlap_sees_separation() {
+        let square = |x: f64| {
+            vec![
+                DVec2::new(x, 0.0),
+                DVec2::new(x + 1.0, 0.0),
+                DVec2::new(x + 1.0, 1.0),
+                DVec2::new(x, 1.0),
+            ]
+        };
+        assert!(convex_overlap(&square(0.0), &square(0.5)));
+        assert!(!convex_overlap(&square(0.0), &square(1.0)));
+        let diamond = vec![
+            DVec2::new(2.0, 0.5),
+            DVec2::new(2.6, 1.1),
+            DVec2::new(2.0, 1.7),
+            DVec2::new(1.4, 1.1),
+        ];
+        assert!(!convex_overlap(&square(0.0), &diamond));
+    }
+}
