@@ -9,8 +9,13 @@
 //! - [`SortKey::FarthestVertex`]: by the distance to each polygon's farthest vertex.
 //! - [`newell_order`]: Newell, Newell and Sancha's sort (1972): a depth sort repaired by
 //!   overlap tests, which moves a polygon that must come later behind the one it obscures.
-//!   The original splits polygons to break cycles; this baseline does not split, so on a
-//!   cycle it gives up and keeps the order it has.
+//!   Like the original it works on the visible scene: each polygon is first clipped to the
+//!   near plane and its projection to the image, so that unseen parts create no false
+//!   conflicts; polygons with nothing left are not drawn. The original splits polygons to break cycles; this
+//!   baseline does not split. Its tests
+//!   are conservative (they can fail to prove an order that is right), so instead of the
+//!   classic "moved twice means a cycle" each polygon may be moved a few times
+//!   ([`NEWELL_MOVES`]); past that it is taken to be in a cycle and keeps its place.
 
 use glam::{DVec2, DVec3};
 
@@ -42,49 +47,96 @@ pub fn depth_sorted(polygons: &[Polygon], eye: DVec3, key: SortKey) -> Vec<&Poly
     keyed.into_iter().map(|(_, p)| p).collect()
 }
 
-/// A polygon as Newell's tests see it: depth range along the view direction, screen
-/// bounding box and screen polygon (when it is wholly in front of the eye).
+/// A polygon as Newell's tests see it: the part of it beyond the near plane (the only part
+/// that can be seen, and so the only one whose order matters), its depth range along the
+/// view direction, and its screen polygon (clipped to the image) and bounding box.
 struct Extent<'a> {
     polygon: &'a Polygon,
+    visible: Vec<DVec3>,
     near: f64,
     far: f64,
-    screen: Option<Vec<DVec2>>,
+    screen: Vec<DVec2>,
     lo: DVec2,
     hi: DVec2,
 }
 
 impl<'a> Extent<'a> {
-    fn new(polygon: &'a Polygon, camera: &Camera, forward: DVec3) -> Self {
-        let depths = polygon
-            .vertices()
+    /// `None` when no part of the polygon is beyond the near plane and inside the image.
+    fn new(polygon: &'a Polygon, camera: &Camera) -> Option<Self> {
+        let (eye, forward) = (camera.eye(), camera.forward());
+        let depth = |v: DVec3| (v - eye).dot(forward);
+        let visible = clip_beyond(polygon.vertices(), |v| depth(v) - camera.near());
+        if visible.len() < 3 {
+            return None;
+        }
+        let (near, far) = visible
             .iter()
-            .map(|v| (*v - camera.eye()).dot(forward));
-        let (near, far) = depths.fold((f64::INFINITY, f64::NEG_INFINITY), |(n, f), d| {
-            (n.min(d), f.max(d))
-        });
-        let screen: Option<Vec<DVec2>> = polygon
-            .vertices()
-            .iter()
-            .map(|&v| camera.project_point(v).map(|(p, _)| p))
-            .collect();
-        let (lo, hi) = screen
-            .as_ref()
-            .map_or((DVec2::NEG_INFINITY, DVec2::INFINITY), |s| {
-                s.iter()
-                    .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), &p| {
-                        (lo.min(p), hi.max(p))
-                    })
+            .map(|&v| depth(v))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(n, f), d| {
+                (n.min(d), f.max(d))
             });
-        Self {
+        let projected: Vec<DVec2> = visible
+            .iter()
+            .filter_map(|&v| camera.project_point(v).map(|(p, _)| p))
+            .collect();
+        if projected.len() != visible.len() {
+            return None;
+        }
+        // Only the part inside the image can overlap anything that shows.
+        let (w, h) = (f64::from(camera.width()), f64::from(camera.height()));
+        let mut screen = projected;
+        for (axis, limit) in [
+            (DVec2::X, 0.0),
+            (-DVec2::X, -w),
+            (DVec2::Y, 0.0),
+            (-DVec2::Y, -h),
+        ] {
+            screen = clip_beyond(&screen, |p| p.dot(axis) - limit);
+        }
+        if screen.len() < 3 {
+            return None;
+        }
+        let (lo, hi) = screen
+            .iter()
+            .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), &p| {
+                (lo.min(p), hi.max(p))
+            });
+        Some(Self {
             polygon,
+            visible,
             near,
             far,
             screen,
             lo,
             hi,
-        }
+        })
     }
 }
+
+/// The part of a convex ring where `inside` is non-negative (one Sutherland-Hodgman step).
+fn clip_beyond<P>(ring: &[P], inside: impl Fn(P) -> f64) -> Vec<P>
+where
+    P: Copy
+        + std::ops::Add<Output = P>
+        + std::ops::Sub<Output = P>
+        + std::ops::Mul<f64, Output = P>,
+{
+    let mut out = Vec::with_capacity(ring.len() + 1);
+    for i in 0..ring.len() {
+        let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
+        let (da, db) = (inside(a), inside(b));
+        if da >= 0.0 {
+            out.push(a);
+        }
+        if (da >= 0.0) != (db >= 0.0) {
+            out.push(a + (b - a) * (da / (da - db)));
+        }
+    }
+    out
+}
+
+/// How many times [`newell_order`] may move one polygon to the head of the list.
+pub const NEWELL_MOVES: u8 = 4;
 
 /// Newell, Newell and Sancha's order for the camera: farthest first, repaired by the
 /// overlap tests; no polygon is split.
@@ -94,33 +146,45 @@ pub fn newell_order<'a>(
     camera: &Camera,
     tolerance: Tolerance,
 ) -> Vec<&'a Polygon> {
-    let forward = camera.forward();
+    // Polygons wholly nearer than the near plane or outside the image are not drawn at
+    // all: leave them out.
     let mut list: Vec<Extent<'a>> = polygons
         .iter()
-        .map(|p| Extent::new(p, camera, forward))
+        .filter_map(|p| Extent::new(p, camera))
         .collect();
     // Farthest first by each polygon's farthest point.
     list.sort_by(|a, b| b.far.total_cmp(&a.far));
-    let mut moved = vec![false; list.len()];
+    let mut moves = vec![0u8; list.len()];
     let mut out = Vec::with_capacity(list.len());
     let mut head = 0;
     while head < list.len() {
         let mut swapped = false;
         let mut k = head + 1;
-        // Only polygons whose depth range reaches beyond the head's nearest point matter.
-        while k < list.len() && list[k].far > list[head].near {
+        // Ahead of the head are first the polygons moved there (in no depth order), then
+        // the rest, still sorted by farthest point. Only polygons whose depth range
+        // reaches beyond the head's nearest point matter, so in the sorted part the first
+        // that does not ends the search.
+        while k < list.len() {
+            if list[k].far <= list[head].near {
+                if moves[k] == 0 {
+                    break;
+                }
+                k += 1;
+                continue;
+            }
             let (p, q) = (&list[head], &list[k]);
             if !may_obscure(p, q, camera.eye(), tolerance) {
                 k += 1;
                 continue;
             }
-            // P may hide part of Q. If Q can go first, move it to the head; a polygon
-            // moved before means a cycle, which only splitting could break: give up.
-            if !moved[k] && !may_obscure(q, p, camera.eye(), tolerance) {
+            // P may hide part of Q. If Q can go first, move it to the head. A polygon
+            // moved too often is taken to be in a cycle, which only splitting could
+            // break: it stays where it is.
+            if moves[k] < NEWELL_MOVES && !may_obscure(q, p, camera.eye(), tolerance) {
                 let q = list.remove(k);
-                moved.remove(k);
+                let count = moves.remove(k);
                 list.insert(head, q);
-                moved.insert(head, true);
+                moves.insert(head, count + 1);
                 swapped = true;
                 break;
             }
@@ -150,8 +214,7 @@ fn may_obscure(p: &Extent<'_>, q: &Extent<'_>, eye: DVec3, tolerance: Tolerance)
     let eps = tolerance.get();
     let q_plane = q.polygon.plane();
     let eye_side = q_plane.signed_distance(eye).signum();
-    if p.polygon
-        .vertices()
+    if p.visible
         .iter()
         .all(|&v| q_plane.signed_distance(v) * eye_side <= eps)
     {
@@ -160,18 +223,14 @@ fn may_obscure(p: &Extent<'_>, q: &Extent<'_>, eye: DVec3, tolerance: Tolerance)
     // 5. Q wholly on the eye's side of P's plane.
     let p_plane = p.polygon.plane();
     let eye_side = p_plane.signed_distance(eye).signum();
-    if q.polygon
-        .vertices()
+    if q.visible
         .iter()
         .all(|&v| p_plane.signed_distance(v) * eye_side >= -eps)
     {
         return false;
     }
     // 6. Screen projections apart.
-    match (&p.screen, &q.screen) {
-        (Some(a), Some(b)) => convex_overlap(a, b),
-        _ => true,
-    }
+    convex_overlap(&p.screen, &q.screen)
 }
 
 /// Whether two convex screen polygons overlap in their interiors (separating axes).

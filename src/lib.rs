@@ -63,8 +63,10 @@
 
 pub mod bsp;
 pub mod camera;
+pub mod chart;
 pub mod check;
 pub mod depth_sort;
+pub mod experiment;
 pub mod geom;
 pub mod method;
 pub mod output;

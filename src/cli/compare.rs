@@ -1,13 +1,13 @@
-//! `bspaint compare`: the BSP painter's face-id image against the z-buffer's.
+//! `bspaint compare`: a method's face-id image (the BSP painter's by default) against the
+//! z-buffer reference's.
 
 use std::time::Instant;
 
 use clap::Args;
 
-use bspaint::check::{Comparison, View, bsp_ids, check_views, reference_ids};
+use bspaint::check::{Comparison, View, check_views, reference_ids};
 use bspaint::output::write_png;
-use bspaint::raster::paint_bsp;
-use bspaint::{BspTree, Camera, PaintOptions, Scene};
+use bspaint::{Camera, Method, PaintOptions, Renderer, Scene};
 
 use super::CliError;
 use super::args::{BuildArgs, CameraArgs, DepthArg, SceneArgs};
@@ -24,6 +24,11 @@ pub struct CompareArgs {
 
     #[command(flatten)]
     build: BuildArgs,
+
+    /// The method under test (as `render --method`): bsp (with --heuristic),
+    /// centroid-sort, farthest-sort, newell, zbuffer or zbuffer/f64.
+    #[arg(long, default_value = "bsp", value_name = "METHOD")]
+    method: String,
 
     /// Depth precision of the z-buffer reference.
     #[arg(long, value_enum, default_value = "f32")]
@@ -50,30 +55,29 @@ struct Checked {
     label: String,
     camera: Camera,
     comparison: Comparison,
-    bsp_ms: f64,
+    method_ms: f64,
     zbuffer_ms: f64,
 }
 
 /// Compares one view.
 fn check(
-    tree: &BspTree,
+    renderer: &mut Renderer,
     scene: &Scene,
     camera: &Camera,
     depth: DepthArg,
     label: String,
 ) -> Checked {
     let start = Instant::now();
-    let painted = bsp_ids(tree, scene, camera);
-    let bsp_ms = start.elapsed().as_secs_f64() * 1e3;
+    let painted = renderer.ids(scene, camera);
+    let method_ms = start.elapsed().as_secs_f64() * 1e3;
     let start = Instant::now();
     let reference = reference_ids(scene, camera, depth.into());
     let zbuffer_ms = start.elapsed().as_secs_f64() * 1e3;
-    let comparison = Comparison::new(&painted, &reference);
     Checked {
         label,
         camera: *camera,
-        comparison,
-        bsp_ms,
+        comparison: Comparison::new(&painted, &reference),
+        method_ms,
         zbuffer_ms,
     }
 }
@@ -81,16 +85,31 @@ fn check(
 /// Runs the comparison(s), prints the figures, and fails above `--max-interior`.
 pub fn run(args: &CompareArgs) -> Result<(), CliError> {
     let scene = args.scene.load()?;
-    let (tree, _) = build_tree(&scene, &args.build.options(&scene))?;
+    let method = match args.method.as_str() {
+        "bsp" => Method::Bsp(args.build.heuristic),
+        other => other
+            .parse()
+            .map_err(|e: bspaint::method::ParseMethodError| CliError::Usage(e.to_string()))?,
+    };
+    let mut renderer = match method {
+        Method::Bsp(heuristic) => {
+            let (tree, _) = build_tree(
+                &scene,
+                &args.build.options(&scene).with_heuristic(heuristic),
+            )?;
+            Renderer::bsp(tree)
+        }
+        _ => Renderer::new(method, &scene, &args.build.options(&scene))?,
+    };
     let results = match args.views {
         None => vec![check(
-            &tree,
+            &mut renderer,
             &scene,
             &args.camera.camera(&scene)?,
             args.depth,
             "camera".into(),
         )],
-        Some(n) => check_all_views(&tree, &scene, args, n),
+        Some(n) => check_all_views(&mut renderer, &scene, args, n),
     };
     let worst = results
         .iter()
@@ -114,9 +133,9 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
             camera_flags(&worst.camera)
         );
     }
-    print_figures(worst);
+    print_figures(worst, renderer.method());
     if let Some(path) = &args.diff {
-        let picture = paint_bsp(&tree, &scene, &worst.camera, &PaintOptions::default());
+        let picture = renderer.draw(&scene, &worst.camera, &PaintOptions::default());
         write_png(&worst.comparison.diff_image(&picture), path)?;
     }
     let interior = worst.comparison.interior_mismatch();
@@ -129,8 +148,16 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
     }
 }
 
-fn check_all_views(tree: &BspTree, scene: &Scene, args: &CompareArgs, n: usize) -> Vec<Checked> {
-    let planes: Vec<_> = tree.nodes().iter().map(|node| *node.plane()).collect();
+fn check_all_views(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    args: &CompareArgs,
+    n: usize,
+) -> Vec<Checked> {
+    let planes: Vec<_> = renderer
+        .tree()
+        .map(|tree| tree.nodes().iter().map(|node| *node.plane()).collect())
+        .unwrap_or_default();
     let views: Vec<View> = check_views(scene, &planes, n, args.camera.size);
     let progress = bar(views.len() as u64, "views");
     progress.set_message("comparing");
@@ -140,7 +167,7 @@ fn check_all_views(tree: &BspTree, scene: &Scene, args: &CompareArgs, n: usize) 
         .map(|(i, view)| {
             progress.inc(1);
             let label = format!("{i} {}", view.kind.name());
-            check(tree, scene, &view.camera, args.depth, label)
+            check(renderer, scene, &view.camera, args.depth, label)
         })
         .collect();
     progress.finish_and_clear();
@@ -149,35 +176,36 @@ fn check_all_views(tree: &BspTree, scene: &Scene, args: &CompareArgs, n: usize) 
 
 fn print_table(results: &[Checked]) {
     println!(
-        "{:<18} {:>10} {:>10} {:>9} {:>9} {:>8} {:>8}",
-        "view", "covered", "differing", "interior", "total", "bsp_ms", "zbuf_ms"
+        "{:<18} {:>10} {:>10} {:>9} {:>9} {:>9} {:>8}",
+        "view", "covered", "differing", "interior", "total", "method_ms", "zbuf_ms"
     );
     for r in results {
         let c = &r.comparison;
         println!(
-            "{:<18} {:>10} {:>10} {:>9.6} {:>9.6} {:>8.2} {:>8.2}",
+            "{:<18} {:>10} {:>10} {:>9.6} {:>9.6} {:>9.2} {:>8.2}",
             r.label,
             c.covered_reference,
             c.differing,
             c.interior_mismatch(),
             c.total_mismatch(),
-            r.bsp_ms,
+            r.method_ms,
             r.zbuffer_ms
         );
     }
 }
 
-fn print_figures(r: &Checked) {
+fn print_figures(r: &Checked, method: Method) {
     let c = &r.comparison;
     println!(
-        "covered_bsp={} covered_zbuffer={} differing={} interior_pixels={} interior_differing={} total_mismatch={:.6} bsp_ms={:.2} zbuffer_ms={:.2}",
+        "method={method} covered_method={} covered_zbuffer={} differing={} interior_pixels={} \
+         interior_differing={} total_mismatch={:.6} method_ms={:.2} zbuffer_ms={:.2}",
         c.covered_test,
         c.covered_reference,
         c.differing,
         c.interior,
         c.interior_differing,
         c.total_mismatch(),
-        r.bsp_ms,
+        r.method_ms,
         r.zbuffer_ms
     );
 }

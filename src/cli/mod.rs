@@ -1,6 +1,7 @@
 //! Argument parsing and subcommands. Thin: no algorithm lives here.
 
 mod args;
+mod chart;
 mod compare;
 mod progress;
 mod render;
@@ -46,6 +47,15 @@ enum Command {
     /// balance, coplanar polygons per node, the tolerance, build time and memory. With
     /// --all-heuristics, one row per heuristic, sorted by fragments.
     Report(report::ReportArgs),
+
+    /// Speed against accuracy, charted: SVG and PNG (with CSV data) in a directory.
+    ///
+    /// Build time against fragments per heuristic (Pareto front marked); frame time
+    /// against interior mismatch per method (BSP painter per heuristic, depth sorts,
+    /// z-buffer at 32- and 64-bit depth); build time and fragments against polygon count
+    /// for generated families, log-log with fitted slopes; and a tolerance sweep. The
+    /// default run takes well under a minute.
+    Chart(chart::ChartArgs),
 }
 
 /// Everything a subcommand can fail with; each message names what it is about.
@@ -63,6 +73,9 @@ pub enum CliError {
     /// An output file could not be written.
     #[error(transparent)]
     Output(#[from] bspaint::output::OutputError),
+    /// An experiment could not run.
+    #[error(transparent)]
+    Experiment(#[from] bspaint::experiment::ExperimentError),
     /// A check failed (e.g. a mismatch above its limit).
     #[error("{0}")]
     Check(String),
@@ -78,6 +91,7 @@ pub fn main() -> ExitCode {
         Command::Render(args) => render::run(&args),
         Command::Compare(args) => compare::run(&args),
         Command::Report(args) => report::run(&args),
+        Command::Chart(args) => chart::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

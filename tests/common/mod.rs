@@ -88,10 +88,25 @@ pub fn can_hide(
     eye: DVec3,
     margin: f64,
 ) -> bool {
+    can_hide_where(a, b, a_samples, b_samples, eye, margin, &|_| true)
+}
+
+/// As [`can_hide`], counting only hits on `a` where `visible` holds (samples are assumed
+/// filtered already).
+fn can_hide_where(
+    a: &Polygon,
+    b: &Polygon,
+    a_samples: &[DVec3],
+    b_samples: &[DVec3],
+    eye: DVec3,
+    margin: f64,
+    visible: &dyn Fn(DVec3) -> bool,
+) -> bool {
     const CLEARLY: f64 = 1e-6;
-    let through_b = b_samples
-        .iter()
-        .any(|&q| hit(a, eye, q, margin).is_some_and(|t| t > CLEARLY && t < 1.0 - CLEARLY));
+    let through_b = b_samples.iter().any(|&q| {
+        hit(a, eye, q, margin)
+            .is_some_and(|t| t > CLEARLY && t < 1.0 - CLEARLY && visible(eye + (q - eye) * t))
+    });
     through_b
         || a_samples
             .iter()
@@ -105,21 +120,55 @@ pub fn first_order_violation(
     eye: DVec3,
     margin: f64,
 ) -> Option<(usize, usize)> {
+    first_violation_where(order, eye, margin, |_| true)
+}
+
+/// As [`first_order_violation`], but only for what a camera can see: points (on both
+/// polygons) nearer than the near plane or outside the image do not count.
+pub fn first_visible_violation(
+    order: &[&Polygon],
+    camera: &bspaint::Camera,
+    margin: f64,
+) -> Option<(usize, usize)> {
+    let (eye, forward, near) = (camera.eye(), camera.forward(), camera.near());
+    let (w, h) = (f64::from(camera.width()), f64::from(camera.height()));
+    let in_image = move |p: DVec3| {
+        camera
+            .project_point(p)
+            .is_some_and(|(s, _)| s.x >= 0.0 && s.x <= w && s.y >= 0.0 && s.y <= h)
+    };
+    first_violation_where(order, eye, margin, move |p| {
+        (p - eye).dot(forward) > near && in_image(p)
+    })
+}
+
+fn first_violation_where(
+    order: &[&Polygon],
+    eye: DVec3,
+    margin: f64,
+    visible: impl Fn(DVec3) -> bool,
+) -> Option<(usize, usize)> {
     let samples: Vec<Vec<DVec3>> = order
         .iter()
         .enumerate()
-        .map(|(i, p)| samples(p, 24, i as u64 + 1))
+        .map(|(i, p)| {
+            samples(p, 24, i as u64 + 1)
+                .into_iter()
+                .filter(|&q| visible(q))
+                .collect()
+        })
         .collect();
     for later in 0..order.len() {
         for earlier in 0..later {
             // The earlier-drawn one must not be able to hide the later one.
-            if can_hide(
+            if can_hide_where(
                 order[earlier],
                 order[later],
                 &samples[earlier],
                 &samples[later],
                 eye,
                 margin,
+                &visible,
             ) {
                 return Some((earlier, later));
             }

@@ -1,0 +1,303 @@
+//! Charts as SVG and PNG (plotters), with their data as CSV beside them.
+//!
+//! A [`Chart`] is a few named series of points on linear or logarithmic axes. Log axes
+//! plot `log10` of the values on a linear axis and label the ticks with the values, so
+//! both kinds go through one drawing path.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::output::{OutputError, write_atomically};
+
+/// The font charts are lettered in (Liberation Sans, SIL Open Font License; see
+/// `data/fonts/`), embedded so that charts need no system fonts.
+const FONT: &[u8] = include_bytes!("../data/fonts/LiberationSans-Regular.ttf");
+
+/// One point, optionally labelled on the chart.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Point {
+    /// Horizontal value.
+    pub x: f64,
+    /// Vertical value.
+    pub y: f64,
+    /// Text drawn next to the point.
+    pub label: Option<String>,
+}
+
+impl Point {
+    /// A point without a label.
+    #[must_use]
+    pub fn new(x: f64, y: f64) -> Self {
+        Self { x, y, label: None }
+    }
+
+    /// A point with a label.
+    #[must_use]
+    pub fn labelled(x: f64, y: f64, label: impl Into<String>) -> Self {
+        Self {
+            x,
+            y,
+            label: Some(label.into()),
+        }
+    }
+}
+
+/// A named set of points, drawn as markers, optionally joined by a line.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Series {
+    /// The legend entry.
+    pub name: String,
+    /// The points, in the order a joining line visits them.
+    pub points: Vec<Point>,
+    /// Join the points with a line.
+    pub join: bool,
+    /// Draw larger and in a strong colour (e.g. a Pareto front).
+    pub emphasis: bool,
+}
+
+impl Series {
+    /// Markers only.
+    #[must_use]
+    pub fn points(name: impl Into<String>, points: Vec<Point>) -> Self {
+        Self {
+            name: name.into(),
+            points,
+            join: false,
+            emphasis: false,
+        }
+    }
+
+    /// Markers joined by a line.
+    #[must_use]
+    pub fn line(name: impl Into<String>, points: Vec<Point>) -> Self {
+        Self {
+            join: true,
+            ..Self::points(name, points)
+        }
+    }
+}
+
+/// A chart: title, axes and series.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chart {
+    /// The caption.
+    pub title: String,
+    /// The horizontal axis' name.
+    pub x_label: String,
+    /// The vertical axis' name.
+    pub y_label: String,
+    /// Logarithmic horizontal axis.
+    pub log_x: bool,
+    /// Logarithmic vertical axis.
+    pub log_y: bool,
+    /// The data.
+    pub series: Vec<Series>,
+    /// Lines of text drawn under the title (e.g. fitted slopes).
+    pub notes: Vec<String>,
+}
+
+/// A chart could not be drawn or written.
+#[derive(Debug, thiserror::Error)]
+pub enum ChartError {
+    /// Plotters failed.
+    #[error("drawing {0}: {1}")]
+    Draw(String, String),
+    /// The file could not be written.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+const SIZE: (u32, u32) = (1000, 640);
+
+const COLOURS: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+impl Chart {
+    /// Writes the chart as `<stem>.svg` and `<stem>.png` in `dir`.
+    pub fn write(&self, dir: &Path, stem: &str) -> Result<(), ChartError> {
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+        let svg_path = dir.join(format!("{stem}.svg"));
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+            self.draw(&root)
+                .map_err(|e| ChartError::Draw(svg_path.display().to_string(), e))?;
+        }
+        write_atomically(&svg_path, svg.as_bytes())?;
+        let png_path = dir.join(format!("{stem}.png"));
+        let mut rgb = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
+        {
+            let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
+            self.draw(&root)
+                .map_err(|e| ChartError::Draw(png_path.display().to_string(), e))?;
+        }
+        let image = image::RgbImage::from_raw(SIZE.0, SIZE.1, rgb)
+            .ok_or_else(|| ChartError::Draw(png_path.display().to_string(), "bad buffer".into()))?;
+        let mut png = Vec::new();
+        image::DynamicImage::ImageRgb8(image)
+            .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+            .map_err(|e| ChartError::Draw(png_path.display().to_string(), e.to_string()))?;
+        write_atomically(&png_path, &png)?;
+        Ok(())
+    }
+
+    fn axis(value: f64, log: bool) -> f64 {
+        if log {
+            value.max(f64::MIN_POSITIVE).log10()
+        } else {
+            value
+        }
+    }
+
+    /// The plotted range of one axis, padded by 6%.
+    fn range(&self, log: bool, pick: impl Fn(&Point) -> f64) -> std::ops::Range<f64> {
+        let values = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter())
+            .map(|p| Self::axis(pick(p), log))
+            .filter(|v| v.is_finite());
+        let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+        if !lo.is_finite() {
+            return 0.0..1.0;
+        }
+        let pad = ((hi - lo) * 0.06).max(if log { 0.1 } else { hi.abs().max(1e-9) * 0.05 });
+        let lo = if !log && lo >= 0.0 {
+            (lo - pad).max(0.0)
+        } else {
+            lo - pad
+        };
+        lo..hi + pad
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let err = |e: &dyn std::fmt::Display| e.to_string();
+        root.fill(&WHITE).map_err(|e| err(&e))?;
+        // A header band for the title and the notes, the chart below it.
+        let header = 48 + 18 * self.notes.len() as u32;
+        let (head, body) = root.split_vertically(header);
+        head.draw(&Text::new(self.title.as_str(), (20, 14), ("sans-serif", 24).into_font()))
+            .map_err(|e| err(&e))?;
+        for (i, note) in self.notes.iter().enumerate() {
+            let at = (22, 44 + 18 * i as i32);
+            head.draw(&Text::new(note.as_str(), at, ("sans-serif", 14).into_font().color(&BLACK.mix(0.7))))
+                .map_err(|e| err(&e))?;
+        }
+        let (x_range, y_range) = (self.range(self.log_x, |p| p.x), self.range(self.log_y, |p| p.y));
+        let (x_span, y_span) = (x_range.end - x_range.start, y_range.end - y_range.start);
+        let mut chart = ChartBuilder::on(&body)
+            .margin(16)
+            .x_label_area_size(50)
+            .y_label_area_size(80)
+            .build_cartesian_2d(x_range, y_range)
+            .map_err(|e| err(&e))?;
+        let label = |log: bool| move |v: &f64| tick_label(*v, log);
+        let (x_fmt, y_fmt) = (label(self.log_x), label(self.log_y));
+        chart
+            .configure_mesh()
+            .x_desc(&self.x_label)
+            .y_desc(&self.y_label)
+            .x_label_formatter(&x_fmt)
+            .y_label_formatter(&y_fmt)
+            .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 16))
+            .light_line_style(WHITE.mix(0.0))
+            .draw()
+            .map_err(|e| err(&e))?;
+        // Point labels are skipped where they would overprint one already placed (in
+        // fractions of the axes); the CSV beside the chart has every point.
+        let mut placed: Vec<(f64, f64)> = Vec::new();
+        for (i, series) in self.series.iter().enumerate() {
+            let colour = if series.emphasis { BLACK } else { COLOURS[i % COLOURS.len()] };
+            let size = if series.emphasis { 6 } else { 4 };
+            let points: Vec<(f64, f64, Option<String>)> = series
+                .points
+                .iter()
+                .map(|p| (Self::axis(p.x, self.log_x), Self::axis(p.y, self.log_y), p.label.clone()))
+                .filter(|(x, y, _)| x.is_finite() && y.is_finite())
+                .map(|(x, y, label)| {
+                    let spot = (x / x_span, y / y_span);
+                    let free = !placed.iter().any(|(a, b)| (a - spot.0).abs() < 0.09 && (b - spot.1).abs() < 0.035);
+                    let label = label.filter(|_| free);
+                    if label.is_some() {
+                        placed.push(spot);
+                    }
+                    (x, y, label)
+                })
+                .collect();
+            if series.join {
+                let line = LineSeries::new(points.iter().map(|(x, y, _)| (*x, *y)), colour.stroke_width(2));
+                chart.draw_series(line).map_err(|e| err(&e))?;
+            }
+            let marks = points.iter().map(|(x, y, label)| {
+                let text = Text::new(label.clone().unwrap_or_default(), (6, -14), ("sans-serif", 12).into_font());
+                EmptyElement::at((*x, *y)) + Circle::new((0, 0), size, colour.filled()) + text
+            });
+            chart
+                .draw_series(marks)
+                .map_err(|e| err(&e))?
+                .label(&series.name)
+                .legend(move |(x, y)| Circle::new((x + 8, y), 5, colour.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .label_font(("sans-serif", 13))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.4))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(|e| err(&e))?;
+        root.present().map_err(|e| err(&e))
+    }
+}
+
+/// A tick's text: the value, or `10^v` (to two significant digits) on a log axis.
+fn tick_label(v: f64, log: bool) -> String {
+    let value = if log { two_digits(10f64.powf(v)) } else { v };
+    let a = value.abs();
+    if a == 0.0 {
+        "0".to_owned()
+    } else if !(1e-3..1e6).contains(&a) {
+        format!("{value:.0e}")
+    } else if a >= 100.0 || (log && a >= 10.0) {
+        format!("{value:.0}")
+    } else if a >= 1.0 {
+        format!("{value:.1}")
+    } else {
+        format!("{value:.3}")
+    }
+}
+
+/// `v` rounded to two significant digits.
+fn two_digits(v: f64) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let scale = 10f64.powi(1 - v.abs().log10().floor() as i32);
+    (v * scale).round() / scale
+}
+
+/// Writes rows as CSV: a header, then one line per row.
+pub fn write_csv(path: &Path, header: &[&str], rows: &[Vec<String>]) -> Result<(), OutputError> {
+    let mut text = header.join(",");
+    text.push('\n');
+    for row in rows {
+        text.push_str(&row.join(","));
+        text.push('\n');
+    }
+    write_atomically(path, text.as_bytes())
+}
