@@ -1,16 +1,22 @@
-//! Frame times on the bunny at 1280x720: the BSP painter (with and without anti-aliasing)
-//! against the z-buffer reference, each reusing its buffers from frame to frame as the
-//! viewer does. Compare them as ratios within one run: the machine is shared and noisy.
+//! Frame times on the bunny at 1280x720, every method through the same renderer, each
+//! reusing its buffers from frame to frame as the viewer does; and the stages of the BSP
+//! painter's frame on their own. Compare ratios within one run (the machine is shared
+//! and noisy). Targets: the BSP painter's frame (no anti-aliasing) at most 1.3 times a
+//! depth-sorted fill of the same triangles; with anti-aliasing at most 4 times without.
 
 use std::hint::black_box;
+use std::time::Duration;
 
-use bspaint::raster::{DepthPrecision, Painter, ReferenceRenderer};
-use bspaint::{BspTree, BuildOptions, CameraSettings, PaintOptions, SceneOptions, Shading};
+use bspaint::bsp::Order;
+use bspaint::depth_sort::SortKey;
+use bspaint::raster::{Canvas, DepthPrecision, ProjectedFrame, Shading, project_fragments};
+use bspaint::{
+    BuildOptions, CameraSettings, Heuristic, Method, PaintOptions, Renderer, SceneOptions,
+};
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn frames(c: &mut Criterion) {
     let scene = bspaint::scene::load("bunny", &SceneOptions::default()).expect("bunny");
-    let tree = BspTree::build_scene(&scene, &BuildOptions::for_scene(&scene)).expect("tree");
     let camera = CameraSettings {
         size: Some((1280, 720)),
         ..CameraSettings::default()
@@ -21,30 +27,85 @@ fn frames(c: &mut Criterion) {
         anti_alias: false,
         ..PaintOptions::default()
     };
-    let mut group = c.benchmark_group("bunny_1280x720");
-    let mut painter = Painter::new();
-    group.bench_function("bsp_painter_no_aa", |b| {
-        b.iter(|| black_box(painter.paint_bsp(&tree, &scene, &camera, &hard)).width())
-    });
-    group.bench_function("bsp_painter_aa", |b| {
+    let build = BuildOptions::for_scene(&scene);
+    let mut group = c.benchmark_group("frame_bunny_1280x720");
+    group.measurement_time(Duration::from_secs(4));
+    for method in [
+        Method::Bsp(Heuristic::FewestSplits),
+        Method::Bsp(Heuristic::Weighted { weight: 11.0 }),
+        Method::DepthSort(SortKey::Centroid),
+        Method::DepthSort(SortKey::FarthestVertex),
+        Method::Newell,
+        Method::ZBuffer(DepthPrecision::F32),
+        Method::ZBuffer(DepthPrecision::F64),
+    ] {
+        let mut renderer = Renderer::new(method, &scene, &build).expect("renderer");
+        group.bench_function(format!("{method}/no_aa"), |b| {
+            b.iter(|| renderer.time_frame(&scene, &camera, &hard))
+        });
+        if method.is_painter() {
+            group.bench_function(format!("{method}/aa"), |b| {
+                b.iter(|| renderer.time_frame(&scene, &camera, &PaintOptions::default()))
+            });
+        }
+    }
+    group.finish();
+
+    // The BSP painter's stages alone.
+    let tree = bspaint::BspTree::build_scene(&scene, &build).expect("tree");
+    let mut group = c.benchmark_group("stages_bunny_1280x720");
+    group.measurement_time(Duration::from_secs(3));
+    group.bench_function("traverse", |b| {
         b.iter(|| {
-            black_box(painter.paint_bsp(&tree, &scene, &camera, &PaintOptions::default())).width()
+            tree.traverse(black_box(camera.eye()), Order::BackToFront)
+                .count()
         })
     });
-    let mut reference = ReferenceRenderer::new(DepthPrecision::F32);
-    group.bench_function("zbuffer_f32", |b| {
-        b.iter(|| black_box(reference.render(&scene, &camera, Shading::Flat)).size())
+    let mut frame = ProjectedFrame::new();
+    group.bench_function("project", |b| {
+        b.iter(|| {
+            frame.clear();
+            project_fragments(
+                tree.back_to_front(camera.eye()),
+                &scene,
+                &camera,
+                Shading::Flat,
+                &mut frame,
+            );
+            frame.polygons().len()
+        })
     });
-    let mut reference64 = ReferenceRenderer::new(DepthPrecision::F64);
-    group.bench_function("zbuffer_f64", |b| {
-        b.iter(|| black_box(reference64.render(&scene, &camera, Shading::Flat)).size())
+    let mut canvas = Canvas::new(1280, 720).expect("canvas");
+    for (name, anti_alias) in [("fill_no_aa", false), ("fill_aa", true)] {
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                canvas.begin(anti_alias, [255; 3]);
+                canvas.fill_frame(&frame);
+                canvas.finish().width()
+            })
+        });
+    }
+    // The same triangles, depth-sorted once, filled on the same canvas: what the tree's
+    // order is to be compared with.
+    let sorted =
+        bspaint::depth_sort::depth_sorted(scene.polygons(), camera.eye(), SortKey::Centroid);
+    let mut sorted_frame = ProjectedFrame::new();
+    project_fragments(sorted, &scene, &camera, Shading::Flat, &mut sorted_frame);
+    group.bench_function("fill_sorted_triangles_no_aa", |b| {
+        b.iter(|| {
+            canvas.begin(false, [255; 3]);
+            canvas.fill_frame(&sorted_frame);
+            canvas.finish().width()
+        })
     });
     group.finish();
 }
 
 criterion_group! {
     name = benches;
-    config = Criterion::default().sample_size(30).measurement_time(std::time::Duration::from_secs(4));
+    // Criterion's own plots need a system font, which plotters (set up for bspaint's
+    // embedded one) does not look for; the numbers are what matters here.
+    config = Criterion::default().without_plots();
     targets = frames
 }
 criterion_main!(benches);

@@ -190,14 +190,25 @@ impl Chart {
         // A header band for the title and the notes, the chart below it.
         let header = 48 + 18 * self.notes.len() as u32;
         let (head, body) = root.split_vertically(header);
-        head.draw(&Text::new(self.title.as_str(), (20, 14), ("sans-serif", 24).into_font()))
-            .map_err(|e| err(&e))?;
+        head.draw(&Text::new(
+            self.title.as_str(),
+            (20, 14),
+            ("sans-serif", 24).into_font(),
+        ))
+        .map_err(|e| err(&e))?;
         for (i, note) in self.notes.iter().enumerate() {
             let at = (22, 44 + 18 * i as i32);
-            head.draw(&Text::new(note.as_str(), at, ("sans-serif", 14).into_font().color(&BLACK.mix(0.7))))
-                .map_err(|e| err(&e))?;
+            head.draw(&Text::new(
+                note.as_str(),
+                at,
+                ("sans-serif", 14).into_font().color(&BLACK.mix(0.7)),
+            ))
+            .map_err(|e| err(&e))?;
         }
-        let (x_range, y_range) = (self.range(self.log_x, |p| p.x), self.range(self.log_y, |p| p.y));
+        let (x_range, y_range) = (
+            self.range(self.log_x, |p| p.x),
+            self.range(self.log_y, |p| p.y),
+        );
         let (x_span, y_span) = (x_range.end - x_range.start, y_range.end - y_range.start);
         let mut chart = ChartBuilder::on(&body)
             .margin(16)
@@ -222,16 +233,28 @@ impl Chart {
         // fractions of the axes); the CSV beside the chart has every point.
         let mut placed: Vec<(f64, f64)> = Vec::new();
         for (i, series) in self.series.iter().enumerate() {
-            let colour = if series.emphasis { BLACK } else { COLOURS[i % COLOURS.len()] };
+            let colour = if series.emphasis {
+                BLACK
+            } else {
+                COLOURS[i % COLOURS.len()]
+            };
             let size = if series.emphasis { 6 } else { 4 };
             let points: Vec<(f64, f64, Option<String>)> = series
                 .points
                 .iter()
-                .map(|p| (Self::axis(p.x, self.log_x), Self::axis(p.y, self.log_y), p.label.clone()))
+                .map(|p| {
+                    (
+                        Self::axis(p.x, self.log_x),
+                        Self::axis(p.y, self.log_y),
+                        p.label.clone(),
+                    )
+                })
                 .filter(|(x, y, _)| x.is_finite() && y.is_finite())
                 .map(|(x, y, label)| {
                     let spot = (x / x_span, y / y_span);
-                    let free = !placed.iter().any(|(a, b)| (a - spot.0).abs() < 0.09 && (b - spot.1).abs() < 0.035);
+                    let free = !placed
+                        .iter()
+                        .any(|(a, b)| (a - spot.0).abs() < 0.09 && (b - spot.1).abs() < 0.035);
                     let label = label.filter(|_| free);
                     if label.is_some() {
                         placed.push(spot);
@@ -240,11 +263,18 @@ impl Chart {
                 })
                 .collect();
             if series.join {
-                let line = LineSeries::new(points.iter().map(|(x, y, _)| (*x, *y)), colour.stroke_width(2));
+                let line = LineSeries::new(
+                    points.iter().map(|(x, y, _)| (*x, *y)),
+                    colour.stroke_width(2),
+                );
                 chart.draw_series(line).map_err(|e| err(&e))?;
             }
             let marks = points.iter().map(|(x, y, label)| {
-                let text = Text::new(label.clone().unwrap_or_default(), (6, -14), ("sans-serif", 12).into_font());
+                let text = Text::new(
+                    label.clone().unwrap_or_default(),
+                    (6, -14),
+                    ("sans-serif", 12).into_font(),
+                );
                 EmptyElement::at((*x, *y)) + Circle::new((0, 0), size, colour.filled()) + text
             });
             chart

@@ -265,7 +265,12 @@ impl<'o> Builder<'o> {
                 };
                 self.memory
                     .enter(id.0, items, &self.order, exhaustive, derive);
-                self.view.fill(items, &self.spheres, &self.order);
+                // `first` and `random` score nothing: they need no bounding hierarchy.
+                if o.heuristic.scores_candidates() {
+                    self.view.fill(items, &self.spheres, &self.order);
+                } else {
+                    self.view.fill_order_only(items, &self.order);
+                }
                 let at = choose_splitter(
                     &self.view,
                     &self.geometry,

@@ -37,6 +37,12 @@ pub enum Heuristic {
 }
 
 impl Heuristic {
+    /// Whether the heuristic scores candidate planes at all (`first` and `random` do not).
+    #[must_use]
+    pub fn scores_candidates(self) -> bool {
+        !matches!(self, Heuristic::First | Heuristic::Random)
+    }
+
     /// Whether a node of `n` polygons scores every distinct plane among them.
     #[must_use]
     pub fn is_exhaustive(self, n: usize) -> bool {

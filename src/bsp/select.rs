@@ -341,6 +341,14 @@ impl NodeView {
         });
     }
 
+    /// Fills only what the unscored heuristics need: the polygons and their input order.
+    pub(crate) fn fill_order_only(&mut self, items: &[u32], order: &[u32]) {
+        self.items.clear();
+        self.items.extend_from_slice(items);
+        self.order.clear();
+        self.order.extend(items.iter().map(|&i| order[i as usize]));
+    }
+
     pub(crate) fn len(&self) -> usize {
         self.items.len()
     }
