@@ -74,6 +74,7 @@ pub mod raster;
 pub mod report;
 mod rng;
 pub mod scene;
+pub mod stability;
 
 pub use bsp::{BspTree, BuildOptions, Heuristic, Order};
 pub use camera::{Camera, CameraSettings};

@@ -3,7 +3,7 @@
 
 use glam::DVec3;
 
-use super::select::{Geometry, NodeView, ScoreMemory, choose_splitter};
+use super::select::{Geometry, NodeView, ScoreMemory, choose_splitter, unscored_choice};
 use super::{BspTree, Heuristic, Node, NodeId};
 use crate::geom::{Facing, Plane, Polygon, Split, Tolerance};
 use crate::scene::Scene;
@@ -258,29 +258,28 @@ impl<'o> Builder<'o> {
             }
             _ => {
                 let o = self.options;
-                let exhaustive = o.heuristic.is_exhaustive(items.len());
-                let derive = match (&task.parent, &task.removed) {
-                    (Some((parent, _)), Some(removed)) => Some((parent.0, removed.clone())),
-                    _ => None,
-                };
-                self.memory
-                    .enter(id.0, items, &self.order, exhaustive, derive);
-                // `first` and `random` score nothing: they need no bounding hierarchy.
-                if o.heuristic.scores_candidates() {
-                    self.view.fill(items, &self.spheres, &self.order);
+                if let Some(at) = unscored_choice(items, &self.order, o.heuristic, o.seed, id.0) {
+                    items[at]
                 } else {
-                    self.view.fill_order_only(items, &self.order);
+                    let exhaustive = o.heuristic.is_exhaustive(items.len());
+                    let derive = match (&task.parent, &task.removed) {
+                        (Some((parent, _)), Some(removed)) => Some((parent.0, removed.clone())),
+                        _ => None,
+                    };
+                    self.memory
+                        .enter(id.0, items, &self.order, exhaustive, derive);
+                    self.view.fill(items, &self.spheres, &self.order);
+                    let at = choose_splitter(
+                        &self.view,
+                        &self.geometry,
+                        &self.memory,
+                        o.heuristic,
+                        o.tolerance,
+                        o.seed,
+                        id.0,
+                    );
+                    items[at]
                 }
-                let at = choose_splitter(
-                    &self.view,
-                    &self.geometry,
-                    &self.memory,
-                    o.heuristic,
-                    o.tolerance,
-                    o.seed,
-                    id.0,
-                );
-                items[at]
             }
         };
         match &self.polygons[item as usize] {

@@ -341,14 +341,6 @@ impl NodeView {
         });
     }
 
-    /// Fills only what the unscored heuristics need: the polygons and their input order.
-    pub(crate) fn fill_order_only(&mut self, items: &[u32], order: &[u32]) {
-        self.items.clear();
-        self.items.extend_from_slice(items);
-        self.order.clear();
-        self.order.extend(items.iter().map(|&i| order[i as usize]));
-    }
-
     pub(crate) fn len(&self) -> usize {
         self.items.len()
     }
@@ -516,16 +508,27 @@ pub(crate) fn choose_splitter(
     }
     let mut rng = SplitMix64::for_stream(seed, u64::from(node));
     let candidates: Vec<usize> = match heuristic {
-        Heuristic::First => return first_in_input_order(view),
-        Heuristic::Random => return rng.below(n),
         Heuristic::Sampled { k } if (k as usize) < n => sample_indices(n, k as usize, &mut rng),
         _ => memory.one_per_face.clone(),
     };
     best_candidate(view, geometry, memory, &candidates, heuristic, tolerance)
 }
 
-fn first_in_input_order(view: &NodeView) -> usize {
-    (0..view.len()).min_by_key(|&i| view.order[i]).unwrap_or(0)
+/// The choice of the heuristics that score nothing, straight from the node's polygons
+/// (`items`, with each one's input index in `order`): `None` for the others.
+pub(crate) fn unscored_choice(
+    items: &[u32],
+    order: &[u32],
+    heuristic: Heuristic,
+    seed: u64,
+    node: u32,
+) -> Option<usize> {
+    match heuristic {
+        // The first polygon in input order, as csg.js takes its list's first.
+        Heuristic::First => (0..items.len()).min_by_key(|&i| order[items[i] as usize]),
+        Heuristic::Random => Some(SplitMix64::for_stream(seed, u64::from(node)).below(items.len())),
+        _ => None,
+    }
 }
 
 /// A scored candidate: its cost, then its input order for ties, then its position.

@@ -5,7 +5,7 @@ use std::ops::Range;
 use glam::DVec3;
 
 use super::{BspTree, NodeId};
-use crate::geom::{Plane, PointSide, Polygon, Tolerance};
+use crate::geom::{Plane, Polygon};
 
 /// Which way to walk the tree for an eye point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
@@ -21,10 +21,14 @@ pub enum Order {
 /// An iterator over a tree's fragments in view order, with the node each lies in.
 ///
 /// At each node it visits the subtree on the far side of the plane from the eye, then the
-/// node's own fragments, then the near subtree (reversed for front-to-back). An eye within
-/// tolerance of a plane counts as in front of it: from there the two subtrees project to
-/// opposite sides of the plane's edge-on line, so either order is right, and this one is
-/// consistent.
+/// node's own fragments, then the near subtree (reversed for front-to-back). The eye's
+/// side is the exact sign of its signed distance, without the tolerance, and an eye
+/// exactly on a plane counts as in front. (Exactly on it, the two subtrees project to
+/// opposite sides of the plane's edge-on line and either order is right. Within the
+/// tolerance but off the plane, the exact side is still the right one: taking "in front"
+/// there would draw back faces over front faces of anything that sits closer to the eye
+/// than the tolerance is wide, as a scene many orders of magnitude larger than its small
+/// parts makes happen.)
 ///
 /// Within a node, fragments facing away from the eye come before those facing it, each
 /// group in build order. Where coplanar polygons overlap (which no depth test can order
@@ -80,15 +84,15 @@ impl Traversal<'_> {
         self
     }
 
-    fn eye_in_front(&self, plane: &Plane, tolerance: Tolerance) -> bool {
-        plane.side_of(self.eye, tolerance) != PointSide::Back
+    fn eye_in_front(&self, plane: &Plane) -> bool {
+        plane.signed_distance(self.eye) >= 0.0
     }
 
     /// The node's fragment ranges in drawing order: facing away first, then facing the eye
     /// (reversed as a whole for front-to-back).
     fn node_ranges(&self, id: NodeId) -> (Range<usize>, Option<Range<usize>>) {
         let node = self.tree.node(id);
-        let (facing_eye, facing_away) = if self.eye_in_front(&node.plane, self.tree.tolerance) {
+        let (facing_eye, facing_away) = if self.eye_in_front(&node.plane) {
             (node.same_facing(), node.opposite_facing())
         } else {
             (node.opposite_facing(), node.same_facing())
@@ -105,7 +109,7 @@ impl Traversal<'_> {
 
     fn expand(&mut self, id: NodeId) {
         let node = self.tree.node(id);
-        let (near, far) = if self.eye_in_front(&node.plane, self.tree.tolerance) {
+        let (near, far) = if self.eye_in_front(&node.plane) {
             (node.front, node.back)
         } else {
             (node.back, node.front)

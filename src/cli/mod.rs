@@ -6,6 +6,7 @@ mod compare;
 mod progress;
 mod render;
 mod report;
+mod stability;
 
 use std::process::ExitCode;
 
@@ -56,6 +57,12 @@ enum Command {
     /// for generated families, log-log with fitted slopes; and a tolerance sweep. The
     /// default run takes well under a minute.
     Chart(chart::ChartArgs),
+
+    /// Where each method breaks: hard cases (cyclic overlap, piercing, coplanar overlaps,
+    /// slivers, near-coplanar planes, far offsets, huge depth ranges, eyes on planes and
+    /// inside meshes, soups, a 100,000-level staircase) against every method, with
+    /// interior mismatch, fragments, build time and a verdict.
+    Stability(stability::StabilityArgs),
 }
 
 /// Everything a subcommand can fail with; each message names what it is about.
@@ -92,6 +99,7 @@ pub fn main() -> ExitCode {
         Command::Compare(args) => compare::run(&args),
         Command::Report(args) => report::run(&args),
         Command::Chart(args) => chart::run(&args),
+        Command::Stability(args) => stability::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -117,6 +117,8 @@ pub struct ZBuffer {
     depth64: Vec<f64>,
     colour: Vec<[u8; 3]>,
     ids: IdImage,
+    /// Per pixel, the coplanar class and rank of what is shown ([`ZBuffer::draw_ranked`]).
+    ranks: Vec<(u32, u32)>,
 }
 
 impl ZBuffer {
@@ -136,6 +138,7 @@ impl ZBuffer {
             depth64,
             colour: vec![[0; 3]; pixels],
             ids: IdImage::new(width, height),
+            ranks: Vec::new(),
         }
     }
 
@@ -149,6 +152,7 @@ impl ZBuffer {
     pub fn clear(&mut self) {
         self.depth32.fill(f32::INFINITY);
         self.depth64.fill(f64::INFINITY);
+        self.ranks.fill((u32::MAX, 0));
         self.ids.ids.fill(0);
     }
 
@@ -179,6 +183,49 @@ impl ZBuffer {
                 self.depth64 = depth;
             }
         }
+    }
+
+    /// Rasterises a polygon that belongs to a class of coplanar polygons, with a rank in
+    /// it: against a polygon of another class the nearer wins, as usual; against one of
+    /// its own class the higher rank wins, whatever rounding says of their depths. This is
+    /// how a reference draws an order defined for coplanar polygons (such as the BSP
+    /// painter's) with a depth test between everything else. 64-bit depth is used
+    /// whatever the buffer's precision.
+    pub fn draw_ranked(
+        &mut self,
+        vertices: &[ScreenVertex],
+        face: FaceId,
+        colour: [u8; 3],
+        class: u32,
+        rank: u32,
+    ) {
+        let Some(setup) = Setup::new(vertices, self.width, self.height) else {
+            return;
+        };
+        let pixels = self.width as usize * self.height as usize;
+        if self.depth64.len() != pixels {
+            self.depth64 = vec![f64::INFINITY; pixels];
+        }
+        if self.ranks.len() != pixels {
+            self.ranks = vec![(u32::MAX, 0); pixels];
+        }
+        let mut depth = std::mem::take(&mut self.depth64);
+        let mut ranks = std::mem::take(&mut self.ranks);
+        self.scan(&setup, face, colour, |i, z| {
+            let (stored_class, stored_rank) = ranks[i];
+            let wins = if stored_class == class {
+                rank > stored_rank
+            } else {
+                z < depth[i]
+            };
+            if wins {
+                depth[i] = z;
+                ranks[i] = (class, rank);
+            }
+            wins
+        });
+        self.depth64 = depth;
+        self.ranks = ranks;
     }
 
     /// Walks the pixels inside the polygon, row by row, with incremental edge functions.

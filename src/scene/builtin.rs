@@ -41,7 +41,8 @@ pub fn builtin(name: &str, options: &SceneOptions) -> Option<Result<Scene, LoadE
         "teapot" => return Some(load_obj_str(TEAPOT_OBJ, "teapot", None, options)),
         "bunny" => return Some(load_obj_str(BUNNY_OBJ, "bunny", None, options)),
         "cube" => cube(),
-        "cyclic" => cyclic(),
+        "cyclic" => super::hard::cyclic(3),
+        "depth-range" => super::hard::depth_range(),
         "crossing" => crossing(),
         "seed" => seed(),
         _ => return None,
@@ -68,35 +69,6 @@ fn cube() -> SceneBuilder {
     for (quad, (name, colour)) in quads.iter().zip(colours) {
         let material = b.material(name, colour);
         b.face(quad.to_vec(), material);
-    }
-    b
-}
-
-/// Three bars along the edges of a triangle in the x-y plane, each rising towards +z from
-/// its tail to its head, so that at every corner the head of one bar lies over the tail of
-/// the next: seen from +z, bar 0 is over bar 1, bar 1 over bar 2, bar 2 over bar 0. No
-/// order of the three is right.
-fn cyclic() -> SceneBuilder {
-    let mut b = SceneBuilder::new("cyclic");
-    let colours = [[0.9, 0.25, 0.2], [0.2, 0.75, 0.3], [0.25, 0.4, 0.95]];
-    let (radius, rise, margin) = (2.0, 0.45, 0.6);
-    let corner = |k: usize| {
-        let a = std::f64::consts::FRAC_PI_2 + k as f64 * std::f64::consts::TAU / 3.0;
-        v(radius * a.cos(), radius * a.sin(), 0.0)
-    };
-    for (i, colour) in colours.iter().enumerate() {
-        let material = b.material(format!("bar{i}"), *colour);
-        let tail = corner(i) - DVec3::Z * rise;
-        let head = corner(i + 1) + DVec3::Z * rise;
-        let along = (head - tail).normalize();
-        let across = along.cross(DVec3::Z).normalize();
-        let up = across.cross(along);
-        let half_length = 0.5 * (head - tail).length() + margin;
-        b.cuboid(
-            0.5 * (head + tail),
-            [along * half_length, across * 0.3, up * 0.12],
-            material,
-        );
     }
     b
 }

@@ -3,6 +3,7 @@
 
 use glam::DVec3;
 
+use super::hard::hue_colour;
 use super::{LoadError, LoadErrorKind, SceneBuilder};
 use crate::rng::SplitMix64;
 
@@ -51,6 +52,12 @@ pub(crate) fn generated(spec: &str) -> Option<Result<SceneBuilder, LoadError>> {
             Ok(soup(n.max(1) as usize, seed))
         }),
         "staircase" => count(0, 10_000_000).map(|n| staircase(n.max(1) as usize)),
+        "cyclic" => count(0, 12).map(|n| super::hard::cyclic(n as usize)),
+        "pierce" => count(0, 10_000).map(|n| super::hard::pierce(n as usize)),
+        "coplanar" => count(0, 10_000).map(|n| super::hard::coplanar(n as usize)),
+        "slivers" => count(0, 1_000_000).map(|n| super::hard::slivers(n as usize)),
+        "near-coplanar" => count(0, 12).map(|k| super::hard::near_coplanar(k as u32)),
+        "far" => count(0, 12).map(|e| super::hard::far(e as u32)),
         _ => return None,
     };
     Some(built.map(|mut b| {
@@ -224,15 +231,6 @@ pub fn staircase(n: usize) -> SceneBuilder {
         );
     }
     b
-}
-
-/// A saturated colour for a hue in `[0, 1)`.
-fn hue_colour(hue: f32) -> [f32; 3] {
-    let channel = |offset: f32| {
-        let x = (hue + offset).fract() * 6.0;
-        (2.0 - (x - 3.0).abs()).clamp(0.0, 1.0) * 0.7 + 0.2
-    };
-    [channel(0.0), channel(2.0 / 3.0), channel(1.0 / 3.0)]
 }
 
 #[cfg(test)]

@@ -8,6 +8,7 @@ mod builder;
 mod builtin;
 mod error;
 mod generate;
+mod hard;
 mod mtl;
 mod obj;
 mod obj_scan;
@@ -16,6 +17,7 @@ pub use builder::SceneBuilder;
 pub use builtin::{BUILTIN_SCENES, builtin};
 pub use error::{LoadError, LoadErrorKind};
 pub use generate::{GENERATED_SCENES, soup, sphere, staircase, terrain};
+pub use hard::{HARD_SCENES, coplanar, cyclic, depth_range, far, near_coplanar, pierce, slivers};
 pub use obj::{load_obj, load_obj_str};
 
 use std::path::Path;
