@@ -266,8 +266,13 @@ impl<'o> Builder<'o> {
                         (Some((parent, _)), Some(removed)) => Some((parent.0, removed.clone())),
                         _ => None,
                     };
-                    self.memory
-                        .enter(id.0, items, &self.order, exhaustive, derive);
+                    self.memory.enter(
+                        id.0,
+                        items,
+                        (&self.order, &self.geometry),
+                        exhaustive,
+                        derive,
+                    );
                     self.view.fill(items, &self.spheres, &self.order);
                     let at = choose_splitter(
                         &self.view,

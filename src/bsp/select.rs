@@ -16,8 +16,8 @@
 //!    and when more of them still span the plane than the bound allows, the candidate
 //!    ends at once. Witnesses only ever speed up rejecting a candidate that really is
 //!    worse: results do not change.
-//! 3. **Each distinct plane once.** Fragments of one face share its plane exactly, so
-//!    one candidate per input face is scored.
+//! 3. **Each distinct plane once.** Fragments of one polygon share its plane exactly,
+//!    and so do the triangles of a planar face: one candidate per exact plane is scored.
 //! 4. **Likely winners first.** A plane can only split fewer polygons in a child node than
 //!    in its parent (every polygon it spans there is a piece of one it spanned above), so a
 //!    candidate's last exact count is an upper bound on its count now. The candidate with
@@ -32,6 +32,8 @@
 //!    worse than one actually scored, and the winner is the minimum of
 //!    (cost, input order), so the result never depends on thread timing.
 
+use std::collections::HashSet;
+use std::hash::{BuildHasherDefault, Hasher};
 use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
 
 use glam::DVec3;
@@ -91,8 +93,10 @@ pub(crate) struct ScoreMemory {
     current: u32,
     /// The node being scored.
     current_node: u32,
-    /// Per input face, the last node that took one of its fragments as a candidate.
+    /// Per input polygon, the last node that took one of its fragments as a candidate.
     face_seen: Vec<u32>,
+    /// The exact planes (as bits) the current node has a candidate for.
+    planes_seen: HashSet<[u64; 4], BuildHasherDefault<FxHasher>>,
     /// Per polygon, the exact split count of its plane when last fully scored: an upper
     /// bound on the count in any node below.
     split_bound: Vec<AtomicU32>,
@@ -102,9 +106,8 @@ pub(crate) struct ScoreMemory {
     /// The current node's parent and the polygons the parent had that the current node
     /// has not, when that is all that changed (the parent split nothing).
     derive: Option<(u32, Vec<u32>)>,
-    /// The current node's first polygon (view position) of each input face. Fragments of
-    /// one face share its plane exactly, so scoring these scores each distinct plane once
-    /// (and a plane shared by two faces twice, with equal scores).
+    /// The current node's candidates (view positions): the first polygon of each exact
+    /// plane, so that each distinct plane is scored once.
     one_per_face: Vec<usize>,
 }
 
@@ -122,6 +125,7 @@ impl ScoreMemory {
             current: u32::MAX,
             current_node: u32::MAX,
             face_seen: vec![u32::MAX; n],
+            planes_seen: HashSet::default(),
             split_bound: (0..n).map(|_| AtomicU32::new(u32::MAX)).collect(),
             exact_node: (0..n).map(|_| AtomicU32::new(NOT_A_NODE)).collect(),
             exact_counts: (0..n).map(|_| AtomicU64::new(0)).collect(),
@@ -155,11 +159,12 @@ impl ScoreMemory {
         &mut self,
         node: u32,
         items: &[u32],
-        order: &[u32],
+        (order, geometry): (&[u32], &Geometry),
         exhaustive: bool,
         derive: Option<(u32, Vec<u32>)>,
     ) {
         self.one_per_face.clear();
+        self.planes_seen.clear();
         self.derive = derive;
         self.current_node = node;
         if !exhaustive {
@@ -171,10 +176,23 @@ impl ScoreMemory {
         for (position, &item) in items.iter().enumerate() {
             self.node[item as usize] = node;
             self.position[item as usize] = position as u32;
+            // Pieces of one polygon share its plane: one look per input polygon, then
+            // one candidate per exact plane (a planar face triangulated into many
+            // triangles gives them all the same plane).
             let face = order[item as usize] as usize;
             if self.face_seen[face] != node {
                 self.face_seen[face] = node;
-                self.one_per_face.push(position);
+                let plane = geometry.plane(item);
+                let n = plane.normal();
+                let bits = [
+                    n.x.to_bits(),
+                    n.y.to_bits(),
+                    n.z.to_bits(),
+                    plane.d().to_bits(),
+                ];
+                if self.planes_seen.insert(bits) {
+                    self.one_per_face.push(position);
+                }
             }
         }
     }
@@ -266,6 +284,28 @@ fn unpack(word: u64) -> PlaneScore {
 
 /// The largest count [`pack`] holds.
 const PACKED_MAX: usize = 0x1F_FFFF;
+
+/// The Fx hash (rustc's): plenty for plane bits, and much cheaper than SipHash.
+#[derive(Default)]
+struct FxHasher(u64);
+
+impl Hasher for FxHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut word = [0u8; 8];
+            word[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(word));
+        }
+    }
+
+    fn write_u64(&mut self, word: u64) {
+        self.0 = (self.0.rotate_left(5) ^ word).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
 
 fn no_witnesses() -> [AtomicU32; WITNESSES] {
     std::array::from_fn(|_| AtomicU32::new(NO_WITNESS))

@@ -118,7 +118,10 @@ impl BspTree {
         Ok(())
     }
 
-    fn validate_structure(&self) -> Result<(), ValidationError> {
+    /// Checks only the tree's shape: every node reached exactly once from the root,
+    /// depths counting from 0, fragment runs tiling the fragment array, no empty node.
+    /// Linear in the nodes, for trees too deep for [`validate`](Self::validate).
+    pub fn validate_structure(&self) -> Result<(), ValidationError> {
         let structure = |id: u32, what: String| Err(ValidationError::Structure(id, what));
         let mut seen = vec![false; self.nodes.len()];
         let mut next_fragment = 0u32;

@@ -17,12 +17,23 @@ pub fn bar(len: u64, what: &str) -> ProgressBar {
     bar
 }
 
+/// Above this many polygons an exhaustive heuristic gets a warning before it starts.
+const EXHAUSTIVE_WARNING: usize = 50_000;
+
 /// Builds the scene's tree with a progress bar; returns the tree and the build time.
 pub fn build_tree(
     scene: &Scene,
     options: &BuildOptions,
 ) -> Result<(BspTree, Duration), BuildError> {
-    let progress = bar(scene.polygons().len() as u64, "fragments placed");
+    let n = scene.polygons().len();
+    if options.heuristic.is_exhaustive(n) && n > EXHAUSTIVE_WARNING {
+        eprintln!(
+            "warning: {} compares every plane with every polygon; on {n} polygons that can take \
+             hours (--heuristic sampled:32 or random builds in seconds)",
+            options.heuristic
+        );
+    }
+    let progress = bar(n as u64, "fragments placed");
     progress.set_message(format!("building {} ({})", scene.name(), options.heuristic));
     let start = Instant::now();
     let tree = BspTree::build_with_progress(scene.polygons().to_vec(), options, |p| {

@@ -5,6 +5,9 @@ use std::path::Path;
 
 use super::Material;
 
+/// The largest material library read: 64 MiB.
+pub const MAX_MTL_BYTES: u64 = 64 << 20;
+
 /// The outcome of loading one material library: its materials (possibly none) and
 /// warnings naming the file and line of anything wrong.
 pub(crate) struct MtlLoad {
@@ -24,7 +27,7 @@ pub(crate) fn load_library(path: &Path) -> MtlLoad {
             "{shown}: {message}; faces using its materials are drawn in the default grey"
         )],
     };
-    let bytes = match std::fs::read(path) {
+    let bytes = match super::obj::read_bounded(path, MAX_MTL_BYTES) {
         Ok(bytes) => bytes,
         Err(e) => return failed(format!("cannot read material library: {e}")),
     };

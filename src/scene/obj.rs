@@ -17,7 +17,7 @@ use crate::geom::{FaceId, MaterialId};
 /// file and, where it is known, the line.
 pub fn load_obj(path: &Path, options: &SceneOptions) -> Result<Scene, LoadError> {
     let file = path.display().to_string();
-    let bytes = std::fs::read(path)
+    let bytes = read_bounded(path, MAX_OBJ_BYTES)
         .map_err(|e| LoadError::new(file.clone(), None, LoadErrorKind::Io(e)))?;
     let text =
         decode_text(&bytes).map_err(|(line, kind)| LoadError::new(file.clone(), line, kind))?;
@@ -57,6 +57,7 @@ fn load_text(
         return Err(error(None, LoadErrorKind::NoFaces));
     }
     let warnings = RefCell::new(Vec::new());
+    let libraries = RefCell::new(Vec::<std::path::PathBuf>::new());
     let load_options = tobj::LoadOptions {
         triangulate: false,
         single_index: false,
@@ -71,7 +72,23 @@ fn load_text(
             ));
             return Err(tobj::LoadError::OpenFileFailed);
         };
-        let loaded = mtl::load_library(&dir.join(lib));
+        let path = dir.join(lib);
+        let mut seen = libraries.borrow_mut();
+        if seen.contains(&path) {
+            // Its materials are in already.
+            return Ok((Vec::new(), Default::default()));
+        }
+        if seen.len() >= MAX_LIBRARIES {
+            if seen.len() == MAX_LIBRARIES {
+                warnings.borrow_mut().push(format!(
+                    "{file}: more than {MAX_LIBRARIES} material libraries; the rest are ignored"
+                ));
+                seen.push(path);
+            }
+            return Err(tobj::LoadError::OpenFileFailed);
+        }
+        seen.push(path.clone());
+        let loaded = mtl::load_library(&path);
         warnings.borrow_mut().extend(loaded.warnings);
         loaded.result
     })
@@ -158,6 +175,38 @@ fn position(mesh: &tobj::Mesh, index: usize) -> Option<DVec3> {
 /// tobj and the scan disagree about the faces: a bug on our side, reported, not panicked.
 fn mismatch() -> LoadErrorKind {
     LoadErrorKind::Parser(tobj::LoadError::GenericFailure)
+}
+
+/// The largest OBJ file read: a gibibyte (some forty million triangles).
+pub const MAX_OBJ_BYTES: u64 = 1 << 30;
+
+/// The most distinct material libraries one OBJ file may name.
+pub const MAX_LIBRARIES: usize = 256;
+
+/// Reads a regular file of at most `limit` bytes. Devices, pipes and directories are
+/// refused (`/dev/zero` would never end), and so are larger files, before reading them.
+pub(crate) fn read_bounded(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
+    use std::io::Read;
+    let file = std::fs::File::open(path)?;
+    let metadata = file.metadata()?;
+    if !metadata.is_file() {
+        return Err(std::io::Error::other("not a regular file"));
+    }
+    if metadata.len() > limit {
+        return Err(std::io::Error::other(format!(
+            "the file is {} bytes; the limit is {limit}",
+            metadata.len()
+        )));
+    }
+    let mut bytes = Vec::with_capacity(metadata.len() as usize);
+    // `take` guards against a file that grows while it is read.
+    file.take(limit + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limit {
+        return Err(std::io::Error::other(format!(
+            "the file grew past the limit of {limit} bytes"
+        )));
+    }
+    Ok(bytes)
 }
 
 /// UTF-8 text from the file's bytes, or the encoding problem and its line.

@@ -1,0 +1,88 @@
+//! Stability where methods fail: the BSP painter is right on every hard case, the
+//! baselines fail where they must, and nothing recurses per tree level.
+
+use bspaint::bsp::Order;
+use bspaint::stability::{cases, run_case};
+use bspaint::{BspTree, BuildOptions, Heuristic, SceneOptions};
+use glam::DVec3;
+
+#[test]
+fn every_bsp_heuristic_is_right_on_every_hard_case() {
+    for case in cases(true) {
+        let rows = run_case(&case, |_| {}).unwrap_or_else(|e| panic!("{}: {e}", case.name));
+        for row in rows.iter().filter(|r| r.method.starts_with("bsp/")) {
+            assert_eq!(
+                row.verdict, "right",
+                "{} {}: {:?}",
+                case.name, row.method, row
+            );
+        }
+    }
+}
+
+#[test]
+fn the_baselines_fail_where_they_must() {
+    let find = |case: &str, method: &str| {
+        let case = cases(true).into_iter().find(|c| c.name == case).unwrap();
+        let rows = run_case(&case, |_| {}).unwrap();
+        rows.into_iter().find(|r| r.method == method).unwrap()
+    };
+    // Piercing: no order of whole polygons is right.
+    for method in ["centroid-sort", "farthest-sort", "newell"] {
+        assert!(find("pierce-12", method).worst_interior > 0.1, "{method}");
+    }
+    // A cycle defeats even Newell's repairs (without splitting).
+    assert!(find("cyclic-3", "newell").worst_interior > 0.01);
+    // Coplanar overlaps: a depth test cannot give the documented order.
+    assert!(
+        find("coplanar", "zbuffer/f32")
+            .verdict
+            .starts_with("z-fights")
+    );
+    // Nine orders of magnitude of depth: 32-bit depth loses faces of the far box.
+    assert!(
+        find("depth-range", "zbuffer/f32")
+            .verdict
+            .starts_with("depth precision")
+    );
+}
+
+#[test]
+fn a_tree_a_hundred_thousand_levels_deep_on_a_small_stack() {
+    let handle = std::thread::Builder::new()
+        .stack_size(256 * 1024)
+        .spawn(|| {
+            let scene = bspaint::scene::load("staircase:50000", &SceneOptions::default()).unwrap();
+            let options = BuildOptions::for_scene(&scene).with_heuristic(Heuristic::First);
+            let tree = BspTree::build_scene(&scene, &options).unwrap();
+            tree.validate_structure().unwrap();
+            let stats = tree.stats();
+            let drawn = tree
+                .traverse(DVec3::new(-10.0, 5.0, 1.5), Order::FrontToBack)
+                .count();
+            let mut dot = Vec::new();
+            tree.write_dot("staircase", &mut dot).unwrap();
+            let report = bspaint::report::TreeReport::new(&scene, &tree, 0, None);
+            (stats.max_depth, drawn, dot.len(), report.fragments)
+            // The tree is dropped here, on the small stack.
+        })
+        .unwrap();
+    let (depth, drawn, dot_bytes, fragments) = handle.join().expect("no stack overflow");
+    assert_eq!(depth, 99_999);
+    assert_eq!((drawn, fragments), (100_000, 100_000));
+    assert!(dot_bytes > 100_000 * 50);
+}
+
+#[test]
+fn the_full_validator_walks_a_twenty_thousand_level_tree_on_a_small_stack() {
+    let handle = std::thread::Builder::new()
+        .stack_size(256 * 1024)
+        .spawn(|| {
+            let scene = bspaint::scene::load("staircase:10000", &SceneOptions::default()).unwrap();
+            let options = BuildOptions::for_scene(&scene).with_heuristic(Heuristic::First);
+            let tree = BspTree::build_scene(&scene, &options).unwrap();
+            tree.validate().map(|()| tree.stats().max_depth)
+        })
+        .unwrap();
+    assert_eq!(handle.join().expect("no stack overflow"), Ok(19_999));
+}
