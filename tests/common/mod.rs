@@ -78,8 +78,29 @@ fn hit(polygon: &Polygon, eye: DVec3, q: DVec3, margin: f64) -> Option<f64> {
     strictly_inside(polygon, point, margin).then_some(t)
 }
 
-/// The brute-force oracle: whether some ray from the eye meets `a` clearly before `b`
-/// (so `a` can hide part of `b`), tried through sample points of both polygons.
+/// Lines of sight on which `a` comes clearly before `b` (so `a` can hide part of `b`):
+/// each as the point on `a` and the point on `b`, found through sample points of both.
+fn hits<'p>(
+    a: &'p Polygon,
+    b: &'p Polygon,
+    a_samples: &'p [DVec3],
+    b_samples: &'p [DVec3],
+    eye: DVec3,
+    margin: f64,
+) -> impl Iterator<Item = (DVec3, DVec3)> + 'p {
+    const CLEARLY: f64 = 1e-6;
+    let through_b = b_samples.iter().filter_map(move |&q| {
+        let t = hit(a, eye, q, margin)?;
+        (t > CLEARLY && t < 1.0 - CLEARLY).then(|| (eye + (q - eye) * t, q))
+    });
+    let through_a = a_samples.iter().filter_map(move |&p| {
+        let t = hit(b, eye, p, margin)?;
+        (t > 1.0 + CLEARLY).then(|| (p, eye + (p - eye) * t))
+    });
+    through_b.chain(through_a)
+}
+
+/// The brute-force oracle: whether some line of sight meets `a` clearly before `b`.
 pub fn can_hide(
     a: &Polygon,
     b: &Polygon,
@@ -88,29 +109,9 @@ pub fn can_hide(
     eye: DVec3,
     margin: f64,
 ) -> bool {
-    can_hide_where(a, b, a_samples, b_samples, eye, margin, &|_| true)
-}
-
-/// As [`can_hide`], counting only hits on `a` where `visible` holds (samples are assumed
-/// filtered already).
-fn can_hide_where(
-    a: &Polygon,
-    b: &Polygon,
-    a_samples: &[DVec3],
-    b_samples: &[DVec3],
-    eye: DVec3,
-    margin: f64,
-    visible: &dyn Fn(DVec3) -> bool,
-) -> bool {
-    const CLEARLY: f64 = 1e-6;
-    let through_b = b_samples.iter().any(|&q| {
-        hit(a, eye, q, margin)
-            .is_some_and(|t| t > CLEARLY && t < 1.0 - CLEARLY && visible(eye + (q - eye) * t))
-    });
-    through_b
-        || a_samples
-            .iter()
-            .any(|&p| hit(b, eye, p, margin).is_some_and(|t| t > 1.0 + CLEARLY))
+    hits(a, b, a_samples, b_samples, eye, margin)
+        .next()
+        .is_some()
 }
 
 /// Checks a drawing order (painter's: later on top) against the oracle; returns the first
@@ -120,7 +121,7 @@ pub fn first_order_violation(
     eye: DVec3,
     margin: f64,
 ) -> Option<(usize, usize)> {
-    first_violation_where(order, eye, margin, |_| true)
+    first_violation_where(order, eye, margin, |_| true, |_, _, _, _| false)
 }
 
 /// As [`first_order_violation`], but only for what a camera can see: points (on both
@@ -137,9 +138,52 @@ pub fn first_visible_violation(
             .project_point(p)
             .is_some_and(|(s, _)| s.x >= 0.0 && s.x <= w && s.y >= 0.0 && s.y <= h)
     };
-    first_violation_where(order, eye, margin, move |p| {
-        (p - eye).dot(forward) > near && in_image(p)
-    })
+    let visible = move |p: DVec3| (p - eye).dot(forward) > near && in_image(p);
+    first_violation_where(order, eye, margin, visible, |_, _, _, _| false)
+}
+
+/// The tree's own guarantee, checked: fragments come out of the walk in an order that is
+/// right for everything except what the tolerance allows. For two fragments, let `H` be
+/// the plane of the node where their paths through the tree part. A fragment reaches the
+/// wrong side of an ancestor's plane only within the tolerance, so a line of sight on which
+/// the earlier-drawn one is in front is excused exactly when its point on that one is on
+/// the later one's side of `H`, or its point on the later one on the earlier one's side,
+/// within the tolerance. Any other such line of sight is an error.
+pub fn first_violation_in_tree(tree: &BspTree, eye: DVec3, margin: f64) -> Option<(usize, usize)> {
+    use bspaint::bsp::{NodeId, Order};
+    let walk: Vec<(NodeId, &Polygon)> = tree.traverse(eye, Order::BackToFront).collect();
+    let mut parent = vec![None; tree.nodes().len()];
+    for (i, node) in tree.nodes().iter().enumerate() {
+        for child in [node.front(), node.back()].into_iter().flatten() {
+            parent[child.0 as usize] = Some(NodeId(i as u32));
+        }
+    }
+    let separating = |mut u: NodeId, mut v: NodeId| {
+        while u != v {
+            if tree.node(u).depth() >= tree.node(v).depth() {
+                u = parent[u.0 as usize].unwrap_or(u);
+            } else {
+                v = parent[v.0 as usize].unwrap_or(v);
+            }
+        }
+        *tree.node(u).plane()
+    };
+    let eps = tree.tolerance().get();
+    let slack = eps * (1.0 + 1e-9) + 1e-12;
+    let order: Vec<&Polygon> = walk.iter().map(|(_, p)| *p).collect();
+    let excused = |earlier: usize, later: usize, on_earlier: DVec3, on_later: DVec3| {
+        let plane = separating(walk[earlier].0, walk[later].0);
+        // The side of the plane the later-drawn fragment is on (it is the eye's).
+        let side = if plane.signed_distance(eye) >= 0.0 {
+            1.0
+        } else {
+            -1.0
+        };
+        let a = plane.signed_distance(on_earlier) * side;
+        let b = plane.signed_distance(on_later) * side;
+        (a >= 0.0 && a <= slack) || (b <= 0.0 && b >= -slack)
+    };
+    first_violation_where(&order, eye, margin, |_| true, excused)
 }
 
 fn first_violation_where(
@@ -147,6 +191,7 @@ fn first_violation_where(
     eye: DVec3,
     margin: f64,
     visible: impl Fn(DVec3) -> bool,
+    excused: impl Fn(usize, usize, DVec3, DVec3) -> bool,
 ) -> Option<(usize, usize)> {
     let samples: Vec<Vec<DVec3>> = order
         .iter()
@@ -160,16 +205,18 @@ fn first_violation_where(
         .collect();
     for later in 0..order.len() {
         for earlier in 0..later {
-            // The earlier-drawn one must not be able to hide the later one.
-            if can_hide_where(
+            // The earlier-drawn one must not hide the later one.
+            let mut wrong = hits(
                 order[earlier],
                 order[later],
                 &samples[earlier],
                 &samples[later],
                 eye,
                 margin,
-                &visible,
-            ) {
+            )
+            .filter(|&(on_earlier, on_later)| visible(on_earlier) && visible(on_later))
+            .filter(|&(on_earlier, on_later)| !excused(earlier, later, on_earlier, on_later));
+            if wrong.next().is_some() {
                 return Some((earlier, later));
             }
         }
