@@ -8,8 +8,10 @@
 //! and that show a face in at least one, the fraction whose faces differ. A wrong drawing
 //! order shows up there; coverage rules cannot.
 
+mod audit;
 mod views;
 
+pub use audit::{AuditFailure, Audited, audit};
 pub use views::{View, ViewKind, check_views};
 
 use tiny_skia::{Pixmap, PremultipliedColorU8};

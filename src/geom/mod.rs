@@ -15,6 +15,6 @@ pub use polygon::{
     Classification, FaceId, Facing, MaterialId, PointSides, Polygon, PolygonError, Split,
     polygon_area, sides_of,
 };
-pub(crate) use polygon::{dedup_ring, face_plane};
+pub(crate) use polygon::{dedup_ring, face_plane, remove_spikes};
 pub use tolerance::Tolerance;
 pub use triangulate::ear_clip;

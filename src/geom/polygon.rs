@@ -416,6 +416,50 @@ pub(crate) fn dedup_ring(mut points: Vec<DVec3>, min_distance: f64) -> Vec<DVec3
     points
 }
 
+/// Removes spikes: vertices where the ring runs out along a line and straight back
+/// (`a, b, a`, or `a, b, m` with `m` on the segment `ab`), within `min_distance` of the
+/// line. A spike encloses no area, so taking it out changes no pixel, but it would leave a
+/// ring that reverses on itself, which no convex polygon or ear does. One pass with a
+/// stack, so a ring of a million back-and-forth vertices costs a million steps.
+pub(crate) fn remove_spikes(points: Vec<DVec3>, min_distance: f64) -> Vec<DVec3> {
+    let is_spike = |a: DVec3, b: DVec3, c: DVec3| {
+        let (incoming, outgoing) = (b - a, c - b);
+        incoming.dot(outgoing) < 0.0
+            && incoming.cross(outgoing).length() <= min_distance * incoming.length()
+    };
+    let same = |a: DVec3, b: DVec3| a.distance_squared(b) <= min_distance * min_distance;
+    let mut kept: Vec<DVec3> = Vec::with_capacity(points.len());
+    for p in points {
+        while kept.len() >= 2 && is_spike(kept[kept.len() - 2], kept[kept.len() - 1], p) {
+            kept.pop();
+        }
+        if kept.last().is_none_or(|&last| !same(last, p)) {
+            kept.push(p);
+        }
+    }
+    // The seam: spikes at the last or first vertex, which the walk saw only one side of.
+    let mut start = 0;
+    loop {
+        let n = kept.len() - start;
+        if n < 3 {
+            break;
+        }
+        let (first, second) = (kept[start], kept[start + 1]);
+        let (before_last, last) = (kept[kept.len() - 2], kept[kept.len() - 1]);
+        if same(last, first) {
+            kept.pop();
+        } else if is_spike(before_last, last, first) {
+            kept.pop();
+        } else if is_spike(last, first, second) {
+            start += 1;
+        } else {
+            break;
+        }
+    }
+    kept.drain(..start);
+    kept
+}
+
 /// Whether the ring turns left (around `normal`) at every vertex, up to the tolerance, and
 /// winds exactly once: a pentagram turns left everywhere but winds twice.
 pub(crate) fn is_convex(points: &[DVec3], normal: DVec3, tolerance: Tolerance) -> bool {
@@ -428,7 +472,13 @@ pub(crate) fn is_convex(points: &[DVec3], normal: DVec3, tolerance: Tolerance) -
         let (incoming, outgoing) = (here - prev, next - here);
         let sine = incoming.cross(outgoing).dot(normal);
         // `sine / |incoming|` is how far `next` lies left of the incoming edge's line.
-        if sine < -tolerance.get() * incoming.length() {
+        let off_line = tolerance.get() * incoming.length();
+        if sine < -off_line {
+            return false;
+        }
+        // A ring that doubles back on itself (a spike `a, b, a`) has no turn to measure:
+        // its signed-zero sine can make the winding sum come out right by accident.
+        if sine <= off_line && incoming.dot(outgoing) < 0.0 {
             return false;
         }
         turning += sine.atan2(incoming.dot(outgoing));
@@ -527,6 +577,43 @@ mod tests {
             Polygon::new(star, FaceId(0), MaterialId(0), t),
             Err(PolygonError::NotConvex)
         );
+        // Found by fuzzing: a triangle with a spike out to a corner and back. Its two
+        // reversals cancel in the winding sum, so only the reversal check catches it.
+        let (a, b, c) = (DVec3::X, DVec3::Y, DVec3::Z);
+        assert_eq!(
+            Polygon::new(vec![a, b, a, c, b], FaceId(0), MaterialId(0), t),
+            Err(PolygonError::NotConvex)
+        );
+    }
+
+    #[test]
+    fn spikes_go_wherever_they_are_in_the_ring() {
+        let (a, b, c) = (DVec3::X, DVec3::Y, DVec3::Z);
+        let mid = (a + b) / 2.0;
+        // In the middle, at the seam (either side of it), and out to a point on an edge.
+        // Rings are equal up to where they start.
+        let same_ring = |got: Vec<DVec3>, want: &[DVec3]| {
+            got.len() == want.len()
+                && (0..got.len()).any(|k| got.iter().cycle().skip(k).zip(want).all(|(g, w)| g == w))
+        };
+        assert!(same_ring(
+            remove_spikes(vec![a, b, a, c, b], EPS),
+            &[a, c, b]
+        ));
+        assert!(same_ring(
+            remove_spikes(vec![b, a, c, b, a], EPS),
+            &[a, c, b]
+        ));
+        assert!(same_ring(
+            remove_spikes(vec![a, c, b, mid, b], EPS),
+            &[a, c, b]
+        ));
+        // Going straight on is not a spike: collinear vertices stay.
+        let straight = vec![a, mid, b, c];
+        assert!(same_ring(remove_spikes(straight.clone(), EPS), &straight));
+        // A ring that is nothing but back and forth has no area left at all.
+        let zigzag: Vec<DVec3> = (0..1000).map(|i| if i % 2 == 0 { a } else { b }).collect();
+        assert!(remove_spikes(zigzag, EPS).len() < 3);
     }
 
     #[test]

@@ -5,6 +5,7 @@ use glam::DVec3;
 use super::{LoadError, LoadErrorKind, Material, Scene, SceneOptions, SceneStats};
 use crate::geom::{
     Aabb, FaceId, MaterialId, Polygon, PolygonError, Tolerance, dedup_ring, ear_clip, face_plane,
+    remove_spikes,
 };
 
 /// One face as read: its points in order, its id and its material.
@@ -197,14 +198,20 @@ fn prepare_face(raw: RawFace, tolerance: Tolerance) -> Prepared {
         Ok(polygon) => Prepared::Whole(polygon),
         Err(PolygonError::TooFewPoints | PolygonError::ZeroArea) => Prepared::Dropped,
         Err(PolygonError::NotPlanar | PolygonError::NotConvex) => {
-            let ring = dedup_ring(points, tolerance.get());
+            let ring = remove_spikes(dedup_ring(points, tolerance.get()), tolerance.get());
             let Ok(plane) = face_plane(&ring, tolerance) else {
                 return Prepared::Dropped;
             };
             let triangles: Vec<Polygon> = ear_clip(&ring, plane.normal())
                 .into_iter()
                 .filter_map(|[a, b, c]| {
-                    let corners = vec![ring[a], ring[b], ring[c]];
+                    let mut corners = vec![ring[a], ring[b], ring[c]];
+                    // A ring that crosses itself has lobes winding the other way; they
+                    // are part of the face, so they face the way the face does.
+                    let (p, q, r) = (corners[0], corners[1], corners[2]);
+                    if (q - p).cross(r - p).dot(plane.normal()) < 0.0 {
+                        corners.reverse();
+                    }
                     Polygon::new(corners, face, material, tolerance).ok()
                 })
                 .collect();

@@ -18,7 +18,7 @@ pub use builtin::{BUILTIN_SCENES, builtin};
 pub use error::{LoadError, LoadErrorKind};
 pub use generate::{GENERATED_SCENES, soup, sphere, staircase, terrain};
 pub use hard::{HARD_SCENES, coplanar, cyclic, depth_range, far, near_coplanar, pierce, slivers};
-pub use obj::{load_obj, load_obj_str};
+pub use obj::{MAX_LIBRARIES, MAX_OBJ_BYTES, load_obj, load_obj_bytes, load_obj_str};
 
 use std::path::Path;
 

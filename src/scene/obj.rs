@@ -19,12 +19,34 @@ pub fn load_obj(path: &Path, options: &SceneOptions) -> Result<Scene, LoadError>
     let file = path.display().to_string();
     let bytes = read_bounded(path, MAX_OBJ_BYTES)
         .map_err(|e| LoadError::new(file.clone(), None, LoadErrorKind::Io(e)))?;
-    let text =
-        decode_text(&bytes).map_err(|(line, kind)| LoadError::new(file.clone(), line, kind))?;
     let name = path
         .file_stem()
         .map_or_else(|| file.clone(), |s| s.to_string_lossy().into_owned());
-    load_text(text, &file, &name, path.parent(), options)
+    load_bytes(&bytes, &file, &name, path.parent(), options)
+}
+
+/// Loads an OBJ file's bytes held in memory, as [`load_obj`] does after reading it:
+/// `file` names it in errors, `name` is the scene's name, material libraries are looked up
+/// in `material_dir` (or not at all).
+pub fn load_obj_bytes(
+    bytes: &[u8],
+    file: &str,
+    name: &str,
+    material_dir: Option<&Path>,
+    options: &SceneOptions,
+) -> Result<Scene, LoadError> {
+    load_bytes(bytes, file, name, material_dir, options)
+}
+
+fn load_bytes(
+    bytes: &[u8],
+    file: &str,
+    name: &str,
+    material_dir: Option<&Path>,
+    options: &SceneOptions,
+) -> Result<Scene, LoadError> {
+    let text = decode_text(bytes).map_err(|(line, kind)| LoadError::new(file, line, kind))?;
+    load_text(text, file, name, material_dir, options)
 }
 
 /// Loads OBJ text held in memory. `name` names the scene and its errors; material
