@@ -194,6 +194,22 @@ impl Camera {
         })
     }
 
+    /// The same camera with another image size.
+    ///
+    /// # Errors
+    /// If the size is not usable.
+    pub fn resized(&self, size: (u32, u32)) -> Result<Self, CameraError> {
+        Self::new(
+            self.eye,
+            self.target,
+            self.up,
+            self.fov_y_degrees,
+            size,
+            self.near,
+            self.far,
+        )
+    }
+
     /// The same camera with another eye and target (other settings kept), if valid.
     pub fn looking(&self, eye: DVec3, target: DVec3) -> Result<Self, CameraError> {
         Self::new(

@@ -75,6 +75,8 @@ pub mod report;
 mod rng;
 pub mod scene;
 pub mod stability;
+#[cfg(feature = "viewer")]
+pub mod viewer;
 
 pub use bsp::{BspTree, BuildOptions, Heuristic, Order};
 pub use camera::{Camera, CameraSettings};

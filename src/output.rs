@@ -33,17 +33,37 @@ pub fn to_rgba_image(pixmap: &Pixmap) -> image::RgbaImage {
 
 /// Writes the pixmap as PNG to `path`, atomically.
 pub fn write_png(pixmap: &Pixmap, path: &Path) -> Result<(), OutputError> {
-    let rgba = to_rgba_image(pixmap);
-    let mut bytes = Vec::new();
-    image::DynamicImage::ImageRgba8(rgba)
-        .write_to(
-            &mut std::io::Cursor::new(&mut bytes),
-            image::ImageFormat::Png,
-        )
-        .map_err(|e| OutputError {
+    write_rgba_image(&to_rgba_image(pixmap), path)
+}
+
+/// Writes straight RGBA pixels, `width` by `height`, as PNG to `path`, atomically.
+pub fn write_rgba_png(
+    path: &Path,
+    width: u32,
+    height: u32,
+    rgba: &[u8],
+) -> Result<(), OutputError> {
+    let image =
+        image::RgbaImage::from_raw(width, height, rgba.to_vec()).ok_or_else(|| OutputError {
             path: path.to_owned(),
-            source: std::io::Error::other(e),
+            source: std::io::Error::other(format!(
+                "{} bytes is not a {width}x{height} image",
+                rgba.len()
+            )),
         })?;
+    write_rgba_image(&image, path)
+}
+
+fn write_rgba_image(rgba: &image::RgbaImage, path: &Path) -> Result<(), OutputError> {
+    let mut bytes = Vec::new();
+    rgba.write_to(
+        &mut std::io::Cursor::new(&mut bytes),
+        image::ImageFormat::Png,
+    )
+    .map_err(|e| OutputError {
+        path: path.to_owned(),
+        source: std::io::Error::other(e),
+    })?;
     write_atomically(path, &bytes)
 }
 

@@ -15,7 +15,10 @@ fn every_saved_fuzz_finding_now_passes_the_audit() {
         .map(|entry| entry.expect("readable directory entry").path())
         .collect();
     files.sort();
-    assert!(files.len() >= 3, "the saved findings are missing from {dir:?}");
+    assert!(
+        files.len() >= 3,
+        "the saved findings are missing from {dir:?}"
+    );
     for path in files {
         let bytes = std::fs::read(&path).expect("readable finding");
         let name = path.display().to_string();
@@ -31,8 +34,8 @@ fn every_saved_fuzz_finding_now_passes_the_audit() {
 #[test]
 fn the_spike_ring_becomes_one_triangle_facing_the_faces_way() {
     let bytes = b"v 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 1 1 3 2\n";
-    let scene = load_obj_bytes(bytes, "spike.obj", "spike", None, &SceneOptions::default())
-        .expect("loads");
+    let scene =
+        load_obj_bytes(bytes, "spike.obj", "spike", None, &SceneOptions::default()).expect("loads");
     let polygons = scene.polygons();
     assert_eq!(polygons.len(), 1, "{polygons:?}");
     assert_eq!(polygons[0].vertices().len(), 3, "the spike is gone");

@@ -1,6 +1,8 @@
 //! Building a tree: an explicit work stack, never recursion, so a scene that makes a tree
 //! thousands of levels deep builds in constant call-stack depth.
 
+use std::ops::ControlFlow;
+
 use glam::DVec3;
 
 use super::select::{Geometry, NodeView, ScoreMemory, choose_splitter, unscored_choice};
@@ -67,6 +69,9 @@ pub enum BuildError {
         /// The limit that was reached.
         limit: usize,
     },
+    /// The caller stopped the build (see [`BspTree::build_with_control`]).
+    #[error("the build was cancelled")]
+    Cancelled,
 }
 
 /// How far a build has got, for progress bars.
@@ -117,6 +122,20 @@ impl BspTree {
         options: &BuildOptions,
         mut progress: impl FnMut(BuildProgress),
     ) -> Result<BspTree, BuildError> {
+        Self::build_with_control(polygons, options, |p| {
+            progress(p);
+            ControlFlow::Continue(())
+        })
+    }
+
+    /// Builds a tree, calling `control` after each node; when it breaks, the build stops
+    /// with [`BuildError::Cancelled`]. The viewer cancels a build that a newer one has
+    /// replaced this way.
+    pub fn build_with_control(
+        polygons: Vec<Polygon>,
+        options: &BuildOptions,
+        mut control: impl FnMut(BuildProgress) -> ControlFlow<()>,
+    ) -> Result<BspTree, BuildError> {
         let input_polygons = polygons.len();
         if input_polygons > options.max_fragments {
             return Err(BuildError::TooManyFragments {
@@ -136,10 +155,13 @@ impl BspTree {
             let plane = builder.choose_plane(&task, id);
             let (same, opposite) = builder.partition(&task, &plane, id)?;
             tree.add_node(id, plane, same, opposite, task.parent, task.depth);
-            progress(BuildProgress {
+            let progress = BuildProgress {
                 placed: tree.fragments.len(),
                 total: builder.total,
-            });
+            };
+            if control(progress).is_break() {
+                return Err(BuildError::Cancelled);
+            }
         }
         Ok(tree)
     }

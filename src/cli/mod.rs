@@ -7,6 +7,8 @@ mod progress;
 mod render;
 mod report;
 mod stability;
+#[cfg(feature = "viewer")]
+mod view;
 
 use std::process::ExitCode;
 
@@ -63,6 +65,17 @@ enum Command {
     /// inside meshes, soups, a 100,000-level staircase) against every method, with
     /// interior mismatch, fragments, build time and a verdict.
     Stability(stability::StabilityArgs),
+
+    /// Open the interactive viewer: move the eye through the scene and watch the BSP
+    /// painter, the z-buffer and where they differ.
+    ///
+    /// Left drag orbits, right or middle drag pans, the wheel dollies, W A S D and Q E fly
+    /// (Shift for speed), R resets the view; drop an OBJ file on the window to open it.
+    /// The side panel switches modes (painter, z-buffer, diff, split), steps through the
+    /// painter's order one fragment at a time, rebuilds the tree with another heuristic
+    /// and shows the time of each stage of the frame.
+    #[cfg(feature = "viewer")]
+    View(view::ViewArgs),
 }
 
 /// Everything a subcommand can fail with; each message names what it is about.
@@ -100,6 +113,8 @@ pub fn main() -> ExitCode {
         Command::Report(args) => report::run(&args),
         Command::Chart(args) => chart::run(&args),
         Command::Stability(args) => stability::run(&args),
+        #[cfg(feature = "viewer")]
+        Command::View(args) => view::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

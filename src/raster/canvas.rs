@@ -25,9 +25,20 @@
 //! Each fragment's coverage comes from tiny-skia's anti-aliased rasteriser, into a mask
 //! region the size of the fragment's bounding box that is cleared again after use.
 
-use tiny_skia::{FillRule, Mask, Paint, PathBuilder, Pixmap, Shader, Transform};
+use rayon::prelude::*;
+use tiny_skia::{FillRule, Mask, Paint, PathBuilder, Pixmap, PixmapMut, Shader, Transform};
 
 use super::project::{ProjectedFrame, ScreenVertex};
+
+/// From this many pixels on, [`Canvas::fill_frame`] fills [`PARALLEL_BANDS`] horizontal
+/// bands of rows on rayon's threads. Each band sees every polygon (clipped to its rows)
+/// and owns its rows outright. The picture is the one a single band paints except where
+/// clipping to a band boundary moves an edge by a rounding error (a handful of pixels
+/// next to the boundaries).
+const PARALLEL_MIN_PIXELS: usize = 200_000;
+/// The number of bands: fixed, not the machine's core count, so that every machine draws
+/// the same picture.
+const PARALLEL_BANDS: u32 = 4;
 
 /// A tiny-skia pixmap that polygons are filled onto.
 #[derive(Clone, Debug)]
@@ -35,10 +46,11 @@ pub struct Canvas {
     pixmap: Pixmap,
     background: [u8; 3],
     mode: Mode,
-    scratch: Option<PathBuilder>,
-    clipped: Vec<(f64, f64)>,
-    clip_scratch: Vec<(f64, f64)>,
-    accumulation: Accumulation,
+    /// Coverage used so far per pixel (0 to 255), for [`Mode::Saturate`].
+    coverage: Vec<u8>,
+    /// Per pixel, the sum of coverage times colour (at most 255 * 255, so `u16` holds it).
+    colour: Vec<[u16; 3]>,
+    bands: Vec<Band>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -49,13 +61,25 @@ enum Mode {
     Saturate,
 }
 
-/// Per-pixel sums for [`Mode::Saturate`]: `coverage` used so far (0 to 255) and
-/// `colour`, the sum of coverage times colour (at most 255 * 255, so `u16` holds it).
+/// A run of whole rows `y0..y1` with the scratch space to fill polygons into it.
 #[derive(Clone, Debug)]
-struct Accumulation {
-    coverage: Vec<u8>,
-    colour: Vec<[u16; 3]>,
+struct Band {
+    y0: u32,
+    y1: u32,
+    scratch: Option<PathBuilder>,
+    clipped: Vec<(f64, f64)>,
+    clip_scratch: Vec<(f64, f64)>,
+    /// Coverage of one polygon, band-sized; cleared again after each use.
     mask: Mask,
+}
+
+/// The pixels one band draws into: its rows of the pixmap, or of the accumulation.
+enum Target<'a> {
+    Over(PixmapMut<'a>),
+    Saturate {
+        coverage: &'a mut [u8],
+        colour: &'a mut [[u16; 3]],
+    },
 }
 
 impl Canvas {
@@ -63,18 +87,31 @@ impl Canvas {
     #[must_use]
     pub fn new(width: u32, height: u32) -> Option<Self> {
         let pixels = width as usize * height as usize;
+        let count = if pixels >= PARALLEL_MIN_PIXELS {
+            PARALLEL_BANDS
+        } else {
+            1
+        };
+        Self::with_bands(width, height, count)
+    }
+
+    /// A canvas filled in `count` bands of rows (at least one, at most one per row).
+    fn with_bands(width: u32, height: u32, count: u32) -> Option<Self> {
+        let pixels = width as usize * height as usize;
+        let count = count.clamp(1, height.max(1));
+        let bands = (0..count)
+            .map(|i| {
+                let (y0, y1) = (height * i / count, height * (i + 1) / count);
+                Band::new(width, y0, y1)
+            })
+            .collect::<Option<Vec<_>>>()?;
         Some(Self {
             pixmap: Pixmap::new(width, height)?,
             background: [255; 3],
             mode: Mode::Over,
-            scratch: Some(PathBuilder::new()),
-            clipped: Vec::new(),
-            clip_scratch: Vec::new(),
-            accumulation: Accumulation {
-                coverage: vec![0; pixels],
-                colour: vec![[0; 3]; pixels],
-                mask: Mask::new(width, height)?,
-            },
+            coverage: vec![0; pixels],
+            colour: vec![[0; 3]; pixels],
+            bands,
         })
     }
 
@@ -97,8 +134,8 @@ impl Canvas {
         let [r, g, b] = background;
         self.pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
         self.mode = if anti_alias {
-            self.accumulation.coverage.fill(0);
-            self.accumulation.colour.fill([0; 3]);
+            self.coverage.fill(0);
+            self.colour.fill([0; 3]);
             Mode::Saturate
         } else {
             Mode::Over
@@ -114,25 +151,68 @@ impl Canvas {
     /// Fills one polygon with an opaque colour: over what is drawn (no anti-aliasing,
     /// back to front) or into the free coverage (anti-aliasing, front to back).
     pub fn fill(&mut self, vertices: &[ScreenVertex], colour: [u8; 3]) {
-        match self.mode {
-            Mode::Over => self.fill_over(vertices, colour),
-            Mode::Saturate => self.fill_saturate(vertices, colour),
+        let width = self.width();
+        let (bands, targets) = self.bands_and_targets();
+        for (band, mut target) in bands.iter_mut().zip(targets) {
+            band.fill(&mut target, width, vertices, colour);
         }
     }
 
     /// Fills every polygon of a frame, whose polygons are in painter's order (back to
-    /// front): forwards, or reversed when anti-aliasing.
+    /// front): forwards, or reversed when anti-aliasing. Bands of rows fill in parallel.
     pub fn fill_frame(&mut self, frame: &ProjectedFrame) {
-        let polygons = frame.polygons();
-        if self.wants_front_to_back() {
-            for p in polygons.iter().rev() {
-                self.fill(frame.vertices(p), p.colour);
+        let width = self.width();
+        let front_to_back = self.wants_front_to_back();
+        let (bands, targets) = self.bands_and_targets();
+        let fill_band = |(band, mut target): (&mut Band, Target<'_>)| {
+            let polygons = frame.polygons();
+            let mut fill = |p: &super::ProjectedPolygon| {
+                band.fill(&mut target, width, frame.vertices(p), p.colour);
+            };
+            if front_to_back {
+                polygons.iter().rev().for_each(&mut fill);
+            } else {
+                polygons.iter().for_each(&mut fill);
             }
+        };
+        if bands.len() > 1 {
+            bands.par_iter_mut().zip(targets).for_each(fill_band);
         } else {
-            for p in polygons {
-                self.fill(frame.vertices(p), p.colour);
+            bands.iter_mut().zip(targets).for_each(fill_band);
+        }
+    }
+
+    /// The bands, each with the rows it draws into.
+    fn bands_and_targets(&mut self) -> (&mut [Band], Vec<Target<'_>>) {
+        let width = self.pixmap.width() as usize;
+        let mut targets = Vec::with_capacity(self.bands.len());
+        match self.mode {
+            Mode::Over => {
+                let mut rest = self.pixmap.data_mut();
+                for band in &self.bands {
+                    let rows = (band.y1 - band.y0) as usize;
+                    let (mine, others) = rest.split_at_mut(rows * width * 4);
+                    rest = others;
+                    if let Some(pixmap) = PixmapMut::from_bytes(mine, width as u32, rows as u32) {
+                        targets.push(Target::Over(pixmap));
+                    }
+                }
+            }
+            Mode::Saturate => {
+                let (mut coverage, mut colour) = (&mut self.coverage[..], &mut self.colour[..]);
+                for band in &self.bands {
+                    let n = (band.y1 - band.y0) as usize * width;
+                    let (c, rest_c) = coverage.split_at_mut(n);
+                    let (s, rest_s) = colour.split_at_mut(n);
+                    (coverage, colour) = (rest_c, rest_s);
+                    targets.push(Target::Saturate {
+                        coverage: c,
+                        colour: s,
+                    });
+                }
             }
         }
+        (&mut self.bands, targets)
     }
 
     /// Outlines a polygon on the finished picture (to show one fragment in the viewer).
@@ -177,22 +257,79 @@ impl Canvas {
         self.pixmap
     }
 
-    fn fill_over(&mut self, vertices: &[ScreenVertex], colour: [u8; 3]) {
-        let mut builder = self.scratch.take().unwrap_or_default();
-        push_ring(
-            &mut builder,
-            vertices.iter().map(|v| (v.x, v.y)),
-            (0.0, 0.0),
-        );
-        self.fill_path(builder, colour);
+    fn resolve(&mut self) {
+        let background = self.background.map(u32::from);
+        // The pixmap is opaque RGBA8, so premultiplied bytes are plain colour bytes.
+        let bytes = self.pixmap.data_mut();
+        for ((pixel, &used), sum) in bytes
+            .chunks_exact_mut(4)
+            .zip(&self.coverage)
+            .zip(&self.colour)
+        {
+            let free = 255 - u32::from(used);
+            for c in 0..3 {
+                pixel[c] = div_255(u32::from(sum[c]) + free * background[c]);
+            }
+            pixel[3] = 255;
+        }
+    }
+}
+
+impl Band {
+    fn new(width: u32, y0: u32, y1: u32) -> Option<Self> {
+        Some(Self {
+            y0,
+            y1,
+            scratch: Some(PathBuilder::new()),
+            clipped: Vec::new(),
+            clip_scratch: Vec::new(),
+            mask: Mask::new(width, y1 - y0)?,
+        })
     }
 
-    /// Fills the path built so far, opaque and without anti-aliasing, and keeps the
-    /// builder's allocation for the next path.
-    fn fill_path(&mut self, builder: PathBuilder, colour: [u8; 3]) {
+    /// Whether the polygon's rows miss this band altogether.
+    fn misses(&self, vertices: &[ScreenVertex]) -> bool {
+        let (lo, hi) = vertices
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(v.y), hi.max(v.y))
+            });
+        hi < f64::from(self.y0) || lo > f64::from(self.y1)
+    }
+
+    fn fill(
+        &mut self,
+        target: &mut Target<'_>,
+        width: u32,
+        vertices: &[ScreenVertex],
+        colour: [u8; 3],
+    ) {
+        if vertices.len() < 3 || self.misses(vertices) {
+            return;
+        }
+        match target {
+            Target::Over(pixmap) => self.fill_over(pixmap, vertices, colour),
+            Target::Saturate {
+                coverage,
+                colour: sums,
+            } => {
+                self.fill_saturate(coverage, sums, width, vertices, colour);
+            }
+        }
+    }
+
+    fn fill_over(
+        &mut self,
+        pixmap: &mut PixmapMut<'_>,
+        vertices: &[ScreenVertex],
+        colour: [u8; 3],
+    ) {
+        let mut builder = self.scratch.take().unwrap_or_default();
+        let origin = (0.0, f64::from(self.y0));
+        push_ring(&mut builder, vertices.iter().map(|v| (v.x, v.y)), origin);
         if let Some(path) = builder.finish() {
             let paint = solid_paint(colour, false);
-            self.pixmap.fill_path(
+            pixmap.fill_path(
                 &path,
                 &paint,
                 FillRule::Winding,
@@ -203,20 +340,34 @@ impl Canvas {
         }
     }
 
-    fn fill_saturate(&mut self, vertices: &[ScreenVertex], colour: [u8; 3]) {
-        let (width, height) = (self.pixmap.width(), self.pixmap.height());
-        // Clip to the canvas: coverage inside it is unchanged (its edges are pixel
+    fn fill_saturate(
+        &mut self,
+        coverage: &mut [u8],
+        sums: &mut [[u16; 3]],
+        width: u32,
+        vertices: &[ScreenVertex],
+        colour: [u8; 3],
+    ) {
+        // Clip to the band: coverage inside it is unchanged (its edges are pixel
         // boundaries) and the mask region below then bounds everything drawn.
-        clip_to_rect(
-            vertices,
-            (f64::from(width), f64::from(height)),
-            &mut self.clipped,
-            &mut self.clip_scratch,
+        let bounds = (
+            0.0,
+            f64::from(self.y0),
+            f64::from(width),
+            f64::from(self.y1),
         );
-        let Some(region) = Region::around(&self.clipped, width, height) else {
+        clip_to_rect(vertices, bounds, &mut self.clipped, &mut self.clip_scratch);
+        let Some(region) = Region::around(&self.clipped, width, self.y0, self.y1) else {
             return;
         };
-        if self.accumulation.saturated(&region, width) {
+        let row_start = |y: u32| (y - self.y0) as usize * width as usize + region.x0 as usize;
+        let saturated = (region.y0..region.y1).all(|y| {
+            let first = row_start(y);
+            coverage[first..first + region.width()]
+                .iter()
+                .all(|&c| c == 255)
+        });
+        if saturated {
             // Everything it could touch is already fully covered by nearer fragments.
             return;
         }
@@ -226,18 +377,19 @@ impl Canvas {
         let Some(path) = builder.finish() else {
             return;
         };
-        let acc = &mut self.accumulation;
-        acc.mask
+        self.mask
             .fill_path(&path, FillRule::Winding, true, Transform::identity());
         self.scratch = Some(path.clear());
-        let mask_width = acc.mask.width() as usize;
+        let mask_width = self.mask.width() as usize;
         let colour = colour.map(u16::from);
-        let mask = acc.mask.data_mut();
+        let mask = self.mask.data_mut();
         for row in 0..region.height() {
             let mask_row = &mut mask[row * mask_width..row * mask_width + region.width()];
-            let first = (region.y0 as usize + row) * width as usize + region.x0 as usize;
-            let used = &mut acc.coverage[first..first + region.width()];
-            let sums = &mut acc.colour[first..first + region.width()];
+            let first = (region.y0 - self.y0) as usize * width as usize
+                + row * width as usize
+                + region.x0 as usize;
+            let used = &mut coverage[first..first + region.width()];
+            let sums = &mut sums[first..first + region.width()];
             for ((m, used), sum) in mask_row.iter_mut().zip(used).zip(sums) {
                 let share = (*m).min(255 - *used);
                 *m = 0;
@@ -250,36 +402,6 @@ impl Canvas {
                 }
             }
         }
-    }
-
-    fn resolve(&mut self) {
-        let background = self.background.map(u32::from);
-        let acc = &self.accumulation;
-        // The pixmap is opaque RGBA8, so premultiplied bytes are plain colour bytes.
-        let bytes = self.pixmap.data_mut();
-        for ((pixel, &used), sum) in bytes
-            .chunks_exact_mut(4)
-            .zip(&acc.coverage)
-            .zip(&acc.colour)
-        {
-            let free = 255 - u32::from(used);
-            for c in 0..3 {
-                pixel[c] = div_255(u32::from(sum[c]) + free * background[c]);
-            }
-            pixel[3] = 255;
-        }
-    }
-}
-
-impl Accumulation {
-    /// Whether every pixel of the region is already fully covered.
-    fn saturated(&self, region: &Region, width: u32) -> bool {
-        (region.y0..region.y1).all(|y| {
-            let first = y as usize * width as usize + region.x0 as usize;
-            self.coverage[first..first + region.width()]
-                .iter()
-                .all(|&c| c == 255)
-        })
     }
 }
 
@@ -300,7 +422,8 @@ struct Region {
 }
 
 impl Region {
-    fn around(points: &[(f64, f64)], width: u32, height: u32) -> Option<Self> {
+    /// The pixels touched within columns `0..width` and rows `y0..y1`.
+    fn around(points: &[(f64, f64)], width: u32, y0: u32, y1: u32) -> Option<Self> {
         if points.len() < 3 {
             return None;
         }
@@ -312,12 +435,12 @@ impl Region {
             lo = (lo.0.min(x), lo.1.min(y));
             hi = (hi.0.max(x), hi.1.max(y));
         }
-        let clamp = |v: f64, max: u32| v.clamp(0.0, f64::from(max)) as u32;
+        let clamp = |v: f64, min: u32, max: u32| v.clamp(f64::from(min), f64::from(max)) as u32;
         let region = Self {
-            x0: clamp(lo.0.floor(), width),
-            y0: clamp(lo.1.floor(), height),
-            x1: clamp(hi.0.ceil(), width),
-            y1: clamp(hi.1.ceil(), height),
+            x0: clamp(lo.0.floor(), 0, width),
+            y0: clamp(lo.1.floor(), y0, y1),
+            x1: clamp(hi.0.ceil(), 0, width),
+            y1: clamp(hi.1.ceil(), y0, y1),
         };
         (region.x1 > region.x0 && region.y1 > region.y0).then_some(region)
     }
@@ -331,17 +454,17 @@ impl Region {
     }
 }
 
-/// Clips a convex screen polygon to `[0, width] x [0, height]`.
+/// Clips a convex screen polygon to the rectangle `[x0, x1] x [y0, y1]`.
 fn clip_to_rect(
     vertices: &[ScreenVertex],
-    (width, height): (f64, f64),
+    (x0, y0, x1, y1): (f64, f64, f64, f64),
     out: &mut Vec<(f64, f64)>,
     scratch: &mut Vec<(f64, f64)>,
 ) {
     out.clear();
     out.extend(vertices.iter().map(|v| (v.x, v.y)));
     let sides: [&dyn Fn((f64, f64)) -> f64; 4] =
-        [&|p| p.0, &|p| width - p.0, &|p| p.1, &|p| height - p.1];
+        [&|p| p.0 - x0, &|p| x1 - p.0, &|p| p.1 - y0, &|p| y1 - p.1];
     for inside in sides {
         scratch.clear();
         let n = out.len();
@@ -393,6 +516,67 @@ fn push_ring(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn bands_paint_what_one_band_paints_but_at_their_boundaries() {
+        let scene = crate::scene::builtin("bunny", &crate::SceneOptions::default())
+            .expect("built in")
+            .expect("loads");
+        let tree = crate::BspTree::build_scene(&scene, &crate::BuildOptions::for_scene(&scene))
+            .expect("builds");
+        let camera = crate::CameraSettings {
+            size: Some((301, 203)),
+            ..Default::default()
+        }
+        .resolve(scene.bounds())
+        .expect("camera");
+        let mut frame = ProjectedFrame::new();
+        let shading = crate::Shading::Flat;
+        super::super::project_fragments(
+            tree.back_to_front(camera.eye()),
+            &scene,
+            &camera,
+            shading,
+            &mut frame,
+        );
+        for anti_alias in [false, true] {
+            let paint = |bands: u32| {
+                let mut canvas = Canvas::with_bands(301, 203, bands).expect("canvas");
+                canvas.begin(anti_alias, [255, 255, 255]);
+                canvas.fill_frame(&frame);
+                canvas.into_pixmap()
+            };
+            let one = paint(1);
+            let background = one.pixels().iter().filter(|p| p.red() == 255).count();
+            assert!(
+                background < one.pixels().len() * 9 / 10,
+                "the bunny is drawn"
+            );
+            for bands in [2, 3, 7] {
+                let other = paint(bands);
+                // Where a polygon crosses a band boundary, tiny-skia clips its edges to
+                // the band in f32, which can move an edge by a rounding error: a pixel
+                // centre that sat on the edge may change sides. Nowhere else may differ.
+                let boundaries: Vec<u32> = (1..bands).map(|i| 203 * i / bands).collect();
+                let differing: Vec<u32> = one
+                    .pixels()
+                    .iter()
+                    .zip(other.pixels())
+                    .enumerate()
+                    .filter(|(_, (a, b))| a != b)
+                    .map(|(i, _)| i as u32 / 301)
+                    .collect();
+                assert!(
+                    differing.len() <= 10,
+                    "{bands} bands, aa {anti_alias}: {differing:?}"
+                );
+                for row in differing {
+                    let near = boundaries.iter().any(|&b| row.abs_diff(b) <= 2);
+                    assert!(near, "{bands} bands, aa {anti_alias}: row {row} differs");
+                }
+            }
+        }
+    }
 
     #[test]
     fn div_255_rounds_like_division() {

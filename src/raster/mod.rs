@@ -185,6 +185,12 @@ impl Painter {
         &self.frame
     }
 
+    /// The canvas of the last frame.
+    #[must_use]
+    pub fn canvas(&self) -> Option<&Canvas> {
+        self.canvas.as_ref()
+    }
+
     /// The canvas of the last frame, for drawing over it.
     pub fn canvas_mut(&mut self) -> Option<&mut Canvas> {
         self.canvas.as_mut()
@@ -251,6 +257,12 @@ impl ReferenceRenderer {
     #[must_use]
     pub fn times(&self) -> FrameTimes {
         self.times
+    }
+
+    /// The buffer of the last frame drawn, if any.
+    #[must_use]
+    pub fn last(&self) -> Option<&ZBuffer> {
+        self.zbuffer.as_ref()
     }
 
     /// Draws every polygon of the scene in scene order, depth-tested. The buffer holds

@@ -67,7 +67,7 @@ pub enum LoadErrorKind {
     #[error("malformed face index {0:?}")]
     MalformedIndex(String),
     /// A face index points outside the file's vertex (or texture/normal) list.
-    #[error("{what} index {index} is out of range: the file has {count} {what}s at this point")]
+    #[error("{what} index {index} is out of range: {count} defined before this line")]
     IndexOutOfRange {
         /// `vertex`, `texture coordinate` or `normal`.
         what: &'static str,

@@ -1,0 +1,127 @@
+//! `bspaint view`: the interactive viewer.
+
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+use glam::DVec3;
+
+use bspaint::Heuristic;
+use bspaint::camera::DEFAULT_FOV_Y;
+use bspaint::viewer::{DrawSettings, Eye, HeuristicChoice, Mode, ViewerOptions};
+
+use super::CliError;
+use super::args::{ShadeArg, parse_size, parse_vec3};
+
+/// Arguments of `bspaint view`.
+#[derive(Args, Debug)]
+pub struct ViewArgs {
+    /// An OBJ file, or a built-in scene: teapot, bunny, cube, cyclic, crossing, seed, or a
+    /// generated one such as sphere:3 or terrain:40.
+    #[arg(default_value = "teapot", value_name = "SCENE")]
+    scene: String,
+
+    /// Eye position to start from [default: framing the scene, as `render` does].
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true, requires = "target")]
+    eye: Option<DVec3>,
+
+    /// The point looked at and orbited around (with --eye).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true, requires = "eye")]
+    target: Option<DVec3>,
+
+    /// Vertical field of view in degrees.
+    #[arg(long, value_name = "DEG", default_value_t = DEFAULT_FOV_Y)]
+    fov: f64,
+
+    /// The window's inner size in points.
+    #[arg(long, value_name = "WxH", value_parser = parse_size, default_value = "1280x800")]
+    size: (u32, u32),
+
+    /// What the picture shows first.
+    #[arg(long, value_enum, default_value = "painter")]
+    mode: ModeArg,
+
+    /// How to colour the polygons.
+    #[arg(long, value_enum, default_value = "flat")]
+    shade: ShadeArg,
+
+    /// Start with anti-aliasing off.
+    #[arg(long)]
+    no_aa: bool,
+
+    /// Start with back-face culling on.
+    #[arg(long)]
+    cull_back_faces: bool,
+
+    /// Start stepping through the painter's order at the K-th fragment.
+    #[arg(long, value_name = "K")]
+    step: Option<usize>,
+
+    /// Splitter heuristic for the first tree: fewest-splits, sampled:K, weighted:W,
+    /// balanced, first, random.
+    #[arg(long, default_value = "fewest-splits", value_name = "H")]
+    heuristic: Heuristic,
+
+    /// Save a PNG screenshot of the window once the scene is shown, print where the
+    /// picture is in it and the camera flags that reproduce it with `render`, and quit.
+    #[arg(long, value_name = "FILE")]
+    screenshot: Option<PathBuf>,
+}
+
+/// `--mode`.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+enum ModeArg {
+    /// The BSP painter's picture.
+    Painter,
+    /// The z-buffer reference's picture.
+    Zbuffer,
+    /// Pixels where the painter differs from the z-buffer, in red.
+    Diff,
+    /// Painter and z-buffer side by side.
+    Split,
+}
+
+impl From<ModeArg> for Mode {
+    fn from(m: ModeArg) -> Self {
+        match m {
+            ModeArg::Painter => Mode::Painter,
+            ModeArg::Zbuffer => Mode::ZBuffer,
+            ModeArg::Diff => Mode::Diff,
+            ModeArg::Split => Mode::Split,
+        }
+    }
+}
+
+/// Opens the viewer and returns when its window is closed.
+pub fn run(args: &ViewArgs) -> Result<(), CliError> {
+    let eye = match (args.eye, args.target) {
+        (Some(eye), Some(target)) => {
+            let eye = Eye {
+                eye,
+                target,
+                fov_y_degrees: args.fov,
+            };
+            if !eye.is_usable() {
+                return Err(CliError::Usage(
+                    "--eye and --target must differ and not look straight up or down".into(),
+                ));
+            }
+            Some(eye)
+        }
+        _ => None,
+    };
+    let options = ViewerOptions {
+        scene: args.scene.clone(),
+        eye,
+        settings: DrawSettings {
+            mode: args.mode.into(),
+            anti_alias: !args.no_aa,
+            shading: args.shade.into(),
+            cull_back_faces: args.cull_back_faces,
+            step: args.step,
+        },
+        heuristic: HeuristicChoice::from(args.heuristic),
+        window_size: (args.size.0 as f32, args.size.1 as f32),
+        screenshot: args.screenshot.clone(),
+    };
+    bspaint::viewer::run(options).map_err(|e| CliError::Check(e.to_string()))
+}

@@ -1,0 +1,505 @@
+//! The viewer application: its state, the frame loop, the picture and the eye controls.
+//!
+//! Each frame: take the finished background job if there is one, read the keys that fly
+//! the eye, lay out the side panel (which may change the settings), then draw the picture
+//! if anything it depends on changed (eye, settings, size, tree) and hand it to egui's
+//! texture in place. Nothing is rebuilt when only the eye moves.
+
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+use egui::{Color32, ColorImage, Key, PointerButton, Rect, Sense, TextureHandle, TextureOptions};
+
+use super::eye::Eye;
+use super::jobs::{Built, Job, Task};
+use super::picture::{DrawSettings, FrameFigures, PictureMaker, StepInfo};
+use super::{HeuristicChoice, ViewerOptions};
+
+/// Base flying speed, in bounding-box diagonals per second; Shift flies four times as fast.
+const FLY_SPEED: f64 = 0.25;
+/// The nearest the dolly brings the eye to the target, in bounding-box diagonals.
+const MIN_DOLLY: f64 = 0.01;
+
+/// Everything the picture depends on: when none of it changes, the last one is reused.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct PictureKey {
+    eye: Eye,
+    settings: DrawSettings,
+    size: (u32, u32),
+    generation: u64,
+}
+
+/// The last picture drawn, as shown.
+struct Shown {
+    key: PictureKey,
+    image: Arc<ColorImage>,
+    figures: FrameFigures,
+    step: Option<StepInfo>,
+    /// Where it is on the screen, in points.
+    rect: Rect,
+}
+
+/// A screenshot on its way: asked for, then received, then saved.
+enum Screenshot {
+    Waiting {
+        path: PathBuf,
+        frames_shown: u32,
+    },
+    Requested {
+        path: PathBuf,
+        slot: Arc<Mutex<Option<Arc<ColorImage>>>>,
+    },
+    Done,
+}
+
+/// The bspaint viewer as an eframe app.
+pub struct ViewerApp {
+    pub(super) built: Option<Built>,
+    /// Bumped whenever `built` changes, so that the picture is redrawn.
+    generation: u64,
+    pub(super) eye: Eye,
+    pub(super) settings: DrawSettings,
+    pub(super) choice: HeuristicChoice,
+    pub(super) job: Option<Job>,
+    pub(super) error: Option<String>,
+    pub(super) path_field: String,
+    maker: PictureMaker,
+    texture: Option<TextureHandle>,
+    shown: Option<Shown>,
+    /// Smoothed frames per second while the picture is being redrawn.
+    pub(super) fps: Option<f64>,
+    last_redraw: Option<Instant>,
+    screenshot: Option<Screenshot>,
+    /// The eye asked for on the command line, used for the first scene instead of the
+    /// framing one.
+    initial_eye: Option<Eye>,
+    /// Set when a screenshot could not be saved: the process exits with an error.
+    pub(super) exit_error: Arc<Mutex<Option<String>>>,
+    wake: egui::Context,
+}
+
+impl ViewerApp {
+    /// The app, starting to load `options.scene` in the background.
+    #[must_use]
+    pub fn new(ctx: &egui::Context, options: ViewerOptions) -> Self {
+        let mut app = Self {
+            built: None,
+            generation: 0,
+            eye: Eye {
+                eye: glam::DVec3::new(0.0, 0.0, 1.0),
+                target: glam::DVec3::ZERO,
+                fov_y_degrees: crate::camera::DEFAULT_FOV_Y,
+            },
+            settings: options.settings,
+            choice: options.heuristic,
+            job: None,
+            error: None,
+            path_field: options.scene.clone(),
+            maker: PictureMaker::default(),
+            texture: None,
+            shown: None,
+            fps: None,
+            last_redraw: None,
+            screenshot: options.screenshot.map(|path| Screenshot::Waiting {
+                path,
+                frames_shown: 0,
+            }),
+            initial_eye: options.eye,
+            exit_error: Arc::new(Mutex::new(None)),
+            wake: ctx.clone(),
+        };
+        app.start(Task::Load(options.scene));
+        app
+    }
+
+    /// Starts a background job, replacing (and so cancelling) any running one.
+    pub(super) fn start(&mut self, task: Task) {
+        let scene = self.built.as_ref().map(|b| Arc::clone(&b.scene));
+        let wake = self.wake.clone();
+        self.job = Some(Job::start(
+            task,
+            scene,
+            self.choice.heuristic(),
+            self.choice.seed,
+            move || wake.request_repaint(),
+        ));
+    }
+
+    /// Blocks until the background job (if any) is done and takes its result: for tests
+    /// and scripted screenshots, which must not depend on how fast the machine is.
+    pub fn wait_for_jobs(&mut self) {
+        if let Some(job) = self.job.take() {
+            let outcome = job.wait();
+            self.take_outcome(outcome);
+        }
+    }
+
+    /// The scene and tree shown, if any is loaded.
+    #[must_use]
+    pub fn built(&self) -> Option<&Built> {
+        self.built.as_ref()
+    }
+
+    /// The eye.
+    #[must_use]
+    pub fn eye(&self) -> Eye {
+        self.eye
+    }
+
+    /// The drawing settings.
+    #[must_use]
+    pub fn settings(&self) -> DrawSettings {
+        self.settings
+    }
+
+    /// The last error shown in the window, if it is still shown.
+    #[must_use]
+    pub fn error(&self) -> Option<&str> {
+        self.error.as_deref()
+    }
+
+    /// The figures of the last picture drawn.
+    #[must_use]
+    pub fn figures(&self) -> Option<FrameFigures> {
+        self.shown.as_ref().map(|s| s.figures)
+    }
+
+    /// The last picture drawn, pixel for pixel as handed to egui.
+    #[must_use]
+    pub fn picture(&self) -> Option<Arc<ColorImage>> {
+        self.shown.as_ref().map(|s| Arc::clone(&s.image))
+    }
+
+    /// Where the picture is in the window, in points.
+    #[must_use]
+    pub fn picture_rect(&self) -> Option<Rect> {
+        self.shown.as_ref().map(|s| s.rect)
+    }
+
+    /// Where the step-through stopped in the last picture.
+    #[must_use]
+    pub fn step_info(&self) -> Option<StepInfo> {
+        self.shown.as_ref().and_then(|s| s.step)
+    }
+
+    /// Puts the eye back where a new scene starts.
+    pub fn reset_eye(&mut self) {
+        if let Some(built) = &self.built
+            && let Ok(eye) = Eye::framing(built.scene.bounds())
+        {
+            self.eye = eye;
+        }
+    }
+
+    fn poll_job(&mut self) {
+        let Some(job) = &mut self.job else {
+            return;
+        };
+        if let Some(outcome) = job.poll() {
+            self.job = None;
+            self.take_outcome(outcome);
+        }
+    }
+
+    fn take_outcome(&mut self, outcome: Result<Built, String>) {
+        match outcome {
+            Ok(built) => {
+                let had_scene = self.built.is_some();
+                let new_scene = self
+                    .built
+                    .as_ref()
+                    .is_none_or(|old| !Arc::ptr_eq(&old.scene, &built.scene));
+                self.path_field = built.scene.name().to_owned();
+                self.built = Some(built);
+                self.generation += 1;
+                self.error = None;
+                if new_scene {
+                    if had_scene {
+                        // A step count means nothing in another scene's order.
+                        self.settings.step = None;
+                    }
+                    match self.initial_eye.take() {
+                        Some(eye) if eye.is_usable() => self.eye = eye,
+                        _ => self.reset_eye(),
+                    }
+                }
+            }
+            Err(message) => self.error = Some(message),
+        }
+    }
+
+    /// WASD / Q E flying, Shift for speed, R to reset: only while no text field has the
+    /// keyboard.
+    fn fly_by_keys(&mut self, ctx: &egui::Context) {
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        let Some(built) = &self.built else {
+            return;
+        };
+        let scale = built.scene.bounds().diagonal().max(f64::MIN_POSITIVE);
+        let (ahead, sideways, upwards, fast, dt, reset) = ctx.input(|i| {
+            let axis = |plus: Key, minus: Key| {
+                f64::from(u8::from(i.key_down(plus))) - f64::from(u8::from(i.key_down(minus)))
+            };
+            (
+                axis(Key::W, Key::S),
+                axis(Key::D, Key::A),
+                axis(Key::E, Key::Q),
+                i.modifiers.shift,
+                f64::from(i.stable_dt.min(0.1)),
+                i.key_pressed(Key::R),
+            )
+        });
+        if reset {
+            self.reset_eye();
+        }
+        if ahead != 0.0 || sideways != 0.0 || upwards != 0.0 {
+            let speed = FLY_SPEED * scale * if fast { 4.0 } else { 1.0 };
+            let step = speed * dt;
+            self.eye.fly(ahead * step, sideways * step, upwards * step);
+            // Keys held down move the eye every frame, input or not.
+            ctx.request_repaint();
+        }
+    }
+
+    fn open_dropped_files(&mut self, ctx: &egui::Context) {
+        let dropped = ctx.input(|i| i.raw.dropped_files.clone());
+        if let Some(file) = dropped.first() {
+            self.start(Task::Load(file.path().display().to_string()));
+        }
+    }
+
+    /// The picture: eye control on it, redrawn when its key changed.
+    fn central(&mut self, ui: &mut egui::Ui) {
+        let rect = ui.available_rect_before_wrap();
+        let ppp = ui.pixels_per_point();
+        let size = (
+            ((rect.width() * ppp).round() as u32).max(1),
+            ((rect.height() * ppp).round() as u32).max(1),
+        );
+        let rect = Rect::from_min_size(
+            rect.min,
+            egui::vec2(size.0 as f32 / ppp, size.1 as f32 / ppp),
+        );
+        let response = ui.allocate_rect(rect, Sense::click_and_drag());
+        self.steer_by_mouse(ui, &response, f64::from(size.1) / f64::from(ppp));
+        self.redraw_if_needed(ui.ctx(), size, rect);
+        match (&self.texture, &self.shown) {
+            (Some(texture), Some(_)) => {
+                let uv = Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+                ui.painter().image(texture.id(), rect, uv, Color32::WHITE);
+                if self.settings.mode == super::Mode::Split {
+                    let x = rect.min.x + (size.0 / 2) as f32 / ppp;
+                    ui.painter().vline(
+                        x,
+                        rect.y_range(),
+                        egui::Stroke::new(1.0, Color32::from_gray(60)),
+                    );
+                }
+            }
+            _ => {
+                ui.painter().text(
+                    rect.center(),
+                    egui::Align2::CENTER_CENTER,
+                    "loading…",
+                    egui::FontId::proportional(20.0),
+                    Color32::GRAY,
+                );
+            }
+        }
+        let hovering = ui.ctx().input(|i| !i.raw.hovered_files.is_empty());
+        if hovering {
+            ui.painter()
+                .rect_filled(rect, 0.0, Color32::from_black_alpha(160));
+            ui.painter().text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                "drop an OBJ file to open it",
+                egui::FontId::proportional(24.0),
+                Color32::WHITE,
+            );
+        }
+    }
+
+    fn steer_by_mouse(&mut self, ui: &egui::Ui, response: &egui::Response, height: f64) {
+        let before = self.eye;
+        let delta = response.drag_delta();
+        let (dx, dy) = (f64::from(delta.x), f64::from(delta.y));
+        if response.dragged_by(PointerButton::Primary) {
+            self.eye.orbit(dx, dy);
+        } else if response.dragged_by(PointerButton::Secondary)
+            || response.dragged_by(PointerButton::Middle)
+        {
+            self.eye.pan(dx, dy, height);
+        }
+        if response.hovered() {
+            let scroll = ui.ctx().input(|i| i.smooth_scroll_delta().y);
+            if scroll != 0.0
+                && let Some(built) = &self.built
+            {
+                let min = MIN_DOLLY * built.scene.bounds().diagonal();
+                self.eye.dolly(f64::from(scroll), min);
+            }
+        }
+        if !self.eye.is_usable() {
+            self.eye = before;
+        }
+    }
+
+    fn redraw_if_needed(&mut self, ctx: &egui::Context, size: (u32, u32), rect: Rect) {
+        let Some(built) = &self.built else {
+            return;
+        };
+        let key = PictureKey {
+            eye: self.eye,
+            settings: self.settings,
+            size,
+            generation: self.generation,
+        };
+        if let Some(shown) = &mut self.shown
+            && shown.key == key
+        {
+            shown.rect = rect;
+            return;
+        }
+        let camera = match self.eye.camera(built.scene.bounds(), size) {
+            Ok(camera) => camera,
+            Err(e) => {
+                self.error = Some(format!("camera: {e}"));
+                return;
+            }
+        };
+        let picture = self
+            .maker
+            .make(&built.tree, &built.scene, &camera, &self.settings);
+        let image = Arc::new(picture.image);
+        match &mut self.texture {
+            Some(texture) => texture.set(Arc::clone(&image), TextureOptions::NEAREST),
+            None => {
+                self.texture = Some(ctx.load_texture(
+                    "bspaint-picture",
+                    Arc::clone(&image),
+                    TextureOptions::NEAREST,
+                ));
+            }
+        }
+        let now = Instant::now();
+        if let Some(last) = self.last_redraw {
+            let rate = 1.0 / now.duration_since(last).as_secs_f64().max(1e-6);
+            // Idle gaps are not frames: only count a redraw soon after the previous one.
+            if rate > 2.0 {
+                self.fps = Some(self.fps.map_or(rate, |fps| 0.8 * fps + 0.2 * rate));
+            }
+        }
+        self.last_redraw = Some(now);
+        self.shown = Some(Shown {
+            key,
+            image,
+            figures: picture.figures,
+            step: picture.step,
+            rect,
+        });
+    }
+
+    /// Drives a scripted screenshot: waits for the scene and two frames of it, asks the
+    /// backend for the window's pixels, then saves them and closes the window.
+    fn screenshot(&mut self, ctx: &egui::Context) {
+        let Some(state) = self.screenshot.take() else {
+            return;
+        };
+        self.screenshot = Some(match state {
+            Screenshot::Waiting { path, frames_shown } => {
+                if self.job.is_some() || self.shown.is_none() {
+                    Screenshot::Waiting { path, frames_shown }
+                } else if frames_shown < 2 {
+                    Screenshot::Waiting {
+                        path,
+                        frames_shown: frames_shown + 1,
+                    }
+                } else {
+                    let slot = Arc::new(Mutex::new(None));
+                    let (filled, wake) = (Arc::clone(&slot), ctx.clone());
+                    ctx.request_screenshot(move |image| {
+                        if let Ok(mut filled) = filled.lock() {
+                            *filled = Some(image);
+                        }
+                        wake.request_repaint();
+                    });
+                    Screenshot::Requested { path, slot }
+                }
+            }
+            Screenshot::Requested { path, slot } => {
+                let image = slot.lock().ok().and_then(|mut s| s.take());
+                match image {
+                    Some(image) => {
+                        self.save_screenshot(&path, &image, ctx.pixels_per_point());
+                        ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                        Screenshot::Done
+                    }
+                    None => Screenshot::Requested { path, slot },
+                }
+            }
+            Screenshot::Done => Screenshot::Done,
+        });
+        ctx.request_repaint();
+    }
+
+    /// Saves the window's pixels and prints where the picture is and the camera flags
+    /// that reproduce it with `bspaint render`.
+    fn save_screenshot(&mut self, path: &std::path::Path, image: &ColorImage, ppp: f32) {
+        let [w, h] = image.size;
+        let rgba: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
+        let saved = crate::output::write_rgba_png(path, w as u32, h as u32, &rgba);
+        if let Err(e) = saved {
+            if let Ok(mut slot) = self.exit_error.lock() {
+                *slot = Some(e.to_string());
+            }
+            return;
+        }
+        if let Some(shown) = &self.shown {
+            let r = shown.rect;
+            let px = |v: f32| (v * ppp).round() as u32;
+            println!(
+                "picture={},{},{},{}",
+                px(r.min.x),
+                px(r.min.y),
+                shown.key.size.0,
+                shown.key.size.1
+            );
+            let e = shown.key.eye;
+            println!(
+                "camera=--eye {},{},{} --target {},{},{} --fov {} --size {}x{}",
+                e.eye.x,
+                e.eye.y,
+                e.eye.z,
+                e.target.x,
+                e.target.y,
+                e.target.z,
+                e.fov_y_degrees,
+                shown.key.size.0,
+                shown.key.size.1
+            );
+        }
+        println!("screenshot={}", path.display());
+    }
+}
+
+impl eframe::App for ViewerApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        self.poll_job();
+        self.open_dropped_files(&ctx);
+        self.fly_by_keys(&ctx);
+        if self.job.is_some() {
+            // Progress moves without input; look again soon.
+            ctx.request_repaint_after(std::time::Duration::from_millis(100));
+        }
+        super::panel::menu_bar(self, ui);
+        super::panel::status_bar(self, ui);
+        super::panel::side_panel(self, ui);
+        egui::CentralPanel::no_frame().show(ui, |ui| self.central(ui));
+        self.screenshot(&ctx);
+    }
+}

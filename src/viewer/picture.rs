@@ -1,0 +1,384 @@
+//! Making the viewer's picture for one frame: the painter, the z-buffer, their
+//! difference, or both side by side, with the figures of how long each stage took.
+//!
+//! Only what the mode shows is computed: the painter mode never touches the z-buffer, and
+//! the comparison runs only in the diff mode. The buffers of every renderer are kept from
+//! frame to frame, so moving the eye allocates nothing but the picture handed to egui.
+
+use std::time::{Duration, Instant};
+
+use egui::ColorImage;
+use tiny_skia::Pixmap;
+
+use crate::bsp::{BspTree, NodeId, Order};
+use crate::camera::Camera;
+use crate::check::Comparison;
+use crate::geom::{FaceId, Plane, Polygon};
+use crate::raster::{
+    DepthPrecision, IdImage, PaintOptions, Painter, ProjectedFrame, Projector, ReferenceRenderer,
+    Shading,
+};
+use crate::scene::Scene;
+
+/// What the picture shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Mode {
+    /// The BSP painter's picture.
+    #[default]
+    Painter,
+    /// The z-buffer reference's picture.
+    ZBuffer,
+    /// The painter's picture in grey, pixels where it differs from the z-buffer in red.
+    Diff,
+    /// Painter on the left, z-buffer on the right, each half the width.
+    Split,
+}
+
+impl Mode {
+    /// Every mode, in the order the viewer lists them.
+    pub const ALL: [Mode; 4] = [Mode::Painter, Mode::ZBuffer, Mode::Diff, Mode::Split];
+
+    /// The name shown on the mode's button.
+    #[must_use]
+    pub fn label(self) -> &'static str {
+        match self {
+            Mode::Painter => "Painter",
+            Mode::ZBuffer => "Z-buffer",
+            Mode::Diff => "Diff",
+            Mode::Split => "Split",
+        }
+    }
+}
+
+/// How the picture is drawn: the mode, the painter's options, and how much of the
+/// painter's order to draw.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DrawSettings {
+    /// What the picture shows.
+    pub mode: Mode,
+    /// Anti-aliased edges (painter only; the z-buffer samples pixel centres).
+    pub anti_alias: bool,
+    /// Flat shading or face-id colours.
+    pub shading: Shading,
+    /// Skip fragments facing away from the eye (painter only; the diff ignores it, since
+    /// the z-buffer draws every face).
+    pub cull_back_faces: bool,
+    /// Draw only the first `k` fragments of the back-to-front order and outline the
+    /// `k`-th. `None` draws them all. The diff always compares the whole order.
+    pub step: Option<usize>,
+}
+
+impl Default for DrawSettings {
+    fn default() -> Self {
+        Self {
+            mode: Mode::Painter,
+            anti_alias: true,
+            shading: Shading::Flat,
+            cull_back_faces: false,
+            step: None,
+        }
+    }
+}
+
+/// The fragment the step-through stopped at.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepInfo {
+    /// Its place in the back-to-front order, from 1.
+    pub index: usize,
+    /// The face it came from.
+    pub face: FaceId,
+    /// The node it lies in.
+    pub node: NodeId,
+    /// That node's depth in the tree (the root is 0).
+    pub depth: u32,
+    /// That node's splitting plane.
+    pub plane: Plane,
+    /// Whether the eye is on the front side of the plane.
+    pub eye_in_front: bool,
+}
+
+/// What one frame cost and found.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FrameFigures {
+    /// The painter's stages: the tree walk, projection, fill. `None` when not drawn.
+    pub painter: Option<crate::raster::FrameTimes>,
+    /// The z-buffer's stages (projection, rasterisation), when drawn.
+    pub zbuffer: Option<crate::raster::FrameTimes>,
+    /// The painter's face-id picture and the comparison, in the diff mode.
+    pub diff: Option<Duration>,
+    /// Fragments in this eye's back-to-front order (after culling).
+    pub fragments_in_order: usize,
+    /// Fragments the painter drew (fewer when stepping through).
+    pub fragments_drawn: usize,
+    /// In the diff mode: interior pixels compared, and those that differ.
+    pub interior: Option<(usize, usize)>,
+    /// In the diff mode: all differing pixels, edges included.
+    pub differing: Option<usize>,
+    /// Turning the canvas into the image egui shows.
+    pub convert: Duration,
+}
+
+/// A finished picture.
+pub struct Picture {
+    /// The pixels, one per physical pixel of the picture's panel.
+    pub image: ColorImage,
+    /// What it cost and found.
+    pub figures: FrameFigures,
+    /// Where the step-through stopped, when stepping.
+    pub step: Option<StepInfo>,
+}
+
+/// The outline colour of the step-through's current fragment.
+const STEP_OUTLINE: [u8; 3] = [255, 0, 200];
+
+/// The renderers, with their buffers kept from frame to frame.
+pub struct PictureMaker {
+    painter: Painter,
+    ids: Painter,
+    reference: ReferenceRenderer,
+    background: [u8; 3],
+}
+
+impl Default for PictureMaker {
+    fn default() -> Self {
+        Self {
+            painter: Painter::new(),
+            ids: Painter::new(),
+            reference: ReferenceRenderer::new(DepthPrecision::F64),
+            background: [255, 255, 255],
+        }
+    }
+}
+
+impl PictureMaker {
+    /// Draws one frame of `scene` through `tree` for `camera` (whose size is the picture's).
+    pub fn make(
+        &mut self,
+        tree: &BspTree,
+        scene: &Scene,
+        camera: &Camera,
+        settings: &DrawSettings,
+    ) -> Picture {
+        match settings.mode {
+            Mode::Painter => self.painter_only(tree, scene, camera, settings),
+            Mode::ZBuffer => self.zbuffer_only(scene, camera, settings),
+            Mode::Diff => self.diff(tree, scene, camera, settings),
+            Mode::Split => self.split(tree, scene, camera, settings),
+        }
+    }
+
+    fn painter_only(
+        &mut self,
+        tree: &BspTree,
+        scene: &Scene,
+        camera: &Camera,
+        settings: &DrawSettings,
+    ) -> Picture {
+        let mut figures = FrameFigures::default();
+        let (pixmap, step) = self.paint(tree, scene, camera, settings, &mut figures);
+        let start = Instant::now();
+        let image = to_image(&[pixmap]);
+        figures.convert = start.elapsed();
+        Picture {
+            image,
+            figures,
+            step,
+        }
+    }
+
+    fn zbuffer_only(&mut self, scene: &Scene, camera: &Camera, settings: &DrawSettings) -> Picture {
+        let mut figures = FrameFigures::default();
+        let pixmap = self.reference_picture(scene, camera, settings, &mut figures);
+        let start = Instant::now();
+        let image = to_image(&[&pixmap]);
+        figures.convert = start.elapsed();
+        Picture {
+            image,
+            figures,
+            step: None,
+        }
+    }
+
+    fn diff(
+        &mut self,
+        tree: &BspTree,
+        scene: &Scene,
+        camera: &Camera,
+        settings: &DrawSettings,
+    ) -> Picture {
+        // The check is of the whole order with every face, as the z-buffer draws them.
+        let whole = DrawSettings {
+            step: None,
+            cull_back_faces: false,
+            ..*settings
+        };
+        let mut figures = FrameFigures::default();
+        self.paint(tree, scene, camera, &whole, &mut figures);
+        self.reference.render(scene, camera, Shading::FaceId);
+        figures.zbuffer = Some(self.reference.times());
+        let start = Instant::now();
+        let order: Vec<&Polygon> = tree.back_to_front(camera.eye()).collect();
+        let ids = self.ids.paint_ordered(
+            order,
+            Instant::now(),
+            scene,
+            camera,
+            &PaintOptions::face_ids(),
+        );
+        let ids = IdImage::from_pixmap(ids);
+        let reference = match self.reference.last() {
+            Some(zbuffer) => zbuffer.ids(),
+            None => &IdImage::new(camera.width(), camera.height()),
+        };
+        let comparison = Comparison::new(&ids, reference);
+        let marked = comparison.diff_image(pixmap_of(&self.painter));
+        figures.diff = Some(start.elapsed());
+        figures.interior = Some((comparison.interior, comparison.interior_differing));
+        figures.differing = Some(comparison.differing);
+        let start = Instant::now();
+        let image = to_image(&[&marked]);
+        figures.convert = start.elapsed();
+        Picture {
+            image,
+            figures,
+            step: None,
+        }
+    }
+
+    fn split(
+        &mut self,
+        tree: &BspTree,
+        scene: &Scene,
+        camera: &Camera,
+        settings: &DrawSettings,
+    ) -> Picture {
+        let (width, height) = (camera.width(), camera.height());
+        let left_width = (width / 2).max(1);
+        let right_width = (width - left_width).max(1);
+        let half = |w: u32| camera.resized((w, height)).unwrap_or(*camera);
+        let (left, right) = (half(left_width), half(right_width));
+        let mut figures = FrameFigures::default();
+        let reference = self.reference_picture(scene, &right, settings, &mut figures);
+        let (painted, step) = self.paint(tree, scene, &left, settings, &mut figures);
+        let start = Instant::now();
+        let image = to_image(&[painted, &reference]);
+        figures.convert = start.elapsed();
+        Picture {
+            image,
+            figures,
+            step,
+        }
+    }
+
+    /// The painter's picture, drawn up to the step limit, its last fragment outlined.
+    fn paint(
+        &mut self,
+        tree: &BspTree,
+        scene: &Scene,
+        camera: &Camera,
+        settings: &DrawSettings,
+        figures: &mut FrameFigures,
+    ) -> (&Pixmap, Option<StepInfo>) {
+        let start = Instant::now();
+        let order: Vec<(NodeId, &Polygon)> = tree
+            .traverse(camera.eye(), Order::BackToFront)
+            .cull_back_faces(settings.cull_back_faces)
+            .collect();
+        let drawn = settings.step.map_or(order.len(), |k| k.min(order.len()));
+        let step = settings
+            .step
+            .and_then(|_| drawn.checked_sub(1))
+            .map(|last| step_info(tree, camera, last, order[last]));
+        let polygons: Vec<&Polygon> = order[..drawn].iter().map(|&(_, p)| p).collect();
+        let options = PaintOptions {
+            shading: settings.shading,
+            anti_alias: settings.anti_alias,
+            background: self.background,
+            cull_back_faces: settings.cull_back_faces,
+        };
+        self.painter
+            .paint_ordered(polygons, start, scene, camera, &options);
+        figures.painter = Some(self.painter.times());
+        figures.fragments_in_order = order.len();
+        figures.fragments_drawn = drawn;
+        if let Some(info) = step {
+            let (_, polygon) = order[info.index - 1];
+            self.outline(polygon, camera);
+        }
+        (pixmap_of(&self.painter), step)
+    }
+
+    fn outline(&mut self, polygon: &Polygon, camera: &Camera) {
+        let mut frame = ProjectedFrame::new();
+        if Projector::new(camera).project(polygon, STEP_OUTLINE, &mut frame)
+            && let (Some(canvas), Some(projected)) =
+                (self.painter.canvas_mut(), frame.polygons().first())
+        {
+            canvas.outline(frame.vertices(projected), STEP_OUTLINE, 2.5);
+        }
+    }
+
+    fn reference_picture(
+        &mut self,
+        scene: &Scene,
+        camera: &Camera,
+        settings: &DrawSettings,
+        figures: &mut FrameFigures,
+    ) -> Pixmap {
+        let zbuffer = self.reference.render(scene, camera, settings.shading);
+        let background = match settings.shading {
+            Shading::Flat => self.background,
+            Shading::FaceId => [0, 0, 0],
+        };
+        let pixmap = zbuffer.colour_pixmap(background);
+        figures.zbuffer = Some(self.reference.times());
+        pixmap
+    }
+}
+
+fn step_info(
+    tree: &BspTree,
+    camera: &Camera,
+    last: usize,
+    (node, polygon): (NodeId, &Polygon),
+) -> StepInfo {
+    let plane = *tree.node(node).plane();
+    StepInfo {
+        index: last + 1,
+        face: polygon.face(),
+        node,
+        depth: tree.node(node).depth(),
+        plane,
+        eye_in_front: plane.signed_distance(camera.eye()) >= 0.0,
+    }
+}
+
+/// The painter's last picture (a blank pixel before the first).
+fn pixmap_of(painter: &Painter) -> &Pixmap {
+    static EMPTY: std::sync::OnceLock<Pixmap> = std::sync::OnceLock::new();
+    match painter.canvas() {
+        Some(canvas) => canvas.pixmap(),
+        None => EMPTY.get_or_init(|| Pixmap::new(1, 1).expect("a 1x1 pixmap")),
+    }
+}
+
+/// Pixmaps of the same height side by side, as one egui image.
+fn to_image(pixmaps: &[&Pixmap]) -> ColorImage {
+    let height = pixmaps.iter().map(|p| p.height()).max().unwrap_or(1) as usize;
+    let width: usize = pixmaps.iter().map(|p| p.width() as usize).sum();
+    if let [single] = pixmaps {
+        // Opaque pixels: premultiplied and straight alpha are the same bytes.
+        return ColorImage::from_rgba_premultiplied([width, height], single.data());
+    }
+    let mut rgba = vec![0u8; width * height * 4];
+    let mut x0 = 0;
+    for pixmap in pixmaps {
+        let w = pixmap.width() as usize;
+        for (y, row) in pixmap.data().chunks_exact(w * 4).enumerate() {
+            let at = (y * width + x0) * 4;
+            rgba[at..at + w * 4].copy_from_slice(row);
+        }
+        x0 += w;
+    }
+    ColorImage::from_rgba_premultiplied([width, height], &rgba)
+}

@@ -1,0 +1,239 @@
+//! The viewer driven headless through egui_kittest: real clicks, drags and drops on the
+//! real app, then checks of what it shows. Background jobs are waited for explicitly
+//! (`wait_for_jobs`), so nothing here depends on how fast the machine is.
+
+#![cfg(feature = "viewer")]
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use egui::accesskit::Role;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+
+use bspaint::viewer::{Mode, ViewerApp, ViewerOptions};
+
+fn viewer(scene: &str) -> Harness<'static, ViewerApp> {
+    let options = ViewerOptions {
+        scene: scene.into(),
+        ..ViewerOptions::default()
+    };
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1100.0, 800.0))
+        .build_eframe(move |cc| ViewerApp::new(&cc.egui_ctx, options));
+    settle(&mut harness);
+    assert!(harness.state().built().is_some(), "{scene} loaded");
+    harness
+}
+
+/// Clicks the widget labelled `label`, lets the click start whatever it starts, and
+/// settles.
+fn click_and_settle(harness: &mut Harness<'_, ViewerApp>, label: &str) {
+    harness.get_by_label(label).click();
+    harness.step();
+    settle(harness);
+}
+
+/// Takes any finished background job, then runs frames until the UI is still.
+fn settle(harness: &mut Harness<'_, ViewerApp>) {
+    harness.state_mut().wait_for_jobs();
+    harness.run();
+}
+
+fn picture(harness: &Harness<'_, ViewerApp>) -> Arc<egui::ColorImage> {
+    harness.state().picture().expect("a picture is shown")
+}
+
+/// Pixels that are not the background colour of the top-left corner.
+fn drawn_pixels(image: &egui::ColorImage) -> usize {
+    let background = image.pixels[0];
+    image.pixels.iter().filter(|&&p| p != background).count()
+}
+
+#[test]
+fn dragging_on_the_picture_orbits_the_eye() {
+    let mut harness = viewer("cube");
+    let before = harness.state().eye();
+    let rect = harness.state().picture_rect().expect("picture rect");
+    let start = rect.center();
+    harness.drag_at(start);
+    harness.hover_at(start + egui::vec2(40.0, 10.0));
+    harness.hover_at(start + egui::vec2(120.0, 30.0));
+    harness.drop_at(start + egui::vec2(120.0, 30.0));
+    harness.run();
+    let after = harness.state().eye();
+    assert!(after.eye.distance(before.eye) > 1e-3, "{before:?} -> {after:?}");
+    assert_eq!(after.target, before.target, "orbiting keeps the target");
+    assert!((after.distance() - before.distance()).abs() < 1e-9 * before.distance());
+    assert_ne!(*picture(&harness), *Arc::new(egui::ColorImage::default()));
+}
+
+#[test]
+fn switching_mode_changes_the_image_and_computes_only_what_it_shows() {
+    let mut harness = viewer("cube");
+    let painter = picture(&harness);
+    let figures = harness.state().figures().expect("figures");
+    assert!(figures.painter.is_some() && figures.zbuffer.is_none() && figures.diff.is_none());
+
+    harness.get_by_label("Z-buffer").click();
+    harness.run();
+    assert_eq!(harness.state().settings().mode, Mode::ZBuffer);
+    let zbuffer = picture(&harness);
+    assert_ne!(painter.pixels, zbuffer.pixels, "anti-aliased painter vs z-buffer edges");
+    let figures = harness.state().figures().expect("figures");
+    assert!(figures.painter.is_none() && figures.zbuffer.is_some());
+
+    harness.get_by_label("Diff").click();
+    harness.run();
+    let diff = picture(&harness);
+    assert_ne!(diff.pixels, painter.pixels);
+    let figures = harness.state().figures().expect("figures");
+    let (interior, differing) = figures.interior.expect("the diff counts mismatches");
+    assert!(interior > 10_000, "the cube fills much of the picture: {interior}");
+    assert_eq!(differing, 0, "the painter is right on the cube");
+
+    harness.get_by_label("Split").click();
+    harness.run();
+    let figures = harness.state().figures().expect("figures");
+    assert!(figures.painter.is_some() && figures.zbuffer.is_some());
+    assert_eq!(picture(&harness).size, painter.size, "split fills the same panel");
+}
+
+#[test]
+fn the_step_controls_limit_the_fragments_drawn() {
+    let mut harness = viewer("teapot");
+    let full = picture(&harness);
+    let all = harness.state().figures().expect("figures").fragments_in_order;
+    assert!(all > 1000, "{all}");
+
+    harness.get_by_label("Draw only the first k fragments").click();
+    harness.run();
+    assert_eq!(harness.state().settings().step, Some(all), "starts with everything");
+    harness.get_by_label("First").click();
+    harness.run();
+    harness.get_by_label("+1").click();
+    harness.run();
+    harness.get_by_label("+1").click();
+    harness.run();
+    let figures = harness.state().figures().expect("figures");
+    assert_eq!((figures.fragments_drawn, figures.fragments_in_order), (3, all));
+    let info = harness.state().step_info().expect("a current fragment");
+    assert_eq!(info.index, 3);
+    let built = harness.state().built().expect("built");
+    assert_eq!(built.tree.node(info.node).depth(), info.depth);
+    let few = picture(&harness);
+    assert!(drawn_pixels(&few) < drawn_pixels(&full) / 4, "three fragments cover little");
+
+    // The slider itself, set as a screen reader sets it.
+    harness.get_by_role_and_label(Role::Slider, "k").set_value_accesskit(500.0);
+    harness.run();
+    let figures = harness.state().figures().expect("figures");
+    assert_eq!(figures.fragments_drawn, 500);
+    let middle = picture(&harness);
+    assert!(drawn_pixels(&few) < drawn_pixels(&middle));
+}
+
+/// A file dropped on the window, as the windowing layer hands it to egui.
+#[derive(Debug)]
+struct Dropped(PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &Path {
+        &self.0
+    }
+
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+fn bad_obj(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("bspaint-viewer-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join(name);
+    std::fs::write(&path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n").expect("write");
+    path
+}
+
+#[test]
+fn a_bad_file_shows_its_error_and_keeps_the_scene() {
+    let mut harness = viewer("cube");
+    let before = picture(&harness);
+    let bad = bad_obj("typed.obj");
+
+    // Typed into the path field and opened.
+    let field = harness.get_by_label("Scene path");
+    field.set_text_value_accesskit(&bad.display().to_string());
+    harness.run();
+    click_and_settle(&mut harness, "Open");
+    let error = harness.state().error().expect("an error is shown").to_owned();
+    assert!(error.contains("typed.obj:4:") && error.contains("index 7"), "{error}");
+    assert!(
+        harness.query_by_label_contains("typed.obj").is_some(),
+        "the error is in the window"
+    );
+    assert_eq!(harness.state().built().expect("kept").scene.name(), "cube");
+    assert_eq!(picture(&harness).pixels, before.pixels, "the picture stays");
+
+    // Dropped on the window.
+    harness.get_by_label("Dismiss").click();
+    harness.run();
+    assert!(harness.state().error().is_none());
+    let dropped = bad_obj("dropped.obj");
+    harness.input_mut().dropped_files.push(Arc::new(Dropped(dropped)));
+    harness.step();
+    settle(&mut harness);
+    let error = harness.state().error().expect("an error is shown");
+    assert!(error.contains("dropped.obj"), "{error}");
+    assert_eq!(harness.state().built().expect("kept").scene.name(), "cube");
+}
+
+#[test]
+fn a_good_file_dropped_on_the_window_replaces_the_scene() {
+    let mut harness = viewer("cube");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/teapot.obj");
+    harness.input_mut().dropped_files.push(Arc::new(Dropped(path)));
+    harness.step();
+    settle(&mut harness);
+    let built = harness.state().built().expect("built");
+    assert_eq!(built.scene.polygons().len(), 992);
+    assert!(harness.state().error().is_none());
+}
+
+#[test]
+fn rebuilding_with_another_heuristic_changes_the_tree_not_the_picture() {
+    let mut harness = viewer("teapot");
+    let before = harness.state().built().expect("built").stats;
+    let picture_before = picture(&harness);
+    harness.get_by_label("Heuristic").click();
+    harness.run();
+    harness.get_by_label("first").click();
+    harness.run();
+    click_and_settle(&mut harness, "Rebuild");
+    let built = harness.state().built().expect("built");
+    assert_eq!(built.options.heuristic, bspaint::Heuristic::First);
+    assert_ne!(built.stats.fragments, before.fragments);
+    // Another tree, another order, the same hidden-surface answer: compare by diff.
+    harness.get_by_label("Diff").click();
+    harness.run();
+    let (_, differing) = harness.state().figures().expect("figures").interior.expect("diff");
+    assert_eq!(differing, 0);
+    assert_eq!(picture(&harness).size, picture_before.size);
+}
+
+#[test]
+fn keys_fly_and_r_resets() {
+    let mut harness = viewer("cube");
+    let start = harness.state().eye();
+    harness.key_down(egui::Key::W);
+    harness.run_steps(5);
+    harness.key_up(egui::Key::W);
+    harness.run();
+    let flown = harness.state().eye();
+    let moved = flown.eye - start.eye;
+    assert!(moved.dot(start.forward()) > 0.0, "W flies forward: {moved:?}");
+    assert!((flown.target - start.target - moved).length() < 1e-9, "the target comes along");
+    harness.key_press(egui::Key::R);
+    harness.run();
+    assert_eq!(harness.state().eye(), start);
+}

@@ -1,0 +1,129 @@
+//! The viewer in a real window: started under Xvfb with Mesa's software OpenGL, it takes
+//! a screenshot of itself through eframe's GL backend. The screenshot must show the
+//! scene, and where the picture is it must match what `bspaint render` draws with the
+//! camera the viewer reports.
+//!
+//! Needs `Xvfb` (Debian: xvfb) and Mesa (libgl1-mesa-dri, libegl1). Without them the test
+//! says so and passes, unless `BSPAINT_REQUIRE_XVFB=1` (as `.ci/run` sets), when their
+//! absence is a failure.
+
+#![cfg(feature = "viewer")]
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+
+/// An Xvfb server on its own display, stopped when dropped.
+struct Xvfb {
+    display: String,
+    server: Child,
+}
+
+impl Xvfb {
+    fn start() -> Option<Self> {
+        let number = (100..200).find(|n| !Path::new(&format!("/tmp/.X{n}-lock")).exists())?;
+        let display = format!(":{number}");
+        let server = Command::new("Xvfb")
+            .args([&display, "-screen", "0", "1280x800x24", "-nolisten", "tcp"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .ok()?;
+        let socket = PathBuf::from(format!("/tmp/.X11-unix/X{number}"));
+        // Xvfb is up once its socket exists; a server that never makes one has failed.
+        for _ in 0..400 {
+            if socket.exists() {
+                return Some(Self { display, server });
+            }
+            std::thread::sleep(std::time::Duration::from_millis(25));
+        }
+        None
+    }
+}
+
+impl Drop for Xvfb {
+    fn drop(&mut self) {
+        let _ = self.server.kill();
+        let _ = self.server.wait();
+    }
+}
+
+fn bspaint() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_bspaint"))
+}
+
+/// The value of `key=` on a line of the viewer's output.
+fn field<'a>(stdout: &'a str, key: &str) -> &'a str {
+    stdout
+        .lines()
+        .find_map(|line| line.strip_prefix(key))
+        .unwrap_or_else(|| panic!("no {key} in the viewer's output:\n{stdout}"))
+}
+
+#[test]
+fn the_viewer_window_shows_the_painters_picture() {
+    let required = std::env::var("BSPAINT_REQUIRE_XVFB").is_ok_and(|v| v == "1");
+    let Some(xvfb) = Xvfb::start() else {
+        assert!(!required, "Xvfb could not be started (install xvfb and Mesa)");
+        eprintln!("skipped: Xvfb is not available");
+        return;
+    };
+    let dir = std::env::temp_dir().join(format!("bspaint-window-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let screenshot = dir.join("window.png");
+    let output = bspaint()
+        .args(["view", "bunny", "--size", "1000x700", "--screenshot"])
+        .arg(&screenshot)
+        .env("DISPLAY", &xvfb.display)
+        .env("LIBGL_ALWAYS_SOFTWARE", "1")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("the viewer runs");
+    let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
+    assert!(
+        output.status.success(),
+        "viewer failed: {}\n{stdout}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let window = image::open(&screenshot).expect("screenshot").to_rgb8();
+    assert_eq!(window.dimensions(), (1000, 700), "the window's inner size");
+
+    // Not blank: the picture area holds the white background and many shades of grey,
+    // and the side panel is egui's dark theme.
+    let rect: Vec<u32> = field(&stdout, "picture=")
+        .split(',')
+        .map(|v| v.parse().expect("a number"))
+        .collect();
+    let [x0, y0, width, height] = rect[..] else {
+        panic!("picture= needs four numbers: {rect:?}");
+    };
+    let shades: std::collections::HashSet<[u8; 3]> = (y0..y0 + height)
+        .flat_map(|y| (x0..x0 + width).map(move |x| (x, y)))
+        .map(|(x, y)| window.get_pixel(x, y).0)
+        .collect();
+    assert!(shades.len() > 100, "only {} colours in the picture", shades.len());
+    assert!(window.get_pixel(3, 400).0.iter().all(|&c| c < 80), "the side panel is drawn");
+
+    // Where the picture is, the window shows exactly what `render` draws.
+    let reference = dir.join("render.png");
+    let camera = field(&stdout, "camera=");
+    let rendered = bspaint()
+        .args(["render", "bunny"])
+        .args(camera.split_whitespace())
+        .arg("-o")
+        .arg(&reference)
+        .output()
+        .expect("render runs");
+    assert!(rendered.status.success(), "{}", String::from_utf8_lossy(&rendered.stderr));
+    let reference = image::open(&reference).expect("render output").to_rgb8();
+    assert_eq!(reference.dimensions(), (width, height));
+    let mut worst = 0u8;
+    for (x, y, expected) in reference.enumerate_pixels() {
+        let shown = window.get_pixel(x0 + x, y0 + y);
+        let difference = shown.0.iter().zip(expected.0).map(|(a, b)| a.abs_diff(b)).max();
+        worst = worst.max(difference.unwrap_or(0));
+    }
+    // The texture is shown one texel per pixel; at most a rounding step of the GL colour
+    // path may separate the two.
+    assert!(worst <= 2, "the window differs from render by up to {worst} levels");
+    let _ = std::fs::remove_dir_all(&dir);
+}
