@@ -62,7 +62,10 @@ fn dragging_on_the_picture_orbits_the_eye() {
     harness.drop_at(start + egui::vec2(120.0, 30.0));
     harness.run();
     let after = harness.state().eye();
-    assert!(after.eye.distance(before.eye) > 1e-3, "{before:?} -> {after:?}");
+    assert!(
+        after.eye.distance(before.eye) > 1e-3,
+        "{before:?} -> {after:?}"
+    );
     assert_eq!(after.target, before.target, "orbiting keeps the target");
     assert!((after.distance() - before.distance()).abs() < 1e-9 * before.distance());
     assert_ne!(*picture(&harness), *Arc::new(egui::ColorImage::default()));
@@ -79,7 +82,10 @@ fn switching_mode_changes_the_image_and_computes_only_what_it_shows() {
     harness.run();
     assert_eq!(harness.state().settings().mode, Mode::ZBuffer);
     let zbuffer = picture(&harness);
-    assert_ne!(painter.pixels, zbuffer.pixels, "anti-aliased painter vs z-buffer edges");
+    assert_ne!(
+        painter.pixels, zbuffer.pixels,
+        "anti-aliased painter vs z-buffer edges"
+    );
     let figures = harness.state().figures().expect("figures");
     assert!(figures.painter.is_none() && figures.zbuffer.is_some());
 
@@ -89,26 +95,43 @@ fn switching_mode_changes_the_image_and_computes_only_what_it_shows() {
     assert_ne!(diff.pixels, painter.pixels);
     let figures = harness.state().figures().expect("figures");
     let (interior, differing) = figures.interior.expect("the diff counts mismatches");
-    assert!(interior > 10_000, "the cube fills much of the picture: {interior}");
+    assert!(
+        interior > 10_000,
+        "the cube fills much of the picture: {interior}"
+    );
     assert_eq!(differing, 0, "the painter is right on the cube");
 
     harness.get_by_label("Split").click();
     harness.run();
     let figures = harness.state().figures().expect("figures");
     assert!(figures.painter.is_some() && figures.zbuffer.is_some());
-    assert_eq!(picture(&harness).size, painter.size, "split fills the same panel");
+    assert_eq!(
+        picture(&harness).size,
+        painter.size,
+        "split fills the same panel"
+    );
 }
 
 #[test]
 fn the_step_controls_limit_the_fragments_drawn() {
     let mut harness = viewer("teapot");
     let full = picture(&harness);
-    let all = harness.state().figures().expect("figures").fragments_in_order;
+    let all = harness
+        .state()
+        .figures()
+        .expect("figures")
+        .fragments_in_order;
     assert!(all > 1000, "{all}");
 
-    harness.get_by_label("Draw only the first k fragments").click();
+    harness
+        .get_by_label("Draw only the first k fragments")
+        .click();
     harness.run();
-    assert_eq!(harness.state().settings().step, Some(all), "starts with everything");
+    assert_eq!(
+        harness.state().settings().step,
+        Some(all),
+        "starts with everything"
+    );
     harness.get_by_label("First").click();
     harness.run();
     harness.get_by_label("+1").click();
@@ -116,16 +139,24 @@ fn the_step_controls_limit_the_fragments_drawn() {
     harness.get_by_label("+1").click();
     harness.run();
     let figures = harness.state().figures().expect("figures");
-    assert_eq!((figures.fragments_drawn, figures.fragments_in_order), (3, all));
+    assert_eq!(
+        (figures.fragments_drawn, figures.fragments_in_order),
+        (3, all)
+    );
     let info = harness.state().step_info().expect("a current fragment");
     assert_eq!(info.index, 3);
     let built = harness.state().built().expect("built");
     assert_eq!(built.tree.node(info.node).depth(), info.depth);
     let few = picture(&harness);
-    assert!(drawn_pixels(&few) < drawn_pixels(&full) / 4, "three fragments cover little");
+    assert!(
+        drawn_pixels(&few) < drawn_pixels(&full) / 4,
+        "three fragments cover little"
+    );
 
     // The slider itself, set as a screen reader sets it.
-    harness.get_by_role_and_label(Role::Slider, "k").set_value_accesskit(500.0);
+    harness
+        .get_by_role_and_label(Role::Slider, "k")
+        .set_value_accesskit(500.0);
     harness.run();
     let figures = harness.state().figures().expect("figures");
     assert_eq!(figures.fragments_drawn, 500);
@@ -166,8 +197,15 @@ fn a_bad_file_shows_its_error_and_keeps_the_scene() {
     field.set_text_value_accesskit(&bad.display().to_string());
     harness.run();
     click_and_settle(&mut harness, "Open");
-    let error = harness.state().error().expect("an error is shown").to_owned();
-    assert!(error.contains("typed.obj:4:") && error.contains("index 7"), "{error}");
+    let error = harness
+        .state()
+        .error()
+        .expect("an error is shown")
+        .to_owned();
+    assert!(
+        error.contains("typed.obj:4:") && error.contains("index 7"),
+        "{error}"
+    );
     assert!(
         harness.query_by_label_contains("typed.obj").is_some(),
         "the error is in the window"
@@ -180,7 +218,10 @@ fn a_bad_file_shows_its_error_and_keeps_the_scene() {
     harness.run();
     assert!(harness.state().error().is_none());
     let dropped = bad_obj("dropped.obj");
-    harness.input_mut().dropped_files.push(Arc::new(Dropped(dropped)));
+    harness
+        .input_mut()
+        .dropped_files
+        .push(Arc::new(Dropped(dropped)));
     harness.step();
     settle(&mut harness);
     let error = harness.state().error().expect("an error is shown");
@@ -192,7 +233,10 @@ fn a_bad_file_shows_its_error_and_keeps_the_scene() {
 fn a_good_file_dropped_on_the_window_replaces_the_scene() {
     let mut harness = viewer("cube");
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/teapot.obj");
-    harness.input_mut().dropped_files.push(Arc::new(Dropped(path)));
+    harness
+        .input_mut()
+        .dropped_files
+        .push(Arc::new(Dropped(path)));
     harness.step();
     settle(&mut harness);
     let built = harness.state().built().expect("built");
@@ -216,7 +260,12 @@ fn rebuilding_with_another_heuristic_changes_the_tree_not_the_picture() {
     // Another tree, another order, the same hidden-surface answer: compare by diff.
     harness.get_by_label("Diff").click();
     harness.run();
-    let (_, differing) = harness.state().figures().expect("figures").interior.expect("diff");
+    let (_, differing) = harness
+        .state()
+        .figures()
+        .expect("figures")
+        .interior
+        .expect("diff");
     assert_eq!(differing, 0);
     assert_eq!(picture(&harness).size, picture_before.size);
 }
@@ -231,8 +280,14 @@ fn keys_fly_and_r_resets() {
     harness.run();
     let flown = harness.state().eye();
     let moved = flown.eye - start.eye;
-    assert!(moved.dot(start.forward()) > 0.0, "W flies forward: {moved:?}");
-    assert!((flown.target - start.target - moved).length() < 1e-9, "the target comes along");
+    assert!(
+        moved.dot(start.forward()) > 0.0,
+        "W flies forward: {moved:?}"
+    );
+    assert!(
+        (flown.target - start.target - moved).length() < 1e-9,
+        "the target comes along"
+    );
     harness.key_press(egui::Key::R);
     harness.run();
     assert_eq!(harness.state().eye(), start);

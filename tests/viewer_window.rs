@@ -63,7 +63,10 @@ fn field<'a>(stdout: &'a str, key: &str) -> &'a str {
 fn the_viewer_window_shows_the_painters_picture() {
     let required = std::env::var("BSPAINT_REQUIRE_XVFB").is_ok_and(|v| v == "1");
     let Some(xvfb) = Xvfb::start() else {
-        assert!(!required, "Xvfb could not be started (install xvfb and Mesa)");
+        assert!(
+            !required,
+            "Xvfb could not be started (install xvfb and Mesa)"
+        );
         eprintln!("skipped: Xvfb is not available");
         return;
     };
@@ -100,8 +103,15 @@ fn the_viewer_window_shows_the_painters_picture() {
         .flat_map(|y| (x0..x0 + width).map(move |x| (x, y)))
         .map(|(x, y)| window.get_pixel(x, y).0)
         .collect();
-    assert!(shades.len() > 100, "only {} colours in the picture", shades.len());
-    assert!(window.get_pixel(3, 400).0.iter().all(|&c| c < 80), "the side panel is drawn");
+    assert!(
+        shades.len() > 100,
+        "only {} colours in the picture",
+        shades.len()
+    );
+    assert!(
+        window.get_pixel(3, 400).0.iter().all(|&c| c < 80),
+        "the side panel is drawn"
+    );
 
     // Where the picture is, the window shows exactly what `render` draws.
     let reference = dir.join("render.png");
@@ -113,17 +123,51 @@ fn the_viewer_window_shows_the_painters_picture() {
         .arg(&reference)
         .output()
         .expect("render runs");
-    assert!(rendered.status.success(), "{}", String::from_utf8_lossy(&rendered.stderr));
+    assert!(
+        rendered.status.success(),
+        "{}",
+        String::from_utf8_lossy(&rendered.stderr)
+    );
     let reference = image::open(&reference).expect("render output").to_rgb8();
     assert_eq!(reference.dimensions(), (width, height));
+    // The frame figures are drawn over the picture's corner, on a dark backdrop; that
+    // rectangle is the viewer's own, not the painter's, and is compared for darkness only.
+    let overlay: Vec<u32> = field(&stdout, "overlay=")
+        .split(',')
+        .map(|v| v.parse().expect("a number"))
+        .collect();
+    let [ox, oy, ow, oh] = overlay[..] else {
+        panic!("overlay= needs four numbers: {overlay:?}");
+    };
+    assert!(
+        ow * oh < width * height / 20,
+        "the figures cover little of the picture"
+    );
+    let in_overlay = |x: u32, y: u32| (ox..ox + ow).contains(&x) && (oy..oy + oh).contains(&y);
+    let backdrop = window.get_pixel(ox + 2, oy + oh / 2).0;
+    assert!(
+        backdrop.iter().all(|&c| c < 140),
+        "the figures' backdrop is dark over white: {backdrop:?}"
+    );
     let mut worst = 0u8;
     for (x, y, expected) in reference.enumerate_pixels() {
+        if in_overlay(x0 + x, y0 + y) {
+            continue;
+        }
         let shown = window.get_pixel(x0 + x, y0 + y);
-        let difference = shown.0.iter().zip(expected.0).map(|(a, b)| a.abs_diff(b)).max();
+        let difference = shown
+            .0
+            .iter()
+            .zip(expected.0)
+            .map(|(a, b)| a.abs_diff(b))
+            .max();
         worst = worst.max(difference.unwrap_or(0));
     }
     // The texture is shown one texel per pixel; at most a rounding step of the GL colour
     // path may separate the two.
-    assert!(worst <= 2, "the window differs from render by up to {worst} levels");
+    assert!(
+        worst <= 2,
+        "the window differs from render by up to {worst} levels"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

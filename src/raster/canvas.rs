@@ -1,4 +1,5 @@
-//! The painter's canvas: tiny-skia fills in drawing order, with seam-free anti-aliasing.
+//! The painter's canvas: a tiny-skia pixmap filled in drawing order, with seam-free
+//! anti-aliasing.
 //!
 //! Without anti-aliasing the canvas is the painter's algorithm itself: each polygon is
 //! filled opaque over what is already drawn, back to front. Pixels are owned by the
@@ -22,12 +23,14 @@
 //! partly covers a pixel and a farther one covers the *same* part, the farther one still
 //! gets the free share, slightly over-weighting hidden surfaces on such edge pixels.
 //!
-//! Each fragment's coverage comes from tiny-skia's anti-aliased rasteriser, into a mask
-//! region the size of the fragment's bounding box that is cleared again after use.
+//! Each fragment's coverage is its exact area per pixel over its bounding box (see
+//! `coverage.rs`, and why not tiny-skia's supersampling rasteriser there); without
+//! anti-aliasing, tiny-skia fills the paths.
 
 use rayon::prelude::*;
-use tiny_skia::{FillRule, Mask, Paint, PathBuilder, Pixmap, PixmapMut, Shader, Transform};
+use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, PixmapMut, Shader, Transform};
 
+use super::coverage::Coverage;
 use super::project::{ProjectedFrame, ScreenVertex};
 
 /// From this many pixels on, [`Canvas::fill_frame`] fills [`PARALLEL_BANDS`] horizontal
@@ -69,8 +72,9 @@ struct Band {
     scratch: Option<PathBuilder>,
     clipped: Vec<(f64, f64)>,
     clip_scratch: Vec<(f64, f64)>,
-    /// Coverage of one polygon, band-sized; cleared again after each use.
-    mask: Mask,
+    /// The clipped polygon relative to its region, for [`Coverage`].
+    local: Vec<(f32, f32)>,
+    coverage: Coverage,
 }
 
 /// The pixels one band draws into: its rows of the pixmap, or of the accumulation.
@@ -102,9 +106,9 @@ impl Canvas {
         let bands = (0..count)
             .map(|i| {
                 let (y0, y1) = (height * i / count, height * (i + 1) / count);
-                Band::new(width, y0, y1)
+                Band::new(y0, y1)
             })
-            .collect::<Option<Vec<_>>>()?;
+            .collect();
         Some(Self {
             pixmap: Pixmap::new(width, height)?,
             background: [255; 3],
@@ -131,13 +135,18 @@ impl Canvas {
     /// back to front (painter's order); with it, front to back (see the module docs).
     pub fn begin(&mut self, anti_alias: bool, background: [u8; 3]) {
         self.background = background;
-        let [r, g, b] = background;
-        self.pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
-        self.mode = if anti_alias {
+        if self.mode == Mode::Saturate {
+            // A picture begun and never finished: its accumulation is still there.
             self.coverage.fill(0);
             self.colour.fill([0; 3]);
+        }
+        self.mode = if anti_alias {
+            // The accumulation is all zero (see `resolve`), and `finish` writes every
+            // pixel, so there is nothing to clear.
             Mode::Saturate
         } else {
+            let [r, g, b] = background;
+            self.pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
             Mode::Over
         };
     }
@@ -257,34 +266,43 @@ impl Canvas {
         self.pixmap
     }
 
+    /// Composites the accumulation over the background and zeroes it again for the next
+    /// picture, in one pass over the pixels, in parallel by rows.
     fn resolve(&mut self) {
         let background = self.background.map(u32::from);
+        let width = self.pixmap.width() as usize;
+        const ROWS: usize = 16;
         // The pixmap is opaque RGBA8, so premultiplied bytes are plain colour bytes.
-        let bytes = self.pixmap.data_mut();
-        for ((pixel, &used), sum) in bytes
-            .chunks_exact_mut(4)
-            .zip(&self.coverage)
-            .zip(&self.colour)
-        {
-            let free = 255 - u32::from(used);
-            for c in 0..3 {
-                pixel[c] = div_255(u32::from(sum[c]) + free * background[c]);
-            }
-            pixel[3] = 255;
-        }
+        self.pixmap
+            .data_mut()
+            .par_chunks_mut(width * 4 * ROWS)
+            .zip(self.coverage.par_chunks_mut(width * ROWS))
+            .zip(self.colour.par_chunks_mut(width * ROWS))
+            .for_each(|((bytes, coverage), colour)| {
+                for ((pixel, used), sum) in bytes.chunks_exact_mut(4).zip(coverage).zip(colour) {
+                    let free = 255 - u32::from(*used);
+                    for c in 0..3 {
+                        pixel[c] = div_255(u32::from(sum[c]) + free * background[c]);
+                    }
+                    pixel[3] = 255;
+                    *used = 0;
+                    *sum = [0; 3];
+                }
+            });
     }
 }
 
 impl Band {
-    fn new(width: u32, y0: u32, y1: u32) -> Option<Self> {
-        Some(Self {
+    fn new(y0: u32, y1: u32) -> Self {
+        Self {
             y0,
             y1,
             scratch: Some(PathBuilder::new()),
             clipped: Vec::new(),
             clip_scratch: Vec::new(),
-            mask: Mask::new(width, y1 - y0)?,
-        })
+            local: Vec::new(),
+            coverage: Coverage::default(),
+        }
     }
 
     /// Whether the polygon's rows miss this band altogether.
@@ -371,37 +389,35 @@ impl Band {
             // Everything it could touch is already fully covered by nearer fragments.
             return;
         }
-        let mut builder = self.scratch.take().unwrap_or_default();
         let origin = (f64::from(region.x0), f64::from(region.y0));
-        push_ring(&mut builder, self.clipped.iter().copied(), origin);
-        let Some(path) = builder.finish() else {
-            return;
-        };
-        self.mask
-            .fill_path(&path, FillRule::Winding, true, Transform::identity());
-        self.scratch = Some(path.clear());
-        let mask_width = self.mask.width() as usize;
+        self.local.clear();
+        self.local.extend(
+            self.clipped
+                .iter()
+                .map(|&(x, y)| ((x - origin.0) as f32, (y - origin.1) as f32)),
+        );
         let colour = colour.map(u16::from);
-        let mask = self.mask.data_mut();
-        for row in 0..region.height() {
-            let mask_row = &mut mask[row * mask_width..row * mask_width + region.width()];
-            let first = (region.y0 - self.y0) as usize * width as usize
-                + row * width as usize
-                + region.x0 as usize;
-            let used = &mut coverage[first..first + region.width()];
-            let sums = &mut sums[first..first + region.width()];
-            for ((m, used), sum) in mask_row.iter_mut().zip(used).zip(sums) {
-                let share = (*m).min(255 - *used);
-                *m = 0;
-                if share > 0 {
-                    *used += share;
-                    let share = u16::from(share);
-                    for c in 0..3 {
-                        sum[c] += share * colour[c];
+        let first_row = (region.y0 - self.y0) as usize;
+        self.coverage.fill(
+            &self.local,
+            region.width(),
+            region.height(),
+            |row, shares| {
+                let first = (first_row + row) * width as usize + region.x0 as usize;
+                let used = &mut coverage[first..first + shares.len()];
+                let sums = &mut sums[first..first + shares.len()];
+                for ((&share, used), sum) in shares.iter().zip(used).zip(sums) {
+                    let share = share.min(255 - *used);
+                    if share > 0 {
+                        *used += share;
+                        let share = u16::from(share);
+                        for c in 0..3 {
+                            sum[c] += share * colour[c];
+                        }
                     }
                 }
-            }
-        }
+            },
+        );
     }
 }
 
@@ -463,6 +479,10 @@ fn clip_to_rect(
 ) {
     out.clear();
     out.extend(vertices.iter().map(|v| (v.x, v.y)));
+    let inside = |&(x, y): &(f64, f64)| x >= x0 && x <= x1 && y >= y0 && y <= y1;
+    if out.iter().all(inside) {
+        return;
+    }
     let sides: [&dyn Fn((f64, f64)) -> f64; 4] =
         [&|p| p.0 - x0, &|p| x1 - p.0, &|p| p.1 - y0, &|p| y1 - p.1];
     for inside in sides {

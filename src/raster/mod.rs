@@ -5,6 +5,7 @@
 //! the frame is then filled onto a [`Canvas`] in that order.
 
 mod canvas;
+mod coverage;
 mod project;
 mod shade;
 mod zbuffer;

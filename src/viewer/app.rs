@@ -69,6 +69,10 @@ pub struct ViewerApp {
     shown: Option<Shown>,
     /// Smoothed frames per second while the picture is being redrawn.
     pub(super) fps: Option<f64>,
+    /// Whether the frame figures are drawn over the picture (View section toggle).
+    pub(super) show_overlay: bool,
+    /// Where the figures were drawn over the picture in the last frame, in points.
+    overlay: Option<Rect>,
     last_redraw: Option<Instant>,
     screenshot: Option<Screenshot>,
     /// The eye asked for on the command line, used for the first scene instead of the
@@ -100,6 +104,8 @@ impl ViewerApp {
             texture: None,
             shown: None,
             fps: None,
+            show_overlay: true,
+            overlay: None,
             last_redraw: None,
             screenshot: options.screenshot.map(|path| Screenshot::Waiting {
                 path,
@@ -309,6 +315,10 @@ impl ViewerApp {
                 );
             }
         }
+        self.overlay = match &self.shown {
+            Some(shown) if self.show_overlay => Some(heads_up(ui, rect, &shown.figures, self.fps)),
+            _ => None,
+        };
         let hovering = ui.ctx().input(|i| !i.raw.hovered_files.is_empty());
         if hovering {
             ui.painter()
@@ -468,6 +478,16 @@ impl ViewerApp {
                 shown.key.size.0,
                 shown.key.size.1
             );
+            match self.overlay {
+                Some(o) => println!(
+                    "overlay={},{},{},{}",
+                    px(o.min.x),
+                    px(o.min.y),
+                    px(o.max.x) - px(o.min.x),
+                    px(o.max.y) - px(o.min.y)
+                ),
+                None => println!("overlay=none"),
+            }
             let e = shown.key.eye;
             println!(
                 "camera=--eye {},{},{} --target {},{},{} --fov {} --size {}x{}",
@@ -484,6 +504,40 @@ impl ViewerApp {
         }
         println!("screenshot={}", path.display());
     }
+}
+
+/// One line of frame figures over the picture's top-left corner, so that they stay in
+/// sight while the eye moves. Returns the rectangle it covers.
+fn heads_up(ui: &egui::Ui, rect: Rect, figures: &FrameFigures, fps: Option<f64>) -> Rect {
+    let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
+    let mut parts = Vec::new();
+    if let Some(p) = figures.painter {
+        parts.push(format!(
+            "painter {:.1} ms (walk {:.1}, project {:.1}, fill {:.1})",
+            ms(p.total()),
+            ms(p.order),
+            ms(p.project),
+            ms(p.fill)
+        ));
+    }
+    if let Some(z) = figures.zbuffer {
+        parts.push(format!("z-buffer {:.1} ms", ms(z.total())));
+    }
+    if let Some((interior, differing)) = figures.interior {
+        parts.push(format!("interior mismatch {differing} of {interior} px"));
+    }
+    if let Some(fps) = fps {
+        parts.push(format!("{fps:.0} fps"));
+    }
+    let text = parts.join("  ·  ");
+    let font = egui::FontId::monospace(12.0);
+    let at = rect.min + egui::vec2(8.0, 6.0);
+    let galley = ui.painter().layout_no_wrap(text, font, Color32::WHITE);
+    let backdrop = Rect::from_min_size(at, galley.size()).expand(4.0);
+    ui.painter()
+        .rect_filled(backdrop, 3.0, Color32::from_black_alpha(150));
+    ui.painter().galley(at, galley, Color32::WHITE);
+    backdrop
 }
 
 impl eframe::App for ViewerApp {

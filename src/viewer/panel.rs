@@ -142,12 +142,13 @@ fn error_box(app: &mut ViewerApp, ui: &mut Ui) {
 fn scene_section(app: &mut ViewerApp, ui: &mut Ui) {
     ui.heading("Scene");
     ui.horizontal(|ui| {
-        let field = ui.add(
-            egui::TextEdit::singleline(&mut app.path_field)
-                .hint_text("OBJ path or built-in name")
-                .desired_width(190.0),
-        )
-        .accessible_name("Scene path");
+        let field = ui
+            .add(
+                egui::TextEdit::singleline(&mut app.path_field)
+                    .hint_text("OBJ path or built-in name")
+                    .desired_width(190.0),
+            )
+            .accessible_name("Scene path");
         let entered = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
         if ui.button("Open").clicked() || entered {
             let source = app.path_field.trim().to_owned();
@@ -184,6 +185,7 @@ fn view_section(app: &mut ViewerApp, ui: &mut Ui) {
         ui.selectable_value(&mut app.settings.shading, Shading::FaceId, "Face id");
     });
     ui.checkbox(&mut app.settings.cull_back_faces, "Cull back faces");
+    ui.checkbox(&mut app.show_overlay, "Figures over the picture");
     if app.settings.mode == Mode::Diff {
         ui.label(
             RichText::new("The diff compares every fragment, culling off, with the z-buffer.")
@@ -203,7 +205,11 @@ fn camera_section(app: &mut ViewerApp, ui: &mut Ui) {
     egui::Grid::new("camera").num_columns(4).show(ui, |ui| {
         for (label, point) in [("Eye", &mut app.eye.eye), ("Target", &mut app.eye.target)] {
             ui.label(label);
-            let axes = [("x", &mut point.x), ("y", &mut point.y), ("z", &mut point.z)];
+            let axes = [
+                ("x", &mut point.x),
+                ("y", &mut point.y),
+                ("z", &mut point.z),
+            ];
             for (axis, value) in axes {
                 ui.add(
                     egui::DragValue::new(value)
