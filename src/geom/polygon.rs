@@ -446,9 +446,8 @@ pub(crate) fn remove_spikes(points: Vec<DVec3>, min_distance: f64) -> Vec<DVec3>
         }
         let (first, second) = (kept[start], kept[start + 1]);
         let (before_last, last) = (kept[kept.len() - 2], kept[kept.len() - 1]);
-        if same(last, first) {
-            kept.pop();
-        } else if is_spike(before_last, last, first) {
+        // The last vertex goes if it repeats the first or is the tip of a spike.
+        if same(last, first) || is_spike(before_last, last, first) {
             kept.pop();
         } else if is_spike(last, first, second) {
             start += 1;
