@@ -175,6 +175,15 @@ impl Chart {
         if !lo.is_finite() {
             return 0.0..1.0;
         }
+        if !log && hi - lo <= 1e-12 * hi.abs().max(1.0) {
+            // One value only (every method exact, say): a unit span around it, so that the
+            // ticks read as plain numbers and not as rounding noise.
+            return if lo >= 0.0 {
+                (lo - 1.0).max(0.0)..hi + 1.0
+            } else {
+                lo - 1.0..hi + 1.0
+            };
+        }
         let pad = ((hi - lo) * 0.06).max(if log { 0.1 } else { hi.abs().max(1e-9) * 0.05 });
         let lo = if !log && lo >= 0.0 {
             (lo - pad).max(0.0)
@@ -182,6 +191,44 @@ impl Chart {
             lo - pad
         };
         lo..hi + pad
+    }
+
+    /// The corner of the plot with the fewest points near it, for the legend.
+    fn emptiest_corner(
+        &self,
+        x_range: &std::ops::Range<f64>,
+        y_range: &std::ops::Range<f64>,
+    ) -> SeriesLabelPosition {
+        // Where each point sits, as fractions of the axes (0 left or bottom, 1 right or top).
+        let spots: Vec<(f64, f64)> = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter())
+            .map(|p| {
+                let x = Self::axis(p.x, self.log_x);
+                let y = Self::axis(p.y, self.log_y);
+                (
+                    (x - x_range.start) / (x_range.end - x_range.start),
+                    (y - y_range.start) / (y_range.end - y_range.start),
+                )
+            })
+            .collect();
+        // A legend takes about a third of the width and a third of the height.
+        let corners = [
+            (SeriesLabelPosition::UpperRight, 0.62..=1.0, 0.6..=1.0),
+            (SeriesLabelPosition::UpperLeft, 0.0..=0.38, 0.6..=1.0),
+            (SeriesLabelPosition::LowerRight, 0.62..=1.0, 0.0..=0.4),
+            (SeriesLabelPosition::LowerLeft, 0.0..=0.38, 0.0..=0.4),
+        ];
+        corners
+            .into_iter()
+            .min_by_key(|(_, xs, ys)| {
+                spots
+                    .iter()
+                    .filter(|(x, y)| xs.contains(x) && ys.contains(y))
+                    .count()
+            })
+            .map_or(SeriesLabelPosition::UpperRight, |(corner, _, _)| corner)
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
@@ -209,6 +256,7 @@ impl Chart {
             self.range(self.log_x, |p| p.x),
             self.range(self.log_y, |p| p.y),
         );
+        let legend = self.emptiest_corner(&x_range, &y_range);
         let (x_span, y_span) = (x_range.end - x_range.start, y_range.end - y_range.start);
         let mut chart = ChartBuilder::on(&body)
             .margin(16)
@@ -288,7 +336,7 @@ impl Chart {
             .label_font(("sans-serif", 13))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK.mix(0.4))
-            .position(SeriesLabelPosition::UpperRight)
+            .position(legend)
             .draw()
             .map_err(|e| err(&e))?;
         root.present().map_err(|e| err(&e))

@@ -14,12 +14,27 @@
 //!        │  raster::Projector      near-plane clip in view space, guard band, divide
 //!        ▼
 //!  ProjectedFrame (screen polygons, colours)
-//!        │  raster::Canvas         tiny-skia fills in order, seam-free anti-aliasing
-//!        ▼
+//!        │  raster::Canvas         tiny-skia pixmap: opaque fills back to front, or
+//!        ▼                         exact-area coverage front to back (anti-aliased)
 //!  Pixmap → PNG
 //! ```
 //!
 //! No depth buffer is used anywhere on this path: the order alone hides surfaces.
+//!
+//! Around that path:
+//!
+//! - [`raster::ZBuffer`], an independent software z-buffer (edge functions, top-left
+//!   rule, perspective-correct depth in `f32` or `f64`) that shares only the scene, the
+//!   camera and the near-plane clip; [`check`] compares face-id images pixel by pixel
+//!   and counts the *interior mismatch* (pixels whose 3x3 neighbourhood is one face in
+//!   both pictures yet differs), the project's measure of being right.
+//! - [`depth_sort`] and [`method`]: baselines (centroid and farthest-vertex depth sorts,
+//!   Newell–Newell–Sancha) behind the same [`Renderer`] interface.
+//! - [`report`], [`chart`], [`stability`]: split counts and balance, speed against
+//!   accuracy, and the hard cases where methods fail.
+//! - `viewer` (cargo feature `viewer`, on by default): the eframe/egui app behind
+//!   `bspaint view`, which draws the same pictures live, steps through the painter's
+//!   order and diffs it against the z-buffer.
 //!
 //! ## Conventions
 //!

@@ -14,10 +14,14 @@ use egui_kittest::kittest::Queryable;
 use bspaint::viewer::{Mode, ViewerApp, ViewerOptions};
 
 fn viewer(scene: &str) -> Harness<'static, ViewerApp> {
-    let options = ViewerOptions {
+    viewer_with(ViewerOptions {
         scene: scene.into(),
         ..ViewerOptions::default()
-    };
+    })
+}
+
+fn viewer_with(options: ViewerOptions) -> Harness<'static, ViewerApp> {
+    let scene = options.scene.clone();
     let mut harness = Harness::builder()
         .with_size(egui::vec2(1100.0, 800.0))
         .build_eframe(move |cc| ViewerApp::new(&cc.egui_ctx, options));
@@ -110,6 +114,20 @@ fn switching_mode_changes_the_image_and_computes_only_what_it_shows() {
         painter.size,
         "split fills the same panel"
     );
+}
+
+#[test]
+fn a_step_asked_for_at_start_survives_the_loading() {
+    let mut options = ViewerOptions {
+        scene: "teapot".into(),
+        ..ViewerOptions::default()
+    };
+    options.settings.step = Some(700);
+    let harness = viewer_with(options);
+    let figures = harness.state().figures().expect("figures");
+    assert_eq!(figures.fragments_drawn, 700);
+    assert!(figures.fragments_in_order > 700);
+    assert_eq!(harness.state().step_info().map(|s| s.index), Some(700));
 }
 
 #[test]

@@ -110,9 +110,11 @@ fn print_summary(chosen: &[Case], rows: &[StabilityRow]) {
         }
     }
     println!("summary (worst interior mismatch over the views; ok = exactly right):");
+    // Each column as wide as its case's name, so that no two names read the same.
+    let width = |case: &Case| case.name.len().max(7);
     print!("  {:<20}", "method");
     for case in chosen {
-        print!(" {:>12}", abbreviate(case.name));
+        print!(" {:>w$}", case.name, w = width(case));
     }
     println!();
     for method in methods {
@@ -126,7 +128,7 @@ fn print_summary(chosen: &[Case], rows: &[StabilityRow]) {
                     "reference" => "ref".to_owned(),
                     _ => format!("{:.2}%", r.worst_interior * 100.0),
                 });
-            print!(" {cell:>12}");
+            print!(" {cell:>w$}", w = width(case));
         }
         println!();
     }
@@ -139,8 +141,4 @@ fn print_summary(chosen: &[Case], rows: &[StabilityRow]) {
         chosen.len(),
         rows.len()
     );
-}
-
-fn abbreviate(name: &str) -> String {
-    name.chars().take(12).collect()
 }

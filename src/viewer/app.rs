@@ -73,6 +73,8 @@ pub struct ViewerApp {
     pub(super) show_overlay: bool,
     /// Where the figures were drawn over the picture in the last frame, in points.
     overlay: Option<Rect>,
+    /// Draw the picture again next frame even if nothing changed (screenshot warm-up).
+    redraw: bool,
     last_redraw: Option<Instant>,
     screenshot: Option<Screenshot>,
     /// The eye asked for on the command line, used for the first scene instead of the
@@ -106,6 +108,7 @@ impl ViewerApp {
             fps: None,
             show_overlay: true,
             overlay: None,
+            redraw: false,
             last_redraw: None,
             screenshot: options.screenshot.map(|path| Screenshot::Waiting {
                 path,
@@ -370,6 +373,7 @@ impl ViewerApp {
         };
         if let Some(shown) = &mut self.shown
             && shown.key == key
+            && !std::mem::take(&mut self.redraw)
         {
             shown.rect = rect;
             return;
@@ -413,7 +417,7 @@ impl ViewerApp {
         });
     }
 
-    /// Drives a scripted screenshot: waits for the scene and two frames of it, asks the
+    /// Drives a scripted screenshot: waits for the scene and a few frames of it, asks the
     /// backend for the window's pixels, then saves them and closes the window.
     fn screenshot(&mut self, ctx: &egui::Context) {
         let Some(state) = self.screenshot.take() else {
@@ -423,7 +427,11 @@ impl ViewerApp {
             Screenshot::Waiting { path, frames_shown } => {
                 if self.job.is_some() || self.shown.is_none() {
                     Screenshot::Waiting { path, frames_shown }
-                } else if frames_shown < 2 {
+                } else if frames_shown < SCREENSHOT_WARM_UP {
+                    // Draw the same picture a few times, so that the figures on the
+                    // screenshot are a warm frame's, not the first one's (allocations).
+                    self.redraw = true;
+                    ctx.request_repaint();
                     Screenshot::Waiting {
                         path,
                         frames_shown: frames_shown + 1,
@@ -505,6 +513,9 @@ impl ViewerApp {
         println!("screenshot={}", path.display());
     }
 }
+
+/// Frames of the scene drawn before a scripted screenshot is taken.
+const SCREENSHOT_WARM_UP: u32 = 6;
 
 /// One line of frame figures over the picture's top-left corner, so that they stay in
 /// sight while the eye moves. Returns the rectangle it covers.

@@ -233,7 +233,10 @@ fn camera_section(app: &mut ViewerApp, ui: &mut Ui) {
 
 fn step_section(app: &mut ViewerApp, ui: &mut Ui) {
     ui.heading("Step through");
-    let total = app.figures().map_or(0, |f| f.fragments_in_order);
+    // Before the first picture of a scene there is no order to count yet: a k asked for
+    // on the command line must survive until there is.
+    let drawn_order = app.figures().map(|f| f.fragments_in_order);
+    let total = drawn_order.unwrap_or(0);
     let mut stepping = app.settings.step.is_some();
     if ui
         .checkbox(&mut stepping, "Draw only the first k fragments")
@@ -242,6 +245,11 @@ fn step_section(app: &mut ViewerApp, ui: &mut Ui) {
         app.settings.step = stepping.then_some(total);
     }
     if let Some(k) = &mut app.settings.step {
+        let Some(total) = drawn_order else {
+            ui.label(format!("k = {k}, once the scene is drawn"));
+            ui.separator();
+            return;
+        };
         *k = (*k).min(total);
         ui.add(egui::Slider::new(k, 0..=total).text("k"));
         ui.horizontal(|ui| {
