@@ -171,3 +171,36 @@ fn the_viewer_window_shows_the_painters_picture() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_scripted_screenshot_of_a_missing_scene_fails_and_writes_nothing() {
+    let required = std::env::var("BSPAINT_REQUIRE_XVFB").is_ok_and(|v| v == "1");
+    let Some(xvfb) = Xvfb::start() else {
+        assert!(
+            !required,
+            "Xvfb could not be started (install xvfb and Mesa)"
+        );
+        eprintln!("skipped: Xvfb is not available");
+        return;
+    };
+    let dir = std::env::temp_dir().join(format!("bspaint-window-missing-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let screenshot = dir.join("window.png");
+    let missing = dir.join("no-such-scene.obj");
+    // (It used to wait for a picture that never came.)
+    let output = bspaint()
+        .arg("view")
+        .arg(&missing)
+        .arg("--screenshot")
+        .arg(&screenshot)
+        .env("DISPLAY", &xvfb.display)
+        .env("LIBGL_ALWAYS_SOFTWARE", "1")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("the viewer runs");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success(), "a missing scene must fail");
+    assert!(stderr.contains("no-such-scene.obj"), "{stderr}");
+    assert!(!screenshot.exists(), "no screenshot of a failure");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -81,7 +81,7 @@ pub struct ViewerApp {
     /// framing one.
     initial_eye: Option<Eye>,
     /// Set when a screenshot could not be saved: the process exits with an error.
-    pub(super) exit_error: Arc<Mutex<Option<String>>>,
+    pub(super) exit_error: Arc<Mutex<Option<super::ViewerError>>>,
     wake: egui::Context,
 }
 
@@ -425,7 +425,16 @@ impl ViewerApp {
         };
         self.screenshot = Some(match state {
             Screenshot::Waiting { path, frames_shown } => {
-                if self.job.is_some() || self.shown.is_none() {
+                if self.job.is_none()
+                    && self.shown.is_none()
+                    && let Some(error) = &self.error
+                {
+                    // Nothing to show and nothing coming: a script wants the error and a
+                    // failing exit, not a picture of it.
+                    self.fail_with(super::ViewerError::Scene(error.clone()));
+                    ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                    Screenshot::Done
+                } else if self.job.is_some() || self.shown.is_none() {
                     Screenshot::Waiting { path, frames_shown }
                 } else if frames_shown < SCREENSHOT_WARM_UP {
                     // Draw the same picture a few times, so that the figures on the
@@ -464,6 +473,13 @@ impl ViewerApp {
         ctx.request_repaint();
     }
 
+    /// Records why the process is to exit with an error once the window closes.
+    fn fail_with(&self, error: super::ViewerError) {
+        if let Ok(mut slot) = self.exit_error.lock() {
+            *slot = Some(error);
+        }
+    }
+
     /// Saves the window's pixels and prints where the picture is and the camera flags
     /// that reproduce it with `bspaint render`.
     fn save_screenshot(&mut self, path: &std::path::Path, image: &ColorImage, ppp: f32) {
@@ -471,9 +487,7 @@ impl ViewerApp {
         let rgba: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
         let saved = crate::output::write_rgba_png(path, w as u32, h as u32, &rgba);
         if let Err(e) = saved {
-            if let Ok(mut slot) = self.exit_error.lock() {
-                *slot = Some(e.to_string());
-            }
+            self.fail_with(super::ViewerError::Screenshot(e.to_string()));
             return;
         }
         if let Some(shown) = &self.shown {

@@ -163,13 +163,16 @@ pub enum ViewerError {
     /// The screenshot asked for could not be saved.
     #[error("screenshot: {0}")]
     Screenshot(String),
+    /// A scripted screenshot was asked for, but the scene could not be loaded or built.
+    #[error("{0}")]
+    Scene(String),
 }
 
 /// Opens the viewer window and runs it until it is closed.
 ///
 /// # Errors
 /// If no window can be opened (no display or no OpenGL), or a scripted screenshot could
-/// not be saved.
+/// not be taken: its scene failed to load, or the file could not be written.
 pub fn run(options: ViewerOptions) -> Result<(), ViewerError> {
     let (width, height) = options.window_size;
     let native = eframe::NativeOptions {
@@ -178,7 +181,7 @@ pub fn run(options: ViewerOptions) -> Result<(), ViewerError> {
             .with_inner_size([width, height]),
         ..Default::default()
     };
-    let exit_error = std::sync::Arc::new(std::sync::Mutex::new(None::<String>));
+    let exit_error = std::sync::Arc::new(std::sync::Mutex::new(None::<ViewerError>));
     let slot = std::sync::Arc::clone(&exit_error);
     eframe::run_native(
         "bspaint",
@@ -191,8 +194,5 @@ pub fn run(options: ViewerOptions) -> Result<(), ViewerError> {
     )
     .map_err(|e| ViewerError::Window(e.to_string()))?;
     let failed = exit_error.lock().ok().and_then(|mut e| e.take());
-    match failed {
-        Some(message) => Err(ViewerError::Screenshot(message)),
-        None => Ok(()),
-    }
+    failed.map_or(Ok(()), Err)
 }
