@@ -168,6 +168,21 @@ pub enum ViewerError {
     Scene(String),
 }
 
+/// The window error, with what to do when there is no display at all.
+fn with_display_hint(message: String) -> String {
+    let no_display = ["DISPLAY", "WAYLAND_DISPLAY", "WAYLAND_SOCKET"]
+        .iter()
+        .all(|v| std::env::var_os(v).is_none_or(|s| s.is_empty()));
+    if no_display {
+        format!(
+            "{message}\n  no display is set: run it on a desktop, or headless under Xvfb \
+             (xvfb-run bspaint view ...)"
+        )
+    } else {
+        message
+    }
+}
+
 /// Opens the viewer window and runs it until it is closed.
 ///
 /// # Errors
@@ -192,7 +207,7 @@ pub fn run(options: ViewerOptions) -> Result<(), ViewerError> {
             Ok(Box::new(app))
         }),
     )
-    .map_err(|e| ViewerError::Window(e.to_string()))?;
+    .map_err(|e| ViewerError::Window(with_display_hint(e.to_string())))?;
     let failed = exit_error.lock().ok().and_then(|mut e| e.take());
     failed.map_or(Ok(()), Err)
 }
