@@ -41,11 +41,14 @@ fn bench_scene(
 }
 
 fn meshes(c: &mut Criterion) {
+    // Every heuristic family, with the parameters the targets and the README quote.
     let heuristics = [
         Heuristic::FewestSplits,
         Heuristic::Sampled { k: 32 },
         Heuristic::Weighted { weight: 8.0 },
+        Heuristic::Balanced,
         Heuristic::First,
+        Heuristic::Random,
     ];
     bench_scene(c, "build_teapot", "teapot", &heuristics, 8);
     bench_scene(c, "build_bunny", "bunny", &heuristics, 8);
