@@ -14,6 +14,7 @@ mod views;
 pub use audit::{AuditFailure, Audited, audit};
 pub use views::{View, ViewKind, check_views};
 
+use rayon::prelude::*;
 use tiny_skia::{Pixmap, PremultipliedColorU8};
 
 use crate::bsp::BspTree;
@@ -90,30 +91,43 @@ impl Comparison {
         let (a, b) = (test.raw(), reference.raw());
         let uniform_a = uniform_neighbourhoods(a, w, h);
         let uniform_b = uniform_neighbourhoods(b, w, h);
-        let mut c = Comparison {
+        let mut marks = vec![Mark::Same; w * h];
+        // Rows in parallel: each marks its own pixels and counts them; the counts add up.
+        let rows = w.max(1);
+        let counts = marks
+            .par_chunks_mut(rows)
+            .zip(a.par_chunks(rows).zip(b.par_chunks(rows)))
+            .zip(uniform_a.par_chunks(rows).zip(uniform_b.par_chunks(rows)))
+            .map(|((marks, (a, b)), (ua, ub))| {
+                let mut counts = Counts::default();
+                for i in 0..marks.len() {
+                    counts.covered_test += usize::from(a[i] != 0);
+                    counts.covered_reference += usize::from(b[i] != 0);
+                    let interior = ua[i] && ub[i] && (a[i] != 0 || b[i] != 0);
+                    counts.interior += usize::from(interior);
+                    if a[i] != b[i] {
+                        counts.differing += 1;
+                        if interior {
+                            counts.interior_differing += 1;
+                            marks[i] = Mark::InteriorDiffers;
+                        } else {
+                            marks[i] = Mark::EdgeDiffers;
+                        }
+                    }
+                }
+                counts
+            })
+            .reduce(Counts::default, Counts::add);
+        Comparison {
             width: test.width(),
             height: test.height(),
-            covered_test: a.iter().filter(|&&v| v != 0).count(),
-            covered_reference: b.iter().filter(|&&v| v != 0).count(),
-            differing: 0,
-            interior: 0,
-            interior_differing: 0,
-            marks: vec![Mark::Same; w * h],
-        };
-        for i in 0..w * h {
-            let interior = uniform_a[i] && uniform_b[i] && (a[i] != 0 || b[i] != 0);
-            c.interior += usize::from(interior);
-            if a[i] != b[i] {
-                c.differing += 1;
-                if interior {
-                    c.interior_differing += 1;
-                    c.marks[i] = Mark::InteriorDiffers;
-                } else {
-                    c.marks[i] = Mark::EdgeDiffers;
-                }
-            }
+            covered_test: counts.covered_test,
+            covered_reference: counts.covered_reference,
+            differing: counts.differing,
+            interior: counts.interior,
+            interior_differing: counts.interior_differing,
+            marks,
         }
-        c
     }
 
     /// Interior pixels whose faces differ, as a fraction of interior pixels (0 if none).
@@ -136,20 +150,25 @@ impl Comparison {
     #[must_use]
     pub fn diff_image(&self, picture: &Pixmap) -> Pixmap {
         let mut out = picture.clone();
-        for (pixel, mark) in out.pixels_mut().iter_mut().zip(&self.marks) {
-            let c = pixel.demultiply();
-            let grey = ((u32::from(c.red()) * 3 + u32::from(c.green()) * 6 + u32::from(c.blue()))
-                / 10) as u8;
-            let grey = 128 + grey / 2;
-            let [r, g, b] = match mark {
-                Mark::Same => [grey, grey, grey],
-                Mark::EdgeDiffers => [255, 170, 170],
-                Mark::InteriorDiffers => [230, 0, 0],
-            };
-            if let Some(p) = PremultipliedColorU8::from_rgba(r, g, b, 255) {
-                *pixel = p;
-            }
-        }
+        out.pixels_mut()
+            .par_iter_mut()
+            .zip(self.marks.par_iter())
+            .for_each(|(pixel, mark)| {
+                let c = pixel.demultiply();
+                let grey = ((u32::from(c.red()) * 3
+                    + u32::from(c.green()) * 6
+                    + u32::from(c.blue()))
+                    / 10) as u8;
+                let grey = 128 + grey / 2;
+                let [r, g, b] = match mark {
+                    Mark::Same => [grey, grey, grey],
+                    Mark::EdgeDiffers => [255, 170, 170],
+                    Mark::InteriorDiffers => [230, 0, 0],
+                };
+                if let Some(p) = PremultipliedColorU8::from_rgba(r, g, b, 255) {
+                    *pixel = p;
+                }
+            });
         out
     }
 
@@ -172,14 +191,49 @@ fn ratio(part: usize, whole: usize) -> f64 {
 /// neighbourhood is incomplete, count as not uniform.
 fn uniform_neighbourhoods(ids: &[u32], w: usize, h: usize) -> Vec<bool> {
     let mut out = vec![false; w * h];
-    for y in 1..h.saturating_sub(1) {
-        for x in 1..w.saturating_sub(1) {
-            let v = ids[y * w + x];
-            out[y * w + x] = (y - 1..=y + 1)
-                .all(|yy| ids[yy * w + x - 1..=yy * w + x + 1].iter().all(|&u| u == v));
+    if w < 3 || h < 3 {
+        return out;
+    }
+    out.par_chunks_mut(w)
+        .enumerate()
+        .skip(1)
+        .take(h - 2)
+        .for_each(|(y, row)| {
+            let (above, here, below) = (
+                &ids[(y - 1) * w..y * w],
+                &ids[y * w..(y + 1) * w],
+                &ids[(y + 1) * w..(y + 2) * w],
+            );
+            for x in 1..w - 1 {
+                let v = here[x];
+                row[x] = [above, here, below]
+                    .iter()
+                    .all(|r| r[x - 1] == v && r[x] == v && r[x + 1] == v);
+            }
+        });
+    out
+}
+
+/// The pixel counts of a comparison, per row and summed.
+#[derive(Clone, Copy, Default)]
+struct Counts {
+    covered_test: usize,
+    covered_reference: usize,
+    differing: usize,
+    interior: usize,
+    interior_differing: usize,
+}
+
+impl Counts {
+    fn add(self, other: Self) -> Self {
+        Self {
+            covered_test: self.covered_test + other.covered_test,
+            covered_reference: self.covered_reference + other.covered_reference,
+            differing: self.differing + other.differing,
+            interior: self.interior + other.interior,
+            interior_differing: self.interior_differing + other.interior_differing,
         }
     }
-    out
 }
 
 #[cfg(test)]
