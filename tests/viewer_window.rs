@@ -40,6 +40,34 @@ impl Xvfb {
     }
 }
 
+impl Xvfb {
+    /// A server, or `None` (the test then passes as skipped) where Xvfb is missing;
+    /// missing is a failure when `BSPAINT_REQUIRE_XVFB=1`.
+    fn start_or_skip() -> Option<Self> {
+        let required = std::env::var("BSPAINT_REQUIRE_XVFB").is_ok_and(|v| v == "1");
+        let xvfb = Self::start();
+        assert!(
+            xvfb.is_some() || !required,
+            "Xvfb could not be started (install xvfb and Mesa)"
+        );
+        if xvfb.is_none() {
+            eprintln!("skipped: Xvfb is not available");
+        }
+        xvfb
+    }
+
+    /// `bspaint view` on this display, with Mesa's software OpenGL.
+    fn viewer(&self) -> Command {
+        let mut command = bspaint();
+        command
+            .arg("view")
+            .env("DISPLAY", &self.display)
+            .env("LIBGL_ALWAYS_SOFTWARE", "1")
+            .env_remove("WAYLAND_DISPLAY");
+        command
+    }
+}
+
 impl Drop for Xvfb {
     fn drop(&mut self) {
         let _ = self.server.kill();
@@ -61,24 +89,16 @@ fn field<'a>(stdout: &'a str, key: &str) -> &'a str {
 
 #[test]
 fn the_viewer_window_shows_the_painters_picture() {
-    let required = std::env::var("BSPAINT_REQUIRE_XVFB").is_ok_and(|v| v == "1");
-    let Some(xvfb) = Xvfb::start() else {
-        assert!(
-            !required,
-            "Xvfb could not be started (install xvfb and Mesa)"
-        );
-        eprintln!("skipped: Xvfb is not available");
+    let Some(xvfb) = Xvfb::start_or_skip() else {
         return;
     };
     let dir = std::env::temp_dir().join(format!("bspaint-window-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
     let screenshot = dir.join("window.png");
-    let output = bspaint()
-        .args(["view", "bunny", "--size", "1000x700", "--screenshot"])
+    let output = xvfb
+        .viewer()
+        .args(["bunny", "--size", "1000x700", "--screenshot"])
         .arg(&screenshot)
-        .env("DISPLAY", &xvfb.display)
-        .env("LIBGL_ALWAYS_SOFTWARE", "1")
-        .env_remove("WAYLAND_DISPLAY")
         .output()
         .expect("the viewer runs");
     let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
@@ -174,13 +194,7 @@ fn the_viewer_window_shows_the_painters_picture() {
 
 #[test]
 fn a_scripted_screenshot_of_a_missing_scene_fails_and_writes_nothing() {
-    let required = std::env::var("BSPAINT_REQUIRE_XVFB").is_ok_and(|v| v == "1");
-    let Some(xvfb) = Xvfb::start() else {
-        assert!(
-            !required,
-            "Xvfb could not be started (install xvfb and Mesa)"
-        );
-        eprintln!("skipped: Xvfb is not available");
+    let Some(xvfb) = Xvfb::start_or_skip() else {
         return;
     };
     let dir = std::env::temp_dir().join(format!("bspaint-window-missing-{}", std::process::id()));
@@ -188,14 +202,11 @@ fn a_scripted_screenshot_of_a_missing_scene_fails_and_writes_nothing() {
     let screenshot = dir.join("window.png");
     let missing = dir.join("no-such-scene.obj");
     // (It used to wait for a picture that never came.)
-    let output = bspaint()
-        .arg("view")
+    let output = xvfb
+        .viewer()
         .arg(&missing)
         .arg("--screenshot")
         .arg(&screenshot)
-        .env("DISPLAY", &xvfb.display)
-        .env("LIBGL_ALWAYS_SOFTWARE", "1")
-        .env_remove("WAYLAND_DISPLAY")
         .output()
         .expect("the viewer runs");
     let stderr = String::from_utf8_lossy(&output.stderr);

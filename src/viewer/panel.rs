@@ -353,33 +353,26 @@ fn tree_section(app: &mut ViewerApp, ui: &mut Ui) {
     }
     if let Some(built) = &app.built {
         let s = &built.stats;
-        egui::Grid::new("tree-figures")
-            .num_columns(2)
-            .show(ui, |ui| {
-                let mut row = |name: &str, value: String| {
-                    ui.label(name);
-                    ui.label(value);
-                    ui.end_row();
-                };
-                row("heuristic", built.options.heuristic.to_string());
-                row("polygons in", s.input_polygons.to_string());
-                row(
-                    "fragments",
-                    format!(
-                        "{} ({:.3}x)",
-                        s.fragments,
-                        s.fragments as f64 / s.input_polygons.max(1) as f64
-                    ),
-                );
-                row("splits", s.splits.to_string());
-                row("nodes / leaves", format!("{} / {}", s.nodes, s.leaves));
-                row(
-                    "depth max / mean",
-                    format!("{} / {:.1}", s.max_depth, s.mean_depth),
-                );
-                row("balance", format!("{:.3}", s.balance));
-                row("build time", ms(built.build_time));
-            });
+        figure_grid(ui, "tree-figures", |row| {
+            row("heuristic", built.options.heuristic.to_string());
+            row("polygons in", s.input_polygons.to_string());
+            row(
+                "fragments",
+                format!(
+                    "{} ({:.3}x)",
+                    s.fragments,
+                    s.fragments as f64 / s.input_polygons.max(1) as f64
+                ),
+            );
+            row("splits", s.splits.to_string());
+            row("nodes / leaves", format!("{} / {}", s.nodes, s.leaves));
+            row(
+                "depth max / mean",
+                format!("{} / {:.1}", s.max_depth, s.mean_depth),
+            );
+            row("balance", format!("{:.3}", s.balance));
+            row("build time", ms(built.build_time));
+        });
     }
     ui.separator();
 }
@@ -390,47 +383,51 @@ fn frame_section(app: &mut ViewerApp, ui: &mut Ui) {
         ui.label("No frame yet.");
         return;
     };
-    egui::Grid::new("frame-figures")
-        .num_columns(2)
-        .show(ui, |ui| {
-            let mut row = |name: &str, value: String| {
-                ui.label(name);
-                ui.label(value);
-                ui.end_row();
-            };
-            if let Some(p) = f.painter {
-                row("traverse", ms(p.order));
-                row("project", ms(p.project));
-                row("fill", ms(p.fill));
-                row("painter total", ms(p.total()));
-                row(
-                    "fragments drawn",
-                    format!("{} of {}", f.fragments_drawn, f.fragments_in_order),
-                );
-            }
-            if let Some(z) = f.zbuffer {
-                row("z-buffer", ms(z.total()));
-            }
-            if let Some(d) = f.diff {
-                row("diff", ms(d));
-            }
-            row("to texture", ms(f.convert));
-            if let Some((interior, differing)) = f.interior {
-                row(
-                    "interior mismatch",
-                    format!(
-                        "{differing} of {interior} px ({:.4}%)",
-                        100.0 * differing as f64 / interior.max(1) as f64
-                    ),
-                );
-            }
-            if let Some(differing) = f.differing {
-                row("all differing", format!("{differing} px (edges included)"));
-            }
-            if let Some(fps) = app.fps {
-                row("fps", format!("{fps:.0}"));
-            }
+    figure_grid(ui, "frame-figures", |row| {
+        if let Some(p) = f.painter {
+            row("traverse", ms(p.order));
+            row("project", ms(p.project));
+            row("fill", ms(p.fill));
+            row("painter total", ms(p.total()));
+            row(
+                "fragments drawn",
+                format!("{} of {}", f.fragments_drawn, f.fragments_in_order),
+            );
+        }
+        if let Some(z) = f.zbuffer {
+            row("z-buffer", ms(z.total()));
+        }
+        if let Some(d) = f.diff {
+            row("diff", ms(d));
+        }
+        row("to texture", ms(f.convert));
+        if let Some((interior, differing)) = f.interior {
+            row(
+                "interior mismatch",
+                format!(
+                    "{differing} of {interior} px ({:.4}%)",
+                    100.0 * differing as f64 / interior.max(1) as f64
+                ),
+            );
+        }
+        if let Some(differing) = f.differing {
+            row("all differing", format!("{differing} px (edges included)"));
+        }
+        if let Some(fps) = app.fps {
+            row("fps", format!("{fps:.0}"));
+        }
+    });
+}
+
+/// A two-column grid of named figures; `fill` adds the rows.
+fn figure_grid(ui: &mut Ui, id: &str, fill: impl FnOnce(&mut dyn FnMut(&str, String))) {
+    egui::Grid::new(id).num_columns(2).show(ui, |ui| {
+        fill(&mut |name: &str, value: String| {
+            ui.label(name);
+            ui.label(value);
+            ui.end_row();
         });
+    });
 }
 
 fn ms(d: Duration) -> String {

@@ -176,27 +176,13 @@ impl PictureMaker {
     ) -> Picture {
         let mut figures = FrameFigures::default();
         let (pixmap, step) = self.paint(tree, scene, camera, settings, &mut figures);
-        let start = Instant::now();
-        let image = to_image(&[pixmap]);
-        figures.convert = start.elapsed();
-        Picture {
-            image,
-            figures,
-            step,
-        }
+        finish(&[pixmap], figures, step)
     }
 
     fn zbuffer_only(&mut self, scene: &Scene, camera: &Camera, settings: &DrawSettings) -> Picture {
         let mut figures = FrameFigures::default();
         let pixmap = self.reference_picture(scene, camera, settings, &mut figures);
-        let start = Instant::now();
-        let image = to_image(&[&pixmap]);
-        figures.convert = start.elapsed();
-        Picture {
-            image,
-            figures,
-            step: None,
-        }
+        finish(&[&pixmap], figures, None)
     }
 
     fn diff(
@@ -235,14 +221,7 @@ impl PictureMaker {
         figures.diff = Some(start.elapsed());
         figures.interior = Some((comparison.interior, comparison.interior_differing));
         figures.differing = Some(comparison.differing);
-        let start = Instant::now();
-        let image = to_image(&[&marked]);
-        figures.convert = start.elapsed();
-        Picture {
-            image,
-            figures,
-            step: None,
-        }
+        finish(&[&marked], figures, None)
     }
 
     fn split(
@@ -260,14 +239,7 @@ impl PictureMaker {
         let mut figures = FrameFigures::default();
         let reference = self.reference_picture(scene, &right, settings, &mut figures);
         let (painted, step) = self.paint(tree, scene, &left, settings, &mut figures);
-        let start = Instant::now();
-        let image = to_image(&[painted, &reference]);
-        figures.convert = start.elapsed();
-        Picture {
-            image,
-            figures,
-            step,
-        }
+        finish(&[painted, &reference], figures, step)
     }
 
     /// The painter's picture, drawn up to the step limit, its last fragment outlined.
@@ -359,6 +331,18 @@ fn pixmap_of(painter: &Painter) -> &Pixmap {
     match painter.canvas() {
         Some(canvas) => canvas.pixmap(),
         None => EMPTY.get_or_init(|| Pixmap::new(1, 1).expect("a 1x1 pixmap")),
+    }
+}
+
+/// The picture of `pixmaps` side by side, with the time the conversion took.
+fn finish(pixmaps: &[&Pixmap], mut figures: FrameFigures, step: Option<StepInfo>) -> Picture {
+    let start = Instant::now();
+    let image = to_image(pixmaps);
+    figures.convert = start.elapsed();
+    Picture {
+        image,
+        figures,
+        step,
     }
 }
 
