@@ -11,15 +11,24 @@
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
+use std::sync::{Mutex, MutexGuard};
 
 /// An Xvfb server on its own display, stopped when dropped.
 struct Xvfb {
     display: String,
     server: Child,
+    /// The tests here run one server at a time: two starting together would pick the same
+    /// free display number, and one would talk to the other's server.
+    _one_at_a_time: MutexGuard<'static, ()>,
 }
+
+static ONE_SERVER: Mutex<()> = Mutex::new(());
 
 impl Xvfb {
     fn start() -> Option<Self> {
+        // A test that failed while holding the lock leaves it poisoned; the lock itself
+        // is still good.
+        let guard = ONE_SERVER.lock().unwrap_or_else(|e| e.into_inner());
         let number = (100..200).find(|n| !Path::new(&format!("/tmp/.X{n}-lock")).exists())?;
         let display = format!(":{number}");
         let server = Command::new("Xvfb")
@@ -30,12 +39,22 @@ impl Xvfb {
             .ok()?;
         let socket = PathBuf::from(format!("/tmp/.X11-unix/X{number}"));
         // Xvfb is up once its socket exists; a server that never makes one has failed.
+        let mut server = server;
         for _ in 0..400 {
+            if matches!(server.try_wait(), Ok(Some(_))) {
+                return None;
+            }
             if socket.exists() {
-                return Some(Self { display, server });
+                return Some(Self {
+                    display,
+                    server,
+                    _one_at_a_time: guard,
+                });
             }
             std::thread::sleep(std::time::Duration::from_millis(25));
         }
+        let _ = server.kill();
+        let _ = server.wait();
         None
     }
 }
