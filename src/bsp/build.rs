@@ -256,7 +256,7 @@ impl<'o> Builder<'o> {
             polygons,
             spheres,
             order: permutation,
-            memory: ScoreMemory::new(n),
+            memory: ScoreMemory::new(n, options.seed),
             geometry,
             view: NodeView::default(),
             indices: (0..n as u32).collect(),
@@ -302,8 +302,6 @@ impl<'o> Builder<'o> {
                         &self.memory,
                         o.heuristic,
                         o.tolerance,
-                        o.seed,
-                        id.0,
                     );
                     items[at]
                 }

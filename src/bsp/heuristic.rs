@@ -15,8 +15,16 @@ pub enum Heuristic {
     /// `|front - back|`). The classic criterion of Fuchs, Kedem and Naylor (1980).
     #[default]
     FewestSplits,
-    /// Fewest splits among `k` candidates drawn with a seeded generator. Fuchs, Kedem and
-    /// Naylor observed that a few random candidates give near-minimal trees.
+    /// Fewest splits among `k` candidates drawn with a seeded generator, ties to the
+    /// better balance. Fuchs, Kedem and Naylor observed that a few random candidates give
+    /// near-minimal trees.
+    ///
+    /// The draw is by priority: every polygon (and every piece a split makes) gets one
+    /// random priority from the seed, and a node's candidates are its `k` polygons of
+    /// lowest priority. At each node that is a uniformly random `k`-subset, as a fresh draw
+    /// would be; unlike a fresh draw, a child keeps the candidates of its parent that it
+    /// holds, so their scores carry down and the build is about twice as fast. Nodes of at
+    /// most `k` polygons score every distinct plane.
     Sampled {
         /// How many candidates to draw per node.
         k: u32,

@@ -1,7 +1,7 @@
 //! Choosing a node's splitting plane: scoring candidate planes, fast.
 //!
 //! Counting what a plane does to a node's polygons is the build's hot loop (the exhaustive
-//! heuristics make it quadratic per level), so it is made cheap in four ways:
+//! heuristics make it quadratic per level), so it is made cheap in these ways:
 //!
 //! 1. **Bounds first.** The node's polygons are kept in a spatially coherent order
 //!    (Morton order of their centres, set once at the root and kept by every partition),
@@ -14,8 +14,10 @@
 //!    polygons than the best candidate so far allows. The last polygons it split before
 //!    giving up are remembered as its *witnesses*; in later nodes they are tested first,
 //!    and when more of them still span the plane than the bound allows, the candidate
-//!    ends at once. Witnesses only ever speed up rejecting a candidate that really is
-//!    worse: results do not change.
+//!    ends at once. A candidate also ends once its cost can only end above the best
+//!    (the polygons still to count can narrow its imbalance by at most their number).
+//!    Early outs only ever reject a candidate that really is worse: results do not
+//!    change.
 //! 3. **Each distinct plane once.** Fragments of one polygon share its plane exactly,
 //!    and so do the triangles of a planar face: one candidate per exact plane is scored.
 //! 4. **Likely winners first.** A plane can only split fewer polygons in a child node than
@@ -27,7 +29,11 @@
 //!    usual case deep in a list-like tree, say on a convex mesh where every plane splits
 //!    nothing), a candidate's exact score in the child is its parent score minus what the
 //!    removed polygons contributed: a handful of tests instead of a scan.
-//! 6. **Both cores.** Large nodes score their candidates in parallel (rayon). The bound
+//! 6. **Samples that persist.** `sampled:K` draws each node's candidates by a priority
+//!    fixed per polygon for the whole build (see [`Heuristic::Sampled`]), so a child's
+//!    candidates are mostly its parent's, and witnesses, bounds and carried-down scores
+//!    work for it as they do for the exhaustive heuristics.
+//! 7. **Both cores.** Large nodes score their candidates in parallel (rayon). The bound
 //!    for early outs is shared, but a candidate is only ever abandoned when it is strictly
 //!    worse than one actually scored, and the winner is the minimum of
 //!    (cost, input order), so the result never depends on thread timing.
@@ -64,6 +70,40 @@ impl PlaneScore {
     fn imbalance(&self) -> usize {
         self.front.abs_diff(self.back)
     }
+}
+
+/// When to stop scoring a candidate: the best cost so far, and the split count above
+/// which a candidate is worse whatever else it does.
+struct Limit {
+    heuristic: Heuristic,
+    splits: usize,
+    cost: Option<(f64, f64)>,
+}
+
+impl Limit {
+    /// Whether a candidate whose partial count is `score`, with `unseen` polygons still to
+    /// count, must end strictly costlier than the best so far. Unseen polygons can only
+    /// add splits, and can bring the sides at most `unseen` closer (a split one adds to
+    /// both), so the imbalance ends at least `|front - back| - unseen`.
+    fn cannot_beat(&self, score: &PlaneScore, unseen: usize) -> bool {
+        let Some(best) = self.cost else {
+            return false;
+        };
+        let lowest = PlaneScore {
+            splits: score.splits,
+            front: score.imbalance().saturating_sub(unseen),
+            back: 0,
+        };
+        cost(self.heuristic, &lowest) > best
+    }
+}
+
+/// Why scoring a candidate stopped early.
+enum Abandoned {
+    /// It split more than the limit; the last polygons it split.
+    Splits([u32; WITNESSES]),
+    /// Its cost could only end above the best so far.
+    Cost,
 }
 
 /// A box bounding a run of the node's polygons (centre and half-size): `start..end`
@@ -109,6 +149,15 @@ pub(crate) struct ScoreMemory {
     /// The current node's candidates (view positions): the first polygon of each exact
     /// plane, so that each distinct plane is scored once.
     one_per_face: Vec<usize>,
+    /// Per polygon, a random priority drawn from the build's seed: `sampled:K` takes a
+    /// node's K polygons of lowest priority as its candidates.
+    priority: Vec<u64>,
+    seed: u64,
+}
+
+/// The sampling priority of the build's `index`-th polygon (pieces get the next indices).
+fn draw_priority(seed: u64, index: u64) -> u64 {
+    SplitMix64::for_stream(seed, index).next_u64()
 }
 
 const NO_WITNESS: u32 = u32::MAX;
@@ -116,9 +165,11 @@ const NO_WITNESS: u32 = u32::MAX;
 const NOT_A_NODE: u32 = u32::MAX - 1;
 
 impl ScoreMemory {
-    /// Room for `n` polygons, none with a witness yet.
-    pub(crate) fn new(n: usize) -> Self {
+    /// Room for `n` polygons, none with a witness yet, with priorities drawn from `seed`.
+    pub(crate) fn new(n: usize, seed: u64) -> Self {
         Self {
+            priority: (0..n as u64).map(|i| draw_priority(seed, i)).collect(),
+            seed,
             witness: (0..n).map(|_| no_witnesses()).collect(),
             node: vec![u32::MAX; n],
             position: vec![0; n],
@@ -144,6 +195,30 @@ impl ScoreMemory {
         self.split_bound.push(AtomicU32::new(bound));
         self.exact_node.push(AtomicU32::new(NOT_A_NODE));
         self.exact_counts.push(AtomicU64::new(0));
+        let index = self.priority.len() as u64;
+        self.priority.push(draw_priority(self.seed, index));
+    }
+
+    /// The view positions of the node's `k` polygons of lowest priority, in view order.
+    ///
+    /// Every polygon's priority is an independent random draw, so these are a uniformly
+    /// random k-subset of the node's polygons, as if drawn afresh, but a child keeps those
+    /// of its parent's candidates that it holds. Most of a deep node's candidates were
+    /// therefore scored in its parent, and their scores carry down (see the module docs).
+    fn lowest_priorities(&self, view: &NodeView, k: usize) -> Vec<usize> {
+        let mut keyed: Vec<(u64, usize)> = view
+            .items
+            .iter()
+            .enumerate()
+            .map(|(position, &item)| (self.priority[item as usize], position))
+            .collect();
+        if k < keyed.len() {
+            keyed.select_nth_unstable(k);
+            keyed.truncate(k);
+        }
+        let mut chosen: Vec<usize> = keyed.into_iter().map(|(_, position)| position).collect();
+        chosen.sort_unstable();
+        chosen
     }
 
     fn split_bound(&self, item: u32) -> u32 {
@@ -167,15 +242,13 @@ impl ScoreMemory {
         self.planes_seen.clear();
         self.derive = derive;
         self.current_node = node;
-        if !exhaustive {
-            // Sampling scores too few candidates per node for witnesses to pay off.
-            self.current = NOT_A_NODE;
-            return;
-        }
         self.current = node;
         for (position, &item) in items.iter().enumerate() {
             self.node[item as usize] = node;
             self.position[item as usize] = position as u32;
+            if !exhaustive {
+                continue;
+            }
             // Pieces of one polygon share its plane: one look per input polygon, then
             // one candidate per exact plane (a planar face triangulated into many
             // triangles gives them all the same plane).
@@ -397,15 +470,16 @@ impl NodeView {
         sides_of(geometry.vertices(self.items[position]), plane, tolerance)
     }
 
-    /// Counts what `plane` does, giving up once it splits more than `limit`: then the
-    /// (builder indices of the) last polygons it split come back as the error.
+    /// Counts what `plane` does, giving up once it splits more than `limit.splits` (then
+    /// the builder indices of the last polygons it split come back, as witnesses) or once
+    /// its cost can only end strictly above `limit.cost`.
     fn score(
         &self,
         geometry: &Geometry,
         plane: &Plane,
         tolerance: Tolerance,
-        limit: usize,
-    ) -> Result<PlaneScore, [u32; WITNESSES]> {
+        limit: &Limit,
+    ) -> Result<PlaneScore, Abandoned> {
         let mut last_split = [NO_WITNESS; WITNESSES];
         let eps = tolerance.get();
         let mut score = PlaneScore {
@@ -413,37 +487,50 @@ impl NodeView {
             front: 0,
             back: 0,
         };
+        let mut unseen = self.items.len();
         for top in &self.tops {
             if wholly(plane, top, eps, &mut score) {
+                unseen -= top.count as usize;
                 continue;
             }
             for group in &self.leaves[top.start as usize..top.end as usize] {
+                unseen -= group.count as usize;
                 if wholly(plane, group, eps, &mut score) {
                     continue;
                 }
-                for i in group.start as usize..group.end as usize {
+                // Spheres clear of the plane are counted without branching (which side
+                // is as good as random); the rest are noted for a vertex test.
+                let start = group.start as usize;
+                let mut unsure = [0u8; LEAF_GROUP];
+                let mut unsure_count = 0;
+                for i in start..group.end as usize {
                     let d = plane.signed_distance(self.centers[i]);
                     let reach = self.radii[i] + eps;
-                    if d > reach {
-                        score.front += 1;
-                    } else if d < -reach {
-                        score.back += 1;
-                    } else {
-                        match self.sides(geometry, i, plane, tolerance) {
-                            PointSides::Front => score.front += 1,
-                            PointSides::Back => score.back += 1,
-                            PointSides::On => {}
-                            PointSides::Both => {
-                                last_split[score.splits % WITNESSES] = self.items[i];
-                                score.splits += 1;
-                                if score.splits > limit {
-                                    return Err(last_split);
-                                }
-                                score.front += 1;
-                                score.back += 1;
+                    let (front, back) = (d > reach, d < -reach);
+                    score.front += usize::from(front);
+                    score.back += usize::from(back);
+                    unsure[unsure_count] = (i - start) as u8;
+                    unsure_count += usize::from(!front && !back);
+                }
+                for &offset in &unsure[..unsure_count] {
+                    let i = start + usize::from(offset);
+                    match self.sides(geometry, i, plane, tolerance) {
+                        PointSides::Front => score.front += 1,
+                        PointSides::Back => score.back += 1,
+                        PointSides::On => {}
+                        PointSides::Both => {
+                            last_split[score.splits % WITNESSES] = self.items[i];
+                            score.splits += 1;
+                            if score.splits > limit.splits {
+                                return Err(Abandoned::Splits(last_split));
                             }
+                            score.front += 1;
+                            score.back += 1;
                         }
                     }
+                }
+                if limit.cannot_beat(&score, unseen) {
+                    return Err(Abandoned::Cost);
                 }
             }
         }
@@ -539,16 +626,13 @@ pub(crate) fn choose_splitter(
     memory: &ScoreMemory,
     heuristic: Heuristic,
     tolerance: Tolerance,
-    seed: u64,
-    node: u32,
 ) -> usize {
     let n = view.len();
     if n <= 1 {
         return 0;
     }
-    let mut rng = SplitMix64::for_stream(seed, u64::from(node));
     let candidates: Vec<usize> = match heuristic {
-        Heuristic::Sampled { k } if (k as usize) < n => sample_indices(n, k as usize, &mut rng),
+        Heuristic::Sampled { k } if (k as usize) < n => memory.lowest_priorities(view, k as usize),
         _ => memory.one_per_face.clone(),
     };
     best_candidate(view, geometry, memory, &candidates, heuristic, tolerance)
@@ -609,7 +693,18 @@ fn best_candidate(
         }
         let result = match derived {
             Some(score) => Ok(score),
-            None => view.score(geometry, plane, tolerance, limit),
+            None => {
+                // Not for weighted costs: there most candidates end on cost, and one that
+                // does leaves no exact score to carry down to the children, which made
+                // the bunny's weighted:11 build half again slower.
+                let on_cost = !matches!(heuristic, Heuristic::Weighted { .. });
+                let limit = Limit {
+                    heuristic,
+                    splits: limit,
+                    cost: local.map(|(c, _, _)| c).filter(|_| on_cost),
+                };
+                view.score(geometry, plane, tolerance, &limit)
+            }
         };
         match result {
             Ok(score) => {
@@ -624,7 +719,8 @@ fn best_candidate(
                 }
                 *local = Some(best);
             }
-            Err(split) => memory.record(item, &split),
+            Err(Abandoned::Splits(split)) => memory.record(item, &split),
+            Err(Abandoned::Cost) => {}
         }
     };
     let mut ordered = candidates.to_vec();
@@ -670,21 +766,81 @@ fn best_candidate(
     winner.map_or(0, |(_, _, position)| position)
 }
 
-/// `k` distinct indices below `n`, drawn uniformly, returned in increasing order.
-fn sample_indices(n: usize, k: usize, rng: &mut SplitMix64) -> Vec<usize> {
-    // Floyd's algorithm: k draws, no O(n) shuffle; k is small, so a sorted vector serves
-    // as the set.
-    let mut chosen: Vec<usize> = Vec::with_capacity(k);
-    for j in n - k..n {
-        let t = rng.below(j + 1);
-        let pick = if chosen.binary_search(&t).is_ok() {
-            j
-        } else {
-            t
-        };
-        if let Err(at) = chosen.binary_search(&pick) {
-            chosen.insert(at, pick);
-        }
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A view of the builder's polygons `items` (no geometry needed for sampling).
+    fn view_of(items: &[u32]) -> NodeView {
+        let n = items.iter().max().map_or(0, |&m| m as usize + 1);
+        let spheres = vec![(DVec3::ZERO, 1.0); n];
+        let order: Vec<u32> = (0..n as u32).collect();
+        let mut view = NodeView::default();
+        view.fill(items, &spheres, &order);
+        view
     }
-    chosen
+
+    #[test]
+    fn priority_samples_are_k_distinct_positions_and_repeatable() {
+        let items: Vec<u32> = (0..100).collect();
+        let view = view_of(&items);
+        let memory = ScoreMemory::new(items.len(), 7);
+        let sample = memory.lowest_priorities(&view, 10);
+        assert_eq!(sample.len(), 10);
+        assert!(sample.windows(2).all(|w| w[0] < w[1]), "{sample:?}");
+        assert!(sample.iter().all(|&p| p < items.len()));
+        assert_eq!(
+            sample,
+            ScoreMemory::new(items.len(), 7).lowest_priorities(&view, 10)
+        );
+        assert_ne!(
+            sample,
+            ScoreMemory::new(items.len(), 8).lowest_priorities(&view, 10)
+        );
+    }
+
+    #[test]
+    fn priority_samples_are_uniform_over_seeds() {
+        // 4 of 16 positions, 4,000 seeds: each position is expected 1,000 times, with a
+        // binomial standard deviation of sqrt(4000 * 0.25 * 0.75) = 27.
+        let items: Vec<u32> = (0..16).collect();
+        let view = view_of(&items);
+        let mut hits = [0u32; 16];
+        for seed in 0..4000 {
+            for p in ScoreMemory::new(16, seed).lowest_priorities(&view, 4) {
+                hits[p] += 1;
+            }
+        }
+        assert!(hits.iter().all(|&h| (850..=1150).contains(&h)), "{hits:?}");
+    }
+
+    #[test]
+    fn a_child_keeps_the_candidates_of_its_parent_that_it_holds() {
+        let parent: Vec<u32> = (0..64).collect();
+        let memory = ScoreMemory::new(parent.len(), 3);
+        let chosen: Vec<u32> = memory
+            .lowest_priorities(&view_of(&parent), 8)
+            .into_iter()
+            .map(|p| parent[p])
+            .collect();
+        // The child loses the parent's best candidate and a few others.
+        let child: Vec<u32> = parent
+            .iter()
+            .copied()
+            .filter(|&i| i != chosen[0] && i % 5 != 0)
+            .collect();
+        let child_view = view_of(&child);
+        let child_chosen: Vec<u32> = memory
+            .lowest_priorities(&child_view, 8)
+            .into_iter()
+            .map(|p| child[p])
+            .collect();
+        for item in chosen.iter().filter(|i| child.contains(i)) {
+            assert!(
+                child_chosen.contains(item),
+                "{item} of {chosen:?} not in {child_chosen:?}"
+            );
+        }
+        assert_eq!(child_chosen.len(), 8);
+    }
 }

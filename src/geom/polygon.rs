@@ -352,19 +352,18 @@ pub enum PointSides {
 #[must_use]
 #[inline]
 pub fn sides_of(points: &[DVec3], plane: &Plane, tolerance: Tolerance) -> PointSides {
+    // Without branches or an early exit: this is the build's innermost test, and whether
+    // a vertex is in front is too random for the branch predictor.
+    let eps = tolerance.get();
     let (mut front, mut back) = (false, false);
     for &v in points {
-        match plane.side_of(v, tolerance) {
-            PointSide::Front => front = true,
-            PointSide::Back => back = true,
-            PointSide::On => {}
-        }
-        if front && back {
-            return PointSides::Both;
-        }
+        let distance = plane.signed_distance(v);
+        front |= distance > eps;
+        back |= distance < -eps;
     }
     match (front, back) {
-        (true, _) => PointSides::Front,
+        (true, true) => PointSides::Both,
+        (true, false) => PointSides::Front,
         (false, true) => PointSides::Back,
         (false, false) => PointSides::On,
     }
