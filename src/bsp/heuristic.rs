@@ -23,8 +23,13 @@ pub enum Heuristic {
     /// random priority from the seed, and a node's candidates are its `k` polygons of
     /// lowest priority. At each node that is a uniformly random `k`-subset, as a fresh draw
     /// would be; unlike a fresh draw, a child keeps the candidates of its parent that it
-    /// holds, so their scores carry down and the build is about twice as fast. Nodes of at
-    /// most `k` polygons score every distinct plane.
+    /// holds. So their scores carry down (a few tests instead of a scan), and the trees
+    /// come out shallower: a kept pool soon runs out of planes that only peel a polygon or
+    /// two off the node, where fresh draws keep finding new ones. On the bunny, `k = 32`
+    /// builds in half the time of fresh draws, with mean depth 80 instead of 485 and 7,548
+    /// fragments instead of 7,648; on the teapot it makes 2,047 instead of 1,849 (over five
+    /// seeds 3 % fewer on the bunny, 5 % more on the teapot). Nodes of at most `k` polygons
+    /// score every distinct plane.
     Sampled {
         /// How many candidates to draw per node.
         k: u32,
