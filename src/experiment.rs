@@ -28,8 +28,12 @@ pub struct BuildRun {
     pub build_ms: f64,
 }
 
-/// Builds the scene with each heuristic `repeats` times (at least once) and keeps the
-/// fastest time. `progress` is called after each heuristic.
+/// A build this long is timed once, not `repeats` times.
+const LONG_BUILD: Duration = Duration::from_secs(1);
+
+/// Builds the scene with each heuristic `repeats` times (at least once, and only once if
+/// that takes over a second) and keeps the fastest time. `progress` is called after each
+/// heuristic.
 pub fn build_runs(
     scene: &Scene,
     heuristics: &[Heuristic],
@@ -46,6 +50,10 @@ pub fn build_runs(
             let built = BspTree::build_scene(scene, &options)?;
             best = best.min(start.elapsed());
             tree = Some(built);
+            // Repeats only smooth out noise in short builds; a long one is measured once.
+            if best > LONG_BUILD {
+                break;
+            }
         }
         let Some(tree) = tree else { continue };
         let run = BuildRun {

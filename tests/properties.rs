@@ -135,6 +135,32 @@ proptest! {
     }
 }
 
+proptest! {
+    // Rollouts only run in nodes of more than 16 polygons: these soups have more, and
+    // cross so much that every level splits something.
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    #[test]
+    fn pilot_trees_are_valid_ordered_and_never_larger_than_weighted_ones(
+        triangles in prop::collection::vec([point(), point(), point()], 17..36),
+        weight in 0.0f64..20.0,
+        eye in (-3.0f64..3.0, -3.0f64..3.0, -3.0f64..3.0).prop_map(|(x, y, z)| DVec3::new(x, y, z)),
+    ) {
+        if let Some(scene) = soup(&triangles, -6.0) {
+            check_order(&scene, Heuristic::Pilot { weight }, 0, eye)?;
+            let fragments = |heuristic| {
+                let options = BuildOptions::for_scene(&scene).with_heuristic(heuristic);
+                BspTree::build_scene(&scene, &options).unwrap().fragments().len()
+            };
+            let (pilot, weighted) = (
+                fragments(Heuristic::Pilot { weight }),
+                fragments(Heuristic::Weighted { weight }),
+            );
+            prop_assert!(pilot <= weighted, "pilot:{} {} > weighted {}", weight, pilot, weighted);
+        }
+    }
+}
+
 /// A line of OBJ-like text: keywords, indices (also bad ones) and numbers (also bad ones).
 fn obj_line() -> impl Strategy<Value = String> {
     let number = prop_oneof![

@@ -175,6 +175,33 @@ fn same_inputs_give_the_same_tree_whatever_the_thread_count() {
 }
 
 #[test]
+fn pilot_trees_improve_on_weighted_ones_and_do_not_depend_on_threads() {
+    // Rollouts judge the weighted rule's own choice among others, so a pilot tree is
+    // never larger than the weighted tree; on the teapot, whose top levels cut through
+    // the whole pot, looking ahead pays.
+    let teapot = scene("teapot");
+    let build = |heuristic| {
+        let options = BuildOptions::for_scene(&teapot).with_heuristic(heuristic);
+        BspTree::build_scene(&teapot, &options).unwrap()
+    };
+    let pilot = build(Heuristic::Pilot { weight: 8.0 });
+    let weighted = build(Heuristic::Weighted { weight: 8.0 });
+    assert!(
+        pilot.fragments().len() < weighted.fragments().len(),
+        "{} >= {}",
+        pilot.fragments().len(),
+        weighted.fragments().len()
+    );
+    let one_thread = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(|| build(Heuristic::Pilot { weight: 8.0 }));
+    assert_eq!(pilot.nodes(), one_thread.nodes());
+    assert_eq!(pilot.fragments(), one_thread.fragments());
+}
+
+#[test]
 fn seeds_change_random_trees_and_only_them() {
     let teapot = scene("teapot");
     let build_with = |heuristic, seed| {

@@ -5,7 +5,9 @@ use std::ops::ControlFlow;
 
 use glam::DVec3;
 
-use super::select::{Geometry, NodeView, ScoreMemory, choose_splitter, unscored_choice};
+use super::select::{
+    Geometry, NodeView, ScoreMemory, choose_splitter, ranked_candidates, unscored_choice,
+};
 use super::{BspTree, Heuristic, Node, NodeId};
 use crate::geom::{Facing, Plane, Polygon, Split, Tolerance};
 use crate::scene::Scene;
@@ -93,6 +95,9 @@ struct Task {
     depth: u32,
     /// When the parent split nothing and few of its polygons are not here: those.
     removed: Option<Vec<u32>>,
+    /// How many splits the weighted rule makes on these polygons, when a `pilot:W`
+    /// rollout in the parent has counted them.
+    weighted_splits: Option<usize>,
 }
 
 /// The most polygons a child may lack against its parent for scores to be carried down
@@ -221,6 +226,8 @@ struct Builder<'o> {
     scratch: Vec<u32>,
     front: Vec<u32>,
     back: Vec<u32>,
+    /// The `weighted_splits` of the front and back children of the node being built.
+    child_weighted_splits: Option<[usize; 2]>,
 }
 
 impl<'o> Builder<'o> {
@@ -249,6 +256,7 @@ impl<'o> Builder<'o> {
                 parent: None,
                 depth: 0,
                 removed: None,
+                weighted_splits: None,
             }]
         };
         Self {
@@ -265,11 +273,13 @@ impl<'o> Builder<'o> {
             scratch: Vec::new(),
             front: Vec::new(),
             back: Vec::new(),
+            child_weighted_splits: None,
         }
     }
 
     /// The splitting plane for a task: the forced root, or the heuristic's choice.
     fn choose_plane(&mut self, task: &Task, id: NodeId) -> Plane {
+        self.child_weighted_splits = None;
         self.indices.truncate(task.end);
         let items = &self.indices[task.start..task.end];
         let item = match (id.0, self.options.root_splitter) {
@@ -296,19 +306,76 @@ impl<'o> Builder<'o> {
                         derive,
                     );
                     self.view.fill(items, &self.spheres, &self.order);
-                    let at = choose_splitter(
-                        &self.view,
-                        &self.geometry,
-                        &self.memory,
-                        o.heuristic,
-                        o.tolerance,
-                    );
-                    items[at]
+                    match o.heuristic {
+                        Heuristic::Pilot { weight }
+                            if items.len() > Heuristic::PILOT_MIN_POLYGONS =>
+                        {
+                            self.pilot_choice(task, weight)
+                        }
+                        Heuristic::Pilot { weight } => {
+                            let weighted = Heuristic::Weighted { weight };
+                            items[choose_splitter(
+                                &self.view,
+                                &self.geometry,
+                                &self.memory,
+                                weighted,
+                                o.tolerance,
+                            )]
+                        }
+                        heuristic => {
+                            items[choose_splitter(
+                                &self.view,
+                                &self.geometry,
+                                &self.memory,
+                                heuristic,
+                                o.tolerance,
+                            )]
+                        }
+                    }
                 }
             }
         };
         match &self.polygons[item as usize] {
             Some(p) => *p.plane(),
+            None => unreachable!("waiting polygons are present"),
+        }
+    }
+
+    /// The `pilot:W` choice for a node whose view is filled: the weighted cost's best few
+    /// candidates, judged by rollouts (see `pilot`).
+    fn pilot_choice(&mut self, task: &Task, weight: f64) -> u32 {
+        let o = self.options;
+        let items = &self.indices[task.start..task.end];
+        let weighted = Heuristic::Weighted { weight };
+        let ranked = ranked_candidates(
+            &self.view,
+            &self.geometry,
+            &self.memory,
+            weighted,
+            o.tolerance,
+            Heuristic::PILOT_WIDTH,
+        );
+        let planes: Vec<Plane> = ranked
+            .iter()
+            .map(|&at| *self.geometry_plane(items[at]))
+            .collect();
+        // In input order, so that a rollout breaks ties as the tree's own nodes do.
+        let mut by_input: Vec<u32> = items.to_vec();
+        by_input.sort_by_key(|&i| self.order[i as usize]);
+        let polygons: Vec<&Polygon> = by_input
+            .iter()
+            .filter_map(|&i| self.polygons[i as usize].as_ref())
+            .collect();
+        let pick =
+            super::pilot::best_by_rollout(&polygons, &planes, weight, o, task.weighted_splits);
+        self.child_weighted_splits = pick.sides;
+        items[ranked.get(pick.index).copied().unwrap_or(0)]
+    }
+
+    /// The plane of a waiting polygon.
+    fn geometry_plane(&self, item: u32) -> &Plane {
+        match &self.polygons[item as usize] {
+            Some(p) => p.plane(),
             None => unreachable!("waiting polygons are present"),
         }
     }
@@ -382,8 +449,12 @@ impl<'o> Builder<'o> {
                 .then(|| coplanar_items.iter().chain(other).copied().collect())
         };
         let (for_back, for_front) = (removed(&self.front), removed(&self.back));
-        self.push_child(Side::Back, id, task.depth, for_back);
-        self.push_child(Side::Front, id, task.depth, for_front);
+        let [front_splits, back_splits] = match self.child_weighted_splits.take() {
+            Some([f, b]) => [Some(f), Some(b)],
+            None => [None, None],
+        };
+        self.push_child(Side::Back, id, task.depth, (for_back, back_splits));
+        self.push_child(Side::Front, id, task.depth, (for_front, front_splits));
         Ok((in_input_order(same), in_input_order(opposite)))
     }
 
@@ -407,7 +478,13 @@ impl<'o> Builder<'o> {
     }
 
     /// Pushes the polygons gathered for one side as a new task on top of the stack.
-    fn push_child(&mut self, side: Side, parent: NodeId, depth: u32, removed: Option<Vec<u32>>) {
+    fn push_child(
+        &mut self,
+        side: Side,
+        parent: NodeId,
+        depth: u32,
+        (removed, weighted_splits): (Option<Vec<u32>>, Option<usize>),
+    ) {
         let items = match side {
             Side::Front => &self.front,
             Side::Back => &self.back,
@@ -423,6 +500,7 @@ impl<'o> Builder<'o> {
             parent: Some((parent, side)),
             depth: depth + 1,
             removed,
+            weighted_splits,
         });
     }
 }

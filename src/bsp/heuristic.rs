@@ -40,6 +40,21 @@ pub enum Heuristic {
         /// The cost of one split in units of imbalance.
         weight: f64,
     },
+    /// The weighted cost's best few candidates, each judged by the tree it leads to: the
+    /// node is split by the candidate and both sides are built with `weighted:W` (a
+    /// *rollout*); the candidate whose completed subtree has the fewest fragments wins.
+    /// This is the pilot method of Duin and Voß (1999), the rollout algorithms of
+    /// Bertsekas, Tsitsiklis and Wu (1997). Since the weighted rule's own choice is among
+    /// the candidates, the tree never has more fragments than `weighted:W` makes. It is
+    /// the slow choice for the fewest fragments: a few hundred times the weighted build
+    /// (teapot 1,481 fragments in about 6 s with W = 8, bunny 5,492 in about 23 s with
+    /// W = 11, on two cores). Nodes of at most [`Heuristic::PILOT_MIN_POLYGONS`] polygons
+    /// use the weighted rule directly; [`Heuristic::PILOT_WIDTH`] candidates are judged.
+    Pilot {
+        /// The cost of one split in units of imbalance, for ranking candidates and for
+        /// the rollouts.
+        weight: f64,
+    },
     /// Minimise `|front - back|`, ties to fewer splits: the most balanced tree.
     Balanced,
     /// The first polygon's plane, as csg.js does. No search at all.
@@ -50,6 +65,13 @@ pub enum Heuristic {
 }
 
 impl Heuristic {
+    /// How many of the weighted cost's best candidates `pilot:W` judges by rollouts.
+    pub const PILOT_WIDTH: usize = 8;
+
+    /// The largest node `pilot:W` leaves to the weighted rule: rollouts cost more than
+    /// they save in small nodes.
+    pub const PILOT_MIN_POLYGONS: usize = 16;
+
     /// Whether the heuristic scores candidate planes at all (`first` and `random` do not).
     #[must_use]
     pub fn scores_candidates(self) -> bool {
@@ -60,7 +82,10 @@ impl Heuristic {
     #[must_use]
     pub fn is_exhaustive(self, n: usize) -> bool {
         match self {
-            Heuristic::FewestSplits | Heuristic::Weighted { .. } | Heuristic::Balanced => true,
+            Heuristic::FewestSplits
+            | Heuristic::Weighted { .. }
+            | Heuristic::Pilot { .. }
+            | Heuristic::Balanced => true,
             Heuristic::Sampled { k } => k as usize >= n,
             Heuristic::First | Heuristic::Random => false,
         }
@@ -77,6 +102,8 @@ impl Heuristic {
             Heuristic::Weighted { weight: 8.0 },
             Heuristic::Weighted { weight: 11.0 },
             Heuristic::Weighted { weight: 17.0 },
+            Heuristic::Pilot { weight: 8.0 },
+            Heuristic::Pilot { weight: 11.0 },
             Heuristic::Balanced,
             Heuristic::First,
             Heuristic::Random,
@@ -90,6 +117,7 @@ impl fmt::Display for Heuristic {
             Heuristic::FewestSplits => write!(f, "fewest-splits"),
             Heuristic::Sampled { k } => write!(f, "sampled:{k}"),
             Heuristic::Weighted { weight } => write!(f, "weighted:{weight}"),
+            Heuristic::Pilot { weight } => write!(f, "pilot:{weight}"),
             Heuristic::Balanced => write!(f, "balanced"),
             Heuristic::First => write!(f, "first"),
             Heuristic::Random => write!(f, "random"),
@@ -100,7 +128,8 @@ impl fmt::Display for Heuristic {
 /// A heuristic name that [`Heuristic::from_str`] does not know.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "unknown heuristic {0:?}: expected fewest-splits, sampled:K, weighted:W, balanced, first or random"
+    "unknown heuristic {0:?}: expected fewest-splits, sampled:K, weighted:W, pilot:W, balanced, first \
+     or random"
 )]
 pub struct ParseHeuristicError(String);
 
@@ -108,8 +137,8 @@ impl FromStr for Heuristic {
     type Err = ParseHeuristicError;
 
     /// Parses the names [`Display`](fmt::Display) writes: `fewest-splits`, `sampled:K`
-    /// (K a positive integer), `weighted:W` (W a finite non-negative number), `balanced`,
-    /// `first`, `random`.
+    /// (K a positive integer), `weighted:W` and `pilot:W` (W a finite non-negative
+    /// number), `balanced`, `first`, `random`.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let bad = || ParseHeuristicError(s.to_owned());
         let (name, parameter) = match s.split_once(':') {
@@ -125,15 +154,22 @@ impl FromStr for Heuristic {
                 Ok(k) if k > 0 => Ok(Heuristic::Sampled { k }),
                 _ => Err(bad()),
             },
-            ("weighted", Some(w)) => match w.parse::<f64>() {
-                Ok(weight) if weight.is_finite() && weight >= 0.0 => {
-                    Ok(Heuristic::Weighted { weight })
-                }
-                _ => Err(bad()),
-            },
+            ("weighted", Some(w)) => split_weight(w)
+                .map(|weight| Heuristic::Weighted { weight })
+                .ok_or_else(bad),
+            ("pilot", Some(w)) => split_weight(w)
+                .map(|weight| Heuristic::Pilot { weight })
+                .ok_or_else(bad),
             _ => Err(bad()),
         }
     }
+}
+
+/// A split weight: a finite, non-negative number.
+fn split_weight(text: &str) -> Option<f64> {
+    text.parse::<f64>()
+        .ok()
+        .filter(|w| w.is_finite() && *w >= 0.0)
 }
 
 #[cfg(test)]
@@ -160,6 +196,8 @@ mod tests {
             "sampled:0",
             "sampled:-1",
             "weighted:nan",
+            "pilot",
+            "pilot:-1",
             "first:3",
         ] {
             assert!(bad.parse::<Heuristic>().is_err(), "{bad}");

@@ -10,6 +10,7 @@
 mod build;
 mod dot;
 mod heuristic;
+mod pilot;
 mod select;
 mod stats;
 mod traverse;

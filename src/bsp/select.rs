@@ -603,7 +603,9 @@ fn cost(heuristic: Heuristic, score: &PlaneScore) -> (f64, f64) {
     let (splits, imbalance) = (score.splits as f64, score.imbalance() as f64);
     match heuristic {
         Heuristic::Balanced => (imbalance, splits),
-        Heuristic::Weighted { weight } => (weight * splits + imbalance, 0.0),
+        Heuristic::Weighted { weight } | Heuristic::Pilot { weight } => {
+            (weight * splits + imbalance, 0.0)
+        }
         _ => (splits, imbalance),
     }
 }
@@ -613,8 +615,10 @@ fn cost(heuristic: Heuristic, score: &PlaneScore) -> (f64, f64) {
 fn split_limit(heuristic: Heuristic, best: (f64, f64)) -> usize {
     match heuristic {
         Heuristic::Balanced => usize::MAX,
-        Heuristic::Weighted { weight } if weight > 0.0 => (best.0 / weight).floor() as usize,
-        Heuristic::Weighted { .. } => usize::MAX,
+        Heuristic::Weighted { weight } | Heuristic::Pilot { weight } if weight > 0.0 => {
+            (best.0 / weight).floor() as usize
+        }
+        Heuristic::Weighted { .. } | Heuristic::Pilot { .. } => usize::MAX,
         _ => best.0 as usize,
     }
 }
@@ -636,6 +640,45 @@ pub(crate) fn choose_splitter(
         _ => memory.one_per_face.clone(),
     };
     best_candidate(view, geometry, memory, &candidates, heuristic, tolerance)
+}
+
+/// The view positions of the node's `count` best candidates by `heuristic`'s cost (every
+/// distinct plane scored exactly), best first, ties to the earlier in input order.
+pub(crate) fn ranked_candidates(
+    view: &NodeView,
+    geometry: &Geometry,
+    memory: &ScoreMemory,
+    heuristic: Heuristic,
+    tolerance: Tolerance,
+    count: usize,
+) -> Vec<usize> {
+    let unlimited = Limit {
+        heuristic,
+        splits: usize::MAX,
+        cost: None,
+    };
+    let score = |&position: &usize| {
+        let item = view.items[position];
+        let plane = geometry.plane(item);
+        let score = match view.score(geometry, plane, tolerance, &unlimited) {
+            Ok(score) => score,
+            Err(_) => unreachable!("an unlimited score is never abandoned"),
+        };
+        memory.remember(item, &score);
+        (cost(heuristic, &score), view.order[position], position)
+    };
+    let candidates = &memory.one_per_face;
+    let mut scored: Vec<Scored> = if candidates.len() * view.len() >= PARALLEL_MIN_WORK {
+        candidates.par_iter().map(score).collect()
+    } else {
+        candidates.iter().map(score).collect()
+    };
+    scored.sort_by(|a, b| {
+        (a.0, a.1)
+            .partial_cmp(&(b.0, b.1))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    scored.into_iter().take(count).map(|(_, _, p)| p).collect()
 }
 
 /// The choice of the heuristics that score nothing, straight from the node's polygons
@@ -697,7 +740,10 @@ fn best_candidate(
                 // Not for weighted costs: there most candidates end on cost, and one that
                 // does leaves no exact score to carry down to the children, which made
                 // the bunny's weighted:11 build half again slower.
-                let on_cost = !matches!(heuristic, Heuristic::Weighted { .. });
+                let on_cost = !matches!(
+                    heuristic,
+                    Heuristic::Weighted { .. } | Heuristic::Pilot { .. }
+                );
                 let limit = Limit {
                     heuristic,
                     splits: limit,

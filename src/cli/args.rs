@@ -47,7 +47,8 @@ pub fn load_scene(scene: &str, tolerance: Option<f64>) -> Result<Scene, CliError
 /// How the tree is built.
 #[derive(Args, Debug, Clone)]
 pub struct BuildArgs {
-    /// Splitter heuristic: fewest-splits, sampled:K, weighted:W, balanced, first, random.
+    /// Splitter heuristic: fewest-splits, sampled:K, weighted:W, pilot:W (fewest fragments,
+    /// slow), balanced, first, random.
     #[arg(long, default_value = "fewest-splits", value_name = "H")]
     pub heuristic: Heuristic,
 

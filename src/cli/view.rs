@@ -57,7 +57,7 @@ pub struct ViewArgs {
     step: Option<usize>,
 
     /// Splitter heuristic for the first tree: fewest-splits, sampled:K, weighted:W,
-    /// balanced, first, random.
+    /// pilot:W (fewest fragments, slow), balanced, first, random.
     #[arg(long, default_value = "fewest-splits", value_name = "H")]
     heuristic: Heuristic,
 

@@ -63,7 +63,7 @@ pub struct HeuristicChoice {
     pub family: Family,
     /// Candidates per node for [`Family::Sampled`].
     pub k: u32,
-    /// Split weight for [`Family::Weighted`].
+    /// Split weight for [`Family::Weighted`] and [`Family::Pilot`].
     pub weight: f64,
     /// Seed for the randomised families.
     pub seed: u64,
@@ -78,6 +78,8 @@ pub enum Family {
     Sampled,
     /// [`Heuristic::Weighted`].
     Weighted,
+    /// [`Heuristic::Pilot`].
+    Pilot,
     /// [`Heuristic::Balanced`].
     Balanced,
     /// [`Heuristic::First`].
@@ -88,10 +90,11 @@ pub enum Family {
 
 impl Family {
     /// Every family, in the picker's order.
-    pub const ALL: [Family; 6] = [
+    pub const ALL: [Family; 7] = [
         Family::FewestSplits,
         Family::Sampled,
         Family::Weighted,
+        Family::Pilot,
         Family::Balanced,
         Family::First,
         Family::Random,
@@ -104,6 +107,7 @@ impl Family {
             Family::FewestSplits => "fewest-splits",
             Family::Sampled => "sampled",
             Family::Weighted => "weighted",
+            Family::Pilot => "pilot",
             Family::Balanced => "balanced",
             Family::First => "first",
             Family::Random => "random",
@@ -119,6 +123,9 @@ impl HeuristicChoice {
             Family::FewestSplits => Heuristic::FewestSplits,
             Family::Sampled => Heuristic::Sampled { k: self.k.max(1) },
             Family::Weighted => Heuristic::Weighted {
+                weight: self.weight.max(0.0),
+            },
+            Family::Pilot => Heuristic::Pilot {
                 weight: self.weight.max(0.0),
             },
             Family::Balanced => Heuristic::Balanced,
@@ -145,6 +152,10 @@ impl From<Heuristic> for HeuristicChoice {
             Heuristic::Weighted { weight } => {
                 choice.weight = weight;
                 Family::Weighted
+            }
+            Heuristic::Pilot { weight } => {
+                choice.weight = weight;
+                Family::Pilot
             }
             Heuristic::Balanced => Family::Balanced,
             Heuristic::First => Family::First,

@@ -312,7 +312,7 @@ fn tree_section(app: &mut ViewerApp, ui: &mut Ui) {
                     .text("candidates k"),
             );
         }
-        Family::Weighted => {
+        Family::Weighted | Family::Pilot => {
             ui.add(egui::Slider::new(&mut app.choice.weight, 0.0..=64.0).text("split weight"));
         }
         _ => {}
