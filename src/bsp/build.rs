@@ -281,64 +281,56 @@ impl<'o> Builder<'o> {
     fn choose_plane(&mut self, task: &Task, id: NodeId) -> Plane {
         self.child_weighted_splits = None;
         self.indices.truncate(task.end);
+        let o = self.options;
         let items = &self.indices[task.start..task.end];
-        let item = match (id.0, self.options.root_splitter) {
+        let item = match (id.0, o.root_splitter) {
             (0, Some(forced)) => {
                 let wanted = forced.min(self.polygons.len() - 1) as u32;
                 let at = items.iter().position(|&i| self.order[i as usize] == wanted);
                 items[at.unwrap_or(0)]
             }
-            _ => {
-                let o = self.options;
-                if let Some(at) = unscored_choice(items, &self.order, o.heuristic, o.seed, id.0) {
-                    items[at]
-                } else {
-                    let exhaustive = o.heuristic.is_exhaustive(items.len());
-                    let derive = match (&task.parent, &task.removed) {
-                        (Some((parent, _)), Some(removed)) => Some((parent.0, removed.clone())),
-                        _ => None,
-                    };
-                    self.memory.enter(
-                        id.0,
-                        items,
-                        (&self.order, &self.geometry),
-                        exhaustive,
-                        derive,
-                    );
-                    self.view.fill(items, &self.spheres, &self.order);
-                    match o.heuristic {
-                        Heuristic::Pilot { weight }
-                            if items.len() > Heuristic::PILOT_MIN_POLYGONS =>
-                        {
-                            self.pilot_choice(task, weight)
-                        }
-                        Heuristic::Pilot { weight } => {
-                            let weighted = Heuristic::Weighted { weight };
-                            items[choose_splitter(
-                                &self.view,
-                                &self.geometry,
-                                &self.memory,
-                                weighted,
-                                o.tolerance,
-                            )]
-                        }
-                        heuristic => {
-                            items[choose_splitter(
-                                &self.view,
-                                &self.geometry,
-                                &self.memory,
-                                heuristic,
-                                o.tolerance,
-                            )]
-                        }
-                    }
-                }
-            }
+            _ => match unscored_choice(items, &self.order, o.heuristic, o.seed, id.0) {
+                Some(at) => items[at],
+                None => self.scored_choice(task, id),
+            },
         };
-        match &self.polygons[item as usize] {
-            Some(p) => *p.plane(),
-            None => unreachable!("waiting polygons are present"),
-        }
+        *self.waiting_plane(item)
+    }
+
+    /// The choice of a heuristic that scores candidates.
+    fn scored_choice(&mut self, task: &Task, id: NodeId) -> u32 {
+        let o = self.options;
+        let items = &self.indices[task.start..task.end];
+        let derive = match (&task.parent, &task.removed) {
+            (Some((parent, _)), Some(removed)) => Some((parent.0, removed.clone())),
+            _ => None,
+        };
+        let exhaustive = o.heuristic.is_exhaustive(items.len());
+        let memory = &mut self.memory;
+        memory.enter(
+            id.0,
+            items,
+            (&self.order, &self.geometry),
+            exhaustive,
+            derive,
+        );
+        self.view.fill(items, &self.spheres, &self.order);
+        let heuristic = match o.heuristic {
+            Heuristic::Pilot { weight } if items.len() > Heuristic::PILOT_MIN_POLYGONS => {
+                return self.pilot_choice(task, weight);
+            }
+            // Small pilot nodes take the weighted rule's choice.
+            Heuristic::Pilot { weight } => Heuristic::Weighted { weight },
+            heuristic => heuristic,
+        };
+        let at = choose_splitter(
+            &self.view,
+            &self.geometry,
+            &self.memory,
+            heuristic,
+            o.tolerance,
+        );
+        items[at]
     }
 
     /// The `pilot:W` choice for a node whose view is filled: the weighted cost's best few
@@ -357,7 +349,7 @@ impl<'o> Builder<'o> {
         );
         let planes: Vec<Plane> = ranked
             .iter()
-            .map(|&at| *self.geometry_plane(items[at]))
+            .map(|&at| *self.waiting_plane(items[at]))
             .collect();
         // In input order, so that a rollout breaks ties as the tree's own nodes do.
         let mut by_input: Vec<u32> = items.to_vec();
@@ -373,7 +365,7 @@ impl<'o> Builder<'o> {
     }
 
     /// The plane of a waiting polygon.
-    fn geometry_plane(&self, item: u32) -> &Plane {
+    fn waiting_plane(&self, item: u32) -> &Plane {
         match &self.polygons[item as usize] {
             Some(p) => p.plane(),
             None => unreachable!("waiting polygons are present"),

@@ -60,6 +60,7 @@ impl Best {
     }
 }
 
+/// A rollout's splits and candidate index as one word (see [`Best`]).
 fn pack(total: usize, index: usize) -> u64 {
     (total.min(u32::MAX as usize - 1) as u64) << 32 | index as u64
 }
