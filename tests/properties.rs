@@ -141,6 +141,28 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
 
     #[test]
+    fn a_subtree_is_the_tree_its_polygons_build_afresh(
+        triangles in prop::collection::vec([point(), point(), point()], 2..30),
+        weight in 0.0f64..20.0,
+        which in 0..4usize,
+    ) {
+        // What lets a pilot carry rollout counts down: the deterministic rules choose from
+        // a node's polygons alone, whatever tree they sit in. (`sampled` and `random` draw
+        // by position in the build, so they are left out.)
+        let heuristic = [
+            Heuristic::FewestSplits,
+            Heuristic::Weighted { weight },
+            Heuristic::Balanced,
+            Heuristic::First,
+        ][which];
+        if let Some(scene) = soup(&triangles, -6.0) {
+            let options = BuildOptions::for_scene(&scene).with_heuristic(heuristic);
+            let tree = BspTree::build_scene(&scene, &options).unwrap();
+            prop_assert_eq!(splits_below_the_root_built_afresh(&scene, &tree, &options), tree.splits(), "{}", heuristic);
+        }
+    }
+
+    #[test]
     fn pilot_trees_are_valid_ordered_and_never_larger_than_weighted_ones(
         triangles in prop::collection::vec([point(), point(), point()], 17..36),
         weight in 0.0f64..20.0,
@@ -286,4 +308,261 @@ fn regression_a_grazing_sliver_is_excused_by_its_distance_to_the_plane() {
         first_violation_in_tree(&tree, eye, 2.0 * scene.tolerance().get()),
         None
     );
+}
+
+/// Caught by the pilot property test (shrunk): 22 random triangles where the weighted
+/// rule's count for a child, carried down from its parent's rollout, disagreed with a
+/// recount (a debug assertion in `pilot`).
+#[test]
+fn regression_a_carried_rollout_count_matches_a_recount() {
+    let triangles = regression_triangles();
+    let scene = soup(&triangles, -6.0).unwrap();
+    let weight = 0.8538002963816955;
+    let fragments = |heuristic| {
+        let options = BuildOptions::for_scene(&scene).with_heuristic(heuristic);
+        let tree = BspTree::build_scene(&scene, &options).unwrap();
+        tree.assert_well_formed();
+        tree.fragments().len()
+    };
+    assert!(fragments(Heuristic::Pilot { weight }) <= fragments(Heuristic::Weighted { weight }));
+}
+
+/// The cause of the regression above: with a weight like 0.85, `best / weight` rounded just
+/// below a whole number of splits that a tying candidate reached exactly, so the early out
+/// dropped it in one build and kept it in another. A subtree of a weighted tree must be
+/// the tree the same rule builds from that subtree's polygons.
+#[test]
+fn regression_a_weighted_subtree_is_the_weighted_tree_of_its_polygons() {
+    let scene = soup(&regression_triangles(), -6.0).unwrap();
+    let options = BuildOptions::for_scene(&scene).with_heuristic(Heuristic::Weighted {
+        weight: 0.8538002963816955,
+    });
+    let whole = BspTree::build_scene(&scene, &options).unwrap();
+    assert_eq!(
+        splits_below_the_root_built_afresh(&scene, &whole, &options),
+        whole.splits()
+    );
+}
+
+/// The splits of `tree`'s root plane on the scene's polygons, plus those of building each
+/// side afresh with the same options: the tree's own count, if the rule depends only on a
+/// node's polygons.
+fn splits_below_the_root_built_afresh(
+    scene: &Scene,
+    tree: &BspTree,
+    options: &BuildOptions,
+) -> usize {
+    let Some(root) = tree.root() else {
+        return 0;
+    };
+    let root = *tree.node(root).plane();
+    let (mut sides, mut splits) = ([Vec::new(), Vec::new()], 0);
+    for polygon in scene.polygons() {
+        match polygon.split(&root, scene.tolerance()) {
+            Split::Front => sides[0].push(polygon.clone()),
+            Split::Back => sides[1].push(polygon.clone()),
+            Split::Coplanar(_) => {}
+            Split::Spanning { front, back } => {
+                splits += 1;
+                sides[0].push(front);
+                sides[1].push(back);
+            }
+        }
+    }
+    for side in sides.into_iter().filter(|s| !s.is_empty()) {
+        splits += BspTree::build(side, options).unwrap().splits();
+    }
+    splits
+}
+
+/// The 22 triangles of the two regressions above.
+fn regression_triangles() -> Vec<[DVec3; 3]> {
+    vec![
+        [
+            DVec3::new(
+                0.7545634456572813,
+                -0.08130345184464058,
+                -0.22548555812982193,
+            ),
+            DVec3::new(-0.06991332817981703, -0.5020337327239391, 0.378234969846622),
+            DVec3::new(0.8443092008232211, -0.06142314178258654, -0.809659063489834),
+        ],
+        [
+            DVec3::new(0.0, 0.34760641563512706, 0.0),
+            DVec3::new(-0.9008819049555948, 0.8019649600444294, 0.0),
+            DVec3::new(0.8498628399354692, -0.1407067310127027, -0.7747767079078516),
+        ],
+        [
+            DVec3::new(0.0, -0.9126773957950934, 0.0),
+            DVec3::new(0.4714303628299495, -0.3620047541800769, -0.4143672472917357),
+            DVec3::new(0.8701328584525417, 0.0, 0.8061416613958379),
+        ],
+        [
+            DVec3::new(-0.15923335731365953, 0.12332766703943053, 0.0),
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(0.0, 0.0, -0.9252255887276462),
+        ],
+        [
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(0.0, 0.0, 0.8819652412921198),
+            DVec3::new(0.0, 0.861108054013261, 0.0),
+        ],
+        [
+            DVec3::new(0.8283525220637641, 0.0, 0.0),
+            DVec3::new(-0.5402349638035587, 0.6064767965619349, -0.4728343817171222),
+            DVec3::new(0.0, -0.14290614360750145, 0.801193241221914),
+        ],
+        [
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(0.0, 0.0, -0.7684128520675777),
+            DVec3::new(-0.2926341436385041, -0.46000326164088295, 0.0),
+        ],
+        [
+            DVec3::new(0.0, 0.12015523292518043, 0.0),
+            DVec3::new(-0.598494533972618, 0.2855578028343882, -0.6044894141157363),
+            DVec3::new(0.4195195671693212, 0.11580340741933325, 0.9056642561799837),
+        ],
+        [
+            DVec3::new(0.0, 0.0, 0.4984176576975311),
+            DVec3::new(0.0, 0.9498847193260107, 0.0),
+            DVec3::new(-0.6298546639166352, 0.14280449280375704, 0.0),
+        ],
+        [
+            DVec3::new(0.0, -0.886904404994683, 0.0),
+            DVec3::new(0.1901043032593544, 0.0, 0.0),
+            DVec3::new(0.0, -0.46622557582269636, -0.8024813535730365),
+        ],
+        [
+            DVec3::new(
+                -0.21159501775585923,
+                -0.01067124217033517,
+                0.33409686539987593,
+            ),
+            DVec3::new(-0.2725637007316592, 0.8953206464689549, 0.5265643423078599),
+            DVec3::new(
+                -0.03088414706826445,
+                -0.5174994921054179,
+                -0.003537745012195106,
+            ),
+        ],
+        [
+            DVec3::new(
+                -0.13589183857074527,
+                0.7321242277688137,
+                -0.26484509791774036,
+            ),
+            DVec3::new(0.8952164153633733, -0.6861522316338794, 0.26470271005048956),
+            DVec3::new(
+                -0.29997380442285365,
+                -0.21876308119668966,
+                -0.20221264642020526,
+            ),
+        ],
+        [
+            DVec3::new(0.5020182574557825, -0.6870542131581556, -0.45951515982299),
+            DVec3::new(-0.6738178319775604, -0.855098227983503, -0.4748116260880151),
+            DVec3::new(
+                -0.36942918584751683,
+                0.17421668950790722,
+                0.6806424781249245,
+            ),
+        ],
+        [
+            DVec3::new(-0.9650381922391479, -0.4445314059133553, 0.8494692885855787),
+            DVec3::new(
+                -0.15427257967422145,
+                -0.44267717040377846,
+                -0.0789707147746995,
+            ),
+            DVec3::new(
+                -0.035198262621672846,
+                -0.25774990798485614,
+                -0.7578030748141295,
+            ),
+        ],
+        [
+            DVec3::new(0.5323050422352306, -0.5604822928659168, 0.510631142293225),
+            DVec3::new(-0.7748922367444399, 0.3647396345431414, 0.6610348880997571),
+            DVec3::new(
+                0.14541912654970998,
+                0.5828922957600259,
+                -0.06917869175342983,
+            ),
+        ],
+        [
+            DVec3::new(
+                -0.48266676794700974,
+                -0.5643151719263164,
+                -0.7120630183439863,
+            ),
+            DVec3::new(
+                -0.27432687471078315,
+                0.5085929074627877,
+                0.25564261797263527,
+            ),
+            DVec3::new(-0.7393556190337712, -0.4110987430559472, 0.993258231555114),
+        ],
+        [
+            DVec3::new(0.927411484144726, 0.10126882403216257, 0.4402236238244148),
+            DVec3::new(
+                0.03699178288898041,
+                -0.5431890397162983,
+                -0.34025665900046914,
+            ),
+            DVec3::new(
+                -0.02662132286915244,
+                -0.6433907142310703,
+                -0.3429357609236285,
+            ),
+        ],
+        [
+            DVec3::new(0.7253920491687518, -0.04188819210234554, 0.4017481255410366),
+            DVec3::new(0.8072887846227397, 0.5636257765363718, -0.5137968761667455),
+            DVec3::new(
+                -0.9879783614654092,
+                0.21419315086758686,
+                -0.5398435332129033,
+            ),
+        ],
+        [
+            DVec3::new(0.8173602848472284, -0.5038779296062226, 0.9268578917016983),
+            DVec3::new(
+                -0.7722233044288839,
+                -0.7419108049198687,
+                -0.6624016594959027,
+            ),
+            DVec3::new(0.23614967368510048, 0.8314338676368705, 0.5571694289220142),
+        ],
+        [
+            DVec3::new(-0.8105730988860811, 0.6564519726332436, 0.17785080285721225),
+            DVec3::new(
+                0.5347340462007619,
+                -0.03628567119629002,
+                -0.9917802724931454,
+            ),
+            DVec3::new(
+                -0.3369491707641056,
+                -0.574057827733291,
+                -0.07644712923233081,
+            ),
+        ],
+        [
+            DVec3::new(
+                0.3783247741987265,
+                0.08841480328245548,
+                -0.07862457071866727,
+            ),
+            DVec3::new(
+                0.9752817934795139,
+                0.04926117199952429,
+                0.002886881758131403,
+            ),
+            DVec3::new(-0.2006840525679366, 0.4862849717135062, 0.3577647409416487),
+        ],
+        [
+            DVec3::new(-0.19450628686163363, 0.530695681618237, 0.963745255506481),
+            DVec3::new(-0.1295919191615468, -0.2565825678867167, 0.6719286741792447),
+            DVec3::new(-0.6569698535487247, 0.4351371528152162, 0.05340202884778654),
+        ],
+    ]
 }

@@ -616,11 +616,33 @@ fn split_limit(heuristic: Heuristic, best: (f64, f64)) -> usize {
     match heuristic {
         Heuristic::Balanced => usize::MAX,
         Heuristic::Weighted { weight } | Heuristic::Pilot { weight } if weight > 0.0 => {
-            (best.0 / weight).floor() as usize
+            weighted_split_limit(weight, best.0)
         }
         Heuristic::Weighted { .. } | Heuristic::Pilot { .. } => usize::MAX,
         _ => best.0 as usize,
     }
+}
+
+/// The most splits `s` whose weighted cost can still reach `best`: the largest `s` with
+/// `weight * s <= best` as the cost is computed, in floating point (a candidate's cost
+/// `weight * s + imbalance` is never below `weight * s`). `best / weight` alone can round
+/// below a whole number that the costs reach exactly (with a weight like 0.85), and then a
+/// candidate that ties would be dropped in one build and kept in another.
+fn weighted_split_limit(weight: f64, best: f64) -> usize {
+    let estimate = (best / weight).floor();
+    // Beyond 2^52 whole numbers are no longer exact: no limit at all is the safe answer.
+    if !(0.0..4.5e15).contains(&estimate) {
+        return if estimate < 0.0 { 0 } else { usize::MAX };
+    }
+    let fits = |s: usize| weight * s as f64 <= best;
+    let mut limit = estimate as usize;
+    while limit > 0 && !fits(limit) {
+        limit -= 1;
+    }
+    while fits(limit + 1) {
+        limit += 1;
+    }
+    limit
 }
 
 /// The position in the view of the polygon whose plane splits the node.
@@ -824,6 +846,24 @@ mod tests {
         let mut view = NodeView::default();
         view.fill(items, &spheres, &order);
         view
+    }
+
+    #[test]
+    fn the_weighted_split_limit_keeps_every_candidate_that_can_tie() {
+        for weight in [0.1, 0.8538002963816955, 1.0, 8.0, 11.0, 17.3, 1e-3] {
+            for splits in 0..200usize {
+                for imbalance in 0..40usize {
+                    let best = weight * splits as f64 + imbalance as f64;
+                    let limit = weighted_split_limit(weight, best);
+                    assert!(limit >= splits, "{weight} {splits} {imbalance}: {limit}");
+                    assert!(
+                        weight * (limit + 1) as f64 > best,
+                        "{weight}: {limit} too high"
+                    );
+                }
+            }
+        }
+        assert_eq!(weighted_split_limit(1e-300, 5.0), usize::MAX);
     }
 
     #[test]
