@@ -157,8 +157,8 @@ impl BspTree {
         };
         while let Some(task) = builder.tasks.pop() {
             let id = NodeId(tree.nodes.len() as u32);
-            let plane = builder.choose_plane(&task, id);
-            let (same, opposite) = builder.partition(&task, &plane, id)?;
+            let (plane, child_weighted_splits) = builder.choose_plane(&task, id);
+            let (same, opposite) = builder.partition(&task, &plane, id, child_weighted_splits)?;
             tree.add_node(id, plane, same, opposite, task.parent, task.depth);
             let progress = BuildProgress {
                 placed: tree.fragments.len(),
@@ -226,8 +226,6 @@ struct Builder<'o> {
     scratch: Vec<u32>,
     front: Vec<u32>,
     back: Vec<u32>,
-    /// The `weighted_splits` of the front and back children of the node being built.
-    child_weighted_splits: Option<[usize; 2]>,
 }
 
 impl<'o> Builder<'o> {
@@ -273,13 +271,12 @@ impl<'o> Builder<'o> {
             scratch: Vec::new(),
             front: Vec::new(),
             back: Vec::new(),
-            child_weighted_splits: None,
         }
     }
 
-    /// The splitting plane for a task: the forced root, or the heuristic's choice.
-    fn choose_plane(&mut self, task: &Task, id: NodeId) -> Plane {
-        self.child_weighted_splits = None;
+    /// The splitting plane for a task: the forced root, or the heuristic's choice; and,
+    /// when a `pilot:W` rollout counted them, the weighted rule's splits on each side.
+    fn choose_plane(&mut self, task: &Task, id: NodeId) -> (Plane, Option<[usize; 2]>) {
         self.indices.truncate(task.end);
         let o = self.options;
         let items = &self.indices[task.start..task.end];
@@ -287,18 +284,19 @@ impl<'o> Builder<'o> {
             (0, Some(forced)) => {
                 let wanted = forced.min(self.polygons.len() - 1) as u32;
                 let at = items.iter().position(|&i| self.order[i as usize] == wanted);
-                items[at.unwrap_or(0)]
+                (items[at.unwrap_or(0)], None)
             }
             _ => match unscored_choice(items, &self.order, o.heuristic, o.seed, id.0) {
-                Some(at) => items[at],
+                Some(at) => (items[at], None),
                 None => self.scored_choice(task, id),
             },
         };
-        *self.waiting_plane(item)
+        (*self.waiting_plane(item.0), item.1)
     }
 
-    /// The choice of a heuristic that scores candidates.
-    fn scored_choice(&mut self, task: &Task, id: NodeId) -> u32 {
+    /// The choice of a heuristic that scores candidates (with the children's weighted
+    /// splits, as [`Builder::choose_plane`] gives them).
+    fn scored_choice(&mut self, task: &Task, id: NodeId) -> (u32, Option<[usize; 2]>) {
         let o = self.options;
         let items = &self.indices[task.start..task.end];
         let derive = match (&task.parent, &task.removed) {
@@ -330,12 +328,12 @@ impl<'o> Builder<'o> {
             heuristic,
             o.tolerance,
         );
-        items[at]
+        (items[at], None)
     }
 
     /// The `pilot:W` choice for a node whose view is filled: the weighted cost's best few
     /// candidates, judged by rollouts (see `pilot`).
-    fn pilot_choice(&mut self, task: &Task, weight: f64) -> u32 {
+    fn pilot_choice(&self, task: &Task, weight: f64) -> (u32, Option<[usize; 2]>) {
         let o = self.options;
         let items = &self.indices[task.start..task.end];
         let weighted = Heuristic::Weighted { weight };
@@ -360,8 +358,10 @@ impl<'o> Builder<'o> {
             .collect();
         let pick =
             super::pilot::best_by_rollout(&polygons, &planes, weight, o, task.weighted_splits);
-        self.child_weighted_splits = pick.sides;
-        items[ranked.get(pick.index).copied().unwrap_or(0)]
+        (
+            items[ranked.get(pick.index).copied().unwrap_or(0)],
+            pick.sides,
+        )
     }
 
     /// The plane of a waiting polygon.
@@ -374,12 +374,14 @@ impl<'o> Builder<'o> {
 
     /// Sorts the task's polygons by the plane: coplanar ones are returned (same facing,
     /// opposite facing, each in input order), spanning ones split, and the front and back
-    /// subtrees pushed as new tasks.
+    /// subtrees pushed as new tasks, carrying the weighted rule's splits on each side when
+    /// a rollout counted them.
     fn partition(
         &mut self,
         task: &Task,
         plane: &Plane,
         id: NodeId,
+        child_weighted_splits: Option<[usize; 2]>,
     ) -> Result<(Vec<Polygon>, Vec<Polygon>), BuildError> {
         let tolerance = self.options.tolerance;
         let mut items = std::mem::take(&mut self.scratch);
@@ -441,7 +443,7 @@ impl<'o> Builder<'o> {
                 .then(|| coplanar_items.iter().chain(other).copied().collect())
         };
         let (for_back, for_front) = (removed(&self.front), removed(&self.back));
-        let [front_splits, back_splits] = match self.child_weighted_splits.take() {
+        let [front_splits, back_splits] = match child_weighted_splits {
             Some([f, b]) => [Some(f), Some(b)],
             None => [None, None],
         };

@@ -695,11 +695,7 @@ pub(crate) fn ranked_candidates(
     } else {
         candidates.iter().map(score).collect()
     };
-    scored.sort_by(|a, b| {
-        (a.0, a.1)
-            .partial_cmp(&(b.0, b.1))
-            .unwrap_or(std::cmp::Ordering::Equal)
-    });
+    scored.sort_by(rank);
     scored.into_iter().take(count).map(|(_, _, p)| p).collect()
 }
 
@@ -723,11 +719,19 @@ pub(crate) fn unscored_choice(
 /// A scored candidate: its cost, then its input order for ties, then its position.
 type Scored = ((f64, f64), u32, usize);
 
+/// How candidates rank: by cost, then input order. Every build shares this tie rule, which
+/// is what lets `pilot:W` trust a rollout to build a node as the tree itself would.
+fn rank(a: &Scored, b: &Scored) -> std::cmp::Ordering {
+    (a.0, a.1)
+        .partial_cmp(&(b.0, b.1))
+        .unwrap_or(std::cmp::Ordering::Equal)
+}
+
 fn better(a: Scored, b: Scored) -> Scored {
-    let key = |s: &Scored| (s.0, s.1);
-    match key(&a).partial_cmp(&key(&b)) {
-        Some(std::cmp::Ordering::Greater) => b,
-        _ => a,
+    if rank(&a, &b) == std::cmp::Ordering::Greater {
+        b
+    } else {
+        a
     }
 }
 
@@ -740,6 +744,13 @@ fn best_candidate(
     heuristic: Heuristic,
     tolerance: Tolerance,
 ) -> usize {
+    // Not for weighted costs: there most candidates end on cost, and one that does leaves
+    // no exact score to carry down to the children, which made the bunny's weighted:11
+    // build half again slower.
+    let on_cost = !matches!(
+        heuristic,
+        Heuristic::Weighted { .. } | Heuristic::Pilot { .. }
+    );
     // The split limit from the best cost found so far, shared between threads.
     let shared_limit = AtomicU64::new(u64::MAX);
     let evaluate = |local: &mut Option<Scored>, &position: &usize| {
@@ -759,13 +770,6 @@ fn best_candidate(
         let result = match derived {
             Some(score) => Ok(score),
             None => {
-                // Not for weighted costs: there most candidates end on cost, and one that
-                // does leaves no exact score to carry down to the children, which made
-                // the bunny's weighted:11 build half again slower.
-                let on_cost = !matches!(
-                    heuristic,
-                    Heuristic::Weighted { .. } | Heuristic::Pilot { .. }
-                );
                 let limit = Limit {
                     heuristic,
                     splits: limit,
