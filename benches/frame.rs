@@ -10,7 +10,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use bspaint::bsp::Order;
-use bspaint::depth_sort::SortKey;
+use bspaint::lab::baselines::SortKey;
 use bspaint::raster::{Canvas, DepthPrecision, ProjectedFrame, Shading, project_fragments};
 use bspaint::{
     BuildOptions, CameraSettings, Heuristic, Method, PaintOptions, Renderer, SceneOptions,
@@ -54,7 +54,7 @@ fn frames(c: &mut Criterion) {
     group.finish();
 
     // The BSP painter's stages alone.
-    let tree = bspaint::BspTree::build_scene(&scene, &build).expect("tree");
+    let tree = std::sync::Arc::new(bspaint::BspTree::build_scene(&scene, &build).expect("tree"));
     let mut group = c.benchmark_group("stages_bunny_1280x720");
     group.measurement_time(Duration::from_secs(3));
     group.bench_function("traverse", |b| {
@@ -81,7 +81,7 @@ fn frames(c: &mut Criterion) {
     for (name, anti_alias) in [("fill_no_aa", false), ("fill_aa", true)] {
         group.bench_function(name, |b| {
             b.iter(|| {
-                canvas.begin(anti_alias, [255; 3]);
+                canvas.start(anti_alias, [255; 3]);
                 canvas.fill_frame(&frame);
                 canvas.finish().width()
             })
@@ -96,7 +96,8 @@ fn frames(c: &mut Criterion) {
         ("sorted_fragments", &fragments[..]),
         ("sorted_triangles", scene.polygons()),
     ] {
-        let sorted = bspaint::depth_sort::depth_sorted(polygons, camera.eye(), SortKey::Centroid);
+        let sorted =
+            bspaint::lab::baselines::depth_sorted(polygons, camera.eye(), SortKey::Centroid);
         let mut sorted_frame = ProjectedFrame::new();
         group.bench_function(format!("{name}/project_and_fill_no_aa"), |b| {
             b.iter(|| {
@@ -108,14 +109,14 @@ fn frames(c: &mut Criterion) {
                     Shading::Flat,
                     &mut sorted_frame,
                 );
-                canvas.begin(false, [255; 3]);
+                canvas.start(false, [255; 3]);
                 canvas.fill_frame(&sorted_frame);
                 canvas.finish().width()
             })
         });
         group.bench_function(format!("{name}/fill_no_aa"), |b| {
             b.iter(|| {
-                canvas.begin(false, [255; 3]);
+                canvas.start(false, [255; 3]);
                 canvas.fill_frame(&sorted_frame);
                 canvas.finish().width()
             })
@@ -134,7 +135,7 @@ fn frames(c: &mut Criterion) {
 fn viewer_frames(
     c: &mut Criterion,
     scene: &bspaint::Scene,
-    tree: &bspaint::BspTree,
+    tree: &std::sync::Arc<bspaint::BspTree>,
     camera: &bspaint::Camera,
 ) {
     use bspaint::viewer::picture::PictureMaker;

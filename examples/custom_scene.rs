@@ -38,7 +38,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let stats = tree.stats();
     println!(
         "{} polygons, {} fragments ({} split), {} nodes, tolerance {}",
-        stats.input_polygons,
+        tree.input_polygons(),
         stats.fragments,
         stats.splits,
         stats.nodes,

@@ -29,7 +29,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .and_then(|r| r.parse().ok())
             .unwrap_or(20);
         for _ in 0..repeats {
-            painter.paint_bsp(&tree, &scene, &camera, &options);
+            painter.paint(&tree, &scene, &camera, &options);
             let t = painter.times();
             if best.is_none_or(|b: bspaint::raster::FrameTimes| t.total() < b.total()) {
                 best = Some(t);

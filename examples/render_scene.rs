@@ -3,8 +3,7 @@
 //! `cargo run --release --example render_scene -- bunny bunny.png`
 
 use bspaint::output::write_png;
-use bspaint::raster::paint_bsp;
-use bspaint::{BspTree, BuildOptions, CameraSettings, PaintOptions, SceneOptions};
+use bspaint::{BspTree, BuildOptions, CameraSettings, PaintOptions, Painter, SceneOptions};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
@@ -14,14 +13,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let scene = bspaint::scene::load(&name, &SceneOptions::default())?;
     let tree = BspTree::build_scene(&scene, &BuildOptions::for_scene(&scene))?;
     let camera = CameraSettings::default().resolve(scene.bounds())?;
-    let pixmap = paint_bsp(&tree, &scene, &camera, &PaintOptions::default());
-    write_png(&pixmap, output.as_ref())?;
+    // The tree is the order source; the painter's canvas is the sink.
+    let mut painter = Painter::new();
+    let pixmap = painter.paint(&tree, &scene, &camera, &PaintOptions::default());
+    write_png(pixmap, output.as_ref())?;
 
     let stats = tree.stats();
     println!(
         "{}: {} polygons -> {} fragments, depth {}, written to {output}",
         scene.name(),
-        stats.input_polygons,
+        tree.input_polygons(),
         stats.fragments,
         stats.max_depth
     );

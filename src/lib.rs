@@ -14,27 +14,29 @@
 //!        │  raster::Projector      near-plane clip in view space, guard band, divide
 //!        ▼
 //!  ProjectedFrame (screen polygons, colours)
-//!        │  raster::Canvas         tiny-skia pixmap: opaque fills back to front, or
-//!        ▼                         exact-area coverage front to back (anti-aliased)
+//!        │  raster::FrameSink      the painter's Canvas (tiny-skia: opaque fills back to
+//!        ▼                         front, or exact-area coverage front to back), ZBuffer
 //!  Pixmap → PNG
 //! ```
 //!
-//! No depth buffer is used anywhere on this path: the order alone hides surfaces.
+//! No depth buffer is used anywhere on the painter's path: the order alone hides surfaces.
+//! The tree's walk is one [`raster::OrderSource`]; every drawing method is an order source
+//! and every picture a [`raster::FrameSink`], joined by the one loop of
+//! [`raster::FrameDrawer`], so any method can draw into any sink.
 //!
-//! Around that path:
+//! The crate has three layers, each using only those before it:
 //!
-//! - [`raster::ZBuffer`], an independent software z-buffer (edge functions, top-left
-//!   rule, perspective-correct depth in `f32` or `f64`) that shares only the scene, the
-//!   camera and the near-plane clip; [`check`] compares face-id images pixel by pixel
-//!   and counts the *interior mismatch* (pixels whose 3x3 neighbourhood is one face in
-//!   both pictures yet differs), the project's measure of being right.
-//! - [`depth_sort`] and [`method`]: baselines (centroid and farthest-vertex depth sorts,
-//!   Newell–Newell–Sancha) behind the same [`Renderer`] interface.
-//! - [`report`], [`chart`], [`stability`]: split counts and balance, speed against
-//!   accuracy, and the hard cases where methods fail.
-//! - `viewer` (cargo feature `viewer`, on by default): the eframe/egui app behind
-//!   `bspaint view`, which draws the same pictures live, steps through the painter's
-//!   order and diffs it against the z-buffer.
+//! - **core**: [`geom`], [`scene`], [`camera`], [`bsp`], [`raster`], [`output`];
+//! - **lab** ([`lab`]): baselines (depth sorts, Newell–Newell–Sancha) as order sources,
+//!   [`Method`]s behind one [`Renderer`], the one evaluation path of [`lab::check`]
+//!   (an independent software z-buffer as the reference, compared by *interior
+//!   mismatch*: pixels whose 3x3 neighbourhood is one face in both pictures yet differs),
+//!   and the reports, charts and stability table built on it;
+//! - **front ends**: the `bspaint` command line (cargo feature `cli`, on by default) and
+//!   `viewer` (feature `viewer`, on by default), the eframe/egui app behind `bspaint view`.
+//!
+//! Without default features the library depends only on what drawing and checking need
+//! (glam, tiny-skia, tobj, image, rayon, thiserror, serde, csv).
 //!
 //! ## Conventions
 //!
@@ -59,13 +61,14 @@
 //! ## Example
 //!
 //! ```
-//! use bspaint::{BspTree, BuildOptions, CameraSettings, PaintOptions, scene};
+//! use bspaint::{BspTree, BuildOptions, CameraSettings, PaintOptions, Painter, scene};
 //!
 //! let scene = scene::load("cube", &Default::default()).unwrap();
 //! let tree = BspTree::build_scene(&scene, &BuildOptions::for_scene(&scene)).unwrap();
 //! tree.assert_well_formed();
 //! let camera = CameraSettings::default().resolve(scene.bounds()).unwrap();
-//! let pixmap = bspaint::raster::paint_bsp(&tree, &scene, &camera, &PaintOptions::default());
+//! let mut painter = Painter::new();
+//! let pixmap = painter.paint(&tree, &scene, &camera, &PaintOptions::default());
 //! assert_eq!((pixmap.width(), pixmap.height()), (800, 600));
 //! ```
 //!
@@ -76,26 +79,25 @@
 //! - Where coplanar polygons overlap, the picture follows a documented order (see
 //!   [`bsp::Traversal`]), which no depth buffer reproduces.
 
+// Core: geometry, scenes, the camera, the tree, drawing.
 pub mod bsp;
 pub mod camera;
-pub mod chart;
-pub mod check;
-pub mod depth_sort;
-pub mod experiment;
 pub mod geom;
-pub mod method;
 pub mod output;
 pub mod raster;
-pub mod report;
 mod rng;
 pub mod scene;
-pub mod stability;
+
+// Lab: other methods, checks and measurements.
+pub mod lab;
+
+// Front ends (the command line is the binary's).
 #[cfg(feature = "viewer")]
 pub mod viewer;
 
 pub use bsp::{BspTree, BuildOptions, Heuristic, Order};
 pub use camera::{Camera, CameraSettings};
 pub use geom::{FaceId, Plane, Polygon, Tolerance};
-pub use method::{Method, Renderer};
-pub use raster::{PaintOptions, Shading};
+pub use lab::method::{Method, Renderer};
+pub use raster::{OrderSource, PaintOptions, Painter, Shading};
 pub use scene::{Scene, SceneOptions};

@@ -6,7 +6,7 @@
 
 mod common;
 
-use bspaint::raster::{ProjectedFrame, paint_bsp, project_fragments};
+use bspaint::raster::{ProjectedFrame, project_fragments};
 use bspaint::scene::SceneBuilder;
 use bspaint::{BspTree, BuildOptions, Camera, PaintOptions, Scene, SceneOptions, Shading};
 use glam::DVec3;
@@ -105,7 +105,7 @@ fn a_triangulated_square_has_no_seams_on_white() {
     tree.assert_well_formed();
     let face =
         bspaint::raster::Shader::new(&scene, &camera, Shading::Flat).colour(&scene.polygons()[0]);
-    let ours = paint_bsp(&tree, &scene, &camera, &PaintOptions::default());
+    let ours = common::paint(&tree, &scene, &camera, &PaintOptions::default());
     assert_eq!(seam_pixels(&ours, &camera, face), 0);
     // The naive painter leaks white through the 200-odd shared edges.
     let naive = naive_paint(&tree, &scene, &camera);
@@ -176,13 +176,13 @@ fn a_closed_mesh_shows_neither_background_nor_hidden_surfaces_through_its_edges(
     .unwrap();
     let tree = BspTree::build_scene(&scene, &BuildOptions::for_scene(&scene)).unwrap();
     tree.assert_well_formed();
-    let aa = paint_bsp(&tree, &scene, &camera, &PaintOptions::default());
+    let aa = common::paint(&tree, &scene, &camera, &PaintOptions::default());
     let hard_options = PaintOptions {
         anti_alias: false,
         ..PaintOptions::default()
     };
-    let hard = paint_bsp(&tree, &scene, &camera, &hard_options);
-    let ids = paint_bsp(&tree, &scene, &camera, &PaintOptions::face_ids());
+    let hard = common::paint(&tree, &scene, &camera, &hard_options);
+    let ids = common::paint(&tree, &scene, &camera, &PaintOptions::face_ids());
     assert_eq!(leaks(&aa, &hard, &ids, wall_id), 0);
     let naive = naive_paint(&tree, &scene, &camera);
     assert!(
@@ -206,7 +206,7 @@ fn silhouettes_are_still_anti_aliased() {
     .unwrap();
     let tree = BspTree::build_scene(&scene, &BuildOptions::for_scene(&scene)).unwrap();
     tree.assert_well_formed();
-    let aa = paint_bsp(&tree, &scene, &camera, &PaintOptions::default());
+    let aa = common::paint(&tree, &scene, &camera, &PaintOptions::default());
     // A tilted square's outline crosses pixels partially: some must be in between the
     // face colour and white.
     let face =

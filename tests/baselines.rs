@@ -4,11 +4,11 @@
 
 mod common;
 
-use bspaint::check::{Comparison, check_views, reference_ids};
-use bspaint::depth_sort::{SortKey, newell_order};
+use bspaint::lab::baselines::{SortKey, newell_order};
+use bspaint::lab::check::{Comparison, check_views};
 use bspaint::raster::DepthPrecision;
 use bspaint::{BuildOptions, Heuristic, Method, Renderer, Scene};
-use common::{first_visible_violation, scene};
+use common::{first_visible_violation, reference_ids, scene};
 
 /// The worst interior mismatch of a method over `n` check views.
 fn worst_interior(scene: &Scene, method: Method, n: usize) -> f64 {

@@ -1,47 +1,12 @@
 //! The `bspaint` binary: what it writes and prints, and how it refuses bad input.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn bspaint(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bspaint"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run bspaint")
-}
-
-/// A fresh directory for one test, under the target directory.
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("cli")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// The `key=value` pairs of the last line printed.
-fn summary(o: &Output) -> std::collections::HashMap<String, String> {
-    let text = stdout(o);
-    let last = text.lines().last().unwrap_or_default().to_owned();
-    last.split_whitespace()
-        .filter_map(|kv| kv.split_once('='))
-        .map(|(k, v)| (k.to_owned(), v.to_owned()))
-        .collect()
-}
+use common::cli::{bspaint, scratch, stderr, stdout, summary};
 
 #[test]
 fn render_with_no_arguments_draws_the_teapot_to_out_png() {
-    let dir = scratch("default");
+    let dir = scratch("cli", "default");
     let o = bspaint(&["render"], &dir);
     assert!(o.status.success(), "{}", stderr(&o));
     let image = image::open(dir.join("out.png")).expect("a valid PNG");
@@ -69,7 +34,7 @@ fn render_with_no_arguments_draws_the_teapot_to_out_png() {
 
 #[test]
 fn render_writes_the_requested_size_and_takes_negative_coordinates() {
-    let dir = scratch("size");
+    let dir = scratch("cli", "size");
     let o = bspaint(
         &[
             "render", "cube", "-o", "cube.png", "--size", "123x45", "--eye", "-4,2,-10", "--shade",
@@ -90,7 +55,7 @@ fn render_writes_the_requested_size_and_takes_negative_coordinates() {
 
 #[test]
 fn help_explains_the_camera_flags() {
-    let o = bspaint(&["render", "--help"], &scratch("help"));
+    let o = bspaint(&["render", "--help"], &scratch("cli", "help"));
     assert!(o.status.success());
     let help = stdout(&o);
     for flag in [
@@ -112,7 +77,7 @@ fn help_explains_the_camera_flags() {
 /// Runs `render` on an OBJ with the given text; expects failure, no output, and a message
 /// containing every one of `needles`.
 fn refuses(name: &str, obj: &[u8], needles: &[&str]) {
-    let dir = scratch(name);
+    let dir = scratch("cli", name);
     std::fs::write(dir.join("scene.obj"), obj).unwrap();
     let o = bspaint(&["render", "scene.obj", "-o", "out.png"], &dir);
     let err = stderr(&o);
@@ -193,7 +158,7 @@ fn bad_input_gives_one_clear_line_and_no_output() {
 
 #[test]
 fn a_missing_file_is_named() {
-    let dir = scratch("missing");
+    let dir = scratch("cli", "missing");
     let o = bspaint(&["render", "no/such/file.obj"], &dir);
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("no/such/file.obj"), "{}", stderr(&o));
@@ -202,7 +167,7 @@ fn a_missing_file_is_named() {
 
 #[test]
 fn an_unwritable_output_is_named_and_nothing_is_left() {
-    let dir = scratch("unwritable");
+    let dir = scratch("cli", "unwritable");
     let o = bspaint(&["render", "cube", "-o", "missing-dir/out.png"], &dir);
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("missing-dir/out.png"), "{}", stderr(&o));
@@ -220,7 +185,7 @@ fn an_unwritable_output_is_named_and_nothing_is_left() {
 
 #[test]
 fn a_bad_camera_is_refused() {
-    let dir = scratch("camera");
+    let dir = scratch("cli", "camera");
     let o = bspaint(
         &["render", "cube", "--eye", "0,0,0", "--target", "0,0,0"],
         &dir,
@@ -235,7 +200,7 @@ fn a_bad_camera_is_refused() {
 
 #[test]
 fn a_missing_material_library_is_a_warning() {
-    let dir = scratch("mtl");
+    let dir = scratch("cli", "mtl");
     std::fs::write(
         dir.join("scene.obj"),
         format!("mtllib nowhere.mtl\nusemtl red\n{TRIANGLE}f 1 2 3\n"),
@@ -253,7 +218,7 @@ fn a_missing_material_library_is_a_warning() {
 
 #[test]
 fn compare_ends_with_the_interior_mismatch_and_writes_a_diff() {
-    let dir = scratch("compare");
+    let dir = scratch("cli", "compare");
     let o = bspaint(
         &[
             "compare",
@@ -283,7 +248,7 @@ fn compare_ends_with_the_interior_mismatch_and_writes_a_diff() {
 
 #[test]
 fn compare_reproduces_a_view_from_its_flags() {
-    let dir = scratch("compare-one");
+    let dir = scratch("cli", "compare-one");
     let o = bspaint(
         &[
             "compare", "teapot", "--eye", "0,2,1", "--target", "8,1,0", "--fov", "80", "--size",
@@ -303,7 +268,7 @@ fn compare_reproduces_a_view_from_its_flags() {
 
 #[test]
 fn render_can_use_the_zbuffer() {
-    let dir = scratch("zbuffer");
+    let dir = scratch("cli", "zbuffer");
     let o = bspaint(
         &[
             "render", "cube", "--method", "zbuffer", "--shade", "id", "-o", "z.png", "--size",
@@ -329,7 +294,7 @@ fn render_can_use_the_zbuffer() {
 
 #[test]
 fn materials_colour_the_faces() {
-    let dir = scratch("kd");
+    let dir = scratch("cli", "kd");
     std::fs::write(dir.join("red.mtl"), "newmtl red\nKd 1 0 0\n").unwrap();
     let obj = "mtllib red.mtl\nv -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nusemtl red\nf 1 2 3 4\n";
     std::fs::write(dir.join("scene.obj"), obj).unwrap();

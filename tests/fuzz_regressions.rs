@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use bspaint::SceneOptions;
-use bspaint::check::audit;
+use bspaint::lab::check::audit;
 use bspaint::scene::load_obj_bytes;
 
 #[test]

@@ -1,38 +1,9 @@
 //! Hostile input: each gives a clear error or a right picture, in bounded time and
 //! memory, and never a panic.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn bspaint(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bspaint"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run bspaint")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("hostile")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn assert_clean_failure(o: &Output, needles: &[&str]) {
-    let err = stderr(o);
-    assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(!err.contains("panicked"), "{err}");
-    for n in needles {
-        assert!(err.contains(n), "{err:?} lacks {n:?}");
-    }
-}
+use common::cli::{assert_clean_failure, bspaint, scratch, stderr};
 
 /// A face of `n` vertices round a circle, alternating between radius 1 and `inner`.
 fn ring_obj(n: usize, inner: f64) -> String {
@@ -52,7 +23,7 @@ fn ring_obj(n: usize, inner: f64) -> String {
 
 #[test]
 fn a_face_with_a_hundred_thousand_vertices_draws() {
-    let dir = scratch("big-face");
+    let dir = scratch("hostile", "big-face");
     // Convex (a circle) and concave (a star): both come out.
     for (name, inner) in [("circle.obj", 1.0), ("star.obj", 0.6)] {
         std::fs::write(dir.join(name), ring_obj(100_000, inner)).unwrap();
@@ -72,7 +43,7 @@ fn a_face_with_a_hundred_thousand_vertices_draws() {
 
 #[test]
 fn devices_directories_and_pipes_are_not_read() {
-    let dir = scratch("devices");
+    let dir = scratch("hostile", "devices");
     let o = bspaint(&["render", "/dev/zero"], &dir);
     assert_clean_failure(&o, &["/dev/zero", "not a regular file"]);
     std::fs::create_dir(dir.join("adir.obj")).unwrap();
@@ -83,7 +54,7 @@ fn devices_directories_and_pipes_are_not_read() {
 
 #[test]
 fn material_libraries_that_are_devices_repeats_or_too_many() {
-    let dir = scratch("mtllib");
+    let dir = scratch("hostile", "mtllib");
     std::fs::write(dir.join("red.mtl"), "newmtl red\nKd 1 0 0\n").unwrap();
     let mut obj = String::from("mtllib /dev/zero\n");
     for _ in 0..2000 {
@@ -130,7 +101,7 @@ fn material_libraries_that_are_devices_repeats_or_too_many() {
 
 #[test]
 fn binary_garbage_is_refused_without_a_panic() {
-    let dir = scratch("garbage");
+    let dir = scratch("hostile", "garbage");
     let mut state = 0x2545_F491_4F6C_DD1Du64;
     for (i, len) in [16usize, 1000, 100_000].into_iter().enumerate() {
         let bytes: Vec<u8> = (0..len)
@@ -151,7 +122,7 @@ fn binary_garbage_is_refused_without_a_panic() {
 
 #[test]
 fn fragment_explosion_stops_at_the_limit() {
-    let dir = scratch("explosion");
+    let dir = scratch("hostile", "explosion");
     let o = bspaint(&["render", "soup:2000", "--max-fragments", "5000"], &dir);
     assert_clean_failure(&o, &["5000", "--max-fragments"]);
     assert!(!dir.join("out.png").exists());
@@ -159,7 +130,7 @@ fn fragment_explosion_stops_at_the_limit() {
 
 #[test]
 fn a_million_faces_load_and_meet_the_guard() {
-    let dir = scratch("million");
+    let dir = scratch("hostile", "million");
     // A 707 x 707 grid of quads split into triangles: 999,698 faces, about 30 MB.
     let n = 707usize;
     let mut obj = String::with_capacity(32 << 20);

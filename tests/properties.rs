@@ -120,9 +120,9 @@ proptest! {
             let settings = CameraSettings { eye: Some(eye), target: Some(target), size: Some((48, 32)), ..CameraSettings::default() };
             if let Ok(camera) = settings.resolve(scene.bounds()) {
                 let options = PaintOptions { anti_alias, ..PaintOptions::default() };
-                let picture = bspaint::raster::paint_bsp(&tree, &scene, &camera, &options);
+                let picture = common::paint(&tree, &scene, &camera, &options);
                 prop_assert_eq!((picture.width(), picture.height()), (48, 32));
-                let c = bspaint::check::compare_bsp(&tree, &scene, &camera, bspaint::raster::DepthPrecision::F64);
+                let c = common::compare_bsp(&tree, &scene, &camera, bspaint::raster::DepthPrecision::F64);
                 prop_assert_eq!(c.interior_differing, 0);
             }
         }

@@ -5,11 +5,11 @@ mod common;
 
 use std::process::Command;
 
-use bspaint::check::{check_views, compare_bsp};
+use bspaint::lab::check::check_views;
 use bspaint::raster::DepthPrecision;
 use bspaint::scene::SceneBuilder;
 use bspaint::{BspTree, BuildOptions, Heuristic, Scene, SceneOptions};
-use common::{checked_tree, scene};
+use common::{checked_tree, compare_bsp, scene};
 use glam::DVec3;
 
 fn build(scene: &Scene, options: BuildOptions) -> BspTree {

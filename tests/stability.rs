@@ -2,7 +2,7 @@
 //! baselines fail where they must, and nothing recurses per tree level.
 
 use bspaint::bsp::Order;
-use bspaint::stability::{cases, run_case};
+use bspaint::lab::stability::{cases, run_case};
 use bspaint::{BspTree, BuildOptions, Heuristic, SceneOptions};
 use glam::DVec3;
 
@@ -62,8 +62,8 @@ fn a_tree_a_hundred_thousand_levels_deep_on_a_small_stack() {
                 .count();
             let mut dot = Vec::new();
             tree.write_dot("staircase", &mut dot).unwrap();
-            let report = bspaint::report::TreeReport::new(&scene, &tree, 0, None);
-            (stats.max_depth, drawn, dot.len(), report.fragments)
+            let report = bspaint::lab::report::TreeReport::new(&scene, &tree, 0, None);
+            (stats.max_depth, drawn, dot.len(), report.tree.fragments)
             // The tree is dropped here, on the small stack.
         })
         .unwrap();

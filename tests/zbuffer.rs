@@ -3,11 +3,11 @@
 mod common;
 
 use bspaint::bsp::NodeId;
-use bspaint::check::{Comparison, check_views, compare_bsp, reference_ids};
-use bspaint::raster::{DepthPrecision, IdImage, PaintOptions, paint_in_order};
+use bspaint::lab::check::{Comparison, check_views};
+use bspaint::raster::{DepthPrecision, IdImage};
 use bspaint::scene::SceneBuilder;
-use bspaint::{BspTree, Camera, FaceId, Heuristic, Polygon, Scene, SceneOptions};
-use common::{checked_tree, scene};
+use bspaint::{BspTree, Camera, FaceId, Heuristic, Polygon, SceneOptions};
+use common::{checked_tree, compare_bsp, ids_in_order, reference_ids, scene};
 use glam::{DVec2, DVec3};
 
 const CHECK_SIZE: (u32, u32) = (480, 360);
@@ -71,20 +71,6 @@ fn the_shared_scenes_from_disk_match_too() {
             assert_eq!(c.interior_differing, 0, "{file} {:?}", view.kind);
         }
     }
-}
-
-/// The painter's id image for a given drawing order.
-fn ids_in_order<'a>(
-    order: impl IntoIterator<Item = &'a Polygon>,
-    scene: &Scene,
-    camera: &Camera,
-) -> IdImage {
-    IdImage::from_pixmap(&paint_in_order(
-        order,
-        scene,
-        camera,
-        &PaintOptions::face_ids(),
-    ))
 }
 
 /// The painter's order over one subtree, written out recursively (test trees are shallow

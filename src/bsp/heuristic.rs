@@ -64,6 +64,51 @@ pub enum Heuristic {
     Random,
 }
 
+/// A heuristic family: a rule with its parameter (if it takes one) left open.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct HeuristicFamily {
+    /// The name, as `--heuristic` spells it before any `:`.
+    pub name: &'static str,
+    /// The parameter after the `:`, if the family takes one.
+    pub parameter: Option<Parameter>,
+    /// Whether the family draws random numbers from the build's seed.
+    pub seeded: bool,
+    /// What it does, in a few words.
+    pub about: &'static str,
+}
+
+/// The kind of parameter a heuristic family takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Parameter {
+    /// Candidates per node (`sampled:K`): a whole number from 1.
+    Candidates,
+    /// The cost of one split in units of imbalance (`weighted:W`, `pilot:W`): a finite
+    /// number from 0.
+    Weight,
+}
+
+impl Parameter {
+    /// The letter the command line's help writes for it.
+    #[must_use]
+    pub fn letter(self) -> char {
+        match self {
+            Parameter::Candidates => 'K',
+            Parameter::Weight => 'W',
+        }
+    }
+
+    /// A value as this parameter takes it, or `None` if it is not one.
+    #[must_use]
+    pub fn accepts(self, value: f64) -> bool {
+        match self {
+            Parameter::Candidates => {
+                value >= 1.0 && value <= f64::from(u32::MAX) && value.fract() == 0.0
+            }
+            Parameter::Weight => value.is_finite() && value >= 0.0,
+        }
+    }
+}
+
 impl Heuristic {
     /// How many of the weighted cost's best candidates `pilot:W` judges by rollouts.
     pub const PILOT_WIDTH: usize = 8;
@@ -72,10 +117,110 @@ impl Heuristic {
     /// they save in small nodes.
     pub const PILOT_MIN_POLYGONS: usize = 16;
 
-    /// Whether the heuristic scores candidate planes at all (`first` and `random` do not).
+    /// Every family, in the order menus list them: the one table the parser, the names,
+    /// the command line's help and the viewer's picker are made from.
+    pub const FAMILIES: [HeuristicFamily; 7] = [
+        HeuristicFamily {
+            name: "fewest-splits",
+            parameter: None,
+            seeded: false,
+            about: "every plane, fewest splits",
+        },
+        HeuristicFamily {
+            name: "sampled",
+            parameter: Some(Parameter::Candidates),
+            seeded: true,
+            about: "K random candidates per node, fewest splits",
+        },
+        HeuristicFamily {
+            name: "weighted",
+            parameter: Some(Parameter::Weight),
+            seeded: false,
+            about: "every plane, least W * splits + imbalance",
+        },
+        HeuristicFamily {
+            name: "pilot",
+            parameter: Some(Parameter::Weight),
+            seeded: false,
+            about: "the weighted cost's best candidates judged by rollouts (fewest fragments, slow)",
+        },
+        HeuristicFamily {
+            name: "balanced",
+            parameter: None,
+            seeded: false,
+            about: "every plane, least imbalance",
+        },
+        HeuristicFamily {
+            name: "first",
+            parameter: None,
+            seeded: false,
+            about: "the first polygon's plane",
+        },
+        HeuristicFamily {
+            name: "random",
+            parameter: None,
+            seeded: true,
+            about: "a random polygon's plane",
+        },
+    ];
+
+    /// The heuristic's family.
     #[must_use]
-    pub fn scores_candidates(self) -> bool {
-        !matches!(self, Heuristic::First | Heuristic::Random)
+    pub fn family(self) -> &'static HeuristicFamily {
+        let index = match self {
+            Heuristic::FewestSplits => 0,
+            Heuristic::Sampled { .. } => 1,
+            Heuristic::Weighted { .. } => 2,
+            Heuristic::Pilot { .. } => 3,
+            Heuristic::Balanced => 4,
+            Heuristic::First => 5,
+            Heuristic::Random => 6,
+        };
+        &Self::FAMILIES[index]
+    }
+
+    /// The heuristic's parameter, if its family takes one.
+    #[must_use]
+    pub fn parameter(self) -> Option<f64> {
+        match self {
+            Heuristic::Sampled { k } => Some(f64::from(k)),
+            Heuristic::Weighted { weight } | Heuristic::Pilot { weight } => Some(weight),
+            _ => None,
+        }
+    }
+
+    /// The heuristic of the family called `name` with `parameter`, if the family takes
+    /// one: `None` for an unknown family, or a parameter missing, unwanted or out of range.
+    #[must_use]
+    pub fn of_family(name: &str, parameter: Option<f64>) -> Option<Heuristic> {
+        let family = Self::FAMILIES.iter().find(|f| f.name == name)?;
+        match (family.parameter, parameter) {
+            (None, None) => {}
+            (Some(kind), Some(value)) if kind.accepts(value) => {}
+            _ => return None,
+        }
+        let value = parameter.unwrap_or_default();
+        Some(match family.name {
+            "fewest-splits" => Heuristic::FewestSplits,
+            "sampled" => Heuristic::Sampled { k: value as u32 },
+            "weighted" => Heuristic::Weighted { weight: value },
+            "pilot" => Heuristic::Pilot { weight: value },
+            "balanced" => Heuristic::Balanced,
+            "first" => Heuristic::First,
+            _ => Heuristic::Random,
+        })
+    }
+
+    /// The families as the command line spells them: `fewest-splits, sampled:K, ...`.
+    #[must_use]
+    pub fn spellings() -> Vec<String> {
+        Self::FAMILIES
+            .iter()
+            .map(|f| match f.parameter {
+                Some(p) => format!("{}:{}", f.name, p.letter()),
+                None => f.name.to_owned(),
+            })
+            .collect()
     }
 
     /// Whether a node of `n` polygons scores every distinct plane among them.
@@ -109,29 +254,111 @@ impl Heuristic {
             Heuristic::Random,
         ]
     }
+
+    /// The cost the heuristic minimises for a candidate plane, compared
+    /// lexicographically: splits then imbalance, imbalance then splits, or the weighted sum.
+    pub(crate) fn cost(self, score: &PlaneScore) -> (f64, f64) {
+        let (splits, imbalance) = (score.splits as f64, score.imbalance() as f64);
+        match self {
+            Heuristic::Balanced => (imbalance, splits),
+            Heuristic::Weighted { weight } | Heuristic::Pilot { weight } => {
+                (weight * splits + imbalance, 0.0)
+            }
+            _ => (splits, imbalance),
+        }
+    }
+
+    /// The most splits a candidate may have and still not be strictly worse than a
+    /// candidate whose cost is `best`.
+    pub(crate) fn split_limit(self, best: (f64, f64)) -> usize {
+        match self {
+            Heuristic::Balanced => usize::MAX,
+            Heuristic::Weighted { weight } | Heuristic::Pilot { weight } if weight > 0.0 => {
+                weighted_split_limit(weight, best.0)
+            }
+            Heuristic::Weighted { .. } | Heuristic::Pilot { .. } => usize::MAX,
+            _ => best.0 as usize,
+        }
+    }
+
+    /// Whether a candidate is abandoned once its cost can only end above the best. Not
+    /// for weighted costs: there most candidates would end on cost, and one that does
+    /// leaves no exact score to carry down to the children, which made the bunny's
+    /// `weighted:11` build half again slower.
+    pub(crate) fn ends_candidates_on_cost(self) -> bool {
+        !matches!(self, Heuristic::Weighted { .. } | Heuristic::Pilot { .. })
+    }
+}
+
+/// What a candidate plane does to a node's polygons: the figures its cost is made of.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct PlaneScore {
+    pub splits: usize,
+    /// Fragments in front, counting both pieces of split polygons on their sides.
+    pub front: usize,
+    pub back: usize,
+}
+
+impl PlaneScore {
+    pub(crate) fn imbalance(&self) -> usize {
+        self.front.abs_diff(self.back)
+    }
+}
+
+/// The most splits `s` whose weighted cost can still reach `best`: the largest `s` with
+/// `weight * s <= best` as the cost is computed, in floating point (a candidate's cost
+/// `weight * s + imbalance` is never below `weight * s`). `best / weight` alone can round
+/// below a whole number that the costs reach exactly (with a weight like 0.85), and then a
+/// candidate that ties would be dropped in one build and kept in another.
+fn weighted_split_limit(weight: f64, best: f64) -> usize {
+    let estimate = (best / weight).floor();
+    // Beyond 2^52 whole numbers are no longer exact: no limit at all is the safe answer.
+    if !(0.0..4.5e15).contains(&estimate) {
+        return if estimate < 0.0 { 0 } else { usize::MAX };
+    }
+    let fits = |s: usize| weight * s as f64 <= best;
+    let mut limit = estimate as usize;
+    while limit > 0 && !fits(limit) {
+        limit -= 1;
+    }
+    while fits(limit + 1) {
+        limit += 1;
+    }
+    limit
 }
 
 impl fmt::Display for Heuristic {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Heuristic::FewestSplits => write!(f, "fewest-splits"),
-            Heuristic::Sampled { k } => write!(f, "sampled:{k}"),
-            Heuristic::Weighted { weight } => write!(f, "weighted:{weight}"),
-            Heuristic::Pilot { weight } => write!(f, "pilot:{weight}"),
-            Heuristic::Balanced => write!(f, "balanced"),
-            Heuristic::First => write!(f, "first"),
-            Heuristic::Random => write!(f, "random"),
+        let name = self.family().name;
+        match self.parameter() {
+            Some(p) => write!(f, "{name}:{p}"),
+            None => f.write_str(name),
         }
+    }
+}
+
+/// A heuristic serializes as its name, as `--heuristic` spells it.
+impl serde::Serialize for Heuristic {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_str(self)
     }
 }
 
 /// A heuristic name that [`Heuristic::from_str`] does not know.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error(
-    "unknown heuristic {0:?}: expected fewest-splits, sampled:K, weighted:W, pilot:W, balanced, first \
-     or random"
-)]
-pub struct ParseHeuristicError(String);
+#[error("unknown heuristic {name:?}: expected {}", list_of(&Heuristic::spellings()))]
+pub struct ParseHeuristicError {
+    name: String,
+}
+
+/// `a, b or c`.
+fn list_of(items: &[String]) -> String {
+    match items.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+        Some((last, _)) => last.clone(),
+        None => String::new(),
+    }
+}
 
 impl FromStr for Heuristic {
     type Err = ParseHeuristicError;
@@ -140,41 +367,39 @@ impl FromStr for Heuristic {
     /// (K a positive integer), `weighted:W` and `pilot:W` (W a finite non-negative
     /// number), `balanced`, `first`, `random`.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        let bad = || ParseHeuristicError(s.to_owned());
         let (name, parameter) = match s.split_once(':') {
-            Some((name, p)) => (name, Some(p)),
+            Some((name, p)) => match p.parse::<f64>() {
+                Ok(value) => (name, Some(value)),
+                Err(_) => (name, Some(f64::NAN)),
+            },
             None => (s, None),
         };
-        match (name, parameter) {
-            ("fewest-splits", None) => Ok(Heuristic::FewestSplits),
-            ("balanced", None) => Ok(Heuristic::Balanced),
-            ("first", None) => Ok(Heuristic::First),
-            ("random", None) => Ok(Heuristic::Random),
-            ("sampled", Some(k)) => match k.parse::<u32>() {
-                Ok(k) if k > 0 => Ok(Heuristic::Sampled { k }),
-                _ => Err(bad()),
-            },
-            ("weighted", Some(w)) => split_weight(w)
-                .map(|weight| Heuristic::Weighted { weight })
-                .ok_or_else(bad),
-            ("pilot", Some(w)) => split_weight(w)
-                .map(|weight| Heuristic::Pilot { weight })
-                .ok_or_else(bad),
-            _ => Err(bad()),
-        }
+        Heuristic::of_family(name, parameter)
+            .ok_or_else(|| ParseHeuristicError { name: s.to_owned() })
     }
-}
-
-/// A split weight: a finite, non-negative number.
-fn split_weight(text: &str) -> Option<f64> {
-    text.parse::<f64>()
-        .ok()
-        .filter(|w| w.is_finite() && *w >= 0.0)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_weighted_split_limit_keeps_every_candidate_that_can_tie() {
+        for weight in [0.1, 0.8538002963816955, 1.0, 8.0, 11.0, 17.3, 1e-3] {
+            for splits in 0..200usize {
+                for imbalance in 0..40usize {
+                    let best = weight * splits as f64 + imbalance as f64;
+                    let limit = weighted_split_limit(weight, best);
+                    assert!(limit >= splits, "{weight} {splits} {imbalance}: {limit}");
+                    assert!(
+                        weight * (limit + 1) as f64 > best,
+                        "{weight}: {limit} too high"
+                    );
+                }
+            }
+        }
+        assert_eq!(weighted_split_limit(1e-300, 5.0), usize::MAX);
+    }
 
     #[test]
     fn names_round_trip() {

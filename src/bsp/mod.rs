@@ -17,7 +17,7 @@ mod traverse;
 mod validate;
 
 pub use build::{BuildError, BuildOptions, BuildProgress};
-pub use heuristic::{Heuristic, ParseHeuristicError};
+pub use heuristic::{Heuristic, HeuristicFamily, Parameter, ParseHeuristicError};
 pub use stats::TreeStats;
 pub use traverse::{Order, Traversal};
 pub use validate::ValidationError;

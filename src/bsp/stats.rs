@@ -1,13 +1,17 @@
 //! Figures about a tree's size and shape, for reports.
 
+use serde::Serialize;
+
 use super::{BspTree, Node};
 use crate::geom::Polygon;
 
-/// Size and shape of a tree.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Size and shape of a tree. How many polygons went in and how much memory the tree holds
+/// are [`BspTree::input_polygons`] and [`BspTree::memory_bytes`].
+///
+/// Field names are the report's JSON keys and CSV columns (the report flattens these
+/// figures into its rows), and do not change.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct TreeStats {
-    /// Polygons given to the build.
-    pub input_polygons: usize,
     /// Fragments in the tree.
     pub fragments: usize,
     /// Fragments made by splitting (`fragments - input_polygons`).
@@ -29,8 +33,23 @@ pub struct TreeStats {
     pub max_coplanar: usize,
     /// The mean number of fragments per node.
     pub mean_coplanar: f64,
-    /// Bytes held by the tree (nodes, fragments and their vertices).
-    pub memory_bytes: usize,
+}
+
+impl TreeStats {
+    /// The figures with every fraction rounded to `digits` decimal places, so that a
+    /// report reads the same on every machine.
+    #[must_use]
+    pub fn rounded(mut self, digits: i32) -> Self {
+        let round = |v: f64| {
+            let scale = 10f64.powi(digits);
+            (v * scale).round() / scale
+        };
+        self.mean_depth = round(self.mean_depth);
+        self.balance = round(self.balance);
+        self.depth_ratio = round(self.depth_ratio);
+        self.mean_coplanar = round(self.mean_coplanar);
+        self
+    }
 }
 
 impl BspTree {
@@ -63,7 +82,6 @@ impl BspTree {
         };
         let log_nodes = (nodes as f64).log2();
         TreeStats {
-            input_polygons: self.input_polygons,
             fragments,
             splits: self.splits(),
             nodes,
@@ -86,7 +104,6 @@ impl BspTree {
             } else {
                 0.0
             },
-            memory_bytes: self.memory_bytes(),
         }
     }
 
@@ -106,7 +123,9 @@ impl BspTree {
         counts
     }
 
-    fn memory_bytes(&self) -> usize {
+    /// Bytes held by the tree: nodes, fragments and their vertices.
+    #[must_use]
+    pub fn memory_bytes(&self) -> usize {
         let vertex_bytes: usize = self
             .fragments
             .iter()

@@ -1,13 +1,13 @@
 //! `bspaint compare`: a method's face-id image (the BSP painter's by default) against the
 //! z-buffer reference's.
 
-use std::time::Instant;
+use std::time::Duration;
 
 use clap::Args;
 
-use bspaint::check::{Comparison, View, check_views, reference_ids};
+use bspaint::lab::check::{Reference, Timing, Truth, ViewCheck, check_views, evaluate};
 use bspaint::output::write_png;
-use bspaint::{Camera, Method, PaintOptions, Renderer, Scene};
+use bspaint::{Camera, Method, PaintOptions, Renderer};
 
 use super::CliError;
 use super::args::{BuildArgs, CameraArgs, DepthArg, SceneArgs};
@@ -50,38 +50,6 @@ pub struct CompareArgs {
     max_interior: Option<f64>,
 }
 
-/// One compared view and its figures.
-struct Checked {
-    label: String,
-    camera: Camera,
-    comparison: Comparison,
-    method_ms: f64,
-    zbuffer_ms: f64,
-}
-
-/// Compares one view.
-fn check(
-    renderer: &mut Renderer,
-    scene: &Scene,
-    camera: &Camera,
-    depth: DepthArg,
-    label: String,
-) -> Checked {
-    let start = Instant::now();
-    let painted = renderer.ids(scene, camera);
-    let method_ms = start.elapsed().as_secs_f64() * 1e3;
-    let start = Instant::now();
-    let reference = reference_ids(scene, camera, depth.into());
-    let zbuffer_ms = start.elapsed().as_secs_f64() * 1e3;
-    Checked {
-        label,
-        camera: *camera,
-        comparison: Comparison::new(&painted, &reference),
-        method_ms,
-        zbuffer_ms,
-    }
-}
-
 /// Runs the comparison(s), prints the figures, and fails above `--max-interior`.
 pub fn run(args: &CompareArgs) -> Result<(), CliError> {
     let scene = args.scene.load()?;
@@ -89,7 +57,7 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
         "bsp" => Method::Bsp(args.build.heuristic),
         other => other
             .parse()
-            .map_err(|e: bspaint::method::ParseMethodError| CliError::Usage(e.to_string()))?,
+            .map_err(|e: bspaint::lab::method::ParseMethodError| CliError::Usage(e.to_string()))?,
     };
     let mut renderer = match method {
         Method::Bsp(heuristic) => {
@@ -101,35 +69,41 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
         }
         _ => Renderer::new(method, &scene, &args.build.options(&scene))?,
     };
-    let results = match args.views {
-        None => vec![check(
-            &mut renderer,
-            &scene,
-            &args.camera.camera(&scene)?,
-            args.depth,
-            "camera".into(),
-        )],
-        Some(n) => check_all_views(&mut renderer, &scene, args, n),
+    let (labels, cameras): (Vec<String>, Vec<Camera>) = match args.views {
+        None => (vec!["camera".into()], vec![args.camera.camera(&scene)?]),
+        Some(n) => {
+            let planes: Vec<_> = renderer
+                .tree()
+                .map(|tree| tree.nodes().iter().map(|node| *node.plane()).collect())
+                .unwrap_or_default();
+            check_views(&scene, &planes, n, args.camera.size)
+                .into_iter()
+                .enumerate()
+                .map(|(i, view)| (format!("{i} {}", view.kind.name()), view.camera))
+                .unzip()
+        }
     };
-    let worst = results
-        .iter()
-        .max_by(|a, b| {
-            let key = |c: &Checked| {
-                (
-                    c.comparison.interior_mismatch(),
-                    c.comparison.total_mismatch(),
-                )
-            };
-            key(a)
-                .partial_cmp(&key(b))
-                .unwrap_or(std::cmp::Ordering::Equal)
-        })
+    let progress = bar(2 * cameras.len() as u64, "views");
+    progress.set_message("reference");
+    let truth = Truth::new(
+        Reference::ZBuffer(args.depth.into()),
+        &scene,
+        cameras.into_iter().inspect(|_| progress.inc(1)),
+    );
+    progress.set_message("comparing");
+    let evaluation = evaluate(&mut renderer, &scene, &truth, Timing::NONE, |_| {
+        progress.inc(1)
+    });
+    progress.finish_and_clear();
+    let index = evaluation
+        .worst_index()
         .ok_or_else(|| CliError::Usage("no views to compare".into()))?;
-    if results.len() > 1 {
-        print_table(&results);
+    let worst = &evaluation.views[index];
+    if evaluation.views.len() > 1 {
+        print_table(&labels, &evaluation.views);
         println!(
             "worst view: {} ({})",
-            worst.label,
+            labels[index],
             camera_flags(&worst.camera)
         );
     }
@@ -148,54 +122,28 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
     }
 }
 
-fn check_all_views(
-    renderer: &mut Renderer,
-    scene: &Scene,
-    args: &CompareArgs,
-    n: usize,
-) -> Vec<Checked> {
-    let planes: Vec<_> = renderer
-        .tree()
-        .map(|tree| tree.nodes().iter().map(|node| *node.plane()).collect())
-        .unwrap_or_default();
-    let views: Vec<View> = check_views(scene, &planes, n, args.camera.size);
-    let progress = bar(views.len() as u64, "views");
-    progress.set_message("comparing");
-    let results = views
-        .iter()
-        .enumerate()
-        .map(|(i, view)| {
-            progress.inc(1);
-            let label = format!("{i} {}", view.kind.name());
-            check(renderer, scene, &view.camera, args.depth, label)
-        })
-        .collect();
-    progress.finish_and_clear();
-    results
-}
-
-fn print_table(results: &[Checked]) {
+fn print_table(labels: &[String], views: &[ViewCheck]) {
     println!(
         "{:<18} {:>10} {:>10} {:>9} {:>9} {:>9} {:>8}",
         "view", "covered", "differing", "interior", "total", "method_ms", "zbuf_ms"
     );
-    for r in results {
-        let c = &r.comparison;
+    for (label, view) in labels.iter().zip(views) {
+        let c = &view.comparison;
         println!(
             "{:<18} {:>10} {:>10} {:>9.6} {:>9.6} {:>9.2} {:>8.2}",
-            r.label,
+            label,
             c.covered_reference,
             c.differing,
             c.interior_mismatch(),
             c.total_mismatch(),
-            r.method_ms,
-            r.zbuffer_ms
+            ms(view.method_time),
+            ms(view.reference_time)
         );
     }
 }
 
-fn print_figures(r: &Checked, method: Method) {
-    let c = &r.comparison;
+fn print_figures(view: &ViewCheck, method: Method) {
+    let c = &view.comparison;
     println!(
         "method={method} covered_method={} covered_zbuffer={} differing={} interior_pixels={} \
          interior_differing={} total_mismatch={:.6} method_ms={:.2} zbuffer_ms={:.2}",
@@ -205,9 +153,13 @@ fn print_figures(r: &Checked, method: Method) {
         c.interior,
         c.interior_differing,
         c.total_mismatch(),
-        r.method_ms,
-        r.zbuffer_ms
+        ms(view.method_time),
+        ms(view.reference_time)
     );
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
 }
 
 /// The camera as flags that reproduce it.

@@ -95,7 +95,17 @@ pub enum CliError {
     Output(#[from] bspaint::output::OutputError),
     /// An experiment could not run.
     #[error(transparent)]
-    Experiment(#[from] bspaint::experiment::ExperimentError),
+    Experiment(#[from] bspaint::lab::experiment::ExperimentError),
+    /// A chart could not be drawn or written.
+    #[error(transparent)]
+    Chart(#[from] bspaint::lab::chart::ChartError),
+    /// The viewer could not open its window or take its screenshot.
+    #[cfg(feature = "viewer")]
+    #[error(transparent)]
+    Viewer(#[from] bspaint::viewer::ViewerError),
+    /// What was to be printed could not be written to standard output.
+    #[error("cannot write to standard output: {0}")]
+    Stdout(#[source] std::io::Error),
     /// A check failed (e.g. a mismatch above its limit).
     #[error("{0}")]
     Check(String),

@@ -68,7 +68,7 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
         "bsp" => Method::Bsp(args.build.heuristic),
         other => other
             .parse()
-            .map_err(|e: bspaint::method::ParseMethodError| CliError::Usage(e.to_string()))?,
+            .map_err(|e: bspaint::lab::method::ParseMethodError| CliError::Usage(e.to_string()))?,
     };
     let (mut renderer, build_time) = match method {
         Method::Bsp(heuristic) => {

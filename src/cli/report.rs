@@ -4,8 +4,8 @@ use std::time::Instant;
 
 use clap::{Args, ValueEnum};
 
+use bspaint::lab::report::{TreeReport, best, of_scene, write_csv, write_json, write_text};
 use bspaint::output::write_atomically;
-use bspaint::report::{TreeReport, best, write_csv, write_json, write_text};
 use bspaint::{BspTree, Heuristic};
 
 use super::CliError;
@@ -91,14 +91,18 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
                 && *heuristic == args.build.heuristic
             {
                 let mut dot = Vec::new();
-                tree.write_dot(scene.name(), &mut dot)
-                    .map_err(|e| CliError::Usage(e.to_string()))?;
+                tree.write_dot(scene.name(), &mut dot).map_err(|source| {
+                    bspaint::output::OutputError {
+                        path: path.clone(),
+                        source,
+                    }
+                })?;
                 write_atomically(path, &dot)?;
             }
             rows.push(TreeReport::new(&scene, &tree, options.seed, elapsed));
         }
         // Stable: equal fragment counts keep the catalogue's order.
-        rows.sort_by_key(|r| r.fragments);
+        rows.sort_by_key(|r| r.tree.fragments);
         reports.extend(rows);
     }
     progress.finish_and_clear();
@@ -108,18 +112,13 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
 fn print(format: Format, reports: &[TreeReport]) -> Result<(), CliError> {
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
-    let io = |e: std::io::Error| CliError::Usage(format!("cannot write the report: {e}"));
     match format {
-        Format::Json => write_json(reports, &mut out).map_err(io),
-        Format::Csv => write_csv(reports, &mut out).map_err(io),
+        Format::Json => write_json(reports, &mut out).map_err(CliError::Stdout),
+        Format::Csv => write_csv(reports, &mut out).map_err(CliError::Stdout),
         Format::Text => {
-            write_text(reports, &mut out).map_err(io)?;
-            let last_scene = reports.last().map(|r| r.scene.clone()).unwrap_or_default();
-            let rows: Vec<TreeReport> = reports
-                .iter()
-                .filter(|r| r.scene == last_scene)
-                .cloned()
-                .collect();
+            write_text(reports, &mut out).map_err(CliError::Stdout)?;
+            let last_scene = reports.last().map(|r| r.scene.as_str()).unwrap_or_default();
+            let rows = of_scene(reports, last_scene);
             if let (Some(b), true) = (best(&rows), rows.len() > 1) {
                 let build = b.build.map_or("untimed", |r| r.heuristic.as_str());
                 println!(
@@ -130,7 +129,7 @@ fn print(format: Format, reports: &[TreeReport]) -> Result<(), CliError> {
                 let build = r.build_ms.map_or("null".to_owned(), |b| b.to_string());
                 println!(
                     "fragments={} splits={} nodes={} max_depth={} balance={} build_ms={build}",
-                    r.fragments, r.splits, r.nodes, r.max_depth, r.balance
+                    r.tree.fragments, r.tree.splits, r.tree.nodes, r.tree.max_depth, r.tree.balance
                 );
             }
             Ok(())

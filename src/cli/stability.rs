@@ -1,8 +1,10 @@
 //! `bspaint stability`: hard cases against every method, and a verdict for each.
 
+use std::io::Write;
+
 use clap::{Args, ValueEnum};
 
-use bspaint::stability::{Case, Methods, StabilityRow, cases, run_case};
+use bspaint::lab::stability::{Case, Methods, StabilityRow, cases, run_case};
 use bspaint::{Method, scene};
 
 use super::CliError;
@@ -58,9 +60,11 @@ pub fn run(args: &StabilityArgs) -> Result<(), CliError> {
     progress.finish_and_clear();
     match args.format {
         Format::Json => {
-            let json =
-                serde_json::to_string_pretty(&rows).map_err(|e| CliError::Usage(e.to_string()))?;
-            println!("{json}");
+            let stdout = std::io::stdout();
+            let mut out = stdout.lock();
+            serde_json::to_writer_pretty(&mut out, &rows)
+                .map_err(|e| CliError::Stdout(e.into()))?;
+            writeln!(out).map_err(CliError::Stdout)?;
         }
         Format::Text => print_text(&chosen, &rows),
     }
@@ -74,7 +78,7 @@ fn print_text(chosen: &[Case], rows: &[StabilityRow]) {
             .map(|s| s.tolerance().get())
             .unwrap_or(0.0);
         println!(
-            "{} ({}): {}; reference {:?}; tolerance {tolerance:.2e}",
+            "{} ({}): {}; reference {}; tolerance {tolerance:.2e}",
             case.name, case.scene, case.about, case.reference
         );
         println!(

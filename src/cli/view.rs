@@ -123,5 +123,5 @@ pub fn run(args: &ViewArgs) -> Result<(), CliError> {
         window_size: (args.size.0 as f32, args.size.1 as f32),
         screenshot: args.screenshot.clone(),
     };
-    bspaint::viewer::run(options).map_err(|e| CliError::Check(e.to_string()))
+    Ok(bspaint::viewer::run(options)?)
 }

@@ -26,15 +26,6 @@ impl Aabb {
         (bounds.min.is_finite() && bounds.max.is_finite()).then_some(bounds)
     }
 
-    /// The smallest box holding both boxes.
-    #[must_use]
-    pub fn union(&self, other: &Aabb) -> Aabb {
-        Aabb {
-            min: self.min.min(other.min),
-            max: self.max.max(other.max),
-        }
-    }
-
     /// The corner with the smallest coordinates.
     #[must_use]
     pub fn min(&self) -> DVec3 {

@@ -4,12 +4,14 @@
 //! explicit [`Tolerance`].
 
 mod aabb;
+mod clip;
 mod plane;
 mod polygon;
 mod tolerance;
 mod triangulate;
 
 pub use aabb::Aabb;
+pub use clip::clip_convex;
 pub use plane::{Plane, PointSide, side_of_distance};
 pub use polygon::{
     Classification, FaceId, Facing, MaterialId, PointSides, Polygon, PolygonError, Split,

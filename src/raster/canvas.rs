@@ -27,11 +27,18 @@
 //! `coverage.rs`, and why not tiny-skia's supersampling rasteriser there); without
 //! anti-aliasing, tiny-skia fills the paths.
 
+use std::borrow::Cow;
+
+use glam::DVec2;
 use rayon::prelude::*;
 use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, PixmapMut, Shader, Transform};
 
+use super::PaintOptions;
+use crate::geom::clip_convex;
 use super::coverage::Coverage;
+use super::frame::{FrameSink, RasterSink};
 use super::project::{ProjectedFrame, ScreenVertex};
+use super::zbuffer::IdImage;
 
 /// From this many pixels on, [`Canvas::fill_frame`] fills [`PARALLEL_BANDS`] horizontal
 /// bands of rows on rayon's threads. Each band sees every polygon (clipped to its rows)
@@ -70,8 +77,8 @@ struct Band {
     y0: u32,
     y1: u32,
     scratch: Option<PathBuilder>,
-    clipped: Vec<(f64, f64)>,
-    clip_scratch: Vec<(f64, f64)>,
+    clipped: Vec<DVec2>,
+    clip_scratch: Vec<DVec2>,
     /// The clipped polygon relative to its region, for [`Coverage`].
     local: Vec<(f32, f32)>,
     coverage: Coverage,
@@ -131,9 +138,15 @@ impl Canvas {
         self.pixmap.height()
     }
 
+    /// A 1x1 canvas, for a painter that has drawn nothing yet.
+    #[must_use]
+    pub fn blank() -> Self {
+        Self::new(1, 1).unwrap_or_else(|| unreachable!("tiny-skia makes a 1x1 pixmap"))
+    }
+
     /// Starts a picture. Without anti-aliasing, [`fill`](Self::fill) then takes polygons
     /// back to front (painter's order); with it, front to back (see the module docs).
-    pub fn begin(&mut self, anti_alias: bool, background: [u8; 3]) {
+    pub fn start(&mut self, anti_alias: bool, background: [u8; 3]) {
         self.background = background;
         if self.mode == Mode::Saturate {
             // A picture begun and never finished: its accumulation is still there.
@@ -292,6 +305,38 @@ impl Canvas {
     }
 }
 
+/// The painter's sink: opaque fills back to front, or exact-area coverage front to back.
+impl FrameSink for Canvas {
+    /// Starts a picture, on a new canvas if the size changed. A size tiny-skia refuses
+    /// (which no valid [`Camera`](crate::Camera) has) keeps the old canvas.
+    fn begin(&mut self, (width, height): (u32, u32), options: &PaintOptions) {
+        if (self.width(), self.height()) != (width, height)
+            && let Some(canvas) = Canvas::new(width, height)
+        {
+            *self = canvas;
+        }
+        self.start(options.anti_alias, options.background);
+    }
+
+    fn draw(&mut self, frame: &ProjectedFrame) {
+        self.fill_frame(frame);
+    }
+
+    fn end(&mut self) {
+        self.finish();
+    }
+}
+
+impl RasterSink for Canvas {
+    fn picture(&self) -> Cow<'_, Pixmap> {
+        Cow::Borrowed(&self.pixmap)
+    }
+
+    fn id_image(&self) -> IdImage {
+        IdImage::from_pixmap(&self.pixmap)
+    }
+}
+
 impl Band {
     fn new(y0: u32, y1: u32) -> Self {
         Self {
@@ -394,7 +439,7 @@ impl Band {
         self.local.extend(
             self.clipped
                 .iter()
-                .map(|&(x, y)| ((x - origin.0) as f32, (y - origin.1) as f32)),
+                .map(|p| ((p.x - origin.0) as f32, (p.y - origin.1) as f32)),
         );
         let colour = colour.map(u16::from);
         let first_row = (region.y0 - self.y0) as usize;
@@ -439,7 +484,7 @@ struct Region {
 
 impl Region {
     /// The pixels touched within columns `0..width` and rows `y0..y1`.
-    fn around(points: &[(f64, f64)], width: u32, y0: u32, y1: u32) -> Option<Self> {
+    fn around(points: &[DVec2], width: u32, y0: u32, y1: u32) -> Option<Self> {
         if points.len() < 3 {
             return None;
         }
@@ -447,7 +492,7 @@ impl Region {
             (f64::INFINITY, f64::INFINITY),
             (f64::NEG_INFINITY, f64::NEG_INFINITY),
         );
-        for &(x, y) in points {
+        for &DVec2 { x, y } in points {
             lo = (lo.0.min(x), lo.1.min(y));
             hi = (hi.0.max(x), hi.1.max(y));
         }
@@ -474,31 +519,19 @@ impl Region {
 fn clip_to_rect(
     vertices: &[ScreenVertex],
     (x0, y0, x1, y1): (f64, f64, f64, f64),
-    out: &mut Vec<(f64, f64)>,
-    scratch: &mut Vec<(f64, f64)>,
+    out: &mut Vec<DVec2>,
+    scratch: &mut Vec<DVec2>,
 ) {
     out.clear();
-    out.extend(vertices.iter().map(|v| (v.x, v.y)));
-    let inside = |&(x, y): &(f64, f64)| x >= x0 && x <= x1 && y >= y0 && y <= y1;
+    out.extend(vertices.iter().map(|v| DVec2::new(v.x, v.y)));
+    let inside = |p: &DVec2| p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1;
     if out.iter().all(inside) {
         return;
     }
-    let sides: [&dyn Fn((f64, f64)) -> f64; 4] =
-        [&|p| p.0 - x0, &|p| x1 - p.0, &|p| p.1 - y0, &|p| y1 - p.1];
+    let sides: [&dyn Fn(DVec2) -> f64; 4] =
+        [&|p| p.x - x0, &|p| x1 - p.x, &|p| p.y - y0, &|p| y1 - p.y];
     for inside in sides {
-        scratch.clear();
-        let n = out.len();
-        for i in 0..n {
-            let (a, b) = (out[i], out[(i + 1) % n]);
-            let (da, db) = (inside(a), inside(b));
-            if da >= 0.0 {
-                scratch.push(a);
-            }
-            if (da >= 0.0) != (db >= 0.0) {
-                let t = da / (da - db);
-                scratch.push((a.0 + (b.0 - a.0) * t, a.1 + (b.1 - a.1) * t));
-            }
-        }
+        clip_convex(out, scratch, inside);
         std::mem::swap(out, scratch);
         if out.len() < 3 {
             out.clear();
@@ -562,7 +595,7 @@ mod tests {
         for anti_alias in [false, true] {
             let paint = |bands: u32| {
                 let mut canvas = Canvas::with_bands(301, 203, bands).expect("canvas");
-                canvas.begin(anti_alias, [255, 255, 255]);
+                canvas.start(anti_alias, [255, 255, 255]);
                 canvas.fill_frame(&frame);
                 canvas.into_pixmap()
             };

@@ -10,7 +10,7 @@
 use glam::{DMat4, DVec3, DVec4};
 
 use crate::camera::Camera;
-use crate::geom::{FaceId, Polygon};
+use crate::geom::{FaceId, Polygon, clip_convex};
 
 /// The guard band as a multiple of the viewport's half-size in NDC: clipped polygons stay
 /// within `[-GUARD_BAND, GUARD_BAND]` in NDC, about three image sizes beyond each border.
@@ -130,7 +130,7 @@ impl Projector {
         );
         // Near plane in view space: inside where -z - near >= 0.
         let near = self.near;
-        clip_ring(&self.view_space, &mut self.clipped, |p| -p.z - near);
+        clip_convex(&self.view_space, &mut self.clipped, |p| -p.z - near);
         if self.clipped.len() < 3 {
             return false;
         }
@@ -145,7 +145,7 @@ impl Projector {
             |c| GUARD_BAND * c.w + c.y,
         ];
         for inside in planes {
-            clip_ring(&self.clip_space, &mut self.clip_scratch, inside);
+            clip_convex(&self.clip_space, &mut self.clip_scratch, inside);
             std::mem::swap(&mut self.clip_space, &mut self.clip_scratch);
             if self.clip_space.len() < 3 {
                 return false;
@@ -169,31 +169,6 @@ impl Projector {
             colour,
         });
         true
-    }
-}
-
-/// Sutherland–Hodgman clipping of a convex ring against one plane, given as a function
-/// that is non-negative inside. New vertices interpolate linearly, which is exact here
-/// because every plane is linear in the space it is applied in.
-fn clip_ring<P>(input: &[P], output: &mut Vec<P>, inside: impl Fn(P) -> f64)
-where
-    P: Copy
-        + std::ops::Add<Output = P>
-        + std::ops::Sub<Output = P>
-        + std::ops::Mul<f64, Output = P>,
-{
-    output.clear();
-    let n = input.len();
-    for i in 0..n {
-        let (a, b) = (input[i], input[(i + 1) % n]);
-        let (da, db) = (inside(a), inside(b));
-        if da >= 0.0 {
-            output.push(a);
-        }
-        if (da >= 0.0) != (db >= 0.0) {
-            let t = da / (da - db);
-            output.push(a + (b - a) * t);
-        }
     }
 }
 

@@ -15,9 +15,13 @@
 //!
 //! [`Projector`]: super::Projector
 
+use std::borrow::Cow;
+
 use tiny_skia::{Pixmap, PremultipliedColorU8};
 
+use super::frame::{FrameSink, RasterSink};
 use super::project::{ProjectedFrame, ScreenVertex};
+use super::{PaintOptions, Shading};
 use crate::geom::FaceId;
 
 /// The precision of stored depth values.
@@ -119,6 +123,9 @@ pub struct ZBuffer {
     ids: IdImage,
     /// Per pixel, the coplanar class and rank of what is shown ([`ZBuffer::draw_ranked`]).
     ranks: Vec<(u32, u32)>,
+    /// What [`RasterSink::picture`] shows: the colours over this background, or the ids.
+    background: [u8; 3],
+    shading: Shading,
 }
 
 impl ZBuffer {
@@ -139,6 +146,8 @@ impl ZBuffer {
             colour: vec![[0; 3]; pixels],
             ids: IdImage::new(width, height),
             ranks: Vec::new(),
+            background: [0; 3],
+            shading: Shading::FaceId,
         }
     }
 
@@ -281,6 +290,41 @@ impl ZBuffer {
             .zip(&self.ids.ids)
             .map(|(&c, &id)| if id == 0 { background } else { c });
         pixmap_from_colours(self.width, self.height, colours)
+    }
+}
+
+/// The z-buffer as a sink: every polygon of the frame depth-tested, in the frame's order
+/// (which decides only ties).
+impl FrameSink for ZBuffer {
+    /// Clears the buffer for a new picture, or makes one of the new size. Anti-aliasing
+    /// and culling do not apply: the buffer samples pixel centres and tests depth.
+    fn begin(&mut self, size: (u32, u32), options: &PaintOptions) {
+        if self.size() == size {
+            self.clear();
+        } else {
+            *self = ZBuffer::new(size.0, size.1, self.precision);
+        }
+        self.background = options.background;
+        self.shading = options.shading;
+    }
+
+    fn draw(&mut self, frame: &ProjectedFrame) {
+        self.draw_frame(frame);
+    }
+
+    fn end(&mut self) {}
+}
+
+impl RasterSink for ZBuffer {
+    fn picture(&self) -> Cow<'_, Pixmap> {
+        Cow::Owned(match self.shading {
+            Shading::Flat => self.colour_pixmap(self.background),
+            Shading::FaceId => self.ids.to_pixmap(),
+        })
+    }
+
+    fn id_image(&self) -> IdImage {
+        self.ids.clone()
     }
 }
 

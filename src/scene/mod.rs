@@ -131,17 +131,6 @@ impl Scene {
     pub fn warnings(&self) -> &[String] {
         &self.warnings
     }
-
-    /// The number of distinct face ids among the polygons' faces plus one: enough to
-    /// index any face id of the scene.
-    #[must_use]
-    pub fn face_count(&self) -> usize {
-        self.polygons
-            .iter()
-            .map(|p| p.face().0 as usize + 1)
-            .max()
-            .unwrap_or(0)
-    }
 }
 
 /// Loads a scene by name or path: a built-in scene's name, else an OBJ file.

@@ -22,23 +22,13 @@ pub fn load_obj(path: &Path, options: &SceneOptions) -> Result<Scene, LoadError>
     let name = path
         .file_stem()
         .map_or_else(|| file.clone(), |s| s.to_string_lossy().into_owned());
-    load_bytes(&bytes, &file, &name, path.parent(), options)
+    load_obj_bytes(&bytes, &file, &name, path.parent(), options)
 }
 
 /// Loads an OBJ file's bytes held in memory, as [`load_obj`] does after reading it:
 /// `file` names it in errors, `name` is the scene's name, material libraries are looked up
 /// in `material_dir` (or not at all).
 pub fn load_obj_bytes(
-    bytes: &[u8],
-    file: &str,
-    name: &str,
-    material_dir: Option<&Path>,
-    options: &SceneOptions,
-) -> Result<Scene, LoadError> {
-    load_bytes(bytes, file, name, material_dir, options)
-}
-
-fn load_bytes(
     bytes: &[u8],
     file: &str,
     name: &str,

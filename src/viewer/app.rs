@@ -1,20 +1,23 @@
 //! The viewer application: its state, the frame loop, the picture and the eye controls.
 //!
 //! Each frame: take the finished background job if there is one, read the keys that fly
-//! the eye, lay out the side panel (which may change the settings), then draw the picture
-//! if anything it depends on changed (eye, settings, size, tree) and hand it to egui's
-//! texture in place. Nothing is rebuilt when only the eye moves.
+//! the eye, lay out the menus and the side panel and apply the actions they return, then
+//! draw the picture if anything it depends on changed (eye, settings, size, tree) and hand
+//! it to egui's texture in place. Nothing is rebuilt when only the eye moves.
 
-use std::path::PathBuf;
-use std::sync::{Arc, Mutex};
+use std::cell::RefCell;
+use std::rc::Rc;
+use std::sync::Arc;
 use std::time::Instant;
 
 use egui::{Color32, ColorImage, Key, PointerButton, Rect, Sense, TextureHandle, TextureOptions};
 
 use super::eye::Eye;
-use super::jobs::{Built, Job, Task};
+use super::jobs::{Built, Job, JobError, Task};
+use super::panel::{self, Action, PanelInput, PanelState};
 use super::picture::{DrawSettings, FrameFigures, PictureMaker, StepInfo};
-use super::{HeuristicChoice, ViewerOptions};
+use super::script::{self, Next, Script};
+use super::{HeuristicChoice, ViewerError, ViewerOptions};
 
 /// Base flying speed, in bounding-box diagonals per second; Shift flies four times as fast.
 const FLY_SPEED: f64 = 0.25;
@@ -40,48 +43,38 @@ struct Shown {
     rect: Rect,
 }
 
-/// A screenshot on its way: asked for, then received, then saved.
-enum Screenshot {
-    Waiting {
-        path: PathBuf,
-        frames_shown: u32,
-    },
-    Requested {
-        path: PathBuf,
-        slot: Arc<Mutex<Option<Arc<ColorImage>>>>,
-    },
-    Done,
-}
-
 /// The bspaint viewer as an eframe app.
 pub struct ViewerApp {
-    pub(super) built: Option<Built>,
+    built: Option<Built>,
     /// Bumped whenever `built` changes, so that the picture is redrawn.
     generation: u64,
-    pub(super) eye: Eye,
-    pub(super) settings: DrawSettings,
-    pub(super) choice: HeuristicChoice,
-    pub(super) job: Option<Job>,
-    pub(super) error: Option<String>,
-    pub(super) path_field: String,
+    eye: Eye,
+    settings: DrawSettings,
+    choice: HeuristicChoice,
+    job: Option<Job>,
+    /// The message in the error box.
+    error: Option<String>,
+    /// The last job's failure, until a job succeeds: a scripted screenshot exits with it.
+    failed_job: Option<JobError>,
+    panel: PanelState,
     maker: PictureMaker,
     texture: Option<TextureHandle>,
     shown: Option<Shown>,
     /// Smoothed frames per second while the picture is being redrawn.
-    pub(super) fps: Option<f64>,
+    fps: Option<f64>,
     /// Whether the frame figures are drawn over the picture (View section toggle).
-    pub(super) show_overlay: bool,
+    show_overlay: bool,
     /// Where the figures were drawn over the picture in the last frame, in points.
     overlay: Option<Rect>,
     /// Draw the picture again next frame even if nothing changed (screenshot warm-up).
     redraw: bool,
     last_redraw: Option<Instant>,
-    screenshot: Option<Screenshot>,
+    script: Option<Script>,
     /// The eye asked for on the command line, used for the first scene instead of the
     /// framing one.
     initial_eye: Option<Eye>,
-    /// Set when a screenshot could not be saved: the process exits with an error.
-    pub(super) exit_error: Arc<Mutex<Option<super::ViewerError>>>,
+    /// Set when a scripted screenshot failed: the process exits with this error.
+    pub(super) exit_error: Rc<RefCell<Option<ViewerError>>>,
     wake: egui::Context,
 }
 
@@ -101,7 +94,10 @@ impl ViewerApp {
             choice: options.heuristic,
             job: None,
             error: None,
-            path_field: options.scene.clone(),
+            failed_job: None,
+            panel: PanelState {
+                path_field: options.scene.clone(),
+            },
             maker: PictureMaker::default(),
             texture: None,
             shown: None,
@@ -110,12 +106,9 @@ impl ViewerApp {
             overlay: None,
             redraw: false,
             last_redraw: None,
-            screenshot: options.screenshot.map(|path| Screenshot::Waiting {
-                path,
-                frames_shown: 0,
-            }),
+            script: options.screenshot.map(Script::new),
             initial_eye: options.eye,
-            exit_error: Arc::new(Mutex::new(None)),
+            exit_error: Rc::new(RefCell::new(None)),
             wake: ctx.clone(),
         };
         app.start(Task::Load(options.scene));
@@ -123,7 +116,7 @@ impl ViewerApp {
     }
 
     /// Starts a background job, replacing (and so cancelling) any running one.
-    pub(super) fn start(&mut self, task: Task) {
+    fn start(&mut self, task: Task) {
         let scene = self.built.as_ref().map(|b| Arc::clone(&b.scene));
         let wake = self.wake.clone();
         self.job = Some(Job::start(
@@ -211,7 +204,7 @@ impl ViewerApp {
         }
     }
 
-    fn take_outcome(&mut self, outcome: Result<Built, String>) {
+    fn take_outcome(&mut self, outcome: Result<Built, JobError>) {
         match outcome {
             Ok(built) => {
                 let had_scene = self.built.is_some();
@@ -219,10 +212,11 @@ impl ViewerApp {
                     .built
                     .as_ref()
                     .is_none_or(|old| !Arc::ptr_eq(&old.scene, &built.scene));
-                self.path_field = built.scene.name().to_owned();
+                self.panel.path_field = built.scene.name().to_owned();
                 self.built = Some(built);
                 self.generation += 1;
                 self.error = None;
+                self.failed_job = None;
                 if new_scene {
                     if had_scene {
                         // A step count means nothing in another scene's order.
@@ -234,7 +228,42 @@ impl ViewerApp {
                     }
                 }
             }
-            Err(message) => self.error = Some(message),
+            Err(failure) => {
+                self.error = Some(failure.to_string());
+                self.failed_job = Some(failure);
+            }
+        }
+    }
+
+    /// Does what the controls asked for.
+    fn apply(&mut self, actions: Vec<Action>) {
+        for action in actions {
+            match action {
+                Action::Start(task) => self.start(task),
+                Action::CancelJob => self.job = None,
+                Action::ResetEye => self.reset_eye(),
+                Action::DismissError => self.error = None,
+                Action::SetEye(eye) => self.eye = eye,
+                Action::SetSettings(settings) => self.settings = settings,
+                Action::SetChoice(choice) => self.choice = choice,
+                Action::ShowOverlay(show) => self.show_overlay = show,
+            }
+        }
+    }
+
+    /// What the controls show this frame.
+    fn panel_input(&self) -> PanelInput<'_> {
+        PanelInput {
+            built: self.built.as_ref(),
+            job: self.job.as_ref(),
+            error: self.error.clone(),
+            eye: self.eye,
+            settings: self.settings,
+            choice: self.choice,
+            show_overlay: self.show_overlay,
+            figures: self.figures(),
+            step: self.step_info(),
+            fps: self.fps,
         }
     }
 
@@ -417,119 +446,45 @@ impl ViewerApp {
         });
     }
 
-    /// Drives a scripted screenshot: waits for the scene and a few frames of it, asks the
-    /// backend for the window's pixels, then saves them and closes the window.
-    fn screenshot(&mut self, ctx: &egui::Context) {
-        let Some(state) = self.screenshot.take() else {
+    /// Drives a scripted screenshot one frame on.
+    fn run_script(&mut self, ctx: &egui::Context) {
+        let Some(script) = &mut self.script else {
             return;
         };
-        self.screenshot = Some(match state {
-            Screenshot::Waiting { path, frames_shown } => {
-                if self.job.is_none()
-                    && self.shown.is_none()
-                    && let Some(error) = &self.error
-                {
-                    // Nothing to show and nothing coming: a script wants the error and a
-                    // failing exit, not a picture of it.
-                    self.fail_with(super::ViewerError::Scene(error.clone()));
-                    ctx.send_viewport_cmd(egui::ViewportCommand::Close);
-                    Screenshot::Done
-                } else if self.job.is_some() || self.shown.is_none() {
-                    Screenshot::Waiting { path, frames_shown }
-                } else if frames_shown < SCREENSHOT_WARM_UP {
-                    // Draw the same picture a few times, so that the figures on the
-                    // screenshot are a warm frame's, not the first one's (allocations).
-                    self.redraw = true;
-                    ctx.request_repaint();
-                    Screenshot::Waiting {
-                        path,
-                        frames_shown: frames_shown + 1,
-                    }
-                } else {
-                    let slot = Arc::new(Mutex::new(None));
-                    let (filled, wake) = (Arc::clone(&slot), ctx.clone());
-                    ctx.request_screenshot(move |image| {
-                        if let Ok(mut filled) = filled.lock() {
-                            *filled = Some(image);
-                        }
-                        wake.request_repaint();
-                    });
-                    Screenshot::Requested { path, slot }
+        let status = script::Status {
+            busy: self.job.is_some(),
+            failed: self.failed_job.is_some(),
+            shown: self.shown.as_ref().map(|s| script::Shown {
+                rect: s.rect,
+                size: s.key.size,
+                eye: s.key.eye,
+                overlay: self.overlay,
+            }),
+        };
+        match script.step(ctx, &status) {
+            Next::Wait => {}
+            Next::Redraw => self.redraw = true,
+            Next::FailWithSceneError => {
+                if let Some(failure) = self.failed_job.take() {
+                    self.fail_with(ViewerError::Scene(failure));
                 }
+                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
             }
-            Screenshot::Requested { path, slot } => {
-                let image = slot.lock().ok().and_then(|mut s| s.take());
-                match image {
-                    Some(image) => {
-                        self.save_screenshot(&path, &image, ctx.pixels_per_point());
-                        ctx.send_viewport_cmd(egui::ViewportCommand::Close);
-                        Screenshot::Done
-                    }
-                    None => Screenshot::Requested { path, slot },
+            Next::Close(error) => {
+                if let Some(error) = error {
+                    self.fail_with(error);
                 }
+                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
             }
-            Screenshot::Done => Screenshot::Done,
-        });
+        }
         ctx.request_repaint();
     }
 
     /// Records why the process is to exit with an error once the window closes.
-    fn fail_with(&self, error: super::ViewerError) {
-        if let Ok(mut slot) = self.exit_error.lock() {
-            *slot = Some(error);
-        }
-    }
-
-    /// Saves the window's pixels and prints where the picture is and the camera flags
-    /// that reproduce it with `bspaint render`.
-    fn save_screenshot(&mut self, path: &std::path::Path, image: &ColorImage, ppp: f32) {
-        let [w, h] = image.size;
-        let rgba: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
-        let saved = crate::output::write_rgba_png(path, w as u32, h as u32, &rgba);
-        if let Err(e) = saved {
-            self.fail_with(super::ViewerError::Screenshot(e.to_string()));
-            return;
-        }
-        if let Some(shown) = &self.shown {
-            let r = shown.rect;
-            let px = |v: f32| (v * ppp).round() as u32;
-            println!(
-                "picture={},{},{},{}",
-                px(r.min.x),
-                px(r.min.y),
-                shown.key.size.0,
-                shown.key.size.1
-            );
-            match self.overlay {
-                Some(o) => println!(
-                    "overlay={},{},{},{}",
-                    px(o.min.x),
-                    px(o.min.y),
-                    px(o.max.x) - px(o.min.x),
-                    px(o.max.y) - px(o.min.y)
-                ),
-                None => println!("overlay=none"),
-            }
-            let e = shown.key.eye;
-            println!(
-                "camera=--eye {},{},{} --target {},{},{} --fov {} --size {}x{}",
-                e.eye.x,
-                e.eye.y,
-                e.eye.z,
-                e.target.x,
-                e.target.y,
-                e.target.z,
-                e.fov_y_degrees,
-                shown.key.size.0,
-                shown.key.size.1
-            );
-        }
-        println!("screenshot={}", path.display());
+    fn fail_with(&self, error: ViewerError) {
+        *self.exit_error.borrow_mut() = Some(error);
     }
 }
-
-/// Frames of the scene drawn before a scripted screenshot is taken.
-const SCREENSHOT_WARM_UP: u32 = 6;
 
 /// One line of frame figures over the picture's top-left corner, so that they stay in
 /// sight while the eye moves. Returns the rectangle it covers.
@@ -575,10 +530,14 @@ impl eframe::App for ViewerApp {
             // Progress moves without input; look again soon.
             ctx.request_repaint_after(std::time::Duration::from_millis(100));
         }
-        super::panel::menu_bar(self, ui);
-        super::panel::status_bar(self, ui);
-        super::panel::side_panel(self, ui);
+        let mut actions = panel::menu_bar(ui);
+        panel::status_bar(&self.panel_input(), ui);
+        let mut panel_state = std::mem::take(&mut self.panel);
+        let input = self.panel_input();
+        actions.extend(panel::side_panel(&input, &mut panel_state, ui));
+        self.panel = panel_state;
+        self.apply(actions);
         egui::CentralPanel::no_frame().show(ui, |ui| self.central(ui));
-        self.screenshot(&ctx);
+        self.run_script(&ctx);
     }
 }

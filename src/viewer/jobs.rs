@@ -15,7 +15,33 @@ use std::time::{Duration, Instant};
 
 use crate::Heuristic;
 use crate::bsp::{BspTree, BuildError, BuildOptions, TreeStats};
-use crate::scene::{Scene, SceneOptions};
+use crate::scene::{LoadError, Scene, SceneOptions};
+
+/// Why a background job gave no scene and tree.
+#[derive(Debug, thiserror::Error)]
+pub enum JobError {
+    /// The scene did not load.
+    #[error(transparent)]
+    Load(#[from] LoadError),
+    /// The tree could not be built.
+    #[error("{scene}: {source}")]
+    Build {
+        /// The scene's name.
+        scene: String,
+        /// Why.
+        #[source]
+        source: BuildError,
+    },
+    /// A newer job replaced it, or the user cancelled it.
+    #[error("cancelled")]
+    Cancelled,
+    /// A rebuild was asked for before any scene was loaded.
+    #[error("no scene is loaded to build a tree for")]
+    NoScene,
+    /// The job's thread ended without a result.
+    #[error("the background job stopped")]
+    Stopped,
+}
 
 /// A scene with its tree, as a finished job hands them over.
 #[derive(Clone)]
@@ -55,7 +81,7 @@ pub struct Job {
     pub description: String,
     progress: Arc<Progress>,
     cancel: Arc<AtomicBool>,
-    result: Receiver<Result<Built, String>>,
+    result: Receiver<Result<Built, JobError>>,
     thread: Option<JoinHandle<()>>,
     started: Instant,
 }
@@ -111,23 +137,22 @@ impl Job {
     }
 
     /// The result, once the job is done.
-    pub fn poll(&mut self) -> Option<Result<Built, String>> {
+    pub fn poll(&mut self) -> Option<Result<Built, JobError>> {
         match self.result.try_recv() {
             Ok(outcome) => Some(outcome),
             Err(TryRecvError::Empty) => None,
-            Err(TryRecvError::Disconnected) => Some(Err("the background job stopped".into())),
+            Err(TryRecvError::Disconnected) => Some(Err(JobError::Stopped)),
         }
     }
 
     /// Blocks until the job is done and returns its result (for tests and screenshots).
-    pub fn wait(mut self) -> Result<Built, String> {
+    pub fn wait(mut self) -> Result<Built, JobError> {
         if let Some(thread) = self.thread.take()
             && thread.join().is_err()
         {
-            return Err(format!("{} failed unexpectedly", self.description));
+            return Err(JobError::Stopped);
         }
-        self.poll()
-            .unwrap_or_else(|| Err("the background job gave no result".into()))
+        self.poll().unwrap_or(Err(JobError::Stopped))
     }
 
     /// How far the job has got.
@@ -164,16 +189,15 @@ fn run(
     seed: u64,
     progress: &Progress,
     cancel: &AtomicBool,
-) -> Result<Built, String> {
+) -> Result<Built, JobError> {
     let scene = match task {
         Task::Load(source) => {
             progress.loading.store(true, Ordering::Relaxed);
-            let loaded =
-                crate::scene::load(source, &SceneOptions::default()).map_err(|e| e.to_string())?;
+            let loaded = crate::scene::load(source, &SceneOptions::default())?;
             progress.loading.store(false, Ordering::Relaxed);
             Arc::new(loaded)
         }
-        Task::Rebuild => scene.ok_or("no scene is loaded to build a tree for")?,
+        Task::Rebuild => scene.ok_or(JobError::NoScene)?,
     };
     let options = BuildOptions {
         heuristic,
@@ -196,8 +220,13 @@ fn run(
     let build_time = start.elapsed();
     let tree = match tree {
         Ok(tree) => tree,
-        Err(BuildError::Cancelled) => return Err("cancelled".into()),
-        Err(e) => return Err(format!("{}: {e}", scene.name())),
+        Err(BuildError::Cancelled) => return Err(JobError::Cancelled),
+        Err(source) => {
+            return Err(JobError::Build {
+                scene: scene.name().to_owned(),
+                source,
+            });
+        }
     };
     Ok(Built {
         stats: tree.stats(),

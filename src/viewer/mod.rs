@@ -8,22 +8,28 @@
 //! on a background thread ([`jobs`]), so the window never stalls.
 //!
 //! The modules: [`eye`] (camera motion, no egui), [`picture`] (one frame's pixels and
-//! figures), [`jobs`] (background loading and building), `app` (state and frame loop)
-//! and `panel` (the side panel, menus and status bar).
+//! figures), [`jobs`] (background loading and building), `app` (state, frame loop, eye
+//! controls), `panel` (the side panel, menus and status bar, which read a snapshot of the
+//! app and return [actions](panel::Action) for it to apply) and `script` (a scripted
+//! screenshot). Imports run one way: `app` uses the others, none of them uses `app`.
 
 mod app;
 pub mod eye;
 pub mod jobs;
 mod panel;
 pub mod picture;
+mod script;
 
 pub use app::ViewerApp;
 pub use eye::Eye;
+pub use jobs::JobError;
 pub use picture::{DrawSettings, FrameFigures, Mode, StepInfo};
 
 use std::path::PathBuf;
 
 use crate::Heuristic;
+use crate::bsp::{HeuristicFamily, Parameter};
+use crate::output::OutputError;
 
 /// How the viewer starts.
 #[derive(Clone, Debug)]
@@ -55,142 +61,89 @@ impl Default for ViewerOptions {
     }
 }
 
-/// The heuristic picker's state: which family, and every family's parameter, so that
-/// switching back and forth keeps what was typed.
+/// The heuristic picker's state: which family, and a value for each kind of parameter, so
+/// that switching back and forth keeps what was typed. The families are the tree's own
+/// table, [`Heuristic::FAMILIES`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HeuristicChoice {
-    /// The family chosen.
-    pub family: Family,
-    /// Candidates per node for [`Family::Sampled`].
+    /// The family chosen: an index into [`Heuristic::FAMILIES`].
+    pub family: usize,
+    /// Candidates per node, for the families that take [`Parameter::Candidates`].
     pub k: u32,
-    /// Split weight for [`Family::Weighted`] and [`Family::Pilot`].
+    /// The split weight, for the families that take [`Parameter::Weight`].
     pub weight: f64,
     /// Seed for the randomised families.
     pub seed: u64,
 }
 
-/// A heuristic family, without its parameter.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Family {
-    /// [`Heuristic::FewestSplits`].
-    FewestSplits,
-    /// [`Heuristic::Sampled`].
-    Sampled,
-    /// [`Heuristic::Weighted`].
-    Weighted,
-    /// [`Heuristic::Pilot`].
-    Pilot,
-    /// [`Heuristic::Balanced`].
-    Balanced,
-    /// [`Heuristic::First`].
-    First,
-    /// [`Heuristic::Random`].
-    Random,
-}
-
-impl Family {
-    /// Every family, in the picker's order.
-    pub const ALL: [Family; 7] = [
-        Family::FewestSplits,
-        Family::Sampled,
-        Family::Weighted,
-        Family::Pilot,
-        Family::Balanced,
-        Family::First,
-        Family::Random,
-    ];
-
-    /// The family's name as the command line spells it.
-    #[must_use]
-    pub fn name(self) -> &'static str {
-        match self {
-            Family::FewestSplits => "fewest-splits",
-            Family::Sampled => "sampled",
-            Family::Weighted => "weighted",
-            Family::Pilot => "pilot",
-            Family::Balanced => "balanced",
-            Family::First => "first",
-            Family::Random => "random",
-        }
-    }
-}
-
 impl HeuristicChoice {
-    /// The heuristic chosen.
+    /// The family chosen.
+    #[must_use]
+    pub fn family(&self) -> &'static HeuristicFamily {
+        &Heuristic::FAMILIES[self.family.min(Heuristic::FAMILIES.len() - 1)]
+    }
+
+    /// The heuristic chosen (parameters out of range brought into it).
     #[must_use]
     pub fn heuristic(&self) -> Heuristic {
-        match self.family {
-            Family::FewestSplits => Heuristic::FewestSplits,
-            Family::Sampled => Heuristic::Sampled { k: self.k.max(1) },
-            Family::Weighted => Heuristic::Weighted {
-                weight: self.weight.max(0.0),
-            },
-            Family::Pilot => Heuristic::Pilot {
-                weight: self.weight.max(0.0),
-            },
-            Family::Balanced => Heuristic::Balanced,
-            Family::First => Heuristic::First,
-            Family::Random => Heuristic::Random,
-        }
+        let family = self.family();
+        let parameter = family.parameter.map(|kind| match kind {
+            Parameter::Candidates => f64::from(self.k.max(1)),
+            Parameter::Weight if self.weight.is_finite() => self.weight.max(0.0),
+            Parameter::Weight => 0.0,
+        });
+        Heuristic::of_family(family.name, parameter).unwrap_or_default()
     }
 }
 
 impl From<Heuristic> for HeuristicChoice {
     fn from(heuristic: Heuristic) -> Self {
         let mut choice = Self {
-            family: Family::FewestSplits,
+            family: Heuristic::FAMILIES
+                .iter()
+                .position(|f| f == heuristic.family())
+                .unwrap_or(0),
             k: 32,
             weight: 8.0,
             seed: 0,
         };
-        choice.family = match heuristic {
-            Heuristic::FewestSplits => Family::FewestSplits,
-            Heuristic::Sampled { k } => {
-                choice.k = k;
-                Family::Sampled
-            }
-            Heuristic::Weighted { weight } => {
-                choice.weight = weight;
-                Family::Weighted
-            }
-            Heuristic::Pilot { weight } => {
-                choice.weight = weight;
-                Family::Pilot
-            }
-            Heuristic::Balanced => Family::Balanced,
-            Heuristic::First => Family::First,
-            Heuristic::Random => Family::Random,
-        };
+        match (heuristic.family().parameter, heuristic.parameter()) {
+            (Some(Parameter::Candidates), Some(k)) => choice.k = k as u32,
+            (Some(Parameter::Weight), Some(weight)) => choice.weight = weight,
+            _ => {}
+        }
         choice
     }
 }
 
-/// The window could not be opened or the scripted screenshot could not be saved.
+/// The window could not be opened or the scripted screenshot could not be taken.
 #[derive(Debug, thiserror::Error)]
 pub enum ViewerError {
     /// eframe could not open a window (no display, no OpenGL).
-    #[error("cannot open the viewer window: {0}")]
-    Window(String),
+    #[error("cannot open the viewer window: {source}{}", display_hint())]
+    Window {
+        /// What eframe said.
+        #[source]
+        source: eframe::Error,
+    },
     /// The screenshot asked for could not be saved.
     #[error("screenshot: {0}")]
-    Screenshot(String),
+    Screenshot(#[source] OutputError),
     /// A scripted screenshot was asked for, but the scene could not be loaded or built.
-    #[error("{0}")]
-    Scene(String),
+    #[error(transparent)]
+    Scene(#[from] JobError),
 }
 
-/// The window error, with what to do when there is no display at all.
-fn with_display_hint(message: String) -> String {
+/// What to do when there is no display at all (nothing when there is one).
+fn display_hint() -> &'static str {
     let no_display = ["DISPLAY", "WAYLAND_DISPLAY", "WAYLAND_SOCKET"]
         .iter()
         .all(|v| std::env::var_os(v).is_none_or(|s| s.is_empty()));
     if no_display {
-        format!(
-            "{message}\n  no display is set: run it on a desktop, or headless under Xvfb \
-             (xvfb-run bspaint view ...)"
-        )
+        "\n  no display is set: run it on a desktop, or headless under Xvfb \
+         (xvfb-run bspaint view ...)"
     } else {
-        message
+        ""
     }
 }
 
@@ -207,8 +160,8 @@ pub fn run(options: ViewerOptions) -> Result<(), ViewerError> {
             .with_inner_size([width, height]),
         ..Default::default()
     };
-    let exit_error = std::sync::Arc::new(std::sync::Mutex::new(None::<ViewerError>));
-    let slot = std::sync::Arc::clone(&exit_error);
+    let exit_error = std::rc::Rc::new(std::cell::RefCell::new(None::<ViewerError>));
+    let slot = std::rc::Rc::clone(&exit_error);
     eframe::run_native(
         "bspaint",
         native,
@@ -218,7 +171,7 @@ pub fn run(options: ViewerOptions) -> Result<(), ViewerError> {
             Ok(Box::new(app))
         }),
     )
-    .map_err(|e| ViewerError::Window(with_display_hint(e.to_string())))?;
-    let failed = exit_error.lock().ok().and_then(|mut e| e.take());
+    .map_err(|source| ViewerError::Window { source })?;
+    let failed = exit_error.borrow_mut().take();
     failed.map_or(Ok(()), Err)
 }

@@ -1,15 +1,72 @@
 //! The viewer's controls: the menu bar, the side panel (scene, view, step-through, tree,
-//! frame figures) and the status bar. Each section reads and changes the app's state;
-//! the picture follows on the same frame.
+//! frame figures) and the status bar.
+//!
+//! They read a snapshot of the app ([`PanelInput`]) and return what the user asked for as
+//! [`Action`]s, which the app applies before it draws the picture on the same frame. The
+//! only state kept here is the panel's own: the text of the scene field ([`PanelState`]).
 
 use std::time::Duration;
 
 use egui::{Color32, RichText, Ui};
 
-use super::app::ViewerApp;
-use super::jobs::{JobProgress, Task};
-use super::{Family, Mode};
+use super::eye::Eye;
+use super::jobs::{Built, Job, JobProgress, Task};
+use super::picture::{DrawSettings, FrameFigures, StepInfo};
+use super::{HeuristicChoice, Mode};
 use crate::Shading;
+use crate::bsp::{Heuristic, Parameter};
+
+/// What the user asked for this frame.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Action {
+    /// Start a background job (load a scene, rebuild the tree).
+    Start(Task),
+    /// Stop the background job.
+    CancelJob,
+    /// Put the eye back where a new scene starts.
+    ResetEye,
+    /// Hide the error box.
+    DismissError,
+    /// A new eye (typed into the camera section).
+    SetEye(Eye),
+    /// New drawing settings.
+    SetSettings(DrawSettings),
+    /// A new heuristic choice (applied by the next rebuild).
+    SetChoice(HeuristicChoice),
+    /// Show or hide the figures over the picture.
+    ShowOverlay(bool),
+}
+
+/// What the controls show: a snapshot of the app for one frame.
+pub struct PanelInput<'a> {
+    /// The scene and tree, once one is loaded.
+    pub built: Option<&'a Built>,
+    /// The background job, while one runs.
+    pub job: Option<&'a Job>,
+    /// The error to show, if any.
+    pub error: Option<String>,
+    /// The eye.
+    pub eye: Eye,
+    /// The drawing settings.
+    pub settings: DrawSettings,
+    /// The heuristic picker's state.
+    pub choice: HeuristicChoice,
+    /// Whether the figures are drawn over the picture.
+    pub show_overlay: bool,
+    /// The figures of the last picture.
+    pub figures: Option<FrameFigures>,
+    /// Where the step-through stopped in the last picture.
+    pub step: Option<StepInfo>,
+    /// Frames per second while the picture is redrawn.
+    pub fps: Option<f64>,
+}
+
+/// The panel's own state, kept from frame to frame.
+#[derive(Clone, Debug, Default)]
+pub struct PanelState {
+    /// The text of the scene field.
+    pub path_field: String,
+}
 
 /// Examples of the generated and hard scene families, for the Scene menu.
 const GENERATED_EXAMPLES: &[&str] = &[
@@ -37,13 +94,14 @@ pub const CONTROLS: &[(&str, &str)] = &[
 ];
 
 /// The menu bar: built-in scenes, view reset, the controls.
-pub fn menu_bar(app: &mut ViewerApp, ui: &mut Ui) {
+pub fn menu_bar(ui: &mut Ui) -> Vec<Action> {
+    let mut actions = Vec::new();
     egui::Panel::top("menu").show(ui, |ui| {
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button("Scene", |ui| {
                 for (name, description) in crate::scene::BUILTIN_SCENES {
                     if ui.button(*name).on_hover_text(*description).clicked() {
-                        app.start(Task::Load((*name).to_owned()));
+                        actions.push(Action::Start(Task::Load((*name).to_owned())));
                         ui.close();
                     }
                 }
@@ -51,7 +109,7 @@ pub fn menu_bar(app: &mut ViewerApp, ui: &mut Ui) {
                 ui.menu_button("Generated", |ui| {
                     for name in GENERATED_EXAMPLES {
                         if ui.button(*name).clicked() {
-                            app.start(Task::Load((*name).to_owned()));
+                            actions.push(Action::Start(Task::Load((*name).to_owned())));
                             ui.close();
                         }
                     }
@@ -59,7 +117,7 @@ pub fn menu_bar(app: &mut ViewerApp, ui: &mut Ui) {
             });
             ui.menu_button("View", |ui| {
                 if ui.button("Reset view (R)").clicked() {
-                    app.reset_eye();
+                    actions.push(Action::ResetEye);
                     ui.close();
                 }
             });
@@ -74,13 +132,14 @@ pub fn menu_bar(app: &mut ViewerApp, ui: &mut Ui) {
             });
         });
     });
+    actions
 }
 
 /// The status bar: scene, tree, background work, frame rate.
-pub fn status_bar(app: &mut ViewerApp, ui: &mut Ui) {
+pub fn status_bar(input: &PanelInput<'_>, ui: &mut Ui) {
     egui::Panel::bottom("status").show(ui, |ui| {
         ui.horizontal(|ui| {
-            match &app.built {
+            match input.built {
                 Some(built) => ui.label(format!(
                     "{}: {} polygons, {} fragments ({})",
                     built.scene.name(),
@@ -90,12 +149,12 @@ pub fn status_bar(app: &mut ViewerApp, ui: &mut Ui) {
                 )),
                 None => ui.label("no scene"),
             };
-            if let Some(job) = &app.job {
+            if let Some(job) = input.job {
                 ui.separator();
                 ui.spinner();
                 ui.label(&job.description);
             }
-            if let Some(fps) = app.fps {
+            if let Some(fps) = input.fps {
                 ui.separator();
                 ui.label(format!("{fps:.0} fps"));
             }
@@ -104,25 +163,27 @@ pub fn status_bar(app: &mut ViewerApp, ui: &mut Ui) {
 }
 
 /// The side panel with every section.
-pub fn side_panel(app: &mut ViewerApp, ui: &mut Ui) {
+pub fn side_panel(input: &PanelInput<'_>, state: &mut PanelState, ui: &mut Ui) -> Vec<Action> {
+    let mut actions = Vec::new();
     egui::Panel::left("controls")
         .resizable(true)
         .default_size(300.0)
         .show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
-                error_box(app, ui);
-                scene_section(app, ui);
-                view_section(app, ui);
-                camera_section(app, ui);
-                step_section(app, ui);
-                tree_section(app, ui);
-                frame_section(app, ui);
+                error_box(input, ui, &mut actions);
+                scene_section(input, state, ui, &mut actions);
+                view_section(input, ui, &mut actions);
+                camera_section(input, ui, &mut actions);
+                step_section(input, ui, &mut actions);
+                tree_section(input, ui, &mut actions);
+                frame_section(input, ui);
             });
         });
+    actions
 }
 
-fn error_box(app: &mut ViewerApp, ui: &mut Ui) {
-    let Some(message) = app.error.clone() else {
+fn error_box(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) {
+    let Some(message) = &input.error else {
         return;
     };
     egui::Frame::new()
@@ -133,29 +194,34 @@ fn error_box(app: &mut ViewerApp, ui: &mut Ui) {
             ui.horizontal_wrapped(|ui| {
                 ui.label(RichText::new(format!("Error: {message}")).color(Color32::WHITE));
                 if ui.small_button("Dismiss").clicked() {
-                    app.error = None;
+                    actions.push(Action::DismissError);
                 }
             });
         });
 }
 
-fn scene_section(app: &mut ViewerApp, ui: &mut Ui) {
+fn scene_section(
+    input: &PanelInput<'_>,
+    state: &mut PanelState,
+    ui: &mut Ui,
+    actions: &mut Vec<Action>,
+) {
     ui.heading("Scene");
     ui.horizontal(|ui| {
         let field = ui
             .add(
-                egui::TextEdit::singleline(&mut app.path_field)
+                egui::TextEdit::singleline(&mut state.path_field)
                     .hint_text("OBJ path or built-in name")
                     .desired_width(190.0),
             )
             .accessible_name("Scene path");
         let entered = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
         if ui.button("Open").clicked() || entered {
-            let source = app.path_field.trim().to_owned();
-            app.start(Task::Load(source));
+            let source = state.path_field.trim().to_owned();
+            actions.push(Action::Start(Task::Load(source)));
         }
     });
-    if let Some(built) = &app.built {
+    if let Some(built) = input.built {
         let stats = built.scene.stats();
         ui.label(format!(
             "{} faces, {} polygons ({} dropped, {} triangulated)",
@@ -171,22 +237,32 @@ fn scene_section(app: &mut ViewerApp, ui: &mut Ui) {
     ui.separator();
 }
 
-fn view_section(app: &mut ViewerApp, ui: &mut Ui) {
+fn view_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) {
     ui.heading("View");
+    let mut settings = input.settings;
     ui.horizontal(|ui| {
         for mode in Mode::ALL {
-            ui.selectable_value(&mut app.settings.mode, mode, mode.label());
+            ui.selectable_value(&mut settings.mode, mode, mode.label());
         }
     });
-    ui.checkbox(&mut app.settings.anti_alias, "Anti-aliasing");
+    ui.checkbox(&mut settings.anti_alias, "Anti-aliasing");
     ui.horizontal(|ui| {
         ui.label("Shading:");
-        ui.selectable_value(&mut app.settings.shading, Shading::Flat, "Flat");
-        ui.selectable_value(&mut app.settings.shading, Shading::FaceId, "Face id");
+        ui.selectable_value(&mut settings.shading, Shading::Flat, "Flat");
+        ui.selectable_value(&mut settings.shading, Shading::FaceId, "Face id");
     });
-    ui.checkbox(&mut app.settings.cull_back_faces, "Cull back faces");
-    ui.checkbox(&mut app.show_overlay, "Figures over the picture");
-    if app.settings.mode == Mode::Diff {
+    ui.checkbox(&mut settings.cull_back_faces, "Cull back faces");
+    if settings != input.settings {
+        actions.push(Action::SetSettings(settings));
+    }
+    let mut overlay = input.show_overlay;
+    if ui
+        .checkbox(&mut overlay, "Figures over the picture")
+        .changed()
+    {
+        actions.push(Action::ShowOverlay(overlay));
+    }
+    if settings.mode == Mode::Diff {
         ui.label(
             RichText::new("The diff compares every fragment, culling off, with the z-buffer.")
                 .small(),
@@ -195,15 +271,14 @@ fn view_section(app: &mut ViewerApp, ui: &mut Ui) {
     ui.separator();
 }
 
-fn camera_section(app: &mut ViewerApp, ui: &mut Ui) {
+fn camera_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) {
     ui.heading("Camera");
-    let scale = app
+    let scale = input
         .built
-        .as_ref()
         .map_or(1.0, |b| b.scene.bounds().diagonal().max(f64::MIN_POSITIVE));
-    let before = app.eye;
+    let mut eye = input.eye;
     egui::Grid::new("camera").num_columns(4).show(ui, |ui| {
-        for (label, point) in [("Eye", &mut app.eye.eye), ("Target", &mut app.eye.target)] {
+        for (label, point) in [("Eye", &mut eye.eye), ("Target", &mut eye.target)] {
             ui.label(label);
             let axes = [
                 ("x", &mut point.x),
@@ -221,165 +296,194 @@ fn camera_section(app: &mut ViewerApp, ui: &mut Ui) {
             ui.end_row();
         }
     });
-    ui.add(egui::Slider::new(&mut app.eye.fov_y_degrees, 5.0..=150.0).text("field of view (°)"));
-    if !app.eye.is_usable() {
-        app.eye = before;
+    ui.add(egui::Slider::new(&mut eye.fov_y_degrees, 5.0..=150.0).text("field of view (°)"));
+    if eye != input.eye && eye.is_usable() {
+        actions.push(Action::SetEye(eye));
     }
     if ui.button("Reset view (R)").clicked() {
-        app.reset_eye();
+        actions.push(Action::ResetEye);
     }
     ui.separator();
 }
 
-fn step_section(app: &mut ViewerApp, ui: &mut Ui) {
+fn step_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) {
     ui.heading("Step through");
     // Before the first picture of a scene there is no order to count yet: a k asked for
     // on the command line must survive until there is.
-    let drawn_order = app.figures().map(|f| f.fragments_in_order);
+    let drawn_order = input.figures.map(|f| f.fragments_in_order);
     let total = drawn_order.unwrap_or(0);
-    let mut stepping = app.settings.step.is_some();
+    let mut settings = input.settings;
+    let mut stepping = settings.step.is_some();
     if ui
         .checkbox(&mut stepping, "Draw only the first k fragments")
         .changed()
     {
-        app.settings.step = stepping.then_some(total);
+        settings.step = stepping.then_some(total);
     }
-    if let Some(k) = &mut app.settings.step {
-        let Some(total) = drawn_order else {
-            ui.label(format!("k = {k}, once the scene is drawn"));
-            ui.separator();
-            return;
-        };
-        *k = (*k).min(total);
-        ui.add(egui::Slider::new(k, 0..=total).text("k"));
-        ui.horizontal(|ui| {
-            if ui.button("First").on_hover_text("first fragment").clicked() {
-                *k = 1.min(total);
-            }
-            if ui.button("−1").on_hover_text("one fewer").clicked() {
-                *k = k.saturating_sub(1);
-            }
-            if ui.button("+1").on_hover_text("one more").clicked() {
-                *k = (*k + 1).min(total);
-            }
-            if ui.button("All").on_hover_text("all fragments").clicked() {
-                *k = total;
-            }
-        });
-        match app.step_info() {
-            Some(info) => {
-                let n = info.plane.normal();
-                ui.label(format!(
-                    "Fragment {} of {total}: face {}, node {} at depth {}",
-                    info.index, info.face.0, info.node.0, info.depth
-                ));
-                ui.label(format!(
-                    "plane {:.3}x {:+.3}y {:+.3}z {:+.3} = 0, eye on its {} side",
-                    n.x,
-                    n.y,
-                    n.z,
-                    info.plane.d(),
-                    if info.eye_in_front { "front" } else { "back" }
-                ));
-            }
+    if let Some(k) = &mut settings.step {
+        match drawn_order {
             None => {
-                ui.label("Nothing drawn yet.");
+                ui.label(format!("k = {k}, once the scene is drawn"));
+            }
+            Some(total) => {
+                *k = (*k).min(total);
+                step_controls(ui, k, total);
+                step_figures(ui, input.step, total);
             }
         }
+    }
+    if settings != input.settings {
+        actions.push(Action::SetSettings(settings));
     }
     ui.separator();
 }
 
-fn tree_section(app: &mut ViewerApp, ui: &mut Ui) {
+/// The slider and buttons that move `k` through `0..=total`.
+fn step_controls(ui: &mut Ui, k: &mut usize, total: usize) {
+    ui.add(egui::Slider::new(k, 0..=total).text("k"));
+    ui.horizontal(|ui| {
+        if ui.button("First").on_hover_text("first fragment").clicked() {
+            *k = 1.min(total);
+        }
+        if ui.button("−1").on_hover_text("one fewer").clicked() {
+            *k = k.saturating_sub(1);
+        }
+        if ui.button("+1").on_hover_text("one more").clicked() {
+            *k = (*k + 1).min(total);
+        }
+        if ui.button("All").on_hover_text("all fragments").clicked() {
+            *k = total;
+        }
+    });
+}
+
+/// Where the step-through stopped: the fragment, its node and plane.
+fn step_figures(ui: &mut Ui, step: Option<StepInfo>, total: usize) {
+    let Some(info) = step else {
+        ui.label("Nothing drawn yet.");
+        return;
+    };
+    let n = info.plane.normal();
+    ui.label(format!(
+        "Fragment {} of {total}: face {}, node {} at depth {}",
+        info.index, info.face.0, info.node.0, info.depth
+    ));
+    ui.label(format!(
+        "plane {:.3}x {:+.3}y {:+.3}z {:+.3} = 0, eye on its {} side",
+        n.x,
+        n.y,
+        n.z,
+        info.plane.d(),
+        if info.eye_in_front { "front" } else { "back" }
+    ));
+}
+
+fn tree_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) {
     ui.heading("Tree");
+    let mut choice = input.choice;
     ui.horizontal(|ui| {
         ui.label("Heuristic:");
         egui::ComboBox::from_id_salt("heuristic")
-            .selected_text(app.choice.family.name())
+            .selected_text(choice.family().name)
             .show_ui(ui, |ui| {
-                for family in Family::ALL {
-                    ui.selectable_value(&mut app.choice.family, family, family.name());
+                for (index, family) in Heuristic::FAMILIES.iter().enumerate() {
+                    ui.selectable_value(&mut choice.family, index, family.name)
+                        .on_hover_text(family.about);
                 }
             })
             .response
             .accessible_name("Heuristic");
     });
-    match app.choice.family {
-        Family::Sampled => {
+    match choice.family().parameter {
+        Some(Parameter::Candidates) => {
             ui.add(
-                egui::Slider::new(&mut app.choice.k, 1..=1024)
+                egui::Slider::new(&mut choice.k, 1..=1024)
                     .logarithmic(true)
                     .text("candidates k"),
             );
         }
-        Family::Weighted | Family::Pilot => {
-            ui.add(egui::Slider::new(&mut app.choice.weight, 0.0..=64.0).text("split weight"));
+        Some(Parameter::Weight) => {
+            ui.add(egui::Slider::new(&mut choice.weight, 0.0..=64.0).text("split weight"));
         }
-        _ => {}
+        None => {}
     }
-    if matches!(app.choice.family, Family::Sampled | Family::Random) {
+    if choice.family().seeded {
         ui.horizontal(|ui| {
             ui.label("Seed:");
-            ui.add(egui::DragValue::new(&mut app.choice.seed))
+            ui.add(egui::DragValue::new(&mut choice.seed))
                 .accessible_name("Seed");
         });
     }
+    if choice != input.choice {
+        actions.push(Action::SetChoice(choice));
+    }
     ui.horizontal(|ui| {
-        let ready = app.built.is_some();
+        let ready = input.built.is_some();
         if ui
             .add_enabled(ready, egui::Button::new("Rebuild"))
             .clicked()
         {
-            app.start(Task::Rebuild);
+            actions.push(Action::Start(Task::Rebuild));
         }
-        if app.job.is_some() && ui.button("Cancel").clicked() {
-            app.job = None;
+        if input.job.is_some() && ui.button("Cancel").clicked() {
+            actions.push(Action::CancelJob);
         }
     });
-    if let Some(job) = &app.job {
-        let (fraction, text) = match job.progress() {
-            JobProgress::Loading => (0.0, "loading the scene".to_owned()),
-            JobProgress::Building { placed, total } => (
-                placed as f32 / total.max(1) as f32,
-                format!("{placed} of {total} fragments placed"),
-            ),
-        };
-        ui.add(egui::ProgressBar::new(fraction).text(text));
-        ui.label(format!(
-            "{} ({:.1} s)",
-            job.description,
-            job.elapsed().as_secs_f64()
-        ));
+    if let Some(job) = input.job {
+        job_progress(ui, job);
     }
-    if let Some(built) = &app.built {
-        let s = &built.stats;
-        figure_grid(ui, "tree-figures", |row| {
-            row("heuristic", built.options.heuristic.to_string());
-            row("polygons in", s.input_polygons.to_string());
-            row(
-                "fragments",
-                format!(
-                    "{} ({:.3}x)",
-                    s.fragments,
-                    s.fragments as f64 / s.input_polygons.max(1) as f64
-                ),
-            );
-            row("splits", s.splits.to_string());
-            row("nodes / leaves", format!("{} / {}", s.nodes, s.leaves));
-            row(
-                "depth max / mean",
-                format!("{} / {:.1}", s.max_depth, s.mean_depth),
-            );
-            row("balance", format!("{:.3}", s.balance));
-            row("build time", ms(built.build_time));
-        });
+    if let Some(built) = input.built {
+        tree_figures(ui, built);
     }
     ui.separator();
 }
 
-fn frame_section(app: &mut ViewerApp, ui: &mut Ui) {
+/// A running job's progress bar and description.
+fn job_progress(ui: &mut Ui, job: &Job) {
+    let (fraction, text) = match job.progress() {
+        JobProgress::Loading => (0.0, "loading the scene".to_owned()),
+        JobProgress::Building { placed, total } => (
+            placed as f32 / total.max(1) as f32,
+            format!("{placed} of {total} fragments placed"),
+        ),
+    };
+    ui.add(egui::ProgressBar::new(fraction).text(text));
+    ui.label(format!(
+        "{} ({:.1} s)",
+        job.description,
+        job.elapsed().as_secs_f64()
+    ));
+}
+
+/// The tree's figures, as `bspaint report` gives them.
+fn tree_figures(ui: &mut Ui, built: &Built) {
+    let s = &built.stats;
+    let input_polygons = built.tree.input_polygons();
+    figure_grid(ui, "tree-figures", |row| {
+        row("heuristic", built.options.heuristic.to_string());
+        row("polygons in", input_polygons.to_string());
+        row(
+            "fragments",
+            format!(
+                "{} ({:.3}x)",
+                s.fragments,
+                s.fragments as f64 / input_polygons.max(1) as f64
+            ),
+        );
+        row("splits", s.splits.to_string());
+        row("nodes / leaves", format!("{} / {}", s.nodes, s.leaves));
+        row(
+            "depth max / mean",
+            format!("{} / {:.1}", s.max_depth, s.mean_depth),
+        );
+        row("balance", format!("{:.3}", s.balance));
+        row("build time", ms(built.build_time));
+    });
+}
+
+fn frame_section(input: &PanelInput<'_>, ui: &mut Ui) {
     ui.heading("Frame");
-    let Some(f) = app.figures() else {
+    let Some(f) = input.figures else {
         ui.label("No frame yet.");
         return;
     };
@@ -413,7 +517,7 @@ fn frame_section(app: &mut ViewerApp, ui: &mut Ui) {
         if let Some(differing) = f.differing {
             row("all differing", format!("{differing} px (edges included)"));
         }
-        if let Some(fps) = app.fps {
+        if let Some(fps) = input.fps {
             row("fps", format!("{fps:.0}"));
         }
     });

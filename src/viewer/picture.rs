@@ -5,6 +5,7 @@
 //! the comparison runs only in the diff mode. The buffers of every renderer are kept from
 //! frame to frame, so moving the eye allocates nothing but the picture handed to egui.
 
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use egui::ColorImage;
@@ -12,11 +13,11 @@ use tiny_skia::Pixmap;
 
 use crate::bsp::{BspTree, NodeId, Order};
 use crate::camera::Camera;
-use crate::check::Comparison;
 use crate::geom::{FaceId, Plane, Polygon};
+use crate::lab::check::{Reference, Timing, Truth, evaluate};
+use crate::lab::method::Renderer;
 use crate::raster::{
-    DepthPrecision, IdImage, PaintOptions, Painter, ProjectedFrame, Projector, ReferenceRenderer,
-    Shading,
+    DepthPrecision, FirstOf, PaintOptions, Painter, ProjectedFrame, Projector, Shading,
 };
 use crate::scene::Scene;
 
@@ -131,11 +132,17 @@ pub struct Picture {
 /// The outline colour of the step-through's current fragment.
 const STEP_OUTLINE: [u8; 3] = [255, 0, 200];
 
-/// The renderers, with their buffers kept from frame to frame.
+/// The reference the diff mode checks the painter against.
+const DIFF_REFERENCE: Reference = Reference::ZBuffer(DepthPrecision::F64);
+
+/// The methods the pictures are drawn with, their buffers kept from frame to frame: the
+/// painter (on the core's path, cut short for the step-through), the z-buffer reference,
+/// and for the diff mode the BSP method under check (the lab's one evaluation path).
 pub struct PictureMaker {
     painter: Painter,
-    ids: Painter,
-    reference: ReferenceRenderer,
+    zbuffer: Renderer,
+    /// The BSP method the diff mode checks, with the tree it was made for.
+    checked: Option<(Arc<BspTree>, Renderer)>,
     background: [u8; 3],
 }
 
@@ -143,8 +150,8 @@ impl Default for PictureMaker {
     fn default() -> Self {
         Self {
             painter: Painter::new(),
-            ids: Painter::new(),
-            reference: ReferenceRenderer::new(DepthPrecision::F64),
+            zbuffer: Renderer::zbuffer(DepthPrecision::F64),
+            checked: None,
             background: [255, 255, 255],
         }
     }
@@ -154,7 +161,7 @@ impl PictureMaker {
     /// Draws one frame of `scene` through `tree` for `camera` (whose size is the picture's).
     pub fn make(
         &mut self,
-        tree: &BspTree,
+        tree: &Arc<BspTree>,
         scene: &Scene,
         camera: &Camera,
         settings: &DrawSettings,
@@ -175,8 +182,8 @@ impl PictureMaker {
         settings: &DrawSettings,
     ) -> Picture {
         let mut figures = FrameFigures::default();
-        let (pixmap, step) = self.paint(tree, scene, camera, settings, &mut figures);
-        finish(&[pixmap], figures, step)
+        let step = self.paint(tree, scene, camera, settings, &mut figures);
+        finish(&[self.painter.canvas().pixmap()], figures, step)
     }
 
     fn zbuffer_only(&mut self, scene: &Scene, camera: &Camera, settings: &DrawSettings) -> Picture {
@@ -187,7 +194,7 @@ impl PictureMaker {
 
     fn diff(
         &mut self,
-        tree: &BspTree,
+        tree: &Arc<BspTree>,
         scene: &Scene,
         camera: &Camera,
         settings: &DrawSettings,
@@ -200,24 +207,23 @@ impl PictureMaker {
         };
         let mut figures = FrameFigures::default();
         self.paint(tree, scene, camera, &whole, &mut figures);
-        self.reference.render(scene, camera, Shading::FaceId);
-        figures.zbuffer = Some(self.reference.times());
         let start = Instant::now();
-        let order: Vec<&Polygon> = tree.back_to_front(camera.eye()).collect();
-        let ids = self.ids.paint_ordered(
-            order,
-            Instant::now(),
-            scene,
-            camera,
-            &PaintOptions::face_ids(),
-        );
-        let ids = IdImage::from_pixmap(ids);
-        let reference = match self.reference.last() {
-            Some(zbuffer) => zbuffer.ids(),
-            None => &IdImage::new(camera.width(), camera.height()),
+        let truth = Truth::new(DIFF_REFERENCE, scene, [*camera]);
+        figures.zbuffer = truth.views().first().map(|v| v.times);
+        let checked = match &mut self.checked {
+            Some((checked_tree, renderer)) if Arc::ptr_eq(checked_tree, tree) => renderer,
+            slot => {
+                &mut slot
+                    .insert((Arc::clone(tree), Renderer::bsp(Arc::clone(tree))))
+                    .1
+            }
         };
-        let comparison = Comparison::new(&ids, reference);
-        let marked = comparison.diff_image(pixmap_of(&self.painter));
+        let evaluation = evaluate(checked, scene, &truth, Timing::NONE, |_| {});
+        let Some(view) = evaluation.views.first() else {
+            return finish(&[self.painter.canvas().pixmap()], figures, None);
+        };
+        let comparison = &view.comparison;
+        let marked = comparison.diff_image(self.painter.canvas().pixmap());
         figures.diff = Some(start.elapsed());
         figures.interior = Some((comparison.interior, comparison.interior_differing));
         figures.differing = Some(comparison.differing);
@@ -238,8 +244,8 @@ impl PictureMaker {
         let (left, right) = (half(left_width), half(right_width));
         let mut figures = FrameFigures::default();
         let reference = self.reference_picture(scene, &right, settings, &mut figures);
-        let (painted, step) = self.paint(tree, scene, &left, settings, &mut figures);
-        finish(&[painted, &reference], figures, step)
+        let step = self.paint(tree, scene, &left, settings, &mut figures);
+        finish(&[self.painter.canvas().pixmap(), &reference], figures, step)
     }
 
     /// The painter's picture, drawn up to the step limit, its last fragment outlined.
@@ -250,43 +256,49 @@ impl PictureMaker {
         camera: &Camera,
         settings: &DrawSettings,
         figures: &mut FrameFigures,
-    ) -> (&Pixmap, Option<StepInfo>) {
-        let start = Instant::now();
-        let order: Vec<(NodeId, &Polygon)> = tree
-            .traverse(camera.eye(), Order::BackToFront)
-            .cull_back_faces(settings.cull_back_faces)
-            .collect();
-        let drawn = settings.step.map_or(order.len(), |k| k.min(order.len()));
-        let step = settings
-            .step
-            .and_then(|_| drawn.checked_sub(1))
-            .map(|last| step_info(tree, camera, last, order[last]));
-        let polygons: Vec<&Polygon> = order[..drawn].iter().map(|&(_, p)| p).collect();
+    ) -> Option<StepInfo> {
         let options = PaintOptions {
             shading: settings.shading,
             anti_alias: settings.anti_alias,
             background: self.background,
             cull_back_faces: settings.cull_back_faces,
         };
-        self.painter
-            .paint_ordered(polygons, start, scene, camera, &options);
+        let Some(k) = settings.step else {
+            self.painter.paint(tree, scene, camera, &options);
+            figures.painter = Some(self.painter.times());
+            figures.fragments_in_order = self.painter.ordered();
+            figures.fragments_drawn = self.painter.ordered();
+            return None;
+        };
+        // Stepping: the first k of the whole order, the k-th outlined.
+        let in_order = || {
+            tree.traverse(camera.eye(), Order::BackToFront)
+                .cull_back_faces(settings.cull_back_faces)
+        };
+        let total = in_order().count();
+        let drawn = k.min(total);
+        let first = FirstOf {
+            source: tree,
+            count: drawn,
+        };
+        self.painter.paint(&first, scene, camera, &options);
         figures.painter = Some(self.painter.times());
-        figures.fragments_in_order = order.len();
+        figures.fragments_in_order = total;
         figures.fragments_drawn = drawn;
-        if let Some(info) = step {
-            let (_, polygon) = order[info.index - 1];
-            self.outline(polygon, camera);
-        }
-        (pixmap_of(&self.painter), step)
+        let last = drawn.checked_sub(1)?;
+        let (node, polygon) = in_order().nth(last)?;
+        self.outline(polygon, camera);
+        Some(step_info(tree, camera, last, (node, polygon)))
     }
 
     fn outline(&mut self, polygon: &Polygon, camera: &Camera) {
         let mut frame = ProjectedFrame::new();
         if Projector::new(camera).project(polygon, STEP_OUTLINE, &mut frame)
-            && let (Some(canvas), Some(projected)) =
-                (self.painter.canvas_mut(), frame.polygons().first())
+            && let Some(projected) = frame.polygons().first()
         {
-            canvas.outline(frame.vertices(projected), STEP_OUTLINE, 2.5);
+            self.painter
+                .canvas_mut()
+                .outline(frame.vertices(projected), STEP_OUTLINE, 2.5);
         }
     }
 
@@ -297,13 +309,13 @@ impl PictureMaker {
         settings: &DrawSettings,
         figures: &mut FrameFigures,
     ) -> Pixmap {
-        let zbuffer = self.reference.render(scene, camera, settings.shading);
-        let background = match settings.shading {
-            Shading::Flat => self.background,
-            Shading::FaceId => [0, 0, 0],
+        let options = PaintOptions {
+            shading: settings.shading,
+            background: self.background,
+            ..PaintOptions::HARD_EDGES
         };
-        let pixmap = zbuffer.colour_pixmap(background);
-        figures.zbuffer = Some(self.reference.times());
+        let pixmap = self.zbuffer.draw(scene, camera, &options);
+        figures.zbuffer = Some(self.zbuffer.times());
         pixmap
     }
 }
@@ -322,15 +334,6 @@ fn step_info(
         depth: tree.node(node).depth(),
         plane,
         eye_in_front: plane.signed_distance(camera.eye()) >= 0.0,
-    }
-}
-
-/// The painter's last picture (a blank pixel before the first).
-fn pixmap_of(painter: &Painter) -> &Pixmap {
-    static EMPTY: std::sync::OnceLock<Pixmap> = std::sync::OnceLock::new();
-    match painter.canvas() {
-        Some(canvas) => canvas.pixmap(),
-        None => EMPTY.get_or_init(|| Pixmap::new(1, 1).expect("a 1x1 pixmap")),
     }
 }
 

@@ -1,8 +1,17 @@
-//! Helpers shared by the integration tests: scene loading, a brute-force occlusion oracle.
+//! Helpers shared by the integration tests: scene loading, pictures through the library's
+//! one drawing path, a brute-force occlusion oracle, and running the binary.
 #![allow(dead_code)]
 
-use bspaint::{BspTree, BuildOptions, Heuristic, Polygon, Scene, SceneOptions};
+#[cfg(feature = "cli")]
+pub mod cli;
+
+use bspaint::lab::check::{Comparison, Reference};
+use bspaint::raster::{DepthPrecision, GivenOrder, IdImage, OrderSource};
+use bspaint::{
+    BspTree, BuildOptions, Camera, Heuristic, PaintOptions, Painter, Polygon, Scene, SceneOptions,
+};
 use glam::DVec3;
+use tiny_skia::Pixmap;
 
 /// Loads a built-in or generated scene, panicking with its error.
 pub fn scene(name: &str) -> Scene {
@@ -18,6 +27,48 @@ pub fn checked_tree(scene: &Scene, heuristic: Heuristic) -> BspTree {
     tree.validate_coverage(scene.polygons())
         .unwrap_or_else(|e| panic!("{}: {e}", scene.name()));
     tree
+}
+
+/// Paints any order source's order with the painter.
+pub fn paint(
+    source: &dyn OrderSource,
+    scene: &Scene,
+    camera: &Camera,
+    options: &PaintOptions,
+) -> Pixmap {
+    Painter::new().paint(source, scene, camera, options).clone()
+}
+
+/// The painter's face-id image of any order source's order.
+pub fn ids_of(source: &dyn OrderSource, scene: &Scene, camera: &Camera) -> IdImage {
+    IdImage::from_pixmap(&paint(source, scene, camera, &PaintOptions::face_ids()))
+}
+
+/// The painter's face-id image for polygons in a given drawing order.
+pub fn ids_in_order<'a>(
+    order: impl IntoIterator<Item = &'a Polygon>,
+    scene: &Scene,
+    camera: &Camera,
+) -> IdImage {
+    ids_of(&order.into_iter().collect::<GivenOrder>(), scene, camera)
+}
+
+/// The z-buffer reference's face-id image.
+pub fn reference_ids(scene: &Scene, camera: &Camera, precision: DepthPrecision) -> IdImage {
+    Reference::ZBuffer(precision).ids(scene, camera).0
+}
+
+/// The BSP painter's face-id image against the z-buffer's.
+pub fn compare_bsp(
+    tree: &BspTree,
+    scene: &Scene,
+    camera: &Camera,
+    precision: DepthPrecision,
+) -> Comparison {
+    Comparison::new(
+        &ids_of(tree, scene, camera),
+        &reference_ids(scene, camera, precision),
+    )
 }
 
 /// Points on a convex polygon, pulled 2% towards its centroid so none lies on an edge:

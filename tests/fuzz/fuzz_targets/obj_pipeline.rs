@@ -1,7 +1,7 @@
 //! OBJ bytes through everything: decoding, loading, building, checking, drawing.
 //!
 //! Any panic is a finding: the loader must refuse bad input with an error, and for
-//! everything it accepts [`bspaint::check::audit`] must find the tree well formed, each
+//! everything it accepts [`bspaint::lab::check::audit`] must find the tree well formed, each
 //! face covered exactly and every interior pixel the same as the reference's. Save a
 //! finding under `tests/fuzz/regressions/` and `tests/fuzz_regressions.rs` replays it.
 
@@ -15,7 +15,7 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     // Keep each run small: a soup of a few hundred triangles can make a million fragments.
-    if let Err(failure) = bspaint::check::audit(&scene, 50_000, (40, 30)) {
+    if let Err(failure) = bspaint::lab::check::audit(&scene, 50_000, (40, 30)) {
         panic!("{failure}");
     }
 });

@@ -8,12 +8,13 @@ use std::time::Duration;
 
 use serde::Serialize;
 
-use crate::bsp::BspTree;
+use crate::bsp::{BspTree, TreeStats};
 use crate::scene::Scene;
 
 /// The figures of one tree built over one scene.
 ///
-/// Field names are the JSON keys and CSV columns, and do not change.
+/// Field names (with those of the flattened [`TreeStats`]) are the JSON keys and CSV
+/// columns, in this order, and do not change.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TreeReport {
     /// The scene's name.
@@ -28,26 +29,9 @@ pub struct TreeReport {
     pub input_polygons: usize,
     /// Degenerate input faces dropped before the build.
     pub dropped: usize,
-    /// Fragments in the tree.
-    pub fragments: usize,
-    /// `fragments - input_polygons`.
-    pub splits: usize,
-    /// Nodes (each holds at least one fragment).
-    pub nodes: usize,
-    /// Nodes without children.
-    pub leaves: usize,
-    /// The deepest node's depth (root = 0).
-    pub max_depth: u32,
-    /// The mean depth of the fragments' nodes.
-    pub mean_depth: f64,
-    /// Mean over internal nodes of `min(front, back) / max(front, back)` in fragments.
-    pub balance: f64,
-    /// `mean_depth / log2(nodes)`.
-    pub depth_ratio: f64,
-    /// The most fragments in one node's plane.
-    pub max_coplanar: usize,
-    /// Mean fragments per node.
-    pub mean_coplanar: f64,
+    /// The tree's size and shape, fractions rounded to four places.
+    #[serde(flatten)]
+    pub tree: TreeStats,
     /// Build time in milliseconds; `null` when timing is left out for reproducible output.
     pub build_ms: Option<f64>,
     /// Bytes the tree holds.
@@ -59,33 +43,23 @@ impl TreeReport {
     /// output reproducible byte for byte.
     #[must_use]
     pub fn new(scene: &Scene, tree: &BspTree, seed: u64, build_time: Option<Duration>) -> Self {
-        let s = tree.stats();
         Self {
             scene: scene.name().to_owned(),
             heuristic: tree.heuristic().to_string(),
             seed,
             tolerance: tree.tolerance().get(),
-            input_polygons: s.input_polygons,
+            input_polygons: tree.input_polygons(),
             dropped: scene.stats().dropped,
-            fragments: s.fragments,
-            splits: s.splits,
-            nodes: s.nodes,
-            leaves: s.leaves,
-            max_depth: s.max_depth,
-            mean_depth: round(s.mean_depth, 4),
-            balance: round(s.balance, 4),
-            depth_ratio: round(s.depth_ratio, 4),
-            max_coplanar: s.max_coplanar,
-            mean_coplanar: round(s.mean_coplanar, 4),
+            tree: tree.stats().rounded(4),
             build_ms: build_time.map(|t| round(t.as_secs_f64() * 1e3, 3)),
-            memory_bytes: s.memory_bytes,
+            memory_bytes: tree.memory_bytes(),
         }
     }
 
     /// Fragments per input polygon.
     #[must_use]
     pub fn growth(&self) -> f64 {
-        self.fragments as f64 / self.input_polygons.max(1) as f64
+        self.tree.fragments as f64 / self.input_polygons.max(1) as f64
     }
 }
 
@@ -107,8 +81,8 @@ pub struct Best<'a> {
 
 /// The best report on fragments, build time and balance; `None` for no reports.
 #[must_use]
-pub fn best(reports: &[TreeReport]) -> Option<Best<'_>> {
-    let fragments = reports.iter().min_by_key(|r| r.fragments)?;
+pub fn best<'a>(reports: &[&'a TreeReport]) -> Option<Best<'a>> {
+    let fragments = *reports.iter().min_by_key(|r| r.tree.fragments)?;
     let build = reports
         .iter()
         .filter(|r| r.build_ms.is_some())
@@ -116,10 +90,12 @@ pub fn best(reports: &[TreeReport]) -> Option<Best<'_>> {
             a.build_ms
                 .partial_cmp(&b.build_ms)
                 .unwrap_or(std::cmp::Ordering::Equal)
-        });
-    let balance = reports.iter().max_by(|a, b| {
-        a.balance
-            .partial_cmp(&b.balance)
+        })
+        .copied();
+    let balance = *reports.iter().max_by(|a, b| {
+        a.tree
+            .balance
+            .partial_cmp(&b.tree.balance)
             .unwrap_or(std::cmp::Ordering::Equal)
     })?;
     Some(Best {
@@ -127,6 +103,12 @@ pub fn best(reports: &[TreeReport]) -> Option<Best<'_>> {
         build,
         balance,
     })
+}
+
+/// The reports of one scene, in the given order.
+#[must_use]
+pub fn of_scene<'a>(reports: &'a [TreeReport], scene: &str) -> Vec<&'a TreeReport> {
+    reports.iter().filter(|r| r.scene == scene).collect()
 }
 
 /// Writes the reports as JSON: an array of objects with the [`TreeReport`] keys.
@@ -137,63 +119,7 @@ pub fn write_json(reports: &[TreeReport], out: &mut impl Write) -> io::Result<()
 
 /// Writes the reports as CSV, one header row then one row per report.
 pub fn write_csv(reports: &[TreeReport], out: &mut impl Write) -> io::Result<()> {
-    writeln!(out, "{}", CSV_COLUMNS.join(","))?;
-    for r in reports {
-        let build = r.build_ms.map_or(String::new(), |b| b.to_string());
-        writeln!(
-            out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            csv_field(&r.scene),
-            csv_field(&r.heuristic),
-            r.seed,
-            r.tolerance,
-            r.input_polygons,
-            r.dropped,
-            r.fragments,
-            r.splits,
-            r.nodes,
-            r.leaves,
-            r.max_depth,
-            r.mean_depth,
-            r.balance,
-            r.depth_ratio,
-            r.max_coplanar,
-            r.mean_coplanar,
-            build,
-            r.memory_bytes
-        )?;
-    }
-    Ok(())
-}
-
-/// The CSV header, the same names as the JSON keys.
-pub const CSV_COLUMNS: [&str; 18] = [
-    "scene",
-    "heuristic",
-    "seed",
-    "tolerance",
-    "input_polygons",
-    "dropped",
-    "fragments",
-    "splits",
-    "nodes",
-    "leaves",
-    "max_depth",
-    "mean_depth",
-    "balance",
-    "depth_ratio",
-    "max_coplanar",
-    "mean_coplanar",
-    "build_ms",
-    "memory_bytes",
-];
-
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_owned()
-    }
+    super::table::write_csv(reports, out)
 }
 
 /// Writes a text table per scene (rows in the given order), each followed by which
@@ -202,7 +128,7 @@ pub fn write_text(reports: &[TreeReport], out: &mut impl Write) -> io::Result<()
     let mut scenes: Vec<&str> = reports.iter().map(|r| r.scene.as_str()).collect();
     scenes.dedup();
     for (i, scene) in scenes.iter().enumerate() {
-        let rows: Vec<&TreeReport> = reports.iter().filter(|r| r.scene == *scene).collect();
+        let rows = of_scene(reports, scene);
         let Some(first) = rows.first() else { continue };
         if i > 0 {
             writeln!(out)?;
@@ -234,36 +160,35 @@ pub fn write_text(reports: &[TreeReport], out: &mut impl Write) -> io::Result<()
                 out,
                 "{:<15} {:>9} {:>7.3} {:>8} {:>7} {:>6} {:>7} {:>7.1} {:>6.3} {:>4}/{:<4.2} {:>9} {:>10.1}",
                 r.heuristic,
-                r.fragments,
+                r.tree.fragments,
                 r.growth(),
-                r.splits,
-                r.nodes,
-                r.leaves,
-                r.max_depth,
-                r.mean_depth,
-                r.balance,
-                r.max_coplanar,
-                r.mean_coplanar,
+                r.tree.splits,
+                r.tree.nodes,
+                r.tree.leaves,
+                r.tree.max_depth,
+                r.tree.mean_depth,
+                r.tree.balance,
+                r.tree.max_coplanar,
+                r.tree.mean_coplanar,
                 build,
                 r.memory_bytes as f64 / 1024.0
             )?;
         }
-        if rows.len() > 1 {
-            let owned: Vec<TreeReport> = rows.iter().map(|r| (*r).clone()).collect();
-            if let Some(b) = best(&owned) {
-                let build = b.build.map_or("untimed".to_owned(), |r| {
-                    format!("{} ({} ms)", r.heuristic, r.build_ms.unwrap_or(0.0))
-                });
-                writeln!(
-                    out,
-                    "best: fragments {} ({}), build {}, balance {} ({:.3})",
-                    b.fragments.heuristic,
-                    b.fragments.fragments,
-                    build,
-                    b.balance.heuristic,
-                    b.balance.balance
-                )?;
-            }
+        if rows.len() > 1
+            && let Some(b) = best(&rows)
+        {
+            let build = b.build.map_or("untimed".to_owned(), |r| {
+                format!("{} ({} ms)", r.heuristic, r.build_ms.unwrap_or(0.0))
+            });
+            writeln!(
+                out,
+                "best: fragments {} ({}), build {}, balance {} ({:.3})",
+                b.fragments.heuristic,
+                b.fragments.tree.fragments,
+                build,
+                b.balance.heuristic,
+                b.balance.tree.balance
+            )?;
         }
     }
     Ok(())

@@ -1,16 +1,23 @@
 //! Every hidden-surface method behind one interface, so any two can be timed and compared.
+//!
+//! A method is an order source and a sink: the BSP painter is the tree's walk onto the
+//! canvas, a depth sort its sort onto the canvas, the z-buffer the scene's own order into
+//! a depth-tested buffer. [`Renderer`] puts the two together once and draws through the
+//! core's one path ([`FrameDrawer`]).
 
+use std::borrow::Cow;
 use std::fmt;
 use std::str::FromStr;
-use std::time::Instant;
+use std::sync::Arc;
 
 use tiny_skia::Pixmap;
 
+use super::baselines::{Baseline, SortKey};
 use crate::bsp::{BspTree, BuildError, BuildOptions, Heuristic};
 use crate::camera::Camera;
-use crate::depth_sort::{SortKey, depth_sorted, newell_order};
 use crate::raster::{
-    DepthPrecision, FrameTimes, IdImage, PaintOptions, Painter, ReferenceRenderer, Shading,
+    Canvas, DepthPrecision, FrameDrawer, FrameSink, FrameTimes, IdImage, OrderSource, PaintOptions,
+    RasterSink, SceneOrder, ZBuffer,
 };
 use crate::scene::Scene;
 
@@ -66,6 +73,13 @@ impl fmt::Display for Method {
     }
 }
 
+/// A method serializes as its name, as `--method` spells it.
+impl serde::Serialize for Method {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_str(self)
+    }
+}
+
 /// A method name that [`Method::from_str`] does not know.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[error(
@@ -97,47 +111,95 @@ impl FromStr for Method {
     }
 }
 
-/// A method ready to draw a scene: the tree built (for the BSP painter) and buffers
-/// kept from frame to frame.
-#[derive(Debug)]
+/// A method ready to draw a scene: its order source (the tree built, for the BSP
+/// painter) and its sink, with the buffers of both kept from frame to frame.
 pub struct Renderer {
     method: Method,
-    tree: Option<BspTree>,
-    painter: Painter,
-    reference: ReferenceRenderer,
-    times: FrameTimes,
+    tree: Option<Arc<BspTree>>,
+    source: Arc<dyn OrderSource + Send + Sync>,
+    drawer: FrameDrawer,
+    sink: Sink,
+}
+
+/// Where a method's frames go.
+#[derive(Debug)]
+enum Sink {
+    Canvas(Canvas),
+    ZBuffer(ZBuffer),
+}
+
+impl Sink {
+    fn raster(&self) -> &dyn RasterSink {
+        match self {
+            Sink::Canvas(canvas) => canvas,
+            Sink::ZBuffer(zbuffer) => zbuffer,
+        }
+    }
+
+    fn raster_mut(&mut self) -> &mut dyn RasterSink {
+        match self {
+            Sink::Canvas(canvas) => canvas,
+            Sink::ZBuffer(zbuffer) => zbuffer,
+        }
+    }
+}
+
+impl std::fmt::Debug for Renderer {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Renderer")
+            .field("method", &self.method)
+            .field("sink", &self.sink)
+            .finish_non_exhaustive()
+    }
 }
 
 impl Renderer {
     /// Prepares `method` for `scene`; `options` are used (with the method's heuristic) if
     /// it needs a tree.
     pub fn new(method: Method, scene: &Scene, options: &BuildOptions) -> Result<Self, BuildError> {
-        match method {
+        let (source, sink): (Arc<dyn OrderSource + Send + Sync>, Sink) = match method {
             Method::Bsp(heuristic) => {
                 let tree = BspTree::build_scene(scene, &options.with_heuristic(heuristic))?;
-                Ok(Self::bsp(tree))
+                return Ok(Self::bsp(tree));
             }
-            _ => Ok(Self::make(method, None)),
+            Method::DepthSort(key) => (
+                Arc::new(Baseline::DepthSort(key)),
+                Sink::Canvas(Canvas::blank()),
+            ),
+            Method::Newell => (Arc::new(Baseline::Newell), Sink::Canvas(Canvas::blank())),
+            Method::ZBuffer(precision) => return Ok(Self::zbuffer(precision)),
+        };
+        Ok(Self {
+            method,
+            tree: None,
+            source,
+            drawer: FrameDrawer::new(),
+            sink,
+        })
+    }
+
+    /// The z-buffer reference at a depth precision (needs no tree, so cannot fail).
+    #[must_use]
+    pub fn zbuffer(precision: DepthPrecision) -> Self {
+        Self {
+            method: Method::ZBuffer(precision),
+            tree: None,
+            source: Arc::new(SceneOrder),
+            drawer: FrameDrawer::new(),
+            sink: Sink::ZBuffer(ZBuffer::new(1, 1, precision)),
         }
     }
 
     /// The BSP painter around an already built tree.
     #[must_use]
-    pub fn bsp(tree: BspTree) -> Self {
-        Self::make(Method::Bsp(tree.heuristic()), Some(tree))
-    }
-
-    fn make(method: Method, tree: Option<BspTree>) -> Self {
-        let precision = match method {
-            Method::ZBuffer(p) => p,
-            _ => DepthPrecision::F32,
-        };
+    pub fn bsp(tree: impl Into<Arc<BspTree>>) -> Self {
+        let tree: Arc<BspTree> = tree.into();
         Self {
-            method,
-            tree,
-            painter: Painter::new(),
-            reference: ReferenceRenderer::new(precision),
-            times: FrameTimes::default(),
+            method: Method::Bsp(tree.heuristic()),
+            source: Arc::clone(&tree) as Arc<dyn OrderSource + Send + Sync>,
+            tree: Some(tree),
+            drawer: FrameDrawer::new(),
+            sink: Sink::Canvas(Canvas::blank()),
         }
     }
 
@@ -150,83 +212,72 @@ impl Renderer {
     /// The tree, for the BSP painter.
     #[must_use]
     pub fn tree(&self) -> Option<&BspTree> {
-        self.tree.as_ref()
+        self.tree.as_deref()
     }
 
-    /// Draws one frame. The z-buffer has no anti-aliasing and ignores back-face culling.
+    /// Draws one frame into the method's own sink and returns how long its stages took;
+    /// [`picture`](Self::picture) and [`id_image`](Self::id_image) then read it. The
+    /// z-buffer has no anti-aliasing and ignores back-face culling.
+    pub fn render(&mut self, scene: &Scene, camera: &Camera, options: &PaintOptions) -> FrameTimes {
+        self.drawer.draw(
+            self.source.as_ref(),
+            scene,
+            camera,
+            options,
+            self.sink.raster_mut(),
+        )
+    }
+
+    /// Draws one frame into another sink (a vector file, say), in the method's order.
+    pub fn render_into(
+        &mut self,
+        scene: &Scene,
+        camera: &Camera,
+        options: &PaintOptions,
+        sink: &mut dyn FrameSink,
+    ) -> FrameTimes {
+        self.drawer
+            .draw(self.source.as_ref(), scene, camera, options, sink)
+    }
+
+    /// Draws one frame and returns its picture.
     pub fn draw(&mut self, scene: &Scene, camera: &Camera, options: &PaintOptions) -> Pixmap {
-        match self.method {
-            Method::ZBuffer(_) => {
-                let options = options.effective();
-                let zbuffer = self.reference.render(scene, camera, options.shading);
-                let pixmap = match options.shading {
-                    Shading::Flat => zbuffer.colour_pixmap(options.background),
-                    Shading::FaceId => zbuffer.ids().to_pixmap(),
-                };
-                self.times = self.reference.times();
-                pixmap
-            }
-            _ => {
-                let pixmap = self.paint(scene, camera, options).clone();
-                self.times = self.painter.times();
-                pixmap
-            }
-        }
+        self.render(scene, camera, options);
+        self.picture().into_owned()
     }
 
-    /// Draws one frame and returns only the time it took, by stage, without copying the
-    /// picture out (for timing runs).
+    /// Draws one frame and returns only the time it took, by stage (for timing runs).
     pub fn time_frame(
         &mut self,
         scene: &Scene,
         camera: &Camera,
         options: &PaintOptions,
     ) -> FrameTimes {
-        match self.method {
-            Method::ZBuffer(_) => {
-                self.reference
-                    .render(scene, camera, options.effective().shading);
-                self.times = self.reference.times();
-            }
-            _ => {
-                self.paint(scene, camera, options);
-                self.times = self.painter.times();
-            }
-        }
-        self.times
+        self.render(scene, camera, options)
     }
 
     /// The face-id image of one frame.
     pub fn ids(&mut self, scene: &Scene, camera: &Camera) -> IdImage {
-        match self.method {
-            Method::ZBuffer(_) => self
-                .reference
-                .render(scene, camera, Shading::FaceId)
-                .ids()
-                .clone(),
-            _ => IdImage::from_pixmap(self.paint(scene, camera, &PaintOptions::face_ids())),
-        }
+        self.render(scene, camera, &PaintOptions::face_ids());
+        self.id_image()
+    }
+
+    /// The picture of the last frame.
+    #[must_use]
+    pub fn picture(&self) -> Cow<'_, Pixmap> {
+        self.sink.raster().picture()
+    }
+
+    /// The face-id image of the last frame (drawn with face-id shading, for painters).
+    #[must_use]
+    pub fn id_image(&self) -> IdImage {
+        self.sink.raster().id_image()
     }
 
     /// How long the stages of the last frame took.
     #[must_use]
     pub fn times(&self) -> FrameTimes {
-        self.times
-    }
-
-    fn paint(&mut self, scene: &Scene, camera: &Camera, options: &PaintOptions) -> &Pixmap {
-        let start = Instant::now();
-        if let Some(tree) = &self.tree {
-            return self.painter.paint_bsp(tree, scene, camera, options);
-        }
-        let order = match self.method {
-            Method::DepthSort(key) => depth_sorted(scene.polygons(), camera.eye(), key),
-            Method::Newell => newell_order(scene.polygons(), camera, scene.tolerance()),
-            // The z-buffer does not paint; a BSP renderer always has its tree.
-            Method::ZBuffer(_) | Method::Bsp(_) => scene.polygons().iter().collect(),
-        };
-        self.painter
-            .paint_ordered(order, start, scene, camera, options)
+        self.drawer.times()
     }
 }
 

@@ -20,7 +20,9 @@
 use glam::{DVec2, DVec3};
 
 use crate::camera::Camera;
-use crate::geom::{Polygon, Tolerance};
+use crate::geom::{Polygon, Tolerance, clip_convex};
+use crate::raster::OrderSource;
+use crate::scene::Scene;
 
 /// What a plain depth sort sorts by.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -29,6 +31,35 @@ pub enum SortKey {
     Centroid,
     /// Distance from the eye to the polygon's farthest vertex.
     FarthestVertex,
+}
+
+/// A baseline drawing order as an order source: a plain depth sort, or Newell's method
+/// ([`newell_order`]). Back faces are drawn whatever `cull_back_faces` says.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Baseline {
+    /// Whole polygons sorted by one depth each ([`depth_sorted`]).
+    DepthSort(SortKey),
+    /// Newell, Newell and Sancha's sort with overlap tests.
+    Newell,
+}
+
+impl OrderSource for Baseline {
+    fn order<'a>(
+        &'a self,
+        scene: &'a Scene,
+        camera: &Camera,
+        _cull_back_faces: bool,
+        out: &mut Vec<&'a Polygon>,
+    ) {
+        match *self {
+            Baseline::DepthSort(key) => {
+                out.extend(depth_sorted(scene.polygons(), camera.eye(), key));
+            }
+            Baseline::Newell => {
+                out.extend(newell_order(scene.polygons(), camera, scene.tolerance()));
+            }
+        }
+    }
 }
 
 /// The polygons farthest first by `key` (ties keep scene order).
@@ -65,7 +96,8 @@ impl<'a> Extent<'a> {
     fn new(polygon: &'a Polygon, camera: &Camera) -> Option<Self> {
         let (eye, forward) = (camera.eye(), camera.forward());
         let depth = |v: DVec3| (v - eye).dot(forward);
-        let visible = clip_beyond(polygon.vertices(), |v| depth(v) - camera.near());
+        let mut visible = Vec::with_capacity(polygon.vertices().len() + 1);
+        clip_convex(polygon.vertices(), &mut visible, |v| depth(v) - camera.near());
         if visible.len() < 3 {
             return None;
         }
@@ -91,7 +123,9 @@ impl<'a> Extent<'a> {
             (DVec2::Y, 0.0),
             (-DVec2::Y, -h),
         ] {
-            screen = clip_beyond(&screen, |p| p.dot(axis) - limit);
+            let mut clipped = Vec::with_capacity(screen.len() + 1);
+            clip_convex(&screen, &mut clipped, |p| p.dot(axis) - limit);
+            screen = clipped;
         }
         if screen.len() < 3 {
             return None;
@@ -111,28 +145,6 @@ impl<'a> Extent<'a> {
             hi,
         })
     }
-}
-
-/// The part of a convex ring where `inside` is non-negative (one Sutherland-Hodgman step).
-fn clip_beyond<P>(ring: &[P], inside: impl Fn(P) -> f64) -> Vec<P>
-where
-    P: Copy
-        + std::ops::Add<Output = P>
-        + std::ops::Sub<Output = P>
-        + std::ops::Mul<f64, Output = P>,
-{
-    let mut out = Vec::with_capacity(ring.len() + 1);
-    for i in 0..ring.len() {
-        let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
-        let (da, db) = (inside(a), inside(b));
-        if da >= 0.0 {
-            out.push(a);
-        }
-        if (da >= 0.0) != (db >= 0.0) {
-            out.push(a + (b - a) * (da / (da - db)));
-        }
-    }
-    out
 }
 
 /// How many times [`newell_order`] may move one polygon to the head of the list.

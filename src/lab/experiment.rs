@@ -1,20 +1,25 @@
 //! Measurements behind the charts: builds per heuristic, frame time and accuracy per
-//! method, scaling with scene size, and a tolerance sweep.
+//! method, scaling with scene size, and a tolerance sweep; and the [`Plan`] that says which
+//! of them `bspaint chart` runs.
 //!
 //! Times are minimums (builds) or medians (frames) over repeats, measured in this process;
-//! compare them with each other, not with another machine's.
+//! compare them with each other, not with another machine's. Every row derives
+//! `Serialize`: its fields are the CSV columns written beside the charts.
 
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+use serde::Serialize;
+
+use super::check::{CheckView, Reference, Timing, Truth, check_views, evaluate};
+use super::method::{Method, Renderer};
 use crate::bsp::{BspTree, BuildError, BuildOptions, Heuristic};
-use crate::check::{Comparison, View};
 use crate::geom::Tolerance;
-use crate::method::{Method, Renderer};
-use crate::raster::{DepthPrecision, PaintOptions, ReferenceRenderer, Shading};
+use crate::raster::DepthPrecision;
 use crate::scene::{LoadError, Scene, SceneOptions};
 
 /// One build: how many fragments, how long.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct BuildRun {
     /// The scene's name.
     pub scene: String,
@@ -92,7 +97,7 @@ pub fn pareto_front(runs: &[BuildRun]) -> Vec<usize> {
 }
 
 /// One method's frame time and accuracy over a set of views.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct MethodRun {
     /// The scene's name.
     pub scene: String,
@@ -103,6 +108,7 @@ pub struct MethodRun {
     /// Mean interior mismatch over the views.
     pub interior_mismatch: f64,
     /// Worst interior mismatch over the views.
+    #[serde(rename = "worst_interior_mismatch")]
     pub worst_interior: f64,
     /// Mean of all mismatching pixels over covered pixels.
     pub total_mismatch: f64,
@@ -110,7 +116,7 @@ pub struct MethodRun {
 
 /// The reference every method is checked against in [`method_runs`]: the z-buffer with
 /// 64-bit depth, so that the 32-bit one's precision failures show.
-pub const CHART_REFERENCE: DepthPrecision = DepthPrecision::F64;
+pub const CHART_REFERENCE: Reference = Reference::ZBuffer(DepthPrecision::F64);
 
 /// Draws every view with each method: the median frame time of `frames` timed frames per
 /// view, and the interior mismatch of its face-id image against the reference
@@ -119,56 +125,33 @@ pub const CHART_REFERENCE: DepthPrecision = DepthPrecision::F64;
 pub fn method_runs(
     scene: &Scene,
     methods: &[Method],
-    trees: &[(Heuristic, BspTree)],
-    views: &[View],
+    trees: &[(Heuristic, Arc<BspTree>)],
+    views: &[CheckView],
     frames: usize,
     mut progress: impl FnMut(&MethodRun),
 ) -> Result<Vec<MethodRun>, BuildError> {
-    let mut reference = ReferenceRenderer::new(CHART_REFERENCE);
-    let references: Vec<_> = views
-        .iter()
-        .map(|v| {
-            reference
-                .render(scene, &v.camera, Shading::FaceId)
-                .ids()
-                .clone()
-        })
-        .collect();
-    let hard = PaintOptions {
-        anti_alias: false,
-        ..PaintOptions::default()
-    };
+    let truth = Truth::new(CHART_REFERENCE, scene, views.iter().map(|v| v.camera));
     let mut out = Vec::with_capacity(methods.len());
     for &method in methods {
-        let mut renderer = match (
-            method,
-            trees.iter().find(|(h, _)| Method::Bsp(*h) == method),
-        ) {
-            (Method::Bsp(_), Some((_, tree))) => Renderer::bsp(tree.clone()),
-            _ => Renderer::new(method, scene, &BuildOptions::for_scene(scene))?,
+        let built = trees.iter().find(|(h, _)| Method::Bsp(*h) == method);
+        let mut renderer = match built {
+            Some((_, tree)) => Renderer::bsp(Arc::clone(tree)),
+            None => Renderer::new(method, scene, &BuildOptions::for_scene(scene))?,
         };
-        let mut times = Vec::with_capacity(views.len());
-        let (mut interior, mut worst, mut total) = (0.0, 0.0f64, 0.0);
-        for (view, reference) in views.iter().zip(&references) {
-            let c = Comparison::new(&renderer.ids(scene, &view.camera), reference);
-            interior += c.interior_mismatch();
-            worst = worst.max(c.interior_mismatch());
-            total += c.total_mismatch();
-            let mut frame_times: Vec<Duration> = (0..frames.max(1))
-                .map(|_| renderer.time_frame(scene, &view.camera, &hard).total())
-                .collect();
-            frame_times.sort_unstable();
-            times.push(frame_times[frame_times.len() / 2]);
-        }
-        times.sort_unstable();
-        let n = views.len().max(1) as f64;
+        let evaluation = evaluate(
+            &mut renderer,
+            scene,
+            &truth,
+            Timing::frames(frames.max(1)),
+            |_| {},
+        );
         let run = MethodRun {
             scene: scene.name().to_owned(),
             method,
-            frame_ms: times.get(times.len() / 2).map_or(0.0, |t| ms(*t)),
-            interior_mismatch: interior / n,
-            worst_interior: worst,
-            total_mismatch: total / n,
+            frame_ms: ms(evaluation.median_frame_time()),
+            interior_mismatch: evaluation.mean_interior(),
+            worst_interior: evaluation.worst_interior(),
+            total_mismatch: evaluation.mean_total(),
         };
         progress(&run);
         out.push(run);
@@ -177,7 +160,7 @@ pub fn method_runs(
 }
 
 /// One build of a generated scene of some size.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ScalingRun {
     /// The family (`sphere`, `soup`, ...).
     pub family: String,
@@ -243,7 +226,7 @@ pub fn log_log_slope(points: &[(f64, f64)]) -> Option<f64> {
 }
 
 /// One tolerance of a sweep: what it does to splits and to accuracy.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ToleranceRun {
     /// The scene's name.
     pub scene: String,
@@ -258,6 +241,7 @@ pub struct ToleranceRun {
     /// Mean interior mismatch over the views against the reference.
     pub interior_mismatch: f64,
     /// Worst interior mismatch over the views.
+    #[serde(rename = "worst_interior_mismatch")]
     pub worst_interior: f64,
 }
 
@@ -266,11 +250,10 @@ pub struct ToleranceRun {
 pub fn tolerance_runs(
     scene_name: &str,
     relatives: &[f64],
-    views: &[View],
+    views: &[CheckView],
     mut progress: impl FnMut(&ToleranceRun),
 ) -> Result<Vec<ToleranceRun>, ExperimentError> {
     let base = crate::scene::load(scene_name, &SceneOptions::default())?;
-    let mut reference = ReferenceRenderer::new(CHART_REFERENCE);
     let mut out = Vec::new();
     for &relative in relatives {
         let Some(tolerance) = Tolerance::try_relative(base.bounds(), relative) else {
@@ -283,30 +266,160 @@ pub fn tolerance_runs(
             },
         )?;
         let tree = BspTree::build_scene(&scene, &BuildOptions::for_scene(&scene))?;
+        let (splits, fragments) = (tree.splits(), tree.fragments().len());
+        let truth = Truth::new(CHART_REFERENCE, &scene, views.iter().map(|v| v.camera));
         let mut renderer = Renderer::bsp(tree);
-        let (mut sum, mut worst) = (0.0, 0.0f64);
-        for view in views {
-            let truth = reference
-                .render(&scene, &view.camera, Shading::FaceId)
-                .ids()
-                .clone();
-            let c = Comparison::new(&renderer.ids(&scene, &view.camera), &truth);
-            sum += c.interior_mismatch();
-            worst = worst.max(c.interior_mismatch());
-        }
-        let tree = renderer.tree().map(|t| (t.splits(), t.fragments().len()));
-        let (splits, fragments) = tree.unwrap_or_default();
+        let evaluation = evaluate(&mut renderer, &scene, &truth, Timing::NONE, |_| {});
         let run = ToleranceRun {
             scene: scene.name().to_owned(),
             relative,
             tolerance: tolerance.get(),
             splits,
             fragments,
-            interior_mismatch: sum / views.len().max(1) as f64,
-            worst_interior: worst,
+            interior_mismatch: evaluation.mean_interior(),
+            worst_interior: evaluation.worst_interior(),
         };
         progress(&run);
         out.push(run);
+    }
+    Ok(out)
+}
+
+/// What `bspaint chart` measures: the scenes and views, and the sizes of the scaling runs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// Scenes whose heuristics and methods are measured (the first also gets the
+    /// tolerance sweep).
+    pub scenes: Vec<String>,
+    /// Check views per scene for the accuracy figures.
+    pub views: usize,
+    /// Image size of the timed and checked frames.
+    pub size: (u32, u32),
+    /// Timed frames per view (the median is kept).
+    pub frames: usize,
+    /// The scaling families and their sizes.
+    pub scaling: Vec<(&'static str, Vec<u32>)>,
+}
+
+impl Plan {
+    /// The heuristics every scene is built with.
+    #[must_use]
+    pub fn heuristics() -> Vec<Heuristic> {
+        Heuristic::catalogue()
+    }
+
+    /// The methods every scene is drawn with.
+    #[must_use]
+    pub fn methods() -> Vec<Method> {
+        Method::catalogue()
+    }
+
+    /// The heuristics of the scaling runs.
+    pub const SCALING_HEURISTICS: [Heuristic; 2] =
+        [Heuristic::FewestSplits, Heuristic::Sampled { k: 32 }];
+
+    /// The relative tolerances of the sweep.
+    pub const TOLERANCES: [f64; 8] = [1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2];
+
+    /// The scaling sizes: a small set that runs in seconds, or (`full`) larger spheres,
+    /// terrains and soups that take minutes.
+    #[must_use]
+    pub fn scaling_sizes(full: bool) -> Vec<(&'static str, Vec<u32>)> {
+        if full {
+            vec![
+                ("sphere", vec![1, 2, 3, 4, 5]),
+                ("terrain", vec![8, 16, 32, 64]),
+                ("soup", vec![100, 200, 400, 800, 1600, 3200, 6400]),
+            ]
+        } else {
+            vec![
+                ("sphere", vec![1, 2, 3, 4]),
+                ("soup", vec![100, 200, 400, 800, 1600]),
+            ]
+        }
+    }
+
+    /// How many measurements the plan makes, for a progress bar.
+    #[must_use]
+    pub fn steps(&self) -> usize {
+        let per_scene = Self::heuristics().len() + Self::methods().len();
+        let scaling: usize = self
+            .scaling
+            .iter()
+            .map(|(_, sizes)| sizes.len() * Self::SCALING_HEURISTICS.len())
+            .sum();
+        self.scenes.len() * per_scene + scaling + Self::TOLERANCES.len()
+    }
+}
+
+/// Everything a [`Plan`] measured.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Measurements {
+    /// Builds per scene and heuristic.
+    pub builds: Vec<BuildRun>,
+    /// Frame time and accuracy per scene and method.
+    pub methods: Vec<MethodRun>,
+    /// Builds of generated scenes of growing size.
+    pub scaling: Vec<ScalingRun>,
+    /// The tolerance sweep of the first scene.
+    pub tolerance: Vec<ToleranceRun>,
+}
+
+/// What a long measurement is doing, for a progress bar.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Progress {
+    /// A new stage starts: what it measures.
+    Stage(String),
+    /// One more measurement is done.
+    Step,
+}
+
+/// Runs every measurement of the plan; `progress` hears of each stage and step.
+pub fn measure(
+    plan: &Plan,
+    mut progress: impl FnMut(Progress),
+) -> Result<Measurements, ExperimentError> {
+    let mut out = Measurements::default();
+    for name in &plan.scenes {
+        let scene = crate::scene::load(name, &SceneOptions::default())?;
+        progress(Progress::Stage(format!("{name}: builds")));
+        let built = build_runs(&scene, &Plan::heuristics(), 3, |_| progress(Progress::Step))?;
+        let mut trees: Vec<(Heuristic, Arc<BspTree>)> = Vec::with_capacity(built.len());
+        for (run, tree) in built {
+            trees.push((run.heuristic, Arc::new(tree)));
+            out.builds.push(run);
+        }
+        let planes: Vec<_> = trees
+            .first()
+            .map(|(_, t)| t.nodes().iter().map(|n| *n.plane()).collect())
+            .unwrap_or_default();
+        let views = check_views(&scene, &planes, plan.views, plan.size);
+        progress(Progress::Stage(format!("{name}: methods")));
+        out.methods.extend(method_runs(
+            &scene,
+            &Plan::methods(),
+            &trees,
+            &views,
+            plan.frames,
+            |_| progress(Progress::Step),
+        )?);
+    }
+    progress(Progress::Stage("scaling".into()));
+    for (family, sizes) in &plan.scaling {
+        out.scaling.extend(scaling_runs(
+            family,
+            sizes,
+            &Plan::SCALING_HEURISTICS,
+            |_| progress(Progress::Step),
+        )?);
+    }
+    progress(Progress::Stage("tolerance sweep".into()));
+    if let Some(first) = plan.scenes.first() {
+        let scene = crate::scene::load(first, &SceneOptions::default())?;
+        let views = check_views(&scene, &[], plan.views, plan.size);
+        out.tolerance = tolerance_runs(first, &Plan::TOLERANCES, &views, |_| {
+            progress(Progress::Step)
+        })?;
     }
     Ok(out)
 }
@@ -322,8 +435,9 @@ pub enum ExperimentError {
     Build(#[from] BuildError),
 }
 
+/// A duration in milliseconds, to the microsecond.
 fn ms(d: Duration) -> f64 {
-    d.as_secs_f64() * 1e3
+    (d.as_secs_f64() * 1e6).round() / 1e3
 }
 
 #[cfg(test)]

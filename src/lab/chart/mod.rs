@@ -2,7 +2,12 @@
 //!
 //! A [`Chart`] is a few named series of points on linear or logarithmic axes. Log axes
 //! plot `log10` of the values on a linear axis and label the ticks with the values, so
-//! both kinds go through one drawing path.
+//! both kinds go through one drawing path. [`write_figures`] draws the charts of
+//! `bspaint chart` from the experiments' [`Measurements`](super::experiment::Measurements).
+
+mod figures;
+
+pub use figures::write_figures;
 
 use std::path::Path;
 
@@ -13,7 +18,7 @@ use crate::output::{OutputError, write_atomically};
 
 /// The font charts are lettered in (Liberation Sans, SIL Open Font License; see
 /// `data/fonts/`), embedded so that charts need no system fonts.
-const FONT: &[u8] = include_bytes!("../data/fonts/LiberationSans-Regular.ttf");
+const FONT: &[u8] = include_bytes!("../../../data/fonts/LiberationSans-Regular.ttf");
 
 /// One point, optionally labelled on the chart.
 #[derive(Clone, Debug, PartialEq)]
@@ -367,15 +372,4 @@ fn two_digits(v: f64) -> f64 {
     }
     let scale = 10f64.powi(1 - v.abs().log10().floor() as i32);
     (v * scale).round() / scale
-}
-
-/// Writes rows as CSV: a header, then one line per row.
-pub fn write_csv(path: &Path, header: &[&str], rows: &[Vec<String>]) -> Result<(), OutputError> {
-    let mut text = header.join(",");
-    text.push('\n');
-    for row in rows {
-        text.push_str(&row.join(","));
-        text.push('\n');
-    }
-    write_atomically(path, text.as_bytes())
 }

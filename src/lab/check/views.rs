@@ -48,7 +48,7 @@ impl ViewKind {
 
 /// One check view: its kind and camera.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct View {
+pub struct CheckView {
     /// Why this view was chosen.
     pub kind: ViewKind,
     /// The camera.
@@ -59,7 +59,12 @@ pub struct View {
 /// the same views. `planes` are the splitting planes to stand on (for
 /// [`ViewKind::OnPlane`]); with none, those views stand on polygon planes instead.
 #[must_use]
-pub fn check_views(scene: &Scene, planes: &[Plane], count: usize, size: (u32, u32)) -> Vec<View> {
+pub fn check_views(
+    scene: &Scene,
+    planes: &[Plane],
+    count: usize,
+    size: (u32, u32),
+) -> Vec<CheckView> {
     let mut views = Vec::with_capacity(count);
     let mut attempt = 0u64;
     while views.len() < count && attempt < 20 * count as u64 + 20 {
@@ -71,7 +76,7 @@ pub fn check_views(scene: &Scene, planes: &[Plane], count: usize, size: (u32, u3
             count.div_ceil(ViewKind::ALL.len()),
         );
         if let Some(camera) = make_view(kind, scene, planes, size, orbit_index, &mut rng) {
-            views.push(View { kind, camera });
+            views.push(CheckView { kind, camera });
         }
     }
     views

@@ -1,54 +1,9 @@
-//! Checking a picture against the z-buffer reference, pixel by pixel, by which face is
-//! visible.
-//!
-//! Two face-id images are compared. Along polygon edges the two rasterisers may disagree
-//! by their coverage rules (tiny-skia's scan converter against the reference's top-left
-//! rule), so the decisive figure is the **interior mismatch**: among *interior* pixels,
-//! those whose 3x3 neighbourhood holds a single face (or only background) in both images
-//! and that show a face in at least one, the fraction whose faces differ. A wrong drawing
-//! order shows up there; coverage rules cannot.
-
-mod audit;
-mod views;
-
-pub use audit::{AuditFailure, Audited, audit};
-pub use views::{View, ViewKind, check_views};
+//! How two face-id images differ, pixel by pixel.
 
 use rayon::prelude::*;
 use tiny_skia::{Pixmap, PremultipliedColorU8};
 
-use crate::bsp::BspTree;
-use crate::camera::Camera;
-use crate::raster::{DepthPrecision, IdImage, PaintOptions, Shading, paint_bsp, render_zbuffer};
-use crate::scene::Scene;
-
-/// The BSP painter's face-id image for a camera.
-#[must_use]
-pub fn bsp_ids(tree: &BspTree, scene: &Scene, camera: &Camera) -> IdImage {
-    IdImage::from_pixmap(&paint_bsp(tree, scene, camera, &PaintOptions::face_ids()))
-}
-
-/// The z-buffer reference's face-id image for a camera.
-#[must_use]
-pub fn reference_ids(scene: &Scene, camera: &Camera, precision: DepthPrecision) -> IdImage {
-    render_zbuffer(scene, camera, Shading::FaceId, precision)
-        .ids()
-        .clone()
-}
-
-/// Compares the BSP painter with the z-buffer reference for one camera.
-#[must_use]
-pub fn compare_bsp(
-    tree: &BspTree,
-    scene: &Scene,
-    camera: &Camera,
-    precision: DepthPrecision,
-) -> Comparison {
-    Comparison::new(
-        &bsp_ids(tree, scene, camera),
-        &reference_ids(scene, camera, precision),
-    )
-}
+use crate::raster::IdImage;
 
 /// How two face-id images differ.
 #[derive(Clone, Debug)]

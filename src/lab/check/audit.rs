@@ -1,13 +1,13 @@
 //! One scene through every stage with every invariant checked: the fuzz target's oracle,
 //! shared with the regression tests that replay what the fuzzer found.
 
+use super::evaluate::{Timing, evaluate};
+use super::reference::{Reference, Truth};
 use crate::bsp::{BspTree, BuildOptions, ValidationError};
 use crate::camera::CameraSettings;
-use crate::raster::{PaintOptions, paint_bsp};
+use crate::lab::method::Renderer;
+use crate::raster::PaintOptions;
 use crate::scene::Scene;
-use crate::stability::coplanar_rule;
-
-use super::{Comparison, bsp_ids};
 
 /// What [`audit`] found wrong. Each variant is a bug in bspaint, not in the input.
 #[derive(Debug, thiserror::Error)]
@@ -74,15 +74,17 @@ pub fn audit(
     let Ok(camera) = settings.resolve(scene.bounds()) else {
         return Ok(audited);
     };
-    let picture = paint_bsp(&tree, scene, &camera, &PaintOptions::default());
+    let mut renderer = Renderer::bsp(tree);
+    let picture = renderer.draw(scene, &camera, &PaintOptions::default());
     let got = (picture.width(), picture.height());
     if got != size {
         return Err(AuditFailure::PictureSize { got, want: size });
     }
-    let comparison = Comparison::new(
-        &bsp_ids(&tree, scene, &camera),
-        &coplanar_rule(scene, &camera),
-    );
+    let truth = Truth::new(Reference::CoplanarRule, scene, [camera]);
+    let evaluation = evaluate(&mut renderer, scene, &truth, Timing::NONE, |_| {});
+    let Some(comparison) = evaluation.views.first().map(|v| &v.comparison) else {
+        return Ok(audited);
+    };
     if comparison.interior_differing > 0 {
         return Err(AuditFailure::Mismatch(comparison.interior_differing));
     }

@@ -1,0 +1,245 @@
+//! The charts of `bspaint chart`, each from one kind of measurement, with its data as CSV.
+
+use std::path::Path;
+
+use super::{Chart, ChartError, Point, Series};
+use crate::lab::experiment::{
+    BuildRun, Measurements, MethodRun, Plan, ScalingRun, ToleranceRun, log_log_slope, pareto_front,
+};
+use crate::lab::method::Method;
+use crate::lab::table;
+use crate::output::write_atomically;
+
+/// Draws every chart of the measurements into `dir` (SVG and PNG, and a CSV of each kind
+/// of row) and returns the names of the files written, in order.
+pub fn write_figures(
+    dir: &Path,
+    plan: &Plan,
+    measured: &Measurements,
+) -> Result<Vec<String>, ChartError> {
+    let mut written = Vec::new();
+    written.extend(build_chart(dir, &measured.builds)?);
+    written.extend(method_charts(dir, plan, &measured.methods)?);
+    written.extend(scaling_charts(dir, &measured.scaling)?);
+    written.extend(tolerance_charts(dir, &measured.tolerance)?);
+    Ok(written)
+}
+
+/// Writes the rows as `<stem>.csv` in `dir`; returns the file's name.
+fn write_table<T: serde::Serialize>(
+    dir: &Path,
+    stem: &str,
+    rows: &[T],
+) -> Result<String, ChartError> {
+    let name = format!("{stem}.csv");
+    let path = dir.join(&name);
+    let mut bytes = Vec::new();
+    table::write_csv(rows, &mut bytes)
+        .map_err(|e| ChartError::Draw(path.display().to_string(), e.to_string()))?;
+    write_atomically(&path, &bytes)?;
+    Ok(name)
+}
+
+/// Writes the chart as `<stem>.svg` and `<stem>.png`; returns their names.
+fn write_chart(dir: &Path, stem: &str, chart: &Chart) -> Result<[String; 2], ChartError> {
+    chart.write(dir, stem)?;
+    Ok([format!("{stem}.svg"), format!("{stem}.png")])
+}
+
+/// The distinct values of `key` over the rows, in the order they first appear.
+fn distinct<T, K: PartialEq>(rows: &[T], key: impl Fn(&T) -> K) -> Vec<K> {
+    let mut out: Vec<K> = Vec::new();
+    for row in rows {
+        let k = key(row);
+        if !out.contains(&k) {
+            out.push(k);
+        }
+    }
+    out
+}
+
+/// Build time against fragments per heuristic, the Pareto front marked.
+fn build_chart(dir: &Path, runs: &[BuildRun]) -> Result<Vec<String>, ChartError> {
+    let mut series = Vec::new();
+    for scene in distinct(runs, |r| r.scene.clone()) {
+        let mine: Vec<BuildRun> = runs.iter().filter(|r| r.scene == scene).cloned().collect();
+        let points = mine
+            .iter()
+            .map(|r| Point::labelled(r.build_ms, r.fragments as f64, r.heuristic.to_string()))
+            .collect();
+        series.push(Series::points(
+            format!("{scene} ({} polygons)", mine[0].polygons),
+            points,
+        ));
+        let front = pareto_front(&mine)
+            .into_iter()
+            .map(|i| Point::new(mine[i].build_ms, mine[i].fragments as f64))
+            .collect();
+        let mut line = Series::line(format!("{scene}: Pareto front"), front);
+        line.emphasis = true;
+        series.push(line);
+    }
+    let chart = Chart {
+        title: "Build time against fragments, per splitter heuristic".into(),
+        x_label: "build time (ms, log)".into(),
+        y_label: "fragments (log)".into(),
+        log_x: true,
+        log_y: true,
+        series,
+        notes: vec![
+            "lower left is better; the black line joins the heuristics no other beats on both"
+                .into(),
+        ],
+    };
+    let mut written = write_chart(dir, "build_vs_fragments", &chart)?.to_vec();
+    written.push(write_table(dir, "build_vs_fragments", runs)?);
+    Ok(written)
+}
+
+/// Frame time against interior mismatch per method, one chart per scene.
+fn method_charts(dir: &Path, plan: &Plan, runs: &[MethodRun]) -> Result<Vec<String>, ChartError> {
+    const FAMILIES: [&str; 3] = ["BSP painter", "depth sorts (no splitting)", "z-buffer"];
+    let family = |m: &Method| match m {
+        Method::Bsp(_) => FAMILIES[0],
+        Method::DepthSort(_) | Method::Newell => FAMILIES[1],
+        Method::ZBuffer(_) => FAMILIES[2],
+    };
+    let mut written = Vec::new();
+    for scene in distinct(runs, |r| r.scene.clone()) {
+        let mine: Vec<&MethodRun> = runs.iter().filter(|r| r.scene == scene).collect();
+        let series = FAMILIES
+            .iter()
+            .map(|&name| {
+                let points = mine
+                    .iter()
+                    .filter(|r| family(&r.method) == name)
+                    .map(|r| {
+                        Point::labelled(
+                            r.frame_ms,
+                            r.interior_mismatch * 100.0,
+                            r.method.to_string(),
+                        )
+                    })
+                    .collect();
+                Series::points(name, points)
+            })
+            .collect();
+        let chart = Chart {
+            title: format!("{scene}: frame time against accuracy"),
+            x_label: format!(
+                "median frame time, {}x{}, no anti-aliasing (ms)",
+                plan.size.0, plan.size.1
+            ),
+            y_label: "mean interior mismatch (% of interior pixels)".into(),
+            log_x: false,
+            log_y: false,
+            series,
+            notes: vec![format!(
+                "{} views; reference: z-buffer with 64-bit depth; 0 % means every interior pixel shows the right face",
+                plan.views
+            )],
+        };
+        let stem = format!("frame_vs_mismatch_{}", file_safe(&scene));
+        written.extend(write_chart(dir, &stem, &chart)?);
+    }
+    written.push(write_table(dir, "frame_vs_mismatch", runs)?);
+    Ok(written)
+}
+
+/// Build time and fragments against polygon count, log-log, with fitted slopes.
+fn scaling_charts(dir: &Path, runs: &[ScalingRun]) -> Result<Vec<String>, ChartError> {
+    let keys = distinct(runs, |r| (r.family.clone(), r.heuristic));
+    let mut written = Vec::new();
+    type Pick = fn(&ScalingRun) -> f64;
+    let figures: [(&str, &str, Pick); 2] = [
+        ("scaling_build", "build time (ms)", |r| r.build_ms),
+        ("scaling_fragments", "fragments", |r| r.fragments as f64),
+    ];
+    for (stem, what, pick) in figures {
+        let mut series = Vec::new();
+        let mut notes = Vec::new();
+        for (family, heuristic) in &keys {
+            let points: Vec<(f64, f64)> = runs
+                .iter()
+                .filter(|r| r.family == *family && r.heuristic == *heuristic)
+                .map(|r| (r.polygons as f64, pick(r)))
+                .collect();
+            let name = format!("{family}, {heuristic}");
+            if let Some(slope) = log_log_slope(&points) {
+                notes.push(format!("{name}: slope {slope:.2}"));
+            }
+            series.push(Series::line(
+                name,
+                points.iter().map(|&(x, y)| Point::new(x, y)).collect(),
+            ));
+        }
+        let chart = Chart {
+            title: format!("Scaling: {what} against polygons (log-log)"),
+            x_label: "input polygons".into(),
+            y_label: what.into(),
+            log_x: true,
+            log_y: true,
+            series,
+            notes,
+        };
+        written.extend(write_chart(dir, stem, &chart)?);
+    }
+    written.push(write_table(dir, "scaling", runs)?);
+    Ok(written)
+}
+
+/// The tolerance against splits and against mismatch.
+fn tolerance_charts(dir: &Path, runs: &[ToleranceRun]) -> Result<Vec<String>, ChartError> {
+    let scene = runs.first().map(|r| r.scene.clone()).unwrap_or_default();
+    let splits = runs
+        .iter()
+        .map(|r| Point::labelled(r.relative, r.splits as f64, format!("{}", r.splits)))
+        .collect();
+    let worst = runs
+        .iter()
+        .map(|r| Point::new(r.relative, r.worst_interior * 100.0))
+        .collect();
+    let mean = runs
+        .iter()
+        .map(|r| Point::new(r.relative, r.interior_mismatch * 100.0))
+        .collect();
+    let charts = [
+        (
+            "tolerance_splits",
+            "splits",
+            "splits (fewest-splits)",
+            vec![Series::line("splits", splits)],
+        ),
+        (
+            "tolerance_mismatch",
+            "accuracy",
+            "interior mismatch (%)",
+            vec![
+                Series::line("worst view", worst),
+                Series::line("mean over views", mean),
+            ],
+        ),
+    ];
+    let mut written = Vec::new();
+    for (stem, against, y_label, series) in charts {
+        let chart = Chart {
+            title: format!("{scene}: the tolerance against {against}"),
+            x_label: "tolerance (fraction of the bounding-box diagonal, log)".into(),
+            y_label: y_label.into(),
+            log_x: true,
+            log_y: false,
+            series,
+            notes: vec!["the default is 1e-6".into()],
+        };
+        written.extend(write_chart(dir, stem, &chart)?);
+    }
+    written.push(write_table(dir, "tolerance", runs)?);
+    Ok(written)
+}
+
+/// A scene name as a file name: anything but letters and digits becomes `_`.
+fn file_safe(name: &str) -> String {
+    name.chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect()
+}

@@ -1,0 +1,196 @@
+//! What a method's pictures are checked against, and the reference pictures of a set of
+//! views, drawn once for every method compared with them.
+
+use std::fmt;
+use std::time::Instant;
+
+use serde::{Serialize, Serializer};
+
+use crate::camera::Camera;
+use crate::geom::Classification;
+use crate::lab::method::Renderer;
+use crate::raster::{
+    DepthPrecision, FrameTimes, IdImage, ProjectedFrame, Shading, ZBuffer, project_fragments,
+};
+use crate::scene::Scene;
+
+/// The picture a method is checked against.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Reference {
+    /// The z-buffer at this depth precision, drawn through the same path as any method
+    /// (it is [`Method::ZBuffer`](crate::lab::method::Method::ZBuffer)).
+    ZBuffer(DepthPrecision),
+    /// The BSP painter's documented order for coplanar polygons ([`coplanar_rule`]):
+    /// where polygons overlap in one plane (or lie within the tolerance of one), no depth
+    /// test is a valid reference.
+    CoplanarRule,
+}
+
+impl Reference {
+    /// The name tables and JSON use: `z-buffer32`, `z-buffer64`, `coplanar-rule`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Reference::ZBuffer(DepthPrecision::F32) => "z-buffer32",
+            Reference::ZBuffer(DepthPrecision::F64) => "z-buffer64",
+            Reference::CoplanarRule => "coplanar-rule",
+        }
+    }
+
+    /// The reference's face-id image for one camera, and how long it took to draw.
+    #[must_use]
+    pub fn ids(self, scene: &Scene, camera: &Camera) -> (IdImage, FrameTimes) {
+        match self {
+            Reference::ZBuffer(precision) => {
+                let mut renderer = Renderer::zbuffer(precision);
+                let ids = renderer.ids(scene, camera);
+                (ids, renderer.times())
+            }
+            Reference::CoplanarRule => {
+                let start = Instant::now();
+                let ids = coplanar_rule(scene, camera);
+                let times = FrameTimes {
+                    fill: start.elapsed(),
+                    ..FrameTimes::default()
+                };
+                (ids, times)
+            }
+        }
+    }
+}
+
+impl fmt::Display for Reference {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl Serialize for Reference {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.name())
+    }
+}
+
+/// The reference's picture of one camera.
+#[derive(Clone, Debug)]
+pub struct TruthView {
+    /// The camera.
+    pub camera: Camera,
+    /// The face visible at each pixel, by the reference.
+    pub ids: IdImage,
+    /// How long the reference took to draw it.
+    pub times: FrameTimes,
+}
+
+/// The reference's pictures of a set of cameras, drawn once and compared with as many
+/// methods as needed.
+#[derive(Clone, Debug)]
+pub struct Truth {
+    reference: Reference,
+    views: Vec<TruthView>,
+}
+
+impl Truth {
+    /// Draws the reference's picture of every camera.
+    pub fn new(
+        reference: Reference,
+        scene: &Scene,
+        cameras: impl IntoIterator<Item = Camera>,
+    ) -> Self {
+        let views = cameras
+            .into_iter()
+            .map(|camera| {
+                let (ids, times) = reference.ids(scene, &camera);
+                TruthView { camera, ids, times }
+            })
+            .collect();
+        Self { reference, views }
+    }
+
+    /// The reference the pictures are of.
+    #[must_use]
+    pub fn reference(&self) -> Reference {
+        self.reference
+    }
+
+    /// The pictures, one per camera in the order given.
+    #[must_use]
+    pub fn views(&self) -> &[TruthView] {
+        &self.views
+    }
+}
+
+/// The picture the BSP painter's coplanar rule defines. Polygons are grouped into classes
+/// of polygons within the scene's tolerance of one plane (the test the build uses);
+/// between classes the nearer wins, within a class polygons facing away from the eye come
+/// before those facing it, and each group is in input order, the later on top.
+#[must_use]
+pub fn coplanar_rule(scene: &Scene, camera: &Camera) -> IdImage {
+    let classes = coplanar_classes(scene);
+    let eye = camera.eye();
+    let mut frame = ProjectedFrame::new();
+    let mut zbuffer = ZBuffer::new(camera.width(), camera.height(), DepthPrecision::F64);
+    for (index, polygon) in scene.polygons().iter().enumerate() {
+        frame.clear();
+        project_fragments([polygon], scene, camera, Shading::FaceId, &mut frame);
+        let facing_eye = u32::from(polygon.plane().signed_distance(eye) > 0.0);
+        let rank = facing_eye << 31 | index as u32;
+        for p in frame.polygons() {
+            zbuffer.draw_ranked(frame.vertices(p), p.face, p.colour, classes[index], rank);
+        }
+    }
+    zbuffer.ids().clone()
+}
+
+/// Each polygon's class: the index of the first polygon whose plane it lies in (within
+/// the scene's tolerance), as the build classifies a polygon against a splitter.
+fn coplanar_classes(scene: &Scene) -> Vec<u32> {
+    let tolerance = scene.tolerance();
+    let polygons = scene.polygons();
+    let mut leaders: Vec<usize> = Vec::new();
+    let mut classes = Vec::with_capacity(polygons.len());
+    for (i, p) in polygons.iter().enumerate() {
+        let coplanar = |l: &usize| {
+            matches!(
+                p.classify(polygons[*l].plane(), tolerance),
+                Classification::Coplanar(_)
+            )
+        };
+        let class = match leaders.iter().find(|l| coplanar(l)) {
+            Some(&l) => l,
+            None => {
+                leaders.push(i);
+                i
+            }
+        };
+        classes.push(class as u32);
+    }
+    classes
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::DVec3;
+
+    use super::*;
+    use crate::scene::SceneOptions;
+
+    #[test]
+    fn the_rule_puts_the_later_coplanar_polygon_on_top() {
+        let scene = crate::scene::load("coplanar:3", &SceneOptions::default()).unwrap();
+        let camera = Camera::new(
+            DVec3::new(0.8, 0.6, 3.0),
+            DVec3::new(0.8, 0.6, 0.0),
+            DVec3::Y,
+            60.0,
+            (100, 100),
+            0.1,
+            10.0,
+        )
+        .unwrap();
+        let ids = coplanar_rule(&scene, &camera);
+        // The quads start at x = 0, 1/3, 2/3: where all three overlap, the last wins.
+        let (p, _) = camera.project_point(DVec3::new(0.9, 0.6, 0.0)).unwrap();
+        assert_eq!(ids.face(p.x as u32, p.y as u32).map(|f| f.0), Some(2));
+    }
+}

@@ -1,0 +1,208 @@
+//! The one drawing path: an order source's polygons, clipped, projected and shaded into a
+//! frame, handed to a sink.
+
+use std::borrow::Cow;
+use std::time::{Duration, Instant};
+
+use tiny_skia::Pixmap;
+
+use super::PaintOptions;
+use super::canvas::Canvas;
+use super::order::OrderSource;
+use super::project::{ProjectedFrame, Projector};
+use super::shade::{Shader, Shading};
+use super::zbuffer::IdImage;
+use crate::camera::Camera;
+use crate::geom::Polygon;
+use crate::scene::Scene;
+
+/// Where a frame's projected polygons go: a canvas, a depth buffer, a vector file.
+///
+/// The polygons come in painter's order (back to front); a sink may take them in any order
+/// it needs (the anti-aliased canvas walks them front to back, the z-buffer ignores the
+/// order but for ties).
+pub trait FrameSink {
+    /// Starts a picture of `size` pixels, drawn with `options` (as
+    /// [`PaintOptions::effective`] gives them).
+    fn begin(&mut self, size: (u32, u32), options: &PaintOptions);
+    /// Takes every polygon of the frame.
+    fn draw(&mut self, frame: &ProjectedFrame);
+    /// Ends the picture.
+    fn end(&mut self);
+}
+
+/// A sink whose picture is pixels.
+pub trait RasterSink: FrameSink {
+    /// The picture drawn last, in colour.
+    fn picture(&self) -> Cow<'_, Pixmap>;
+    /// The face visible at each pixel of the picture drawn last; meaningful for a canvas
+    /// only when it was drawn with [`Shading::FaceId`].
+    fn id_image(&self) -> IdImage;
+}
+
+/// How long the stages of one frame took.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FrameTimes {
+    /// Putting the fragments in drawing order (the BSP walk, or a sort).
+    pub order: Duration,
+    /// Clipping, projection and shading.
+    pub project: Duration,
+    /// The sink's work: filling the canvas (and resolving anti-aliasing), or rasterising
+    /// with a depth test.
+    pub fill: Duration,
+}
+
+impl FrameTimes {
+    /// The whole frame.
+    #[must_use]
+    pub fn total(&self) -> Duration {
+        self.order + self.project + self.fill
+    }
+}
+
+/// Clips, projects and shades polygons in the given order, appending to `frame`.
+pub fn project_fragments<'a>(
+    fragments: impl IntoIterator<Item = &'a Polygon>,
+    scene: &Scene,
+    camera: &Camera,
+    shading: Shading,
+    frame: &mut ProjectedFrame,
+) {
+    let shader = Shader::new(scene, camera, shading);
+    let mut projector = Projector::new(camera);
+    for polygon in fragments {
+        projector.project(polygon, shader.colour(polygon), frame);
+    }
+}
+
+/// Draws frames from any order source into any sink, keeping its buffers from frame to
+/// frame: the loop every picture of the crate goes through.
+#[derive(Clone, Debug, Default)]
+pub struct FrameDrawer {
+    frame: ProjectedFrame,
+    times: FrameTimes,
+    ordered: usize,
+}
+
+impl FrameDrawer {
+    /// A drawer with no buffers yet.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Draws one frame: `source`'s order for `camera`, clipped, projected and shaded, into
+    /// `sink`. Returns how long each stage took.
+    pub fn draw(
+        &mut self,
+        source: &dyn OrderSource,
+        scene: &Scene,
+        camera: &Camera,
+        options: &PaintOptions,
+        sink: &mut dyn FrameSink,
+    ) -> FrameTimes {
+        let options = options.effective();
+        let start = Instant::now();
+        let mut order: Vec<&Polygon> = Vec::new();
+        source.order(scene, camera, options.cull_back_faces, &mut order);
+        self.ordered = order.len();
+        let ordered = Instant::now();
+        self.frame.clear();
+        project_fragments(order, scene, camera, options.shading, &mut self.frame);
+        let projected = Instant::now();
+        sink.begin((camera.width(), camera.height()), &options);
+        sink.draw(&self.frame);
+        sink.end();
+        self.times = FrameTimes {
+            order: ordered - start,
+            project: projected - ordered,
+            fill: projected.elapsed(),
+        };
+        self.times
+    }
+
+    /// The projected polygons of the last frame, in drawing (back-to-front) order.
+    #[must_use]
+    pub fn frame(&self) -> &ProjectedFrame {
+        &self.frame
+    }
+
+    /// How long the stages of the last frame took.
+    #[must_use]
+    pub fn times(&self) -> FrameTimes {
+        self.times
+    }
+
+    /// How many polygons the order source gave for the last frame (before clipping).
+    #[must_use]
+    pub fn ordered(&self) -> usize {
+        self.ordered
+    }
+}
+
+/// The painter: any order source drawn onto a [`Canvas`], keeping canvas and buffers from
+/// frame to frame.
+#[derive(Clone, Debug)]
+pub struct Painter {
+    drawer: FrameDrawer,
+    canvas: Canvas,
+}
+
+impl Default for Painter {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Painter {
+    /// A painter with no picture yet.
+    #[must_use]
+    pub fn new() -> Self {
+        Self {
+            drawer: FrameDrawer::new(),
+            canvas: Canvas::blank(),
+        }
+    }
+
+    /// Paints `source`'s order for `camera`: later polygons over earlier ones.
+    pub fn paint(
+        &mut self,
+        source: &dyn OrderSource,
+        scene: &Scene,
+        camera: &Camera,
+        options: &PaintOptions,
+    ) -> &Pixmap {
+        self.drawer
+            .draw(source, scene, camera, options, &mut self.canvas);
+        self.canvas.pixmap()
+    }
+
+    /// The projected polygons of the last frame, in drawing (back-to-front) order.
+    #[must_use]
+    pub fn frame(&self) -> &ProjectedFrame {
+        self.drawer.frame()
+    }
+
+    /// The canvas of the last frame.
+    #[must_use]
+    pub fn canvas(&self) -> &Canvas {
+        &self.canvas
+    }
+
+    /// The canvas of the last frame, for drawing over it.
+    pub fn canvas_mut(&mut self) -> &mut Canvas {
+        &mut self.canvas
+    }
+
+    /// How long the stages of the last frame took.
+    #[must_use]
+    pub fn times(&self) -> FrameTimes {
+        self.drawer.times()
+    }
+
+    /// How many polygons the order source gave for the last frame (before clipping).
+    #[must_use]
+    pub fn ordered(&self) -> usize {
+        self.drawer.ordered()
+    }
+}

@@ -1,0 +1,112 @@
+//! Order sources: what puts a scene's polygons in drawing order for one camera.
+//!
+//! Every drawing method starts with one. The BSP tree is the order source this crate is
+//! about; [`SceneOrder`] is the one for sinks that need no order (the z-buffer tests
+//! depth itself); the lab's depth sorts and Newell's method are others. [`FirstOf`] cuts
+//! any of them short, for the viewer's step-through.
+
+use crate::bsp::{BspTree, Order};
+use crate::camera::Camera;
+use crate::geom::Polygon;
+use crate::scene::Scene;
+
+/// Puts polygons in painter's order (back to front) for a camera.
+pub trait OrderSource {
+    /// Appends the polygons to draw from `camera` to `out`, back to front: a polygon comes
+    /// after every polygon it may hide. With `cull_back_faces`, polygons whose front faces
+    /// away from the eye are left out.
+    fn order<'a>(
+        &'a self,
+        scene: &'a Scene,
+        camera: &Camera,
+        cull_back_faces: bool,
+        out: &mut Vec<&'a Polygon>,
+    );
+}
+
+/// The BSP painter's order: the tree's view-dependent in-order walk.
+impl OrderSource for BspTree {
+    fn order<'a>(
+        &'a self,
+        _scene: &'a Scene,
+        camera: &Camera,
+        cull_back_faces: bool,
+        out: &mut Vec<&'a Polygon>,
+    ) {
+        out.extend(
+            self.traverse(camera.eye(), Order::BackToFront)
+                .cull_back_faces(cull_back_faces)
+                .map(|(_, polygon)| polygon),
+        );
+    }
+}
+
+/// The scene's polygons as they are, in face order: for sinks that resolve visibility
+/// themselves (the z-buffer). Back faces are never culled: a depth test has no use for it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SceneOrder;
+
+impl OrderSource for SceneOrder {
+    fn order<'a>(
+        &'a self,
+        scene: &'a Scene,
+        _camera: &Camera,
+        _cull_back_faces: bool,
+        out: &mut Vec<&'a Polygon>,
+    ) {
+        out.extend(scene.polygons());
+    }
+}
+
+/// Polygons in an order fixed beforehand, whatever the camera: for tests and examples
+/// that paint a given order. Back faces are culled by their side of the eye.
+#[derive(Clone, Debug, Default)]
+pub struct GivenOrder<'p>(pub Vec<&'p Polygon>);
+
+impl<'p> FromIterator<&'p Polygon> for GivenOrder<'p> {
+    fn from_iter<I: IntoIterator<Item = &'p Polygon>>(polygons: I) -> Self {
+        GivenOrder(polygons.into_iter().collect())
+    }
+}
+
+impl OrderSource for GivenOrder<'_> {
+    fn order<'a>(
+        &'a self,
+        _scene: &'a Scene,
+        camera: &Camera,
+        cull_back_faces: bool,
+        out: &mut Vec<&'a Polygon>,
+    ) {
+        let eye = camera.eye();
+        out.extend(
+            self.0
+                .iter()
+                .copied()
+                .filter(|p| !cull_back_faces || p.plane().signed_distance(eye) >= 0.0),
+        );
+    }
+}
+
+/// The first `count` polygons of another source's order: what the viewer's step-through
+/// draws.
+#[derive(Clone, Copy)]
+pub struct FirstOf<'s> {
+    /// The order cut short.
+    pub source: &'s dyn OrderSource,
+    /// How many of its polygons to keep.
+    pub count: usize,
+}
+
+impl OrderSource for FirstOf<'_> {
+    fn order<'a>(
+        &'a self,
+        scene: &'a Scene,
+        camera: &Camera,
+        cull_back_faces: bool,
+        out: &mut Vec<&'a Polygon>,
+    ) {
+        let start = out.len();
+        self.source.order(scene, camera, cull_back_faces, out);
+        out.truncate(start + self.count);
+    }
+}
