@@ -2,17 +2,14 @@
 //!
 //! `cargo run --release --example build_profile -- bunny sampled:32 20`
 
-use bspaint::{BspTree, BuildOptions, Heuristic, SceneOptions};
+use bspaint::{BspTree, BuildOptions};
+
+mod common;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let mut args = std::env::args().skip(1);
-    let name = args.next().unwrap_or_else(|| "bunny".to_owned());
-    let heuristic: Heuristic = args
-        .next()
-        .unwrap_or_else(|| "fewest-splits".to_owned())
-        .parse()?;
+    let (scene, heuristic, mut args) = common::scene_and_heuristic("bunny", "fewest-splits")?;
+    let name = scene.name();
     let repeats: usize = args.next().map_or(Ok(5), |r| r.parse())?;
-    let scene = bspaint::scene::load(&name, &SceneOptions::default())?;
     let options = BuildOptions::for_scene(&scene).with_heuristic(heuristic);
     let start = std::time::Instant::now();
     let mut fragments = 0;

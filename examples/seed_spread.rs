@@ -2,17 +2,14 @@
 //!
 //! `cargo run --release --example seed_spread -- teapot sampled:8 50`
 
-use bspaint::{BspTree, BuildOptions, Heuristic, SceneOptions};
+use bspaint::{BspTree, BuildOptions};
+
+mod common;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let mut args = std::env::args().skip(1);
-    let name = args.next().unwrap_or_else(|| "teapot".to_owned());
-    let heuristic: Heuristic = args
-        .next()
-        .unwrap_or_else(|| "sampled:8".to_owned())
-        .parse()?;
+    let (scene, heuristic, mut args) = common::scene_and_heuristic("teapot", "sampled:8")?;
+    let name = scene.name();
     let seeds: u64 = args.next().map_or(Ok(20), |s| s.parse())?;
-    let scene = bspaint::scene::load(&name, &SceneOptions::default())?;
     let mut counts: Vec<usize> = (0..seeds)
         .map(|seed| {
             let options = BuildOptions {

@@ -2,16 +2,12 @@
 //!
 //! `cargo run --release --example split_depths -- bunny weighted:11`
 
-use bspaint::{BspTree, BuildOptions, Heuristic, SceneOptions};
+use bspaint::{BspTree, BuildOptions};
+
+mod common;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let mut args = std::env::args().skip(1);
-    let name = args.next().unwrap_or_else(|| "bunny".to_owned());
-    let heuristic: Heuristic = args
-        .next()
-        .unwrap_or_else(|| "weighted:11".to_owned())
-        .parse()?;
-    let scene = bspaint::scene::load(&name, &SceneOptions::default())?;
+    let (scene, heuristic, _) = common::scene_and_heuristic("bunny", "weighted:11")?;
     let options = BuildOptions::for_scene(&scene).with_heuristic(heuristic);
     let mut splits_at: Vec<(u32, usize, usize)> = Vec::new();
     let mut last = (0, scene.polygons().len());
@@ -27,7 +23,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         e.0 += made;
         e.1 += 1;
     }
-    println!("{name} {heuristic}: {} splits", tree.splits());
+    println!("{} {heuristic}: {} splits", scene.name(), tree.splits());
     for (depth, (made, nodes)) in by_depth {
         println!(
             "depth {depth:>3}..{:<3} nodes {nodes:>5} splits {made:>5}",

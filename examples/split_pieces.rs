@@ -5,16 +5,12 @@
 
 use std::collections::HashMap;
 
-use bspaint::{BspTree, BuildOptions, Heuristic, SceneOptions};
+use bspaint::{BspTree, BuildOptions};
+
+mod common;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let mut args = std::env::args().skip(1);
-    let name = args.next().unwrap_or_else(|| "teapot".to_owned());
-    let heuristic: Heuristic = args
-        .next()
-        .unwrap_or_else(|| "weighted:9".to_owned())
-        .parse()?;
-    let scene = bspaint::scene::load(&name, &SceneOptions::default())?;
+    let (scene, heuristic, _) = common::scene_and_heuristic("teapot", "weighted:9")?;
     let tree = BspTree::build_scene(
         &scene,
         &BuildOptions::for_scene(&scene).with_heuristic(heuristic),
@@ -49,7 +45,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     println!(
-        "{name} {heuristic}: {} fragments, {split_faces} faces split into {fragments_of_split} pieces",
+        "{} {heuristic}: {} fragments, {split_faces} faces split into {fragments_of_split} pieces",
+        scene.name(),
         tree.fragments().len()
     );
     for (label, n) in ["<1e-4", "<1e-3", "<1e-2", "<0.1", "<0.5", ">=0.5"]

@@ -91,16 +91,7 @@ fn seam_pixels(pixmap: &Pixmap, camera: &Camera, expected: [u8; 3]) -> usize {
 #[test]
 fn a_triangulated_square_has_no_seams_on_white() {
     let scene = triangulated_square(8);
-    let camera = Camera::new(
-        DVec3::new(0.1, -0.05, 3.0),
-        DVec3::ZERO,
-        DVec3::Y,
-        50.0,
-        (320, 240),
-        0.5,
-        10.0,
-    )
-    .unwrap();
+    let camera = common::camera([0.1, -0.05, 3.0], [0.0; 3], 50.0, (320, 240), (0.5, 10.0));
     let tree = BspTree::build_scene(&scene, &BuildOptions::for_scene(&scene)).unwrap();
     tree.assert_well_formed();
     let face =
@@ -164,16 +155,7 @@ fn leaks(aa: &Pixmap, hard: &Pixmap, ids: &Pixmap, wall_id: u32) -> usize {
 fn a_closed_mesh_shows_neither_background_nor_hidden_surfaces_through_its_edges() {
     let scene = sphere_before_a_wall();
     let wall_id = scene.polygons().last().unwrap().face().0;
-    let camera = Camera::new(
-        DVec3::new(0.4, 0.3, 3.5),
-        DVec3::ZERO,
-        DVec3::Y,
-        45.0,
-        (400, 300),
-        0.5,
-        20.0,
-    )
-    .unwrap();
+    let camera = common::camera([0.4, 0.3, 3.5], [0.0; 3], 45.0, (400, 300), (0.5, 20.0));
     let tree = BspTree::build_scene(&scene, &BuildOptions::for_scene(&scene)).unwrap();
     tree.assert_well_formed();
     let aa = common::paint(&tree, &scene, &camera, &PaintOptions::default());

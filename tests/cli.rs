@@ -2,13 +2,12 @@
 
 mod common;
 
-use common::cli::{bspaint, scratch, stderr, stdout, summary};
+use common::cli::{bspaint, run_ok, scratch, stderr, stdout, summary};
 
 #[test]
 fn render_with_no_arguments_draws_the_teapot_to_out_png() {
     let dir = scratch("cli", "default");
-    let o = bspaint(&["render"], &dir);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run_ok(&["render"], &dir);
     let image = image::open(dir.join("out.png")).expect("a valid PNG");
     assert_eq!((image.width(), image.height()), (800, 600));
     let s = summary(&o);
@@ -35,14 +34,13 @@ fn render_with_no_arguments_draws_the_teapot_to_out_png() {
 #[test]
 fn render_writes_the_requested_size_and_takes_negative_coordinates() {
     let dir = scratch("cli", "size");
-    let o = bspaint(
+    run_ok(
         &[
             "render", "cube", "-o", "cube.png", "--size", "123x45", "--eye", "-4,2,-10", "--shade",
             "id",
         ],
         &dir,
     );
-    assert!(o.status.success(), "{}", stderr(&o));
     let image = image::open(dir.join("cube.png")).unwrap().to_rgb8();
     assert_eq!(image.dimensions(), (123, 45));
     // An id image: the centre shows a face of the cube (ids 0 to 5, colours 1 to 6).
@@ -55,7 +53,7 @@ fn render_writes_the_requested_size_and_takes_negative_coordinates() {
 
 #[test]
 fn help_explains_the_camera_flags() {
-    let o = bspaint(&["render", "--help"], &scratch("cli", "help"));
+    let o = run_ok(&["render", "--help"], &scratch("cli", "help"));
     assert!(o.status.success());
     let help = stdout(&o);
     for flag in [
@@ -207,7 +205,6 @@ fn a_missing_material_library_is_a_warning() {
     )
     .unwrap();
     let o = bspaint(&["render", "scene.obj"], &dir);
-    assert!(o.status.success(), "{}", stderr(&o));
     assert!(
         stderr(&o).contains("warning:") && stderr(&o).contains("nowhere.mtl"),
         "{}",
@@ -219,7 +216,7 @@ fn a_missing_material_library_is_a_warning() {
 #[test]
 fn compare_ends_with_the_interior_mismatch_and_writes_a_diff() {
     let dir = scratch("cli", "compare");
-    let o = bspaint(
+    let o = run_ok(
         &[
             "compare",
             "crossing",
@@ -234,7 +231,6 @@ fn compare_ends_with_the_interior_mismatch_and_writes_a_diff() {
         ],
         &dir,
     );
-    assert!(o.status.success(), "{}", stderr(&o));
     let text = stdout(&o);
     assert_eq!(text.lines().last(), Some("interior_mismatch=0"));
     assert!(
@@ -249,34 +245,31 @@ fn compare_ends_with_the_interior_mismatch_and_writes_a_diff() {
 #[test]
 fn compare_reproduces_a_view_from_its_flags() {
     let dir = scratch("cli", "compare-one");
-    let o = bspaint(
+    let o = run_ok(
         &[
             "compare", "teapot", "--eye", "0,2,1", "--target", "8,1,0", "--fov", "80", "--size",
             "160x120",
         ],
         &dir,
     );
-    assert!(o.status.success(), "{}", stderr(&o));
     let s = summary(&o);
     assert_eq!(s["interior_mismatch"], "0");
-    let o = bspaint(
+    run_ok(
         &["compare", "teapot", "--size", "160x120", "--depth", "f64"],
         &dir,
     );
-    assert!(o.status.success(), "{}", stderr(&o));
 }
 
 #[test]
 fn render_can_use_the_zbuffer() {
     let dir = scratch("cli", "zbuffer");
-    let o = bspaint(
+    run_ok(
         &[
             "render", "cube", "--method", "zbuffer", "--shade", "id", "-o", "z.png", "--size",
             "90x60",
         ],
         &dir,
     );
-    assert!(o.status.success(), "{}", stderr(&o));
     let o2 = bspaint(
         &[
             "render", "cube", "--shade", "id", "-o", "b.png", "--size", "90x60",
@@ -298,11 +291,10 @@ fn materials_colour_the_faces() {
     std::fs::write(dir.join("red.mtl"), "newmtl red\nKd 1 0 0\n").unwrap();
     let obj = "mtllib red.mtl\nv -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nusemtl red\nf 1 2 3 4\n";
     std::fs::write(dir.join("scene.obj"), obj).unwrap();
-    let o = bspaint(
+    run_ok(
         &["render", "scene.obj", "--eye", "0,0,3", "--size", "64x64"],
         &dir,
     );
-    assert!(o.status.success(), "{}", stderr(&o));
     let image = image::open(dir.join("out.png")).unwrap().to_rgb8();
     // Head-on, Lambert is 1: pure red.
     assert_eq!(image.get_pixel(32, 32).0, [255, 0, 0]);

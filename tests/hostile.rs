@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::cli::{assert_clean_failure, bspaint, scratch, stderr};
+use common::cli::{assert_clean_failure, bspaint, run_ok, scratch, stderr};
 
 /// A face of `n` vertices round a circle, alternating between radius 1 and `inner`.
 fn ring_obj(n: usize, inner: f64) -> String {
@@ -27,7 +27,7 @@ fn a_face_with_a_hundred_thousand_vertices_draws() {
     // Convex (a circle) and concave (a star): both come out.
     for (name, inner) in [("circle.obj", 1.0), ("star.obj", 0.6)] {
         std::fs::write(dir.join(name), ring_obj(100_000, inner)).unwrap();
-        let o = bspaint(
+        let o = run_ok(
             &[
                 "render", name, "--eye", "0,0,3", "--shade", "id", "--size", "64x64", "-o",
                 "out.png",
@@ -78,7 +78,6 @@ fn material_libraries_that_are_devices_repeats_or_too_many() {
         ],
         &dir,
     );
-    assert!(o.status.success(), "{}", stderr(&o));
     let err = stderr(&o);
     assert!(
         err.contains("/dev/zero") && err.contains("not a regular file"),

@@ -47,27 +47,40 @@ fn the_baselines_fail_where_they_must() {
     );
 }
 
+/// Runs `work` on a thread with a 256 KiB stack, far smaller than the trees are deep.
+fn on_a_small_stack<T: Send + 'static>(work: impl FnOnce() -> T + Send + 'static) -> T {
+    std::thread::Builder::new()
+        .stack_size(256 * 1024)
+        .spawn(work)
+        .unwrap()
+        .join()
+        .expect("no stack overflow")
+}
+
+/// A staircase of `steps` steps, built in input order: a tree `2 * steps` levels deep.
+fn staircase(steps: usize) -> (bspaint::Scene, BspTree) {
+    let name = format!("staircase:{steps}");
+    let scene = bspaint::scene::load(&name, &SceneOptions::default()).unwrap();
+    let options = BuildOptions::for_scene(&scene).with_heuristic(Heuristic::First);
+    let tree = BspTree::build_scene(&scene, &options).unwrap();
+    (scene, tree)
+}
+
 #[test]
 fn a_tree_a_hundred_thousand_levels_deep_on_a_small_stack() {
-    let handle = std::thread::Builder::new()
-        .stack_size(256 * 1024)
-        .spawn(|| {
-            let scene = bspaint::scene::load("staircase:50000", &SceneOptions::default()).unwrap();
-            let options = BuildOptions::for_scene(&scene).with_heuristic(Heuristic::First);
-            let tree = BspTree::build_scene(&scene, &options).unwrap();
-            tree.validate_structure().unwrap();
-            let stats = tree.stats();
-            let drawn = tree
-                .traverse(DVec3::new(-10.0, 5.0, 1.5), Order::FrontToBack)
-                .count();
-            let mut dot = Vec::new();
-            tree.write_dot("staircase", &mut dot).unwrap();
-            let report = bspaint::lab::report::TreeReport::new(&scene, &tree, 0, None);
-            (stats.max_depth, drawn, dot.len(), report.tree.fragments)
-            // The tree is dropped here, on the small stack.
-        })
-        .unwrap();
-    let (depth, drawn, dot_bytes, fragments) = handle.join().expect("no stack overflow");
+    let (depth, drawn, dot_bytes, fragments) = on_a_small_stack(|| {
+        let (scene, tree) = staircase(50_000);
+        tree.validate_structure().unwrap();
+        let stats = tree.stats();
+        let drawn = tree
+            .traverse(DVec3::new(-10.0, 5.0, 1.5), Order::FrontToBack)
+            .count();
+        let mut dot = Vec::new();
+        tree.write_dot("staircase", &mut dot).unwrap();
+        let report = bspaint::lab::report::TreeReport::new(&scene, &tree, 0, None);
+        (stats.max_depth, drawn, dot.len(), report.tree.fragments)
+        // The tree is dropped here, on the small stack.
+    });
     assert_eq!(depth, 99_999);
     assert_eq!((drawn, fragments), (100_000, 100_000));
     assert!(dot_bytes > 100_000 * 50);
@@ -75,14 +88,9 @@ fn a_tree_a_hundred_thousand_levels_deep_on_a_small_stack() {
 
 #[test]
 fn the_full_validator_walks_a_twenty_thousand_level_tree_on_a_small_stack() {
-    let handle = std::thread::Builder::new()
-        .stack_size(256 * 1024)
-        .spawn(|| {
-            let scene = bspaint::scene::load("staircase:10000", &SceneOptions::default()).unwrap();
-            let options = BuildOptions::for_scene(&scene).with_heuristic(Heuristic::First);
-            let tree = BspTree::build_scene(&scene, &options).unwrap();
-            tree.validate().map(|()| tree.stats().max_depth)
-        })
-        .unwrap();
-    assert_eq!(handle.join().expect("no stack overflow"), Ok(19_999));
+    let depth = on_a_small_stack(|| {
+        let (_, tree) = staircase(10_000);
+        tree.validate().map(|()| tree.stats().max_depth)
+    });
+    assert_eq!(depth, Ok(19_999));
 }

@@ -5,24 +5,12 @@ mod common;
 
 use bspaint::bsp::Order;
 use bspaint::{BspTree, BuildOptions, Heuristic, Polygon, Scene};
-use common::{checked_tree, first_order_violation, scene};
+use common::{checked_tree, first_order_violation, scene, test_scenes};
 use glam::DVec3;
-
-const SCENES: &[&str] = &[
-    "teapot",
-    "bunny",
-    "cube",
-    "cyclic",
-    "crossing",
-    "seed",
-    "sphere:2",
-    "terrain:12",
-    "soup:60",
-];
 
 #[test]
 fn every_scene_builds_a_well_formed_tree_covering_each_face() {
-    for name in SCENES {
+    for name in test_scenes() {
         let scene = scene(name);
         let tree = checked_tree(&scene, Heuristic::FewestSplits);
         assert!(tree.fragments().len() >= scene.polygons().len(), "{name}");

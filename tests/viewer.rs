@@ -196,6 +196,16 @@ impl egui::DroppedFile for Dropped {
     }
 }
 
+/// Drops the file on the window, as a file manager would, and settles.
+fn drop_file(harness: &mut Harness<'_, ViewerApp>, path: PathBuf) {
+    harness
+        .input_mut()
+        .dropped_files
+        .push(Arc::new(Dropped(path)));
+    harness.step();
+    settle(harness);
+}
+
 fn bad_obj(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("bspaint-viewer-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
@@ -235,13 +245,7 @@ fn a_bad_file_shows_its_error_and_keeps_the_scene() {
     harness.get_by_label("Dismiss").click();
     harness.run();
     assert!(harness.state().error().is_none());
-    let dropped = bad_obj("dropped.obj");
-    harness
-        .input_mut()
-        .dropped_files
-        .push(Arc::new(Dropped(dropped)));
-    harness.step();
-    settle(&mut harness);
+    drop_file(&mut harness, bad_obj("dropped.obj"));
     let error = harness.state().error().expect("an error is shown");
     assert!(error.contains("dropped.obj"), "{error}");
     assert_eq!(harness.state().built().expect("kept").scene.name(), "cube");
@@ -250,13 +254,10 @@ fn a_bad_file_shows_its_error_and_keeps_the_scene() {
 #[test]
 fn a_good_file_dropped_on_the_window_replaces_the_scene() {
     let mut harness = viewer("cube");
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/teapot.obj");
-    harness
-        .input_mut()
-        .dropped_files
-        .push(Arc::new(Dropped(path)));
-    harness.step();
-    settle(&mut harness);
+    drop_file(
+        &mut harness,
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("data/teapot.obj"),
+    );
     let built = harness.state().built().expect("built");
     assert_eq!(built.scene.polygons().len(), 992);
     assert!(harness.state().error().is_none());

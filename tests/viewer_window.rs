@@ -106,13 +106,20 @@ fn field<'a>(stdout: &'a str, key: &str) -> &'a str {
         .unwrap_or_else(|| panic!("no {key} in the viewer's output:\n{stdout}"))
 }
 
+/// A fresh directory of this process for one test's files.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("bspaint-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
 #[test]
 fn the_viewer_window_shows_the_painters_picture() {
     let Some(xvfb) = Xvfb::start_or_skip() else {
         return;
     };
-    let dir = std::env::temp_dir().join(format!("bspaint-window-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
+    let dir = scratch("window");
     let screenshot = dir.join("window.png");
     let output = xvfb
         .viewer()
@@ -216,8 +223,7 @@ fn a_scripted_screenshot_of_a_missing_scene_fails_and_writes_nothing() {
     let Some(xvfb) = Xvfb::start_or_skip() else {
         return;
     };
-    let dir = std::env::temp_dir().join(format!("bspaint-window-missing-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
+    let dir = scratch("window-missing");
     let screenshot = dir.join("window.png");
     let missing = dir.join("no-such-scene.obj");
     // (It used to wait for a picture that never came.)

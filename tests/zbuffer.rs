@@ -7,7 +7,7 @@ use bspaint::lab::check::{Comparison, check_views};
 use bspaint::raster::{DepthPrecision, IdImage};
 use bspaint::scene::SceneBuilder;
 use bspaint::{BspTree, Camera, FaceId, Heuristic, Polygon, SceneOptions};
-use common::{checked_tree, compare_bsp, ids_in_order, reference_ids, scene};
+use common::{checked_tree, compare_bsp, ids_in_order, reference_ids, scene, test_scenes};
 use glam::{DVec2, DVec3};
 
 const CHECK_SIZE: (u32, u32) = (480, 360);
@@ -44,16 +44,7 @@ fn check_scene(name: &str, heuristic: Heuristic, views: usize) -> (f64, f64) {
 
 #[test]
 fn the_bsp_painter_matches_the_reference_on_every_builtin_scene() {
-    for name in [
-        "teapot",
-        "bunny",
-        "cube",
-        "cyclic",
-        "crossing",
-        "seed",
-        "sphere:2",
-        "terrain:10",
-    ] {
+    for name in test_scenes() {
         let (interior, total) = check_scene(name, Heuristic::FewestSplits, 25);
         println!("{name}: worst interior {interior}, worst total {total:.5}");
     }
@@ -170,16 +161,7 @@ fn the_nearer_of_two_overlapping_squares_is_visible() {
             (far, square(&mut b, (0.0, 0.0), (2.0, 2.0), 0.5))
         };
         let scene = b.finish(&SceneOptions::default()).unwrap();
-        let camera = Camera::new(
-            DVec3::new(0.0, 0.0, 6.0),
-            DVec3::ZERO,
-            DVec3::Y,
-            60.0,
-            (200, 200),
-            1.0,
-            20.0,
-        )
-        .unwrap();
+        let camera = common::camera([0.0, 0.0, 6.0], [0.0; 3], 60.0, (200, 200), (1.0, 20.0));
         for precision in [DepthPrecision::F32, DepthPrecision::F64] {
             let ids = reference_ids(&scene, &camera, precision);
             let at = |x: f64, y: f64, z: f64| {
@@ -208,16 +190,7 @@ fn a_triangle_crossing_the_near_plane_is_cut_exactly_there() {
     b.face(corners.to_vec(), m);
     let scene = b.finish(&SceneOptions::default()).unwrap();
     let near = 1.0;
-    let camera = Camera::new(
-        DVec3::ZERO,
-        DVec3::new(0.0, 0.0, -1.0),
-        DVec3::Y,
-        90.0,
-        (160, 160),
-        near,
-        10.0,
-    )
-    .unwrap();
+    let camera = common::camera([0.0; 3], [0.0, 0.0, -1.0], 90.0, (160, 160), (near, 10.0));
     let ids = reference_ids(&scene, &camera, DepthPrecision::F64);
     let polygon = &scene.polygons()[0];
     let plane = polygon.plane();
@@ -262,16 +235,7 @@ fn f32_depth_fails_where_f64_does_not() {
     let front = square(&mut b, (-50.0, -50.0), (50.0, 50.0), -1000.0 + 1e-6);
     let _ = back;
     let scene = b.finish(&SceneOptions::default()).unwrap();
-    let camera = Camera::new(
-        DVec3::ZERO,
-        DVec3::new(0.0, 0.0, -1.0),
-        DVec3::Y,
-        5.0,
-        (64, 64),
-        0.01,
-        2000.0,
-    )
-    .unwrap();
+    let camera = common::camera([0.0; 3], [0.0, 0.0, -1.0], 5.0, (64, 64), (0.01, 2000.0));
     let precise = reference_ids(&scene, &camera, DepthPrecision::F64);
     let coarse = reference_ids(&scene, &camera, DepthPrecision::F32);
     let count = |ids: &IdImage| ids.raw().iter().filter(|&&v| v == front.0 + 1).count();

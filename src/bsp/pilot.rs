@@ -36,12 +36,12 @@ struct Best(AtomicU64);
 impl Best {
     fn new(known: Option<usize>) -> Self {
         Self(AtomicU64::new(
-            known.map_or(u64::MAX, |total| pack(total, 0)),
+            known.map_or(u64::MAX, |total| rollout_word(total, 0)),
         ))
     }
 
     fn offer(&self, total: usize, index: usize) {
-        self.0.fetch_min(pack(total, index), Ordering::Relaxed);
+        self.0.fetch_min(rollout_word(total, index), Ordering::Relaxed);
     }
 
     /// The most splits candidate `index` may make and still win, or `None` if it cannot
@@ -61,7 +61,7 @@ impl Best {
 }
 
 /// A rollout's splits and candidate index as one word (see [`Best`]).
-fn pack(total: usize, index: usize) -> u64 {
+fn rollout_word(total: usize, index: usize) -> u64 {
     (total.min(u32::MAX as usize - 1) as u64) << 32 | index as u64
 }
 

@@ -7,11 +7,11 @@ use clap::Args;
 
 use bspaint::lab::check::{Reference, Timing, Truth, ViewCheck, check_views, evaluate};
 use bspaint::output::write_png;
-use bspaint::{Camera, Method, PaintOptions, Renderer};
+use bspaint::{Camera, Method, PaintOptions};
 
 use super::CliError;
 use super::args::{BuildArgs, CameraArgs, DepthArg, SceneArgs};
-use super::progress::{bar, build_tree};
+use super::progress::{bar, prepare_method};
 
 /// Arguments of `bspaint compare`.
 #[derive(Args, Debug)]
@@ -53,22 +53,7 @@ pub struct CompareArgs {
 /// Runs the comparison(s), prints the figures, and fails above `--max-interior`.
 pub fn run(args: &CompareArgs) -> Result<(), CliError> {
     let scene = args.scene.load()?;
-    let method = match args.method.as_str() {
-        "bsp" => Method::Bsp(args.build.heuristic),
-        other => other
-            .parse()
-            .map_err(|e: bspaint::lab::method::ParseMethodError| CliError::Usage(e.to_string()))?,
-    };
-    let mut renderer = match method {
-        Method::Bsp(heuristic) => {
-            let (tree, _) = build_tree(
-                &scene,
-                &args.build.options(&scene).with_heuristic(heuristic),
-            )?;
-            Renderer::bsp(tree)
-        }
-        _ => Renderer::new(method, &scene, &args.build.options(&scene))?,
-    };
+    let (mut renderer, _) = prepare_method(&scene, &args.method, &args.build)?;
     let (labels, cameras): (Vec<String>, Vec<Camera>) = match args.views {
         None => (vec!["camera".into()], vec![args.camera.camera(&scene)?]),
         Some(n) => {

@@ -109,6 +109,9 @@ pub enum CliError {
     /// A check failed (e.g. a mismatch above its limit).
     #[error("{0}")]
     Check(String),
+    /// `--method` names no method.
+    #[error(transparent)]
+    Method(#[from] bspaint::lab::method::ParseMethodError),
     /// The arguments cannot be used together.
     #[error("{0}")]
     Usage(String),

@@ -5,7 +5,10 @@ use std::time::{Duration, Instant};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use bspaint::bsp::{BuildError, BuildOptions};
-use bspaint::{BspTree, Scene};
+use bspaint::{BspTree, Method, Renderer, Scene};
+
+use super::CliError;
+use super::args::BuildArgs;
 
 /// A bar counting up to `len` items of `what`, drawn on stderr only if it is a terminal.
 pub fn bar(len: u64, what: &str) -> ProgressBar {
@@ -19,6 +22,27 @@ pub fn bar(len: u64, what: &str) -> ProgressBar {
 
 /// Above this many polygons an exhaustive heuristic gets a warning before it starts.
 const EXHAUSTIVE_WARNING: usize = 50_000;
+
+/// The method `--method` names (`bsp` with `--heuristic`'s tree), ready to draw `scene`,
+/// and how long its tree took to build (zero for methods without one).
+pub fn prepare_method(
+    scene: &Scene,
+    method: &str,
+    build: &BuildArgs,
+) -> Result<(Renderer, Duration), CliError> {
+    let method = match method {
+        "bsp" => Method::Bsp(build.heuristic),
+        other => other.parse()?,
+    };
+    let options = build.options(scene);
+    Ok(match method {
+        Method::Bsp(heuristic) => {
+            let (tree, time) = build_tree(scene, &options.with_heuristic(heuristic))?;
+            (Renderer::bsp(tree), time)
+        }
+        _ => (Renderer::new(method, scene, &options)?, Duration::ZERO),
+    })
+}
 
 /// Builds the scene's tree with a progress bar; returns the tree and the build time.
 pub fn build_tree(

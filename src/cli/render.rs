@@ -6,11 +6,11 @@ use clap::Args;
 
 use bspaint::output::write_png;
 use bspaint::raster::FrameTimes;
-use bspaint::{Method, PaintOptions, Renderer, Shading};
+use bspaint::{PaintOptions, Shading};
 
 use super::CliError;
 use super::args::{BuildArgs, CameraArgs, OutputArg, SceneArgs, ShadeArg, parse_colour};
-use super::progress::build_tree;
+use super::progress::prepare_method;
 
 /// Arguments of `bspaint render`.
 #[derive(Args, Debug)]
@@ -64,23 +64,7 @@ pub struct RenderArgs {
 pub fn run(args: &RenderArgs) -> Result<(), CliError> {
     let scene = args.scene.load()?;
     let camera = args.camera.camera(&scene)?;
-    let method = match args.method.as_str() {
-        "bsp" => Method::Bsp(args.build.heuristic),
-        other => other
-            .parse()
-            .map_err(|e: bspaint::lab::method::ParseMethodError| CliError::Usage(e.to_string()))?,
-    };
-    let (mut renderer, build_time) = match method {
-        Method::Bsp(heuristic) => {
-            let options = args.build.options(&scene).with_heuristic(heuristic);
-            let (tree, time) = build_tree(&scene, &options)?;
-            (Renderer::bsp(tree), time)
-        }
-        _ => (
-            Renderer::new(method, &scene, &args.build.options(&scene))?,
-            Duration::ZERO,
-        ),
-    };
+    let (mut renderer, build_time) = prepare_method(&scene, &args.method, &args.build)?;
     let options = PaintOptions {
         shading: Shading::from(args.shade),
         anti_alias: !args.no_aa,

@@ -4,7 +4,8 @@ use std::time::Instant;
 
 use clap::{Args, ValueEnum};
 
-use bspaint::lab::report::{TreeReport, best, of_scene, write_csv, write_json, write_text};
+use bspaint::lab::report::{TreeReport, best, of_scene, write_json, write_text};
+use bspaint::lab::table::write_csv;
 use bspaint::output::write_atomically;
 use bspaint::{BspTree, Heuristic};
 

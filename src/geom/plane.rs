@@ -145,12 +145,7 @@ mod tests {
     #[test]
     fn newell_front_is_counter_clockwise_side() {
         // Counter-clockwise seen from +z.
-        let square = [
-            DVec3::new(0.0, 0.0, 1.0),
-            DVec3::new(1.0, 0.0, 1.0),
-            DVec3::new(1.0, 1.0, 1.0),
-            DVec3::new(0.0, 1.0, 1.0),
-        ];
+        let square = [[0., 0.], [1., 0.], [1., 1.], [0., 1.]].map(|[x, y]| DVec3::new(x, y, 1.0));
         let p = Plane::newell(&square).unwrap();
         assert!((p.normal() - DVec3::Z).length() < 1e-15);
         assert!((p.d() + 1.0).abs() < 1e-15);

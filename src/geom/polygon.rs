@@ -541,29 +541,12 @@ mod tests {
 
     #[test]
     fn rejects_non_planar_and_non_convex() {
-        let t = eps();
-        let bent = [
-            [0.0, 0.0, 0.0],
-            [1.0, 0.0, 0.0],
-            [1.0, 1.0, 0.1],
-            [0.0, 1.0, 0.0],
-        ];
-        let bent = bent.iter().map(|&p| DVec3::from(p)).collect();
-        assert_eq!(
-            Polygon::new(bent, FaceId(0), MaterialId(0), t),
-            Err(PolygonError::NotPlanar)
-        );
-        let dart = [
-            [0.0, 0.0, 0.0],
-            [2.0, 1.0, 0.0],
-            [0.0, 2.0, 0.0],
-            [0.5, 1.0, 0.0],
-        ];
-        let dart = dart.iter().map(|&p| DVec3::from(p)).collect();
-        assert_eq!(
-            Polygon::new(dart, FaceId(0), MaterialId(0), t),
-            Err(PolygonError::NotConvex)
-        );
+        let made = |points: Vec<DVec3>| Polygon::new(points, FaceId(0), MaterialId(0), eps());
+        let of = |points: &[[f64; 3]]| points.iter().map(|&p| DVec3::from(p)).collect();
+        let bent = of(&[[0., 0., 0.], [1., 0., 0.], [1., 1., 0.1], [0., 1., 0.]]);
+        assert_eq!(made(bent), Err(PolygonError::NotPlanar));
+        let dart = of(&[[0., 0., 0.], [2., 1., 0.], [0., 2., 0.], [0.5, 1., 0.]]);
+        assert_eq!(made(dart), Err(PolygonError::NotConvex));
         // A pentagram turns left at every vertex but winds twice.
         let star: Vec<DVec3> = (0..5)
             .map(|i| {
@@ -571,17 +554,11 @@ mod tests {
                 DVec3::new(a.cos(), a.sin(), 0.0)
             })
             .collect();
-        assert_eq!(
-            Polygon::new(star, FaceId(0), MaterialId(0), t),
-            Err(PolygonError::NotConvex)
-        );
+        assert_eq!(made(star), Err(PolygonError::NotConvex));
         // Found by fuzzing: a triangle with a spike out to a corner and back. Its two
         // reversals cancel in the winding sum, so only the reversal check catches it.
         let (a, b, c) = (DVec3::X, DVec3::Y, DVec3::Z);
-        assert_eq!(
-            Polygon::new(vec![a, b, a, c, b], FaceId(0), MaterialId(0), t),
-            Err(PolygonError::NotConvex)
-        );
+        assert_eq!(made(vec![a, b, a, c, b]), Err(PolygonError::NotConvex));
     }
 
     #[test]

@@ -21,8 +21,7 @@ use glam::{DVec2, DVec3};
 
 use crate::camera::Camera;
 use crate::geom::{Polygon, Tolerance, clip_convex};
-use crate::raster::OrderSource;
-use crate::scene::Scene;
+use crate::raster::{OrderSource, SceneView};
 
 /// What a plain depth sort sorts by.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -44,19 +43,12 @@ pub enum Baseline {
 }
 
 impl OrderSource for Baseline {
-    fn order<'a>(
-        &'a self,
-        scene: &'a Scene,
-        camera: &Camera,
-        _cull_back_faces: bool,
-        out: &mut Vec<&'a Polygon>,
-    ) {
+    fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<&'a Polygon>) {
+        let polygons = view.scene.polygons();
         match *self {
-            Baseline::DepthSort(key) => {
-                out.extend(depth_sorted(scene.polygons(), camera.eye(), key));
-            }
+            Baseline::DepthSort(key) => out.extend(depth_sorted(polygons, view.camera.eye(), key)),
             Baseline::Newell => {
-                out.extend(newell_order(scene.polygons(), camera, scene.tolerance()));
+                out.extend(newell_order(polygons, &view.camera, view.scene.tolerance()));
             }
         }
     }
@@ -97,7 +89,9 @@ impl<'a> Extent<'a> {
         let (eye, forward) = (camera.eye(), camera.forward());
         let depth = |v: DVec3| (v - eye).dot(forward);
         let mut visible = Vec::with_capacity(polygon.vertices().len() + 1);
-        clip_convex(polygon.vertices(), &mut visible, |v| depth(v) - camera.near());
+        clip_convex(polygon.vertices(), &mut visible, |v| {
+            depth(v) - camera.near()
+        });
         if visible.len() < 3 {
             return None;
         }

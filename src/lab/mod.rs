@@ -8,7 +8,7 @@
 //!   reference, pixel by pixel.
 //! - [`report`], [`experiment`], [`stability`], and `chart` (cargo feature `charts`):
 //!   split counts and balance, speed against accuracy, the hard cases where methods fail,
-//!   and the pictures of them.
+//!   and the pictures of them; [`table`] writes any of their rows as CSV.
 //!
 //! Nothing in the core (geometry, scenes, camera, tree, raster) imports from here.
 //!
@@ -22,4 +22,4 @@ pub mod experiment;
 pub mod method;
 pub mod report;
 pub mod stability;
-mod table;
+pub mod table;

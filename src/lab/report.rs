@@ -117,11 +117,6 @@ pub fn write_json(reports: &[TreeReport], out: &mut impl Write) -> io::Result<()
     writeln!(out)
 }
 
-/// Writes the reports as CSV, one header row then one row per report.
-pub fn write_csv(reports: &[TreeReport], out: &mut impl Write) -> io::Result<()> {
-    super::table::write_csv(reports, out)
-}
-
 /// Writes a text table per scene (rows in the given order), each followed by which
 /// heuristic is best on fragments, build time and balance when there are several rows.
 pub fn write_text(reports: &[TreeReport], out: &mut impl Write) -> io::Result<()> {

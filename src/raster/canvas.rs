@@ -34,11 +34,11 @@ use rayon::prelude::*;
 use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, PixmapMut, Shader, Transform};
 
 use super::PaintOptions;
-use crate::geom::clip_convex;
 use super::coverage::Coverage;
 use super::frame::{FrameSink, RasterSink};
 use super::project::{ProjectedFrame, ScreenVertex};
 use super::zbuffer::IdImage;
+use crate::geom::clip_convex;
 
 /// From this many pixels on, [`Canvas::fill_frame`] fills [`PARALLEL_BANDS`] horizontal
 /// bands of rows on rayon's threads. Each band sees every polygon (clipped to its rows)

@@ -8,7 +8,7 @@ use tiny_skia::Pixmap;
 
 use super::PaintOptions;
 use super::canvas::Canvas;
-use super::order::OrderSource;
+use super::order::{OrderSource, SceneView};
 use super::project::{ProjectedFrame, Projector};
 use super::shade::{Shader, Shading};
 use super::zbuffer::IdImage;
@@ -104,7 +104,12 @@ impl FrameDrawer {
         let options = options.effective();
         let start = Instant::now();
         let mut order: Vec<&Polygon> = Vec::new();
-        source.order(scene, camera, options.cull_back_faces, &mut order);
+        let view = SceneView {
+            scene,
+            camera: *camera,
+            cull_back_faces: options.cull_back_faces,
+        };
+        source.order(&view, &mut order);
         self.ordered = order.len();
         let ordered = Instant::now();
         self.frame.clear();

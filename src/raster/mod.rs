@@ -21,7 +21,7 @@ mod zbuffer;
 
 pub use canvas::Canvas;
 pub use frame::{FrameDrawer, FrameSink, FrameTimes, Painter, RasterSink, project_fragments};
-pub use order::{FirstOf, GivenOrder, OrderSource, SceneOrder};
+pub use order::{FirstOf, GivenOrder, OrderSource, SceneOrder, SceneView};
 pub use project::{GUARD_BAND, ProjectedFrame, ProjectedPolygon, Projector, ScreenVertex};
 pub use shade::{Shader, Shading, face_at, face_colour};
 pub use zbuffer::{DepthPrecision, IdImage, ZBuffer};

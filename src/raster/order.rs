@@ -10,32 +10,30 @@ use crate::camera::Camera;
 use crate::geom::Polygon;
 use crate::scene::Scene;
 
+/// What an order is asked for: a scene seen from a camera.
+#[derive(Clone, Copy, Debug)]
+pub struct SceneView<'a> {
+    /// The scene drawn.
+    pub scene: &'a Scene,
+    /// The camera it is seen from.
+    pub camera: Camera,
+    /// Whether polygons whose front faces away from the eye are left out.
+    pub cull_back_faces: bool,
+}
+
 /// Puts polygons in painter's order (back to front) for a camera.
 pub trait OrderSource {
-    /// Appends the polygons to draw from `camera` to `out`, back to front: a polygon comes
-    /// after every polygon it may hide. With `cull_back_faces`, polygons whose front faces
-    /// away from the eye are left out.
-    fn order<'a>(
-        &'a self,
-        scene: &'a Scene,
-        camera: &Camera,
-        cull_back_faces: bool,
-        out: &mut Vec<&'a Polygon>,
-    );
+    /// Appends the polygons to draw for `view` to `out`, back to front: a polygon comes
+    /// after every polygon it may hide.
+    fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<&'a Polygon>);
 }
 
 /// The BSP painter's order: the tree's view-dependent in-order walk.
 impl OrderSource for BspTree {
-    fn order<'a>(
-        &'a self,
-        _scene: &'a Scene,
-        camera: &Camera,
-        cull_back_faces: bool,
-        out: &mut Vec<&'a Polygon>,
-    ) {
+    fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<&'a Polygon>) {
         out.extend(
-            self.traverse(camera.eye(), Order::BackToFront)
-                .cull_back_faces(cull_back_faces)
+            self.traverse(view.camera.eye(), Order::BackToFront)
+                .cull_back_faces(view.cull_back_faces)
                 .map(|(_, polygon)| polygon),
         );
     }
@@ -47,14 +45,8 @@ impl OrderSource for BspTree {
 pub struct SceneOrder;
 
 impl OrderSource for SceneOrder {
-    fn order<'a>(
-        &'a self,
-        scene: &'a Scene,
-        _camera: &Camera,
-        _cull_back_faces: bool,
-        out: &mut Vec<&'a Polygon>,
-    ) {
-        out.extend(scene.polygons());
+    fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<&'a Polygon>) {
+        out.extend(view.scene.polygons());
     }
 }
 
@@ -70,20 +62,10 @@ impl<'p> FromIterator<&'p Polygon> for GivenOrder<'p> {
 }
 
 impl OrderSource for GivenOrder<'_> {
-    fn order<'a>(
-        &'a self,
-        _scene: &'a Scene,
-        camera: &Camera,
-        cull_back_faces: bool,
-        out: &mut Vec<&'a Polygon>,
-    ) {
-        let eye = camera.eye();
-        out.extend(
-            self.0
-                .iter()
-                .copied()
-                .filter(|p| !cull_back_faces || p.plane().signed_distance(eye) >= 0.0),
-        );
+    fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<&'a Polygon>) {
+        let eye = view.camera.eye();
+        let shown = |p: &&Polygon| !view.cull_back_faces || p.plane().signed_distance(eye) >= 0.0;
+        out.extend(self.0.iter().copied().filter(shown));
     }
 }
 
@@ -98,15 +80,9 @@ pub struct FirstOf<'s> {
 }
 
 impl OrderSource for FirstOf<'_> {
-    fn order<'a>(
-        &'a self,
-        scene: &'a Scene,
-        camera: &Camera,
-        cull_back_faces: bool,
-        out: &mut Vec<&'a Polygon>,
-    ) {
+    fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<&'a Polygon>) {
         let start = out.len();
-        self.source.order(scene, camera, cull_back_faces, out);
+        self.source.order(view, out);
         out.truncate(start + self.count);
     }
 }

@@ -235,12 +235,8 @@ mod tests {
     #[test]
     fn guard_band_bounds_huge_coordinates() {
         // Just beyond the near plane and far to the side: unclipped, x/w would be ~1e6.
-        let grazing = quad([
-            [-1e6, -1., -1.0001],
-            [1e6, -1., -1.0001],
-            [1e6, 1., -1.0001],
-            [-1e6, 1., -1.0001],
-        ]);
+        let z = -1.0001;
+        let grazing = quad([[-1e6, -1., z], [1e6, -1., z], [1e6, 1., z], [-1e6, 1., z]]);
         let mut frame = ProjectedFrame::new();
         assert!(Projector::new(&camera()).project(&grazing, [0; 3], &mut frame));
         let limit = (GUARD_BAND + 1.0) * 50.0;

@@ -75,16 +75,10 @@ impl IdImage {
         }
     }
 
-    /// Width in pixels.
+    /// Width and height in pixels.
     #[must_use]
-    pub fn width(&self) -> u32 {
-        self.width
-    }
-
-    /// Height in pixels.
-    #[must_use]
-    pub fn height(&self) -> u32 {
-        self.height
+    pub fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
     }
 
     /// The raw values, row by row: 0 for background, else face id + 1.
@@ -521,34 +515,22 @@ mod tests {
     fn top_left_rule_on_a_pixel_aligned_square() {
         // The square [1, 3] x [1, 3] has pixel centres at 1.5 and 2.5 inside, and its edges
         // between pixels: exactly the 2x2 pixels (1..3, 1..3).
-        let mut z = ZBuffer::new(5, 5, DepthPrecision::F32);
-        draw(
-            &[v(1., 1., 0.), v(3., 1., 0.), v(3., 3., 0.), v(1., 3., 0.)],
-            4,
-            &mut z,
-        );
-        let covered: Vec<(u32, u32)> = (0..5)
-            .flat_map(|y| (0..5).map(move |x| (x, y)))
-            .filter(|&(x, y)| z.ids().face(x, y).is_some())
-            .collect();
-        assert_eq!(covered, [(1, 1), (2, 1), (1, 2), (2, 2)]);
+        // The pixels of a 5x5 buffer that the square [lo, hi]^2 covers.
+        let covered = |lo: f64, hi: f64| {
+            let mut z = ZBuffer::new(5, 5, DepthPrecision::F32);
+            draw(
+                &[v(lo, lo, 0.), v(hi, lo, 0.), v(hi, hi, 0.), v(lo, hi, 0.)],
+                4,
+                &mut z,
+            );
+            (0..5)
+                .flat_map(|y| (0..5).map(move |x| (x, y)))
+                .filter(|&(x, y)| z.ids().face(x, y).is_some())
+                .collect::<Vec<(u32, u32)>>()
+        };
+        assert_eq!(covered(1.0, 3.0), [(1, 1), (2, 1), (1, 2), (2, 2)]);
         // Edges through pixel centres: x = 0.5 (left, included) and x = 2.5 (right, not).
-        let mut z = ZBuffer::new(5, 5, DepthPrecision::F32);
-        draw(
-            &[
-                v(0.5, 0.5, 0.),
-                v(2.5, 0.5, 0.),
-                v(2.5, 2.5, 0.),
-                v(0.5, 2.5, 0.),
-            ],
-            0,
-            &mut z,
-        );
-        let covered: Vec<(u32, u32)> = (0..5)
-            .flat_map(|y| (0..5).map(move |x| (x, y)))
-            .filter(|&(x, y)| z.ids().face(x, y).is_some())
-            .collect();
-        assert_eq!(covered, [(0, 0), (1, 0), (0, 1), (1, 1)]);
+        assert_eq!(covered(0.5, 2.5), [(0, 0), (1, 0), (0, 1), (1, 1)]);
     }
 
     #[test]

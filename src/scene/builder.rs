@@ -236,15 +236,8 @@ mod tests {
     fn triangulates_concave_and_drops_degenerate() {
         let mut b = SceneBuilder::new("t");
         let m = MaterialId(0);
-        let l_shape = vec![
-            v(0., 0., 0.),
-            v(2., 0., 0.),
-            v(2., 1., 0.),
-            v(1., 1., 0.),
-            v(1., 2., 0.),
-            v(0., 2., 0.),
-        ];
-        b.face(l_shape, m);
+        let l_shape = [[0., 0.], [2., 0.], [2., 1.], [1., 1.], [1., 2.], [0., 2.]];
+        b.face(l_shape.iter().map(|&[x, y]| v(x, y, 0.)).collect(), m);
         b.face(vec![v(0., 0., 0.), v(1., 0., 0.), v(2., 0., 0.)], m);
         b.face(vec![v(0., 0., 1.), v(1., 0., 1.), v(0., 1., 1.)], m);
         let scene = b.finish(&SceneOptions::default()).unwrap();

@@ -211,8 +211,18 @@ pub fn staircase(n: usize) -> SceneBuilder {
         let (y0, y1) = (k as f64 * rise, (k + 1) as f64 * rise);
         let p = |x: f64, y: f64, z: f64| DVec3::new(x, y, z);
         // Counter-clockwise seen from above, and from the -x side the climber faces.
-        let tread_quad = [p(x0, y0, 0.), p(x0, y0, width), p(x1, y0, width), p(x1, y0, 0.)];
-        let riser_quad = [p(x1, y0, 0.), p(x1, y0, width), p(x1, y1, width), p(x1, y1, 0.)];
+        let tread_quad = [
+            p(x0, y0, 0.),
+            p(x0, y0, width),
+            p(x1, y0, width),
+            p(x1, y0, 0.),
+        ];
+        let riser_quad = [
+            p(x1, y0, 0.),
+            p(x1, y0, width),
+            p(x1, y1, width),
+            p(x1, y1, 0.),
+        ];
         for (quad, material) in [(tread_quad, tread), (riser_quad, riser)] {
             b.face(quad.to_vec(), material);
         }

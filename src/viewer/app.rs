@@ -14,10 +14,10 @@ use egui::{Color32, ColorImage, Key, PointerButton, Rect, Sense, TextureHandle, 
 
 use super::eye::Eye;
 use super::jobs::{Built, Job, JobError, Task};
-use super::panel::{self, Action, PanelInput, PanelState};
+use super::panel::{self, Action, Controls, PanelInput, PanelState};
 use super::picture::{DrawSettings, FrameFigures, PictureMaker, StepInfo};
 use super::script::{self, Next, Script};
-use super::{HeuristicChoice, ViewerError, ViewerOptions};
+use super::{ViewerError, ViewerOptions};
 
 /// Base flying speed, in bounding-box diagonals per second; Shift flies four times as fast.
 const FLY_SPEED: f64 = 0.25;
@@ -48,9 +48,8 @@ pub struct ViewerApp {
     built: Option<Built>,
     /// Bumped whenever `built` changes, so that the picture is redrawn.
     generation: u64,
-    eye: Eye,
-    settings: DrawSettings,
-    choice: HeuristicChoice,
+    /// The eye, drawing settings, heuristic choice and overlay toggle.
+    controls: Controls,
     job: Option<Job>,
     /// The message in the error box.
     error: Option<String>,
@@ -62,8 +61,6 @@ pub struct ViewerApp {
     shown: Option<Shown>,
     /// Smoothed frames per second while the picture is being redrawn.
     fps: Option<f64>,
-    /// Whether the frame figures are drawn over the picture (View section toggle).
-    show_overlay: bool,
     /// Where the figures were drawn over the picture in the last frame, in points.
     overlay: Option<Rect>,
     /// Draw the picture again next frame even if nothing changed (screenshot warm-up).
@@ -85,13 +82,16 @@ impl ViewerApp {
         let mut app = Self {
             built: None,
             generation: 0,
-            eye: Eye {
-                eye: glam::DVec3::new(0.0, 0.0, 1.0),
-                target: glam::DVec3::ZERO,
-                fov_y_degrees: crate::camera::DEFAULT_FOV_Y,
+            controls: Controls {
+                eye: Eye {
+                    eye: glam::DVec3::new(0.0, 0.0, 1.0),
+                    target: glam::DVec3::ZERO,
+                    fov_y_degrees: crate::camera::DEFAULT_FOV_Y,
+                },
+                settings: options.settings,
+                choice: options.heuristic,
+                show_overlay: true,
             },
-            settings: options.settings,
-            choice: options.heuristic,
             job: None,
             error: None,
             failed_job: None,
@@ -102,7 +102,6 @@ impl ViewerApp {
             texture: None,
             shown: None,
             fps: None,
-            show_overlay: true,
             overlay: None,
             redraw: false,
             last_redraw: None,
@@ -122,8 +121,8 @@ impl ViewerApp {
         self.job = Some(Job::start(
             task,
             scene,
-            self.choice.heuristic(),
-            self.choice.seed,
+            self.controls.choice.heuristic(),
+            self.controls.choice.seed,
             move || wake.request_repaint(),
         ));
     }
@@ -146,13 +145,13 @@ impl ViewerApp {
     /// The eye.
     #[must_use]
     pub fn eye(&self) -> Eye {
-        self.eye
+        self.controls.eye
     }
 
     /// The drawing settings.
     #[must_use]
     pub fn settings(&self) -> DrawSettings {
-        self.settings
+        self.controls.settings
     }
 
     /// The last error shown in the window, if it is still shown.
@@ -190,7 +189,7 @@ impl ViewerApp {
         if let Some(built) = &self.built
             && let Ok(eye) = Eye::framing(built.scene.bounds())
         {
-            self.eye = eye;
+            self.controls.eye = eye;
         }
     }
 
@@ -220,10 +219,10 @@ impl ViewerApp {
                 if new_scene {
                     if had_scene {
                         // A step count means nothing in another scene's order.
-                        self.settings.step = None;
+                        self.controls.settings.step = None;
                     }
                     match self.initial_eye.take() {
-                        Some(eye) if eye.is_usable() => self.eye = eye,
+                        Some(eye) if eye.is_usable() => self.controls.eye = eye,
                         _ => self.reset_eye(),
                     }
                 }
@@ -243,10 +242,10 @@ impl ViewerApp {
                 Action::CancelJob => self.job = None,
                 Action::ResetEye => self.reset_eye(),
                 Action::DismissError => self.error = None,
-                Action::SetEye(eye) => self.eye = eye,
-                Action::SetSettings(settings) => self.settings = settings,
-                Action::SetChoice(choice) => self.choice = choice,
-                Action::ShowOverlay(show) => self.show_overlay = show,
+                Action::SetEye(eye) => self.controls.eye = eye,
+                Action::SetSettings(settings) => self.controls.settings = settings,
+                Action::SetChoice(choice) => self.controls.choice = choice,
+                Action::ShowOverlay(show) => self.controls.show_overlay = show,
             }
         }
     }
@@ -257,10 +256,7 @@ impl ViewerApp {
             built: self.built.as_ref(),
             job: self.job.as_ref(),
             error: self.error.clone(),
-            eye: self.eye,
-            settings: self.settings,
-            choice: self.choice,
-            show_overlay: self.show_overlay,
+            controls: self.controls,
             figures: self.figures(),
             step: self.step_info(),
             fps: self.fps,
@@ -296,7 +292,9 @@ impl ViewerApp {
         if ahead != 0.0 || sideways != 0.0 || upwards != 0.0 {
             let speed = FLY_SPEED * scale * if fast { 4.0 } else { 1.0 };
             let step = speed * dt;
-            self.eye.fly(ahead * step, sideways * step, upwards * step);
+            self.controls
+                .eye
+                .fly(ahead * step, sideways * step, upwards * step);
             // Keys held down move the eye every frame, input or not.
             ctx.request_repaint();
         }
@@ -328,7 +326,7 @@ impl ViewerApp {
             (Some(texture), Some(_)) => {
                 let uv = Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
                 ui.painter().image(texture.id(), rect, uv, Color32::WHITE);
-                if self.settings.mode == super::Mode::Split {
+                if self.controls.settings.mode == super::Mode::Split {
                     let x = rect.min.x + (size.0 / 2) as f32 / ppp;
                     ui.painter().vline(
                         x,
@@ -337,44 +335,38 @@ impl ViewerApp {
                     );
                 }
             }
-            _ => {
-                ui.painter().text(
-                    rect.center(),
-                    egui::Align2::CENTER_CENTER,
-                    "loading…",
-                    egui::FontId::proportional(20.0),
-                    Color32::GRAY,
-                );
-            }
+            _ => centred_text(ui, rect, "loading…", 20.0, Color32::GRAY),
         }
         self.overlay = match &self.shown {
-            Some(shown) if self.show_overlay => Some(heads_up(ui, rect, &shown.figures, self.fps)),
+            Some(shown) if self.controls.show_overlay => {
+                Some(heads_up(ui, rect, &shown.figures, self.fps))
+            }
             _ => None,
         };
         let hovering = ui.ctx().input(|i| !i.raw.hovered_files.is_empty());
         if hovering {
             ui.painter()
                 .rect_filled(rect, 0.0, Color32::from_black_alpha(160));
-            ui.painter().text(
-                rect.center(),
-                egui::Align2::CENTER_CENTER,
+            centred_text(
+                ui,
+                rect,
                 "drop an OBJ file to open it",
-                egui::FontId::proportional(24.0),
+                24.0,
                 Color32::WHITE,
             );
         }
     }
 
     fn steer_by_mouse(&mut self, ui: &egui::Ui, response: &egui::Response, height: f64) {
-        let before = self.eye;
+        let before = self.controls.eye;
         let delta = response.drag_delta();
         let (dx, dy) = (f64::from(delta.x), f64::from(delta.y));
         if response.dragged_by(PointerButton::Primary) {
-            self.eye.orbit(dx, dy);
+            self.controls.eye.orbit(dx, dy);
         } else if response.dragged_by(PointerButton::Secondary)
             || response.dragged_by(PointerButton::Middle)
         {
-            self.eye.pan(dx, dy, height);
+            self.controls.eye.pan(dx, dy, height);
         }
         if response.hovered() {
             let scroll = ui.ctx().input(|i| i.smooth_scroll_delta().y);
@@ -382,11 +374,11 @@ impl ViewerApp {
                 && let Some(built) = &self.built
             {
                 let min = MIN_DOLLY * built.scene.bounds().diagonal();
-                self.eye.dolly(f64::from(scroll), min);
+                self.controls.eye.dolly(f64::from(scroll), min);
             }
         }
-        if !self.eye.is_usable() {
-            self.eye = before;
+        if !self.controls.eye.is_usable() {
+            self.controls.eye = before;
         }
     }
 
@@ -395,8 +387,8 @@ impl ViewerApp {
             return;
         };
         let key = PictureKey {
-            eye: self.eye,
-            settings: self.settings,
+            eye: self.controls.eye,
+            settings: self.controls.settings,
             size,
             generation: self.generation,
         };
@@ -407,7 +399,7 @@ impl ViewerApp {
             shown.rect = rect;
             return;
         }
-        let camera = match self.eye.camera(built.scene.bounds(), size) {
+        let camera = match self.controls.eye.camera(built.scene.bounds(), size) {
             Ok(camera) => camera,
             Err(e) => {
                 self.error = Some(format!("camera: {e}"));
@@ -416,7 +408,7 @@ impl ViewerApp {
         };
         let picture = self
             .maker
-            .make(&built.tree, &built.scene, &camera, &self.settings);
+            .make(&built.tree, &built.scene, &camera, &self.controls.settings);
         let image = Arc::new(picture.image);
         match &mut self.texture {
             Some(texture) => texture.set(Arc::clone(&image), TextureOptions::NEAREST),
@@ -484,6 +476,18 @@ impl ViewerApp {
     fn fail_with(&self, error: ViewerError) {
         *self.exit_error.borrow_mut() = Some(error);
     }
+}
+
+/// A line of text in the middle of `rect`.
+fn centred_text(ui: &egui::Ui, rect: Rect, text: &str, size: f32, colour: Color32) {
+    let font = egui::FontId::proportional(size);
+    ui.painter().text(
+        rect.center(),
+        egui::Align2::CENTER_CENTER,
+        text,
+        font,
+        colour,
+    );
 }
 
 /// One line of frame figures over the picture's top-left corner, so that they stay in

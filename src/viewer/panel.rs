@@ -37,14 +37,9 @@ pub enum Action {
     ShowOverlay(bool),
 }
 
-/// What the controls show: a snapshot of the app for one frame.
-pub struct PanelInput<'a> {
-    /// The scene and tree, once one is loaded.
-    pub built: Option<&'a Built>,
-    /// The background job, while one runs.
-    pub job: Option<&'a Job>,
-    /// The error to show, if any.
-    pub error: Option<String>,
+/// The values the controls edit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Controls {
     /// The eye.
     pub eye: Eye,
     /// The drawing settings.
@@ -53,6 +48,18 @@ pub struct PanelInput<'a> {
     pub choice: HeuristicChoice,
     /// Whether the figures are drawn over the picture.
     pub show_overlay: bool,
+}
+
+/// What the controls show: a snapshot of the app for one frame.
+pub struct PanelInput<'a> {
+    /// The scene and tree, once one is loaded.
+    pub built: Option<&'a Built>,
+    /// The background job, while one runs.
+    pub job: Option<&'a Job>,
+    /// The error to show, if any.
+    pub error: Option<String>,
+    /// The values the controls edit, as they are.
+    pub controls: Controls,
     /// The figures of the last picture.
     pub figures: Option<FrameFigures>,
     /// Where the step-through stopped in the last picture.
@@ -239,7 +246,7 @@ fn scene_section(
 
 fn view_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) {
     ui.heading("View");
-    let mut settings = input.settings;
+    let mut settings = input.controls.settings;
     ui.horizontal(|ui| {
         for mode in Mode::ALL {
             ui.selectable_value(&mut settings.mode, mode, mode.label());
@@ -252,10 +259,10 @@ fn view_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) 
         ui.selectable_value(&mut settings.shading, Shading::FaceId, "Face id");
     });
     ui.checkbox(&mut settings.cull_back_faces, "Cull back faces");
-    if settings != input.settings {
+    if settings != input.controls.settings {
         actions.push(Action::SetSettings(settings));
     }
-    let mut overlay = input.show_overlay;
+    let mut overlay = input.controls.show_overlay;
     if ui
         .checkbox(&mut overlay, "Figures over the picture")
         .changed()
@@ -276,7 +283,7 @@ fn camera_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>
     let scale = input
         .built
         .map_or(1.0, |b| b.scene.bounds().diagonal().max(f64::MIN_POSITIVE));
-    let mut eye = input.eye;
+    let mut eye = input.controls.eye;
     egui::Grid::new("camera").num_columns(4).show(ui, |ui| {
         for (label, point) in [("Eye", &mut eye.eye), ("Target", &mut eye.target)] {
             ui.label(label);
@@ -297,7 +304,7 @@ fn camera_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>
         }
     });
     ui.add(egui::Slider::new(&mut eye.fov_y_degrees, 5.0..=150.0).text("field of view (°)"));
-    if eye != input.eye && eye.is_usable() {
+    if eye != input.controls.eye && eye.is_usable() {
         actions.push(Action::SetEye(eye));
     }
     if ui.button("Reset view (R)").clicked() {
@@ -312,7 +319,7 @@ fn step_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) 
     // on the command line must survive until there is.
     let drawn_order = input.figures.map(|f| f.fragments_in_order);
     let total = drawn_order.unwrap_or(0);
-    let mut settings = input.settings;
+    let mut settings = input.controls.settings;
     let mut stepping = settings.step.is_some();
     if ui
         .checkbox(&mut stepping, "Draw only the first k fragments")
@@ -332,7 +339,7 @@ fn step_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) 
             }
         }
     }
-    if settings != input.settings {
+    if settings != input.controls.settings {
         actions.push(Action::SetSettings(settings));
     }
     ui.separator();
@@ -380,7 +387,7 @@ fn step_figures(ui: &mut Ui, step: Option<StepInfo>, total: usize) {
 
 fn tree_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) {
     ui.heading("Tree");
-    let mut choice = input.choice;
+    let mut choice = input.controls.choice;
     ui.horizontal(|ui| {
         ui.label("Heuristic:");
         egui::ComboBox::from_id_salt("heuristic")
@@ -414,7 +421,7 @@ fn tree_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) 
                 .accessible_name("Seed");
         });
     }
-    if choice != input.choice {
+    if choice != input.controls.choice {
         actions.push(Action::SetChoice(choice));
     }
     ui.horizontal(|ui| {

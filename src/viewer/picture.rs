@@ -157,6 +157,15 @@ impl Default for PictureMaker {
     }
 }
 
+/// One picture to make: what, from where, how.
+#[derive(Clone, Copy)]
+struct Shot<'a> {
+    tree: &'a Arc<BspTree>,
+    scene: &'a Scene,
+    camera: Camera,
+    settings: DrawSettings,
+}
+
 impl PictureMaker {
     /// Draws one frame of `scene` through `tree` for `camera` (whose size is the picture's).
     pub fn make(
@@ -166,59 +175,50 @@ impl PictureMaker {
         camera: &Camera,
         settings: &DrawSettings,
     ) -> Picture {
+        let shot = Shot {
+            tree,
+            scene,
+            camera: *camera,
+            settings: *settings,
+        };
+        let mut figures = FrameFigures::default();
         match settings.mode {
-            Mode::Painter => self.painter_only(tree, scene, camera, settings),
-            Mode::ZBuffer => self.zbuffer_only(scene, camera, settings),
-            Mode::Diff => self.diff(tree, scene, camera, settings),
-            Mode::Split => self.split(tree, scene, camera, settings),
+            Mode::Painter => {
+                let step = self.paint(&shot, &mut figures);
+                finish(&[self.painter.canvas().pixmap()], figures, step)
+            }
+            Mode::ZBuffer => {
+                let pixmap = self.reference_picture(&shot, &mut figures);
+                finish(&[&pixmap], figures, None)
+            }
+            Mode::Diff => self.diff(&shot, figures),
+            Mode::Split => self.split(&shot, figures),
         }
     }
 
-    fn painter_only(
-        &mut self,
-        tree: &BspTree,
-        scene: &Scene,
-        camera: &Camera,
-        settings: &DrawSettings,
-    ) -> Picture {
-        let mut figures = FrameFigures::default();
-        let step = self.paint(tree, scene, camera, settings, &mut figures);
-        finish(&[self.painter.canvas().pixmap()], figures, step)
-    }
-
-    fn zbuffer_only(&mut self, scene: &Scene, camera: &Camera, settings: &DrawSettings) -> Picture {
-        let mut figures = FrameFigures::default();
-        let pixmap = self.reference_picture(scene, camera, settings, &mut figures);
-        finish(&[&pixmap], figures, None)
-    }
-
-    fn diff(
-        &mut self,
-        tree: &Arc<BspTree>,
-        scene: &Scene,
-        camera: &Camera,
-        settings: &DrawSettings,
-    ) -> Picture {
+    /// The painter's picture in grey, where it differs from the z-buffer's in red.
+    fn diff(&mut self, shot: &Shot<'_>, mut figures: FrameFigures) -> Picture {
         // The check is of the whole order with every face, as the z-buffer draws them.
-        let whole = DrawSettings {
-            step: None,
-            cull_back_faces: false,
-            ..*settings
+        let whole = Shot {
+            settings: DrawSettings {
+                step: None,
+                cull_back_faces: false,
+                ..shot.settings
+            },
+            ..*shot
         };
-        let mut figures = FrameFigures::default();
-        self.paint(tree, scene, camera, &whole, &mut figures);
+        self.paint(&whole, &mut figures);
         let start = Instant::now();
-        let truth = Truth::new(DIFF_REFERENCE, scene, [*camera]);
+        let truth = Truth::new(DIFF_REFERENCE, shot.scene, [shot.camera]);
         figures.zbuffer = truth.views().first().map(|v| v.times);
         let checked = match &mut self.checked {
-            Some((checked_tree, renderer)) if Arc::ptr_eq(checked_tree, tree) => renderer,
+            Some((checked_tree, renderer)) if Arc::ptr_eq(checked_tree, shot.tree) => renderer,
             slot => {
-                &mut slot
-                    .insert((Arc::clone(tree), Renderer::bsp(Arc::clone(tree))))
-                    .1
+                let renderer = Renderer::bsp(Arc::clone(shot.tree));
+                &mut slot.insert((Arc::clone(shot.tree), renderer)).1
             }
         };
-        let evaluation = evaluate(checked, scene, &truth, Timing::NONE, |_| {});
+        let evaluation = evaluate(checked, shot.scene, &truth, Timing::NONE, |_| {});
         let Some(view) = evaluation.views.first() else {
             return finish(&[self.painter.canvas().pixmap()], figures, None);
         };
@@ -230,33 +230,24 @@ impl PictureMaker {
         finish(&[&marked], figures, None)
     }
 
-    fn split(
-        &mut self,
-        tree: &BspTree,
-        scene: &Scene,
-        camera: &Camera,
-        settings: &DrawSettings,
-    ) -> Picture {
+    /// The painter on the left half, the z-buffer on the right.
+    fn split(&mut self, shot: &Shot<'_>, mut figures: FrameFigures) -> Picture {
+        let camera = shot.camera;
         let (width, height) = (camera.width(), camera.height());
         let left_width = (width / 2).max(1);
         let right_width = (width - left_width).max(1);
-        let half = |w: u32| camera.resized((w, height)).unwrap_or(*camera);
-        let (left, right) = (half(left_width), half(right_width));
-        let mut figures = FrameFigures::default();
-        let reference = self.reference_picture(scene, &right, settings, &mut figures);
-        let step = self.paint(tree, scene, &left, settings, &mut figures);
+        let half = |w: u32| Shot {
+            camera: camera.resized((w, height)).unwrap_or(camera),
+            ..*shot
+        };
+        let reference = self.reference_picture(&half(right_width), &mut figures);
+        let step = self.paint(&half(left_width), &mut figures);
         finish(&[self.painter.canvas().pixmap(), &reference], figures, step)
     }
 
     /// The painter's picture, drawn up to the step limit, its last fragment outlined.
-    fn paint(
-        &mut self,
-        tree: &BspTree,
-        scene: &Scene,
-        camera: &Camera,
-        settings: &DrawSettings,
-        figures: &mut FrameFigures,
-    ) -> Option<StepInfo> {
+    fn paint(&mut self, shot: &Shot<'_>, figures: &mut FrameFigures) -> Option<StepInfo> {
+        let (tree, scene, camera, settings) = (shot.tree, shot.scene, &shot.camera, shot.settings);
         let options = PaintOptions {
             shading: settings.shading,
             anti_alias: settings.anti_alias,
@@ -264,7 +255,7 @@ impl PictureMaker {
             cull_back_faces: settings.cull_back_faces,
         };
         let Some(k) = settings.step else {
-            self.painter.paint(tree, scene, camera, &options);
+            self.painter.paint(tree.as_ref(), scene, camera, &options);
             figures.painter = Some(self.painter.times());
             figures.fragments_in_order = self.painter.ordered();
             figures.fragments_drawn = self.painter.ordered();
@@ -278,7 +269,7 @@ impl PictureMaker {
         let total = in_order().count();
         let drawn = k.min(total);
         let first = FirstOf {
-            source: tree,
+            source: tree.as_ref(),
             count: drawn,
         };
         self.painter.paint(&first, scene, camera, &options);
@@ -302,19 +293,13 @@ impl PictureMaker {
         }
     }
 
-    fn reference_picture(
-        &mut self,
-        scene: &Scene,
-        camera: &Camera,
-        settings: &DrawSettings,
-        figures: &mut FrameFigures,
-    ) -> Pixmap {
+    fn reference_picture(&mut self, shot: &Shot<'_>, figures: &mut FrameFigures) -> Pixmap {
         let options = PaintOptions {
-            shading: settings.shading,
+            shading: shot.settings.shading,
             background: self.background,
             ..PaintOptions::HARD_EDGES
         };
-        let pixmap = self.zbuffer.draw(scene, camera, &options);
+        let pixmap = self.zbuffer.draw(shot.scene, &shot.camera, &options);
         figures.zbuffer = Some(self.zbuffer.times());
         pixmap
     }

@@ -13,6 +13,13 @@ pub fn bspaint(args: &[&str], dir: &Path) -> Output {
         .expect("run bspaint")
 }
 
+/// Runs `bspaint` with `args` in `dir` and asserts that it succeeded.
+pub fn run_ok(args: &[&str], dir: &Path) -> Output {
+    let o = bspaint(args, dir);
+    assert!(o.status.success(), "bspaint {args:?}: {}", stderr(&o));
+    o
+}
+
 /// A fresh directory for one test, under the target directory: `group` keeps the test
 /// binaries (which run at the same time) apart.
 pub fn scratch(group: &str, name: &str) -> PathBuf {

@@ -13,6 +13,14 @@ use bspaint::{
 use glam::DVec3;
 use tiny_skia::Pixmap;
 
+/// The built-in scenes' names, then a few generated ones of every kind the tests cover.
+pub fn test_scenes() -> Vec<&'static str> {
+    let builtin = bspaint::scene::BUILTIN_SCENES.iter().map(|(name, _)| *name);
+    builtin
+        .chain(["sphere:2", "terrain:12", "soup:60"])
+        .collect()
+}
+
 /// Loads a built-in or generated scene, panicking with its error.
 pub fn scene(name: &str) -> Scene {
     bspaint::scene::load(name, &SceneOptions::default())
@@ -27,6 +35,18 @@ pub fn checked_tree(scene: &Scene, heuristic: Heuristic) -> BspTree {
     tree.validate_coverage(scene.polygons())
         .unwrap_or_else(|e| panic!("{}: {e}", scene.name()));
     tree
+}
+
+/// A camera at `eye` looking at `target` with y up: a vertical field of view in degrees,
+/// an image size and the near and far distances.
+pub fn camera(
+    eye: [f64; 3],
+    target: [f64; 3],
+    fov: f64,
+    size: (u32, u32),
+    (near, far): (f64, f64),
+) -> Camera {
+    Camera::new(eye.into(), target.into(), DVec3::Y, fov, size, near, far).expect("a valid camera")
 }
 
 /// Paints any order source's order with the painter.

@@ -197,7 +197,7 @@ impl ScoreMemory {
         if self.exact_node[item as usize].load(Ordering::Relaxed) != *parent {
             return None;
         }
-        let mut score = unpack(self.exact_counts[item as usize].load(Ordering::Relaxed));
+        let mut score = unpack_score(self.exact_counts[item as usize].load(Ordering::Relaxed));
         for &x in removed {
             match sides_of(geometry.vertices(x), plane, tolerance) {
                 PointSides::Front => score.front -= 1,
@@ -218,7 +218,7 @@ impl ScoreMemory {
         self.split_bound[item as usize].fetch_min(score.splits as u32, Ordering::Relaxed);
         let fits = score.splits.max(score.front).max(score.back) <= PACKED_MAX;
         let node = if fits { self.current_node } else { NOT_A_NODE };
-        self.exact_counts[item as usize].store(pack(score), Ordering::Relaxed);
+        self.exact_counts[item as usize].store(pack_score(score), Ordering::Relaxed);
         self.exact_node[item as usize].store(node, Ordering::Relaxed);
     }
 
@@ -231,11 +231,11 @@ impl ScoreMemory {
 
 /// Split, front and back counts in one word: 21 bits each (up to two million polygons
 /// per node; beyond that nothing is remembered, see [`ScoreMemory::remember`]).
-fn pack(score: &PlaneScore) -> u64 {
+fn pack_score(score: &PlaneScore) -> u64 {
     (score.splits as u64) << 42 | (score.front as u64) << 21 | score.back as u64
 }
 
-fn unpack(word: u64) -> PlaneScore {
+fn unpack_score(word: u64) -> PlaneScore {
     let field = |shift: u32| ((word >> shift) & 0x1F_FFFF) as usize;
     PlaneScore {
         splits: field(42),
@@ -244,7 +244,7 @@ fn unpack(word: u64) -> PlaneScore {
     }
 }
 
-/// The largest count [`pack`] holds.
+/// The largest count [`pack_score`] holds.
 const PACKED_MAX: usize = 0x1F_FFFF;
 
 fn no_witnesses() -> [AtomicU32; WITNESSES] {

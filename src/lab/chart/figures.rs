@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use super::{Chart, ChartError, Point, Series};
+use super::{Axis, Chart, ChartError, Point, Series};
 use crate::lab::experiment::{
     BuildRun, Measurements, MethodRun, Plan, ScalingRun, ToleranceRun, log_log_slope, pareto_front,
 };
@@ -79,18 +79,11 @@ fn build_chart(dir: &Path, runs: &[BuildRun]) -> Result<Vec<String>, ChartError>
         line.emphasis = true;
         series.push(line);
     }
-    let chart = Chart {
-        title: "Build time against fragments, per splitter heuristic".into(),
-        x_label: "build time (ms, log)".into(),
-        y_label: "fragments (log)".into(),
-        log_x: true,
-        log_y: true,
-        series,
-        notes: vec![
-            "lower left is better; the black line joins the heuristics no other beats on both"
-                .into(),
-        ],
-    };
+    let x = Axis::log("build time (ms, log)");
+    let title = "Build time against fragments, per splitter heuristic";
+    let chart = Chart::new(title, x, Axis::log("fragments (log)"), series).with_notes(vec![
+        "lower left is better; the black line joins the heuristics no other beats on both".into(),
+    ]);
     let mut written = write_chart(dir, "build_vs_fragments", &chart)?.to_vec();
     written.push(write_table(dir, "build_vs_fragments", runs)?);
     Ok(written)
@@ -124,21 +117,15 @@ fn method_charts(dir: &Path, plan: &Plan, runs: &[MethodRun]) -> Result<Vec<Stri
                 Series::points(name, points)
             })
             .collect();
-        let chart = Chart {
-            title: format!("{scene}: frame time against accuracy"),
-            x_label: format!(
-                "median frame time, {}x{}, no anti-aliasing (ms)",
-                plan.size.0, plan.size.1
-            ),
-            y_label: "mean interior mismatch (% of interior pixels)".into(),
-            log_x: false,
-            log_y: false,
-            series,
-            notes: vec![format!(
-                "{} views; reference: z-buffer with 64-bit depth; 0 % means every interior pixel shows the right face",
-                plan.views
-            )],
-        };
+        let (w, h) = plan.size;
+        let x = Axis::linear(format!("median frame time, {w}x{h}, no anti-aliasing (ms)"));
+        let y = Axis::linear("mean interior mismatch (% of interior pixels)");
+        let note = format!(
+            "{} views; reference: z-buffer with 64-bit depth; 0 % means every interior pixel shows the right face",
+            plan.views
+        );
+        let title = format!("{scene}: frame time against accuracy");
+        let chart = Chart::new(title, x, y, series).with_notes(vec![note]);
         let stem = format!("frame_vs_mismatch_{}", file_safe(&scene));
         written.extend(write_chart(dir, &stem, &chart)?);
     }
@@ -173,15 +160,9 @@ fn scaling_charts(dir: &Path, runs: &[ScalingRun]) -> Result<Vec<String>, ChartE
                 points.iter().map(|&(x, y)| Point::new(x, y)).collect(),
             ));
         }
-        let chart = Chart {
-            title: format!("Scaling: {what} against polygons (log-log)"),
-            x_label: "input polygons".into(),
-            y_label: what.into(),
-            log_x: true,
-            log_y: true,
-            series,
-            notes,
-        };
+        let title = format!("Scaling: {what} against polygons (log-log)");
+        let chart = Chart::new(title, Axis::log("input polygons"), Axis::log(what), series)
+            .with_notes(notes);
         written.extend(write_chart(dir, stem, &chart)?);
     }
     written.push(write_table(dir, "scaling", runs)?);
@@ -222,15 +203,10 @@ fn tolerance_charts(dir: &Path, runs: &[ToleranceRun]) -> Result<Vec<String>, Ch
     ];
     let mut written = Vec::new();
     for (stem, against, y_label, series) in charts {
-        let chart = Chart {
-            title: format!("{scene}: the tolerance against {against}"),
-            x_label: "tolerance (fraction of the bounding-box diagonal, log)".into(),
-            y_label: y_label.into(),
-            log_x: true,
-            log_y: false,
-            series,
-            notes: vec!["the default is 1e-6".into()],
-        };
+        let x = Axis::log("tolerance (fraction of the bounding-box diagonal, log)");
+        let title = format!("{scene}: the tolerance against {against}");
+        let chart = Chart::new(title, x, Axis::linear(y_label), series)
+            .with_notes(vec!["the default is 1e-6".into()]);
         written.extend(write_chart(dir, stem, &chart)?);
     }
     written.push(write_table(dir, "tolerance", runs)?);

@@ -89,18 +89,64 @@ impl Series {
 pub struct Chart {
     /// The caption.
     pub title: String,
-    /// The horizontal axis' name.
-    pub x_label: String,
-    /// The vertical axis' name.
-    pub y_label: String,
-    /// Logarithmic horizontal axis.
-    pub log_x: bool,
-    /// Logarithmic vertical axis.
-    pub log_y: bool,
+    /// The horizontal axis.
+    pub x: Axis,
+    /// The vertical axis.
+    pub y: Axis,
     /// The data.
     pub series: Vec<Series>,
     /// Lines of text drawn under the title (e.g. fitted slopes).
     pub notes: Vec<String>,
+}
+
+/// One axis of a chart: its name and scale.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Axis {
+    /// The name written along it.
+    pub label: String,
+    /// Logarithmic (ticks labelled with the values, spaced by their logarithms).
+    pub log: bool,
+}
+
+impl Axis {
+    /// A linear axis.
+    #[must_use]
+    pub fn linear(label: impl Into<String>) -> Self {
+        Self {
+            label: label.into(),
+            log: false,
+        }
+    }
+
+    /// A logarithmic axis.
+    #[must_use]
+    pub fn log(label: impl Into<String>) -> Self {
+        Self {
+            label: label.into(),
+            log: true,
+        }
+    }
+}
+
+impl Chart {
+    /// A chart of `series` on the two axes, without notes.
+    #[must_use]
+    pub fn new(title: impl Into<String>, x: Axis, y: Axis, series: Vec<Series>) -> Self {
+        Self {
+            title: title.into(),
+            x,
+            y,
+            series,
+            notes: Vec::new(),
+        }
+    }
+
+    /// The chart with these lines of text under its title.
+    #[must_use]
+    pub fn with_notes(mut self, notes: Vec<String>) -> Self {
+        self.notes = notes;
+        self
+    }
 }
 
 /// A chart could not be drawn or written.
@@ -210,8 +256,8 @@ impl Chart {
             .iter()
             .flat_map(|s| s.points.iter())
             .map(|p| {
-                let x = Self::axis(p.x, self.log_x);
-                let y = Self::axis(p.y, self.log_y);
+                let x = Self::axis(p.x, self.x.log);
+                let y = Self::axis(p.y, self.y.log);
                 (
                     (x - x_range.start) / (x_range.end - x_range.start),
                     (y - y_range.start) / (y_range.end - y_range.start),
@@ -258,8 +304,8 @@ impl Chart {
             .map_err(|e| err(&e))?;
         }
         let (x_range, y_range) = (
-            self.range(self.log_x, |p| p.x),
-            self.range(self.log_y, |p| p.y),
+            self.range(self.x.log, |p| p.x),
+            self.range(self.y.log, |p| p.y),
         );
         let legend = self.emptiest_corner(&x_range, &y_range);
         let (x_span, y_span) = (x_range.end - x_range.start, y_range.end - y_range.start);
@@ -270,11 +316,11 @@ impl Chart {
             .build_cartesian_2d(x_range, y_range)
             .map_err(|e| err(&e))?;
         let label = |log: bool| move |v: &f64| tick_label(*v, log);
-        let (x_fmt, y_fmt) = (label(self.log_x), label(self.log_y));
+        let (x_fmt, y_fmt) = (label(self.x.log), label(self.y.log));
         chart
             .configure_mesh()
-            .x_desc(&self.x_label)
-            .y_desc(&self.y_label)
+            .x_desc(&self.x.label)
+            .y_desc(&self.y.label)
             .x_label_formatter(&x_fmt)
             .y_label_formatter(&y_fmt)
             .label_style(("sans-serif", 14))
@@ -297,8 +343,8 @@ impl Chart {
                 .iter()
                 .map(|p| {
                     (
-                        Self::axis(p.x, self.log_x),
-                        Self::axis(p.y, self.log_y),
+                        Self::axis(p.x, self.x.log),
+                        Self::axis(p.y, self.y.log),
                         p.label.clone(),
                     )
                 })

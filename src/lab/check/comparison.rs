@@ -38,11 +38,12 @@ impl Comparison {
     #[must_use]
     pub fn new(test: &IdImage, reference: &IdImage) -> Self {
         assert_eq!(
-            (test.width(), test.height()),
-            (reference.width(), reference.height()),
+            test.size(),
+            reference.size(),
             "images to compare must have the same size"
         );
-        let (w, h) = (test.width() as usize, test.height() as usize);
+        let (width, height) = test.size();
+        let (w, h) = (width as usize, height as usize);
         let (a, b) = (test.raw(), reference.raw());
         let uniform_a = uniform_neighbourhoods(a, w, h);
         let uniform_b = uniform_neighbourhoods(b, w, h);
@@ -74,8 +75,8 @@ impl Comparison {
             })
             .reduce(Counts::default, Counts::add);
         Comparison {
-            width: test.width(),
-            height: test.height(),
+            width,
+            height,
             covered_test: counts.covered_test,
             covered_reference: counts.covered_reference,
             differing: counts.differing,
