@@ -41,7 +41,8 @@ impl Best {
     }
 
     fn offer(&self, total: usize, index: usize) {
-        self.0.fetch_min(rollout_word(total, index), Ordering::Relaxed);
+        self.0
+            .fetch_min(rollout_word(total, index), Ordering::Relaxed);
     }
 
     /// The most splits candidate `index` may make and still win, or `None` if it cannot

@@ -36,8 +36,8 @@ use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, PixmapMut, Shader, Transfo
 use super::PaintOptions;
 use super::coverage::Coverage;
 use super::frame::{FrameSink, RasterSink};
+use super::ids::IdImage;
 use super::project::{ProjectedFrame, ScreenVertex};
-use super::zbuffer::IdImage;
 use crate::geom::clip_convex;
 
 /// From this many pixels on, [`Canvas::fill_frame`] fills [`PARALLEL_BANDS`] horizontal

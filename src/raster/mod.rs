@@ -14,17 +14,21 @@
 mod canvas;
 mod coverage;
 mod frame;
+mod ids;
 mod order;
+mod painter;
 mod project;
 mod shade;
 mod zbuffer;
 
 pub use canvas::Canvas;
-pub use frame::{FrameDrawer, FrameSink, FrameTimes, Painter, RasterSink, project_fragments};
+pub use frame::{FrameDrawer, FrameSink, FrameTimes, RasterSink, project_fragments};
+pub use ids::IdImage;
 pub use order::{FirstOf, GivenOrder, OrderSource, SceneOrder, SceneView};
+pub use painter::Painter;
 pub use project::{GUARD_BAND, ProjectedFrame, ProjectedPolygon, Projector, ScreenVertex};
 pub use shade::{Shader, Shading, face_at, face_colour};
-pub use zbuffer::{DepthPrecision, IdImage, ZBuffer};
+pub use zbuffer::{DepthPrecision, ZBuffer};
 
 /// How a picture is drawn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

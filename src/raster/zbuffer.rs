@@ -17,9 +17,10 @@
 
 use std::borrow::Cow;
 
-use tiny_skia::{Pixmap, PremultipliedColorU8};
+use tiny_skia::Pixmap;
 
 use super::frame::{FrameSink, RasterSink};
+use super::ids::{IdImage, pixmap_from_colours};
 use super::project::{ProjectedFrame, ScreenVertex};
 use super::{PaintOptions, Shading};
 use crate::geom::FaceId;
@@ -37,73 +38,6 @@ pub enum DepthPrecision {
 /// Sub-pixel precision of snapped vertex positions: 1/256 pixel.
 const SUBPIXEL_BITS: u32 = 8;
 const SUBPIXEL: f64 = (1u32 << SUBPIXEL_BITS) as f64;
-
-/// A face-id image: per pixel `0` for background, else face id + 1.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct IdImage {
-    width: u32,
-    height: u32,
-    ids: Vec<u32>,
-}
-
-impl IdImage {
-    /// An all-background image.
-    #[must_use]
-    pub fn new(width: u32, height: u32) -> Self {
-        Self {
-            width,
-            height,
-            ids: vec![0; width as usize * height as usize],
-        }
-    }
-
-    /// Reads an id image back from a face-id pixmap ([`Shading::FaceId`](super::Shading)).
-    #[must_use]
-    pub fn from_pixmap(pixmap: &Pixmap) -> Self {
-        let ids = pixmap
-            .pixels()
-            .iter()
-            .map(|p| {
-                let c = p.demultiply();
-                super::face_at([c.red(), c.green(), c.blue()]).map_or(0, |f| f.0 + 1)
-            })
-            .collect();
-        Self {
-            width: pixmap.width(),
-            height: pixmap.height(),
-            ids,
-        }
-    }
-
-    /// Width and height in pixels.
-    #[must_use]
-    pub fn size(&self) -> (u32, u32) {
-        (self.width, self.height)
-    }
-
-    /// The raw values, row by row: 0 for background, else face id + 1.
-    #[must_use]
-    pub fn raw(&self) -> &[u32] {
-        &self.ids
-    }
-
-    /// The face visible at a pixel, if any.
-    #[must_use]
-    pub fn face(&self, x: u32, y: u32) -> Option<FaceId> {
-        let v = self.ids[y as usize * self.width as usize + x as usize];
-        v.checked_sub(1).map(FaceId)
-    }
-
-    /// The image as a face-id pixmap (colour `id + 1`, black background).
-    #[must_use]
-    pub fn to_pixmap(&self) -> Pixmap {
-        let colours = self.ids.iter().map(|&v| {
-            v.checked_sub(1)
-                .map_or([0; 3], |f| super::face_colour(FaceId(f)))
-        });
-        pixmap_from_colours(self.width, self.height, colours)
-    }
-}
 
 /// The z-buffer renderer's state: depth, colour and face per pixel.
 #[derive(Clone, Debug)]
@@ -464,17 +398,6 @@ fn min_max(values: impl Iterator<Item = i64>) -> (i64, i64) {
 /// The pixel index containing a snapped coordinate.
 fn pixel_floor(v: i64) -> i64 {
     v.div_euclid(SUBPIXEL as i64)
-}
-
-fn pixmap_from_colours(width: u32, height: u32, colours: impl Iterator<Item = [u8; 3]>) -> Pixmap {
-    let mut pixmap = Pixmap::new(width.max(1), height.max(1))
-        .unwrap_or_else(|| Pixmap::new(1, 1).expect("a 1x1 pixmap"));
-    for (pixel, [r, g, b]) in pixmap.pixels_mut().iter_mut().zip(colours) {
-        if let Some(p) = PremultipliedColorU8::from_rgba(r, g, b, 255) {
-            *pixel = p;
-        }
-    }
-    pixmap
 }
 
 #[cfg(test)]

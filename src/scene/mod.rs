@@ -12,6 +12,7 @@ mod hard;
 mod mtl;
 mod obj;
 mod obj_scan;
+mod read;
 
 pub use builder::SceneBuilder;
 pub use builtin::{BUILTIN_SCENES, builtin};

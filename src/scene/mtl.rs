@@ -27,7 +27,7 @@ pub(crate) fn load_library(path: &Path) -> MtlLoad {
             "{shown}: {message}; faces using its materials are drawn in the default grey"
         )],
     };
-    let bytes = match super::obj::read_bounded(path, MAX_MTL_BYTES) {
+    let bytes = match super::read::read_bounded(path, MAX_MTL_BYTES) {
         Ok(bytes) => bytes,
         Err(e) => return failed(format!("cannot read material library: {e}")),
     };

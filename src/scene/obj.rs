@@ -17,7 +17,7 @@ use crate::geom::{FaceId, MaterialId};
 /// file and, where it is known, the line.
 pub fn load_obj(path: &Path, options: &SceneOptions) -> Result<Scene, LoadError> {
     let file = path.display().to_string();
-    let bytes = read_bounded(path, MAX_OBJ_BYTES)
+    let bytes = super::read::read_bounded(path, MAX_OBJ_BYTES)
         .map_err(|e| LoadError::new(file.clone(), None, LoadErrorKind::Io(e)))?;
     let name = path
         .file_stem()
@@ -194,32 +194,6 @@ pub const MAX_OBJ_BYTES: u64 = 1 << 30;
 
 /// The most distinct material libraries one OBJ file may name.
 pub const MAX_LIBRARIES: usize = 256;
-
-/// Reads a regular file of at most `limit` bytes. Devices, pipes and directories are
-/// refused (`/dev/zero` would never end), and so are larger files, before reading them.
-pub(crate) fn read_bounded(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
-    use std::io::Read;
-    let file = std::fs::File::open(path)?;
-    let metadata = file.metadata()?;
-    if !metadata.is_file() {
-        return Err(std::io::Error::other("not a regular file"));
-    }
-    if metadata.len() > limit {
-        return Err(std::io::Error::other(format!(
-            "the file is {} bytes; the limit is {limit}",
-            metadata.len()
-        )));
-    }
-    let mut bytes = Vec::with_capacity(metadata.len() as usize);
-    // `take` guards against a file that grows while it is read.
-    file.take(limit + 1).read_to_end(&mut bytes)?;
-    if bytes.len() as u64 > limit {
-        return Err(std::io::Error::other(format!(
-            "the file grew past the limit of {limit} bytes"
-        )));
-    }
-    Ok(bytes)
-}
 
 /// UTF-8 text from the file's bytes, or the encoding problem and its line.
 fn decode_text(bytes: &[u8]) -> Result<&str, (Option<usize>, LoadErrorKind)> {
