@@ -11,7 +11,7 @@ use std::time::Duration;
 
 use bspaint::bsp::Order;
 use bspaint::lab::baselines::SortKey;
-use bspaint::raster::{Canvas, DepthPrecision, ProjectedFrame, Shading, project_fragments};
+use bspaint::raster::{Canvas, DepthPrecision, ProjectedFrame, project_fragments};
 use bspaint::{
     BuildOptions, CameraSettings, Heuristic, Method, PaintOptions, Renderer, SceneOptions,
 };
@@ -71,7 +71,7 @@ fn frames(c: &mut Criterion) {
                 tree.back_to_front(camera.eye()),
                 &scene,
                 &camera,
-                Shading::Flat,
+                &PaintOptions::DEFAULT,
                 &mut frame,
             );
             frame.polygons().len()
@@ -106,7 +106,7 @@ fn frames(c: &mut Criterion) {
                     sorted.iter().copied(),
                     &scene,
                     &camera,
-                    Shading::Flat,
+                    &PaintOptions::DEFAULT,
                     &mut sorted_frame,
                 );
                 canvas.start(false, [255; 3]);

@@ -8,7 +8,7 @@ mod common;
 
 use bspaint::raster::{ProjectedFrame, project_fragments};
 use bspaint::scene::SceneBuilder;
-use bspaint::{BspTree, BuildOptions, Camera, PaintOptions, Scene, SceneOptions, Shading};
+use bspaint::{BspTree, BuildOptions, Camera, PaintOptions, Scene, SceneOptions};
 use glam::DVec3;
 use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, Transform};
 
@@ -19,7 +19,7 @@ fn naive_paint(tree: &BspTree, scene: &Scene, camera: &Camera) -> Pixmap {
         tree.back_to_front(camera.eye()),
         scene,
         camera,
-        Shading::Flat,
+        &PaintOptions::DEFAULT,
         &mut frame,
     );
     let mut pixmap = Pixmap::new(camera.width(), camera.height()).unwrap();
@@ -94,8 +94,8 @@ fn a_triangulated_square_has_no_seams_on_white() {
     let camera = common::camera([0.1, -0.05, 3.0], [0.0; 3], 50.0, (320, 240), (0.5, 10.0));
     let tree = BspTree::build_scene(&scene, &BuildOptions::for_scene(&scene)).unwrap();
     tree.assert_well_formed();
-    let face =
-        bspaint::raster::Shader::new(&scene, &camera, Shading::Flat).colour(&scene.polygons()[0]);
+    let face = bspaint::raster::Shader::new(&scene, &camera, &PaintOptions::DEFAULT)
+        .colour(&scene.polygons()[0]);
     let ours = common::paint(&tree, &scene, &camera, &PaintOptions::default());
     assert_eq!(seam_pixels(&ours, &camera, face), 0);
     // The naive painter leaks white through the 200-odd shared edges.
@@ -191,8 +191,8 @@ fn silhouettes_are_still_anti_aliased() {
     let aa = common::paint(&tree, &scene, &camera, &PaintOptions::default());
     // A tilted square's outline crosses pixels partially: some must be in between the
     // face colour and white.
-    let face =
-        bspaint::raster::Shader::new(&scene, &camera, Shading::Flat).colour(&scene.polygons()[0]);
+    let face = bspaint::raster::Shader::new(&scene, &camera, &PaintOptions::DEFAULT)
+        .colour(&scene.polygons()[0]);
     let partial = (0..aa.height())
         .flat_map(|y| (0..aa.width()).map(move |x| (x, y)))
         .filter(|&(x, y)| {

@@ -8,7 +8,10 @@ use glam::DVec3;
 use bspaint::bsp::BuildOptions;
 use bspaint::camera::{CameraError, DEFAULT_FOV_Y};
 use bspaint::raster::DepthPrecision;
-use bspaint::{Camera, CameraSettings, Heuristic, Scene, SceneOptions, Shading, Tolerance};
+use bspaint::scene::Opacity;
+use bspaint::{
+    Camera, CameraSettings, Heuristic, PaintOptions, Scene, SceneOptions, Shading, Tolerance,
+};
 
 use super::CliError;
 
@@ -131,6 +134,8 @@ impl CameraArgs {
 pub enum ShadeArg {
     /// Material colour times a two-sided headlight Lambert term.
     Flat,
+    /// The material colour Kd exactly, round(255 * Kd), no lighting.
+    Unlit,
     /// Face-id colours (id + 1 as 24-bit RGB) on black, no anti-aliasing.
     Id,
 }
@@ -139,7 +144,51 @@ impl From<ShadeArg> for Shading {
     fn from(s: ShadeArg) -> Self {
         match s {
             ShadeArg::Flat => Shading::Flat,
+            ShadeArg::Unlit => Shading::Unlit,
             ShadeArg::Id => Shading::FaceId,
+        }
+    }
+}
+
+/// How the pictures are drawn: shading, anti-aliasing, background, culling, opacity.
+#[derive(Args, Debug, Clone)]
+pub struct StyleArgs {
+    /// How to colour the polygons.
+    #[arg(long, value_enum, default_value = "flat")]
+    pub shade: ShadeArg,
+
+    /// Anti-aliased edges (the default for flat and unlit shading; never for id images).
+    #[arg(long, overrides_with = "no_aa")]
+    pub aa: bool,
+
+    /// Hard edges, no anti-aliasing.
+    #[arg(long, overrides_with = "aa")]
+    pub no_aa: bool,
+
+    /// Background colour as RRGGBB hex (id images are always on black).
+    #[arg(long, value_name = "RRGGBB", value_parser = parse_colour, default_value = "FFFFFF")]
+    pub background: [u8; 3],
+
+    /// Skip polygons facing away from the eye (painters only; never where a translucent
+    /// face is seen, since back faces show through it).
+    #[arg(long)]
+    pub cull_back_faces: bool,
+
+    /// Every material's opacity replaced by A, from 0 (invisible) to 1 (opaque) [default:
+    /// each material's MTL `d`, or 1 - `Tr`].
+    #[arg(long, value_name = "A", value_parser = parse_opacity)]
+    pub opacity: Option<Opacity>,
+}
+
+impl StyleArgs {
+    /// The paint options these flags give.
+    pub fn options(&self) -> PaintOptions {
+        PaintOptions {
+            shading: self.shade.into(),
+            anti_alias: !self.no_aa,
+            background: self.background,
+            cull_back_faces: self.cull_back_faces,
+            opacity: self.opacity,
         }
     }
 }
@@ -208,6 +257,15 @@ pub fn parse_positive(s: &str) -> Result<f64, String> {
         .ok_or_else(|| format!("{s:?} is not a positive number"))
 }
 
+/// An opacity: a number from 0 to 1.
+pub fn parse_opacity(s: &str) -> Result<Opacity, String> {
+    s.trim()
+        .parse::<f32>()
+        .ok()
+        .and_then(Opacity::new)
+        .ok_or_else(|| format!("{s:?} is not an opacity from 0 to 1"))
+}
+
 /// `RRGGBB` in hex, with or without a leading `#`.
 pub fn parse_colour(s: &str) -> Result<[u8; 3], String> {
     let hex = s.strip_prefix('#').unwrap_or(s);
@@ -238,5 +296,9 @@ mod tests {
         assert_eq!(parse_colour("#10FFa0"), Ok([0x10, 0xFF, 0xA0]));
         assert!(parse_colour("FFF").is_err());
         assert!(parse_positive("-1").is_err());
+        assert_eq!(parse_opacity("0.25").map(Opacity::get), Ok(0.25));
+        for bad in ["1.5", "-0.1", "nan", "half", ""] {
+            assert!(parse_opacity(bad).is_err(), "{bad}");
+        }
     }
 }

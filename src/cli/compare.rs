@@ -1,5 +1,5 @@
 //! `bspaint compare`: a method's face-id image (the BSP painter's by default) against the
-//! z-buffer reference's.
+//! z-buffer reference's; on a translucent scene its colours against the A-buffer's.
 
 use std::time::Duration;
 
@@ -7,10 +7,11 @@ use clap::Args;
 
 use bspaint::lab::check::{Reference, Timing, Truth, ViewCheck, check_views, evaluate};
 use bspaint::output::write_png;
+use bspaint::scene::Opacity;
 use bspaint::{Camera, Method, PaintOptions};
 
 use super::CliError;
-use super::args::{BuildArgs, CameraArgs, DepthArg, SceneArgs};
+use super::args::{BuildArgs, CameraArgs, DepthArg, SceneArgs, parse_opacity};
 use super::progress::{bar, prepare_method};
 
 /// Arguments of `bspaint compare`.
@@ -48,6 +49,13 @@ pub struct CompareArgs {
     /// Exit with status 1 if the (worst) interior mismatch is above F.
     #[arg(long, value_name = "F")]
     max_interior: Option<f64>,
+
+    /// Every material's opacity replaced by A (0 to 1). Where anything is translucent the
+    /// pictures are compared by colour (unlit, no anti-aliasing) with the A-buffer's: an
+    /// interior pixel (3x3 of one colour in the A-buffer's picture) differs when a channel
+    /// is more than 3/255 off.
+    #[arg(long, value_name = "A", value_parser = parse_opacity)]
+    opacity: Option<Opacity>,
 }
 
 /// Runs the comparison(s), prints the figures, and fails above `--max-interior`.
@@ -70,10 +78,16 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
     };
     let progress = bar(2 * cameras.len() as u64, "views");
     progress.set_message("reference");
-    let truth = Truth::new(
-        Reference::ZBuffer(args.depth.into()),
+    let colours = PaintOptions {
+        opacity: args.opacity,
+        ..Reference::COLOUR_OPTIONS
+    };
+    let reference = Reference::for_scene(&scene, &colours, args.depth.into());
+    let truth = Truth::with_options(
+        reference,
         &scene,
         cameras.into_iter().inspect(|_| progress.inc(1)),
+        &colours,
     );
     progress.set_message("comparing");
     let evaluation = evaluate(&mut renderer, &scene, &truth, Timing::NONE, |_| {
@@ -92,9 +106,18 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
             camera_flags(&worst.camera)
         );
     }
-    print_figures(worst, renderer.method());
+    print_figures(
+        worst,
+        renderer.method(),
+        reference,
+        reference.by_colour(&scene, &colours),
+    );
     if let Some(path) = &args.diff {
-        let picture = renderer.draw(&scene, &worst.camera, &PaintOptions::default());
+        let shown = PaintOptions {
+            opacity: args.opacity,
+            ..PaintOptions::default()
+        };
+        let picture = renderer.draw(&scene, &worst.camera, &shown);
         write_png(&worst.comparison.diff_image(&picture), path)?;
     }
     let interior = worst.comparison.interior_mismatch();
@@ -127,8 +150,25 @@ fn print_table(labels: &[String], views: &[ViewCheck]) {
     }
 }
 
-fn print_figures(view: &ViewCheck, method: Method) {
+fn print_figures(view: &ViewCheck, method: Method, reference: Reference, by_colour: bool) {
     let c = &view.comparison;
+    if by_colour {
+        println!(
+            "method={method} reference={reference} covered_method={} covered_reference={} \
+             differing={} interior_pixels={} interior_differing={} max_error={} \
+             total_mismatch={:.6} method_ms={:.2} reference_ms={:.2}",
+            c.covered_test,
+            c.covered_reference,
+            c.differing,
+            c.interior,
+            c.interior_differing,
+            c.max_error.unwrap_or(0),
+            c.total_mismatch(),
+            ms(view.method_time),
+            ms(view.reference_time)
+        );
+        return;
+    }
     println!(
         "method={method} covered_method={} covered_zbuffer={} differing={} interior_pixels={} \
          interior_differing={} total_mismatch={:.6} method_ms={:.2} zbuffer_ms={:.2}",

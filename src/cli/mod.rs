@@ -117,9 +117,20 @@ pub enum CliError {
     Usage(String),
 }
 
-/// Parses the command line and runs the subcommand; errors go to stderr as one line.
+/// Parses the command line and runs the subcommand; errors go to stderr as one line, with
+/// exit status 1 (bad flags included: a value out of range is bad input like any other).
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => e.exit(),
+        Err(e) => {
+            let text = e.to_string();
+            let first = text.lines().next().unwrap_or_default();
+            let message = first.strip_prefix("error: ").unwrap_or(first);
+            eprintln!("bspaint: error: {message} (see --help)");
+            return ExitCode::FAILURE;
+        }
+    };
     let result = match cli.command {
         Command::Render(args) => render::run(&args),
         Command::Compare(args) => compare::run(&args),

@@ -6,10 +6,9 @@ use clap::Args;
 
 use bspaint::output::write_png;
 use bspaint::raster::FrameTimes;
-use bspaint::{PaintOptions, Shading};
 
 use super::CliError;
-use super::args::{BuildArgs, CameraArgs, OutputArg, SceneArgs, ShadeArg, parse_colour};
+use super::args::{BuildArgs, CameraArgs, OutputArg, SceneArgs, StyleArgs};
 use super::progress::prepare_method;
 
 /// Arguments of `bspaint render`.
@@ -27,25 +26,8 @@ pub struct RenderArgs {
     #[command(flatten)]
     build: BuildArgs,
 
-    /// How to colour the polygons.
-    #[arg(long, value_enum, default_value = "flat")]
-    shade: ShadeArg,
-
-    /// Anti-aliased edges (the default for flat shading; never for id images).
-    #[arg(long, overrides_with = "no_aa")]
-    aa: bool,
-
-    /// Hard edges, no anti-aliasing.
-    #[arg(long, overrides_with = "aa")]
-    no_aa: bool,
-
-    /// Background colour as RRGGBB hex (id images are always on black).
-    #[arg(long, value_name = "RRGGBB", value_parser = parse_colour, default_value = "FFFFFF")]
-    background: [u8; 3],
-
-    /// Skip polygons facing away from the eye (painters only).
-    #[arg(long)]
-    cull_back_faces: bool,
+    #[command(flatten)]
+    style: StyleArgs,
 
     /// Drawing method: bsp (painter over the BSP tree, --heuristic chooses the tree),
     /// centroid-sort or farthest-sort (painter over a depth sort, no tree), newell
@@ -65,12 +47,7 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
     let scene = args.scene.load()?;
     let camera = args.camera.camera(&scene)?;
     let (mut renderer, build_time) = prepare_method(&scene, &args.method, &args.build)?;
-    let options = PaintOptions {
-        shading: Shading::from(args.shade),
-        anti_alias: !args.no_aa,
-        background: args.background,
-        cull_back_faces: args.cull_back_faces,
-    };
+    let options = args.style.options();
     let pixmap = renderer.draw(&scene, &camera, &options);
     let draw_time = renderer.times().total();
     write_png(&pixmap, &args.output.output)?;

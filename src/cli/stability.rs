@@ -82,17 +82,27 @@ fn print_text(chosen: &[Case], rows: &[StabilityRow]) {
             case.name, case.scene, case.about, case.reference
         );
         println!(
-            "  {:<20} {:>10} {:>9} {:>9} {:>8} {:>10} {:>9}  verdict",
-            "method", "interior%", "total%", "fragments", "depth", "build_ms", "frame_ms"
+            "  {:<20} {:>10} {:>9} {:>7} {:>9} {:>8} {:>10} {:>9}  verdict",
+            "method",
+            "interior%",
+            "total%",
+            "max_err",
+            "fragments",
+            "depth",
+            "build_ms",
+            "frame_ms"
         );
+        let dash = |v: Option<String>| v.unwrap_or_else(|| "-".to_owned());
         for r in mine {
-            let depth = r.max_depth.map_or("-".to_owned(), |d| d.to_string());
-            let build = r.build_ms.map_or("-".to_owned(), |b| format!("{b:.1}"));
+            let depth = dash(r.max_depth.map(|d| d.to_string()));
+            let build = dash(r.build_ms.map(|b| format!("{b:.1}")));
+            let error = dash(r.max_error.map(|e| e.to_string()));
             println!(
-                "  {:<20} {:>10.4} {:>9.4} {:>9} {:>8} {:>10} {:>9.2}  {}",
+                "  {:<20} {:>10.4} {:>9.4} {:>7} {:>9} {:>8} {:>10} {:>9.2}  {}",
                 r.method,
                 r.worst_interior * 100.0,
                 r.worst_total * 100.0,
+                error,
                 r.fragments,
                 depth,
                 build,

@@ -16,8 +16,8 @@ use super::baselines::{Baseline, SortKey};
 use crate::bsp::{BspTree, BuildError, BuildOptions, Heuristic};
 use crate::camera::Camera;
 use crate::raster::{
-    Canvas, DepthPrecision, FrameDrawer, FrameSink, FrameTimes, IdImage, OrderSource, PaintOptions,
-    RasterSink, SceneOrder, ZBuffer,
+    ABuffer, Canvas, DepthPrecision, FrameDrawer, FrameSink, FrameTimes, IdImage, OrderSource,
+    PaintOptions, RasterSink, SceneOrder, ZBuffer,
 };
 use crate::scene::Scene;
 
@@ -32,6 +32,9 @@ pub enum Method {
     Newell,
     /// The z-buffer reference.
     ZBuffer(DepthPrecision),
+    /// The A-buffer: every fragment kept per pixel, sorted by depth and composited; the
+    /// reference for translucent scenes.
+    ABuffer,
 }
 
 impl Method {
@@ -56,7 +59,24 @@ impl Method {
     /// Whether the method is one of the painters (it draws polygons in an order).
     #[must_use]
     pub fn is_painter(&self) -> bool {
-        !matches!(self, Method::ZBuffer(_))
+        !matches!(self, Method::ZBuffer(_) | Method::ABuffer)
+    }
+
+    /// The methods the translucent rows of a comparison show: the BSP painter with its
+    /// default tree, the depth sorts, and the z-buffer (which keeps only the nearest
+    /// surface), against the A-buffer.
+    #[must_use]
+    pub fn translucent_catalogue() -> Vec<Method> {
+        vec![
+            Method::Bsp(Heuristic::default()),
+            Method::Bsp(Heuristic::Sampled { k: 32 }),
+            Method::Bsp(Heuristic::Weighted { weight: 11.0 }),
+            Method::DepthSort(SortKey::Centroid),
+            Method::DepthSort(SortKey::FarthestVertex),
+            Method::Newell,
+            Method::ZBuffer(DepthPrecision::F32),
+            Method::ABuffer,
+        ]
     }
 }
 
@@ -69,6 +89,7 @@ impl fmt::Display for Method {
             Method::Newell => write!(f, "newell"),
             Method::ZBuffer(DepthPrecision::F32) => write!(f, "zbuffer/f32"),
             Method::ZBuffer(DepthPrecision::F64) => write!(f, "zbuffer/f64"),
+            Method::ABuffer => write!(f, "abuffer"),
         }
     }
 }
@@ -83,7 +104,7 @@ impl serde::Serialize for Method {
 /// A method name that [`Method::from_str`] does not know.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "unknown method {0:?}: expected bsp, bsp/HEURISTIC, centroid-sort, farthest-sort, newell, zbuffer, zbuffer/f32 or zbuffer/f64"
+    "unknown method {0:?}: expected bsp, bsp/HEURISTIC, centroid-sort, farthest-sort, newell, zbuffer, zbuffer/f32, zbuffer/f64 or abuffer"
 )]
 pub struct ParseMethodError(String);
 
@@ -101,6 +122,7 @@ impl FromStr for Method {
                 "farthest-sort" => Ok(Method::DepthSort(SortKey::FarthestVertex)),
                 "newell" => Ok(Method::Newell),
                 "zbuffer" => Ok(Method::ZBuffer(DepthPrecision::F32)),
+                "abuffer" => Ok(Method::ABuffer),
                 _ => Err(bad()),
             },
             Some(("bsp", h)) => h.parse().map(Method::Bsp).map_err(|_| bad()),
@@ -126,6 +148,7 @@ pub struct Renderer {
 enum Sink {
     Canvas(Canvas),
     ZBuffer(ZBuffer),
+    ABuffer(ABuffer),
 }
 
 impl Sink {
@@ -133,6 +156,7 @@ impl Sink {
         match self {
             Sink::Canvas(canvas) => canvas,
             Sink::ZBuffer(zbuffer) => zbuffer,
+            Sink::ABuffer(abuffer) => abuffer,
         }
     }
 
@@ -140,6 +164,7 @@ impl Sink {
         match self {
             Sink::Canvas(canvas) => canvas,
             Sink::ZBuffer(zbuffer) => zbuffer,
+            Sink::ABuffer(abuffer) => abuffer,
         }
     }
 }
@@ -168,6 +193,7 @@ impl Renderer {
             ),
             Method::Newell => (Arc::new(Baseline::Newell), Sink::Canvas(Canvas::blank())),
             Method::ZBuffer(precision) => return Ok(Self::zbuffer(precision)),
+            Method::ABuffer => return Ok(Self::abuffer()),
         };
         Ok(Self {
             method,
@@ -187,6 +213,18 @@ impl Renderer {
             source: Arc::new(SceneOrder),
             drawer: FrameDrawer::new(),
             sink: Sink::ZBuffer(ZBuffer::new(1, 1, precision)),
+        }
+    }
+
+    /// The A-buffer reference (needs no tree, so cannot fail).
+    #[must_use]
+    pub fn abuffer() -> Self {
+        Self {
+            method: Method::ABuffer,
+            tree: None,
+            source: Arc::new(SceneOrder),
+            drawer: FrameDrawer::new(),
+            sink: Sink::ABuffer(ABuffer::new(1, 1)),
         }
     }
 
@@ -287,7 +325,7 @@ mod tests {
 
     #[test]
     fn names_round_trip() {
-        for m in Method::catalogue() {
+        for m in Method::catalogue().into_iter().chain([Method::ABuffer]) {
             assert_eq!(m.to_string().parse::<Method>(), Ok(m));
         }
         assert_eq!("bsp".parse(), Ok(Method::Bsp(Heuristic::FewestSplits)));

@@ -19,8 +19,8 @@ use super::experiment::ExperimentError;
 use super::method::{Method, Renderer};
 use crate::bsp::{BspTree, BuildOptions, Heuristic};
 use crate::camera::{Camera, CameraSettings};
-use crate::raster::DepthPrecision;
-use crate::scene::{Scene, SceneOptions};
+use crate::raster::{DepthPrecision, PaintOptions};
+use crate::scene::{Opacity, Scene, SceneOptions};
 
 /// The z-buffer with 64-bit depth: the reference wherever a depth test is one.
 const ZBUFFER64: Reference = Reference::ZBuffer(DepthPrecision::F64);
@@ -62,6 +62,8 @@ pub struct Case {
     pub reference: Reference,
     /// The methods.
     pub methods: Methods,
+    /// Every material's opacity replaced by this one, for translucent cases.
+    pub opacity: Option<Opacity>,
     /// What the case is about.
     pub about: &'static str,
 }
@@ -76,6 +78,18 @@ pub fn cases(quick: bool) -> Vec<Case> {
         cameras,
         reference,
         methods: Methods::All,
+        opacity: None,
+        about,
+    };
+    // A translucent case: the methods that draw translucency, against the A-buffer (or
+    // the coplanar rule composited) by colour.
+    let glass = |name, scene: &str, cameras, reference, opacity: Option<f32>, about| Case {
+        name,
+        scene: scene.to_owned(),
+        cameras,
+        reference,
+        methods: Methods::Only(Method::translucent_catalogue()),
+        opacity: opacity.and_then(Opacity::new),
         about,
     };
     use Reference::CoplanarRule;
@@ -185,6 +199,54 @@ pub fn cases(quick: bool) -> Vec<Case> {
             ZBUFFER64,
             "300 random triangles piercing each other",
         ),
+        glass(
+            "glass-pierce",
+            "glass",
+            CameraPlan::Check(10),
+            Reference::ABuffer,
+            Some(0.5),
+            "three translucent quads piercing each other, over an opaque wall",
+        ),
+        glass(
+            "glass-cyclic",
+            "glass-cyclic",
+            CameraPlan::Check(10),
+            Reference::ABuffer,
+            Some(0.5),
+            "three translucent bars overlapping in a cycle, over an opaque floor",
+        ),
+        glass(
+            "glass-coplanar",
+            "coplanar:6",
+            CameraPlan::Check(10),
+            Reference::CoplanarRule,
+            Some(0.5),
+            "six overlapping translucent quads in one plane",
+        ),
+        glass(
+            "glass-near-coplanar",
+            "near-coplanar:6",
+            CameraPlan::Check(10),
+            Reference::CoplanarRule,
+            Some(0.5),
+            "translucent quads crossing at 1e-6 rad: within tolerance",
+        ),
+        glass(
+            "glass-inside",
+            "sphere:3",
+            CameraPlan::FromCentre(6),
+            Reference::ABuffer,
+            Some(0.5),
+            "inside a closed translucent mesh",
+        ),
+        glass(
+            "teapot-in-glass",
+            "teapot-in-glass",
+            CameraPlan::Check(10),
+            Reference::ABuffer,
+            None,
+            "the opaque teapot in a translucent box",
+        ),
     ];
     if !quick {
         cases.push(Case {
@@ -197,6 +259,7 @@ pub fn cases(quick: bool) -> Vec<Case> {
                 Method::DepthSort(SortKey::Centroid),
                 Method::ZBuffer(DepthPrecision::F32),
             ]),
+            opacity: None,
             about: "100,000 quads built in input order: a tree 100,000 levels deep",
         });
     }
@@ -216,6 +279,10 @@ pub struct StabilityRow {
     pub worst_interior: f64,
     /// The worst share of all pixels that differ.
     pub worst_total: f64,
+    /// For colour comparisons (translucent cases), the largest channel error on an
+    /// interior pixel, in 1/255 steps.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_error: Option<u8>,
     /// Fragments drawn (for the BSP painter, the tree's; else the scene's polygons).
     pub fragments: usize,
     /// The tree's depth, for the BSP painter.
@@ -234,7 +301,18 @@ pub fn run_case(
     mut progress: impl FnMut(&StabilityRow),
 ) -> Result<Vec<StabilityRow>, ExperimentError> {
     let scene = crate::scene::load(&case.scene, &SceneOptions::default())?;
-    let truth = Truth::new(case.reference, &scene, cameras(case, &scene)?);
+    let colours = PaintOptions {
+        opacity: case.opacity,
+        ..Reference::COLOUR_OPTIONS
+    };
+    let truth = Truth::with_options(case.reference, &scene, cameras(case, &scene)?, &colours);
+    let timing = Timing {
+        frames: 1,
+        options: PaintOptions {
+            opacity: case.opacity,
+            ..PaintOptions::HARD_EDGES
+        },
+    };
     let methods = match &case.methods {
         Methods::All => Method::catalogue(),
         Methods::Only(list) => list.clone(),
@@ -244,7 +322,7 @@ pub fn run_case(
         let start = Instant::now();
         let mut renderer = Renderer::new(method, &scene, &BuildOptions::for_scene(&scene))?;
         let build = start.elapsed();
-        let evaluation = evaluate(&mut renderer, &scene, &truth, Timing::frames(1), |_| {});
+        let evaluation = evaluate(&mut renderer, &scene, &truth, timing, |_| {});
         let tree = renderer.tree();
         let row = StabilityRow {
             case: case.name.to_owned(),
@@ -252,6 +330,7 @@ pub fn run_case(
             reference: case.reference,
             worst_interior: evaluation.worst_interior(),
             worst_total: evaluation.worst_total(),
+            max_error: evaluation.max_error(),
             fragments: tree.map_or(scene.polygons().len(), |t| t.fragments().len()),
             max_depth: tree.map(|t| t.stats().max_depth),
             build_ms: tree.map(|_| ms(build)),
@@ -269,10 +348,12 @@ fn verdict(method: Method, reference: Reference, worst: f64) -> String {
     let percent = format!("{:.2}%", worst * 100.0);
     match (method, reference) {
         (Method::ZBuffer(p), Reference::ZBuffer(q)) if p == q => "reference".into(),
+        (Method::ABuffer, Reference::ABuffer) => "reference".into(),
         _ if worst == 0.0 => "right".into(),
         (Method::Bsp(_), _) => format!("WRONG {percent}"),
         (Method::ZBuffer(_), Reference::CoplanarRule) => format!("z-fights {percent}"),
         (Method::ZBuffer(_), Reference::ZBuffer(_)) => format!("depth precision {percent}"),
+        (Method::ZBuffer(_), Reference::ABuffer) => format!("one surface per pixel {percent}"),
         _ => format!("fails {percent}"),
     }
 }

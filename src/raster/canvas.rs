@@ -34,6 +34,7 @@ use rayon::prelude::*;
 use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, PixmapMut, Shader, Transform};
 
 use super::PaintOptions;
+use super::composite::{BandPixels, Compositor, div_255};
 use super::coverage::Coverage;
 use super::frame::{FrameSink, RasterSink};
 use super::ids::IdImage;
@@ -69,6 +70,11 @@ enum Mode {
     Over,
     /// Front to back, coverage accumulated and saturated.
     Saturate,
+    /// Back to front, translucent, composited sample by sample (see `composite.rs`).
+    Composite {
+        /// Sixteen samples per pixel, or one at its centre.
+        anti_alias: bool,
+    },
 }
 
 /// A run of whole rows `y0..y1` with the scratch space to fill polygons into it.
@@ -82,6 +88,7 @@ struct Band {
     /// The clipped polygon relative to its region, for [`Coverage`].
     local: Vec<(f32, f32)>,
     coverage: Coverage,
+    compositor: Compositor,
 }
 
 /// The pixels one band draws into: its rows of the pixmap, or of the accumulation.
@@ -91,6 +98,8 @@ enum Target<'a> {
         coverage: &'a mut [u8],
         colour: &'a mut [[u16; 3]],
     },
+    /// The band's rows, and whether with sixteen samples per pixel.
+    Composite(BandPixels<'a>, bool),
 }
 
 impl Canvas {
@@ -148,10 +157,14 @@ impl Canvas {
     /// back to front (painter's order); with it, front to back (see the module docs).
     pub fn start(&mut self, anti_alias: bool, background: [u8; 3]) {
         self.background = background;
-        if self.mode == Mode::Saturate {
+        match self.mode {
             // A picture begun and never finished: its accumulation is still there.
-            self.coverage.fill(0);
-            self.colour.fill([0; 3]);
+            Mode::Saturate => {
+                self.coverage.fill(0);
+                self.colour.fill([0; 3]);
+            }
+            Mode::Composite { .. } => self.resolve_composite(),
+            Mode::Over => {}
         }
         self.mode = if anti_alias {
             // The accumulation is all zero (see `resolve`), and `finish` writes every
@@ -176,20 +189,25 @@ impl Canvas {
         let width = self.width();
         let (bands, targets) = self.bands_and_targets();
         for (band, mut target) in bands.iter_mut().zip(targets) {
-            band.fill(&mut target, width, vertices, colour);
+            band.fill(&mut target, width, vertices, (colour, 255));
         }
     }
 
     /// Fills every polygon of a frame, whose polygons are in painter's order (back to
-    /// front): forwards, or reversed when anti-aliasing. Bands of rows fill in parallel.
+    /// front): forwards, or reversed when anti-aliasing an opaque frame. A frame with a
+    /// translucent polygon is composited back to front, sample by sample, and must come in
+    /// one call. Bands of rows fill in parallel.
     pub fn fill_frame(&mut self, frame: &ProjectedFrame) {
+        if !frame.is_opaque() {
+            self.enter_composite();
+        }
         let width = self.width();
         let front_to_back = self.wants_front_to_back();
         let (bands, targets) = self.bands_and_targets();
         let fill_band = |(band, mut target): (&mut Band, Target<'_>)| {
             let polygons = frame.polygons();
             let mut fill = |p: &super::ProjectedPolygon| {
-                band.fill(&mut target, width, frame.vertices(p), p.colour);
+                band.fill(&mut target, width, frame.vertices(p), (p.colour, p.alpha));
             };
             if front_to_back {
                 polygons.iter().rev().for_each(&mut fill);
@@ -204,11 +222,53 @@ impl Canvas {
         }
     }
 
+    /// Switches the picture to compositing: with anti-aliasing the pixmap starts as the
+    /// background (the saturating accumulation, still empty, is left alone).
+    fn enter_composite(&mut self) {
+        self.mode = match self.mode {
+            Mode::Saturate => {
+                let [r, g, b] = self.background;
+                self.pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
+                Mode::Composite { anti_alias: true }
+            }
+            Mode::Over => Mode::Composite { anti_alias: false },
+            composite @ Mode::Composite { .. } => composite,
+        };
+    }
+
+    /// Writes every band's sampled pixels back and forgets their samples.
+    fn resolve_composite(&mut self) {
+        let (bands, targets) = self.bands_and_targets();
+        bands
+            .par_iter_mut()
+            .zip(targets)
+            .for_each(|(band, target)| {
+                if let Target::Composite(mut pixels, _) = target {
+                    band.compositor.resolve(&mut pixels);
+                }
+            });
+    }
+
     /// The bands, each with the rows it draws into.
     fn bands_and_targets(&mut self) -> (&mut [Band], Vec<Target<'_>>) {
         let width = self.pixmap.width() as usize;
         let mut targets = Vec::with_capacity(self.bands.len());
         match self.mode {
+            Mode::Composite { anti_alias } => {
+                let mut rest = self.pixmap.data_mut();
+                for band in &self.bands {
+                    let rows = (band.y1 - band.y0) as usize;
+                    let (mine, others) = rest.split_at_mut(rows * width * 4);
+                    rest = others;
+                    let pixels = BandPixels {
+                        bytes: mine,
+                        width: width as u32,
+                        y0: band.y0,
+                        y1: band.y1,
+                    };
+                    targets.push(Target::Composite(pixels, anti_alias));
+                }
+            }
             Mode::Over => {
                 let mut rest = self.pixmap.data_mut();
                 for band in &self.bands {
@@ -259,10 +319,12 @@ impl Canvas {
     /// Finishes the picture: with anti-aliasing, composites the accumulated coverage over
     /// the background. Returns the pixmap.
     pub fn finish(&mut self) -> &Pixmap {
-        if self.mode == Mode::Saturate {
-            self.resolve();
-            self.mode = Mode::Over;
+        match self.mode {
+            Mode::Saturate => self.resolve(),
+            Mode::Composite { .. } => self.resolve_composite(),
+            Mode::Over => {}
         }
+        self.mode = Mode::Over;
         &self.pixmap
     }
 
@@ -347,6 +409,7 @@ impl Band {
             clip_scratch: Vec::new(),
             local: Vec::new(),
             coverage: Coverage::default(),
+            compositor: Compositor::default(),
         }
     }
 
@@ -360,12 +423,14 @@ impl Band {
         hi < f64::from(self.y0) || lo > f64::from(self.y1)
     }
 
+    /// Fills one polygon with its colour and alpha (only a compositing target takes an
+    /// alpha below 255: every other frame is opaque).
     fn fill(
         &mut self,
         target: &mut Target<'_>,
         width: u32,
         vertices: &[ScreenVertex],
-        colour: [u8; 3],
+        (colour, alpha): ([u8; 3], u8),
     ) {
         if vertices.len() < 3 || self.misses(vertices) {
             return;
@@ -377,6 +442,10 @@ impl Band {
                 colour: sums,
             } => {
                 self.fill_saturate(coverage, sums, width, vertices, colour);
+            }
+            Target::Composite(pixels, anti_alias) => {
+                self.compositor
+                    .fill(pixels, vertices, colour, alpha, *anti_alias);
             }
         }
     }
@@ -464,13 +533,6 @@ impl Band {
             },
         );
     }
-}
-
-/// `round(v / 255)` for `v <= 255 * 255`, without a division.
-#[inline]
-fn div_255(v: u32) -> u8 {
-    let v = v + 128;
-    ((v + (v >> 8)) >> 8) as u8
 }
 
 /// The whole pixels a clipped polygon touches, as a rectangle within the canvas.
@@ -584,12 +646,11 @@ mod tests {
         .resolve(scene.bounds())
         .expect("camera");
         let mut frame = ProjectedFrame::new();
-        let shading = crate::Shading::Flat;
         super::super::project_fragments(
             tree.back_to_front(camera.eye()),
             &scene,
             &camera,
-            shading,
+            &PaintOptions::DEFAULT,
             &mut frame,
         );
         for anti_alias in [false, true] {
@@ -628,13 +689,6 @@ mod tests {
                     assert!(near, "{bands} bands, aa {anti_alias}: row {row} differs");
                 }
             }
-        }
-    }
-
-    #[test]
-    fn div_255_rounds_like_division() {
-        for v in 0..=(255 * 255) {
-            assert_eq!(u32::from(div_255(v)), (v + 127) / 255, "{v}");
         }
     }
 }

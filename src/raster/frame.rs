@@ -10,7 +10,7 @@ use super::PaintOptions;
 use super::ids::IdImage;
 use super::order::{OrderSource, SceneView};
 use super::project::{ProjectedFrame, Projector};
-use super::shade::{Shader, Shading};
+use super::shade::Shader;
 use crate::camera::Camera;
 use crate::geom::Polygon;
 use crate::scene::Scene;
@@ -64,13 +64,14 @@ pub fn project_fragments<'a>(
     fragments: impl IntoIterator<Item = &'a Polygon>,
     scene: &Scene,
     camera: &Camera,
-    shading: Shading,
+    options: &PaintOptions,
     frame: &mut ProjectedFrame,
 ) {
-    let shader = Shader::new(scene, camera, shading);
+    let shader = Shader::new(scene, camera, options);
     let mut projector = Projector::new(camera);
     for polygon in fragments {
-        projector.project(polygon, shader.colour(polygon), frame);
+        let (colour, alpha) = (shader.colour(polygon), shader.alpha(polygon));
+        projector.project(polygon, colour, alpha, frame);
     }
 }
 
@@ -106,13 +107,13 @@ impl FrameDrawer {
         let view = SceneView {
             scene,
             camera: *camera,
-            cull_back_faces: options.cull_back_faces,
+            cull_back_faces: options.cull_back_faces && !options.is_translucent(scene),
         };
         source.order(&view, &mut order);
         self.ordered = order.len();
         let ordered = Instant::now();
         self.frame.clear();
-        project_fragments(order, scene, camera, options.shading, &mut self.frame);
+        project_fragments(order, scene, camera, &options, &mut self.frame);
         let projected = Instant::now();
         sink.begin((camera.width(), camera.height()), &options);
         sink.draw(&self.frame);

@@ -11,16 +11,20 @@
 //!
 //! A [`Painter`] is that path with a canvas at its end.
 
+mod abuffer;
 mod canvas;
+mod composite;
 mod coverage;
 mod frame;
 mod ids;
 mod order;
 mod painter;
 mod project;
+mod rasterise;
 mod shade;
 mod zbuffer;
 
+pub use abuffer::ABuffer;
 pub use canvas::Canvas;
 pub use frame::{FrameDrawer, FrameSink, FrameTimes, RasterSink, project_fragments};
 pub use ids::IdImage;
@@ -29,6 +33,8 @@ pub use painter::Painter;
 pub use project::{GUARD_BAND, ProjectedFrame, ProjectedPolygon, Projector, ScreenVertex};
 pub use shade::{Shader, Shading, face_at, face_colour};
 pub use zbuffer::{DepthPrecision, ZBuffer};
+
+use crate::scene::{Opacity, Scene};
 
 /// How a picture is drawn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -39,8 +45,11 @@ pub struct PaintOptions {
     pub anti_alias: bool,
     /// The background colour. Face-id images always use black.
     pub background: [u8; 3],
-    /// Skip fragments whose front faces away from the eye.
+    /// Skip fragments whose front faces away from the eye. Off wherever a translucent
+    /// face is seen: the back faces show through it.
     pub cull_back_faces: bool,
+    /// Every material's opacity replaced by this one (`--opacity`).
+    pub opacity: Option<Opacity>,
 }
 
 impl Default for PaintOptions {
@@ -56,6 +65,7 @@ impl PaintOptions {
         anti_alias: true,
         background: [255, 255, 255],
         cull_back_faces: false,
+        opacity: None,
     };
 
     /// As [`DEFAULT`](Self::DEFAULT) without anti-aliasing: the options frames are timed
@@ -73,7 +83,15 @@ impl PaintOptions {
             anti_alias: false,
             background: [0, 0, 0],
             cull_back_faces: false,
+            opacity: None,
         }
+    }
+
+    /// Whether anything of `scene` drawn with these options lets light through.
+    #[must_use]
+    pub fn is_translucent(&self, scene: &Scene) -> bool {
+        self.shading != Shading::FaceId
+            && self.opacity.map_or(!scene.is_opaque(), |o| !o.is_opaque())
     }
 
     /// The options as actually applied: face-id images force anti-aliasing off and a
@@ -85,7 +103,7 @@ impl PaintOptions {
                 cull_back_faces: self.cull_back_faces,
                 ..Self::face_ids()
             },
-            Shading::Flat => self,
+            Shading::Flat | Shading::Unlit => self,
         }
     }
 }

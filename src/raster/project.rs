@@ -38,6 +38,8 @@ pub struct ProjectedPolygon {
     pub face: FaceId,
     /// The colour to fill it with.
     pub colour: [u8; 3],
+    /// How much of what lies behind it shows through: 255 hides it all.
+    pub alpha: u8,
 }
 
 /// Projected polygons in drawing order, their vertices in one buffer (no allocation per
@@ -71,6 +73,25 @@ impl ProjectedFrame {
     #[must_use]
     pub fn vertices(&self, polygon: &ProjectedPolygon) -> &[ScreenVertex] {
         &self.vertices[polygon.start as usize..polygon.end as usize]
+    }
+
+    /// Appends a polygon already on the screen (for sinks tested on their own).
+    pub fn push(&mut self, vertices: &[ScreenVertex], face: FaceId, colour: [u8; 3], alpha: u8) {
+        let start = self.vertices.len() as u32;
+        self.vertices.extend_from_slice(vertices);
+        self.polygons.push(ProjectedPolygon {
+            start,
+            end: self.vertices.len() as u32,
+            face,
+            colour,
+            alpha,
+        });
+    }
+
+    /// Whether every polygon hides what lies behind it.
+    #[must_use]
+    pub fn is_opaque(&self) -> bool {
+        self.polygons.iter().all(|p| p.alpha == 255)
     }
 
     /// Keeps only the first `n` polygons.
@@ -119,6 +140,7 @@ impl Projector {
         &mut self,
         polygon: &Polygon,
         colour: [u8; 3],
+        alpha: u8,
         frame: &mut ProjectedFrame,
     ) -> bool {
         self.view_space.clear();
@@ -167,6 +189,7 @@ impl Projector {
             end: frame.vertices.len() as u32,
             face: polygon.face(),
             colour,
+            alpha,
         });
         true
     }
@@ -212,7 +235,7 @@ mod tests {
         ]);
         let mut projector = Projector::new(&camera());
         let mut frame = ProjectedFrame::new();
-        assert!(projector.project(&floor, [1, 2, 3], &mut frame));
+        assert!(projector.project(&floor, [1, 2, 3], 255, &mut frame));
         let p = frame.polygons()[0];
         assert_eq!(p.face, FaceId(3));
         let vs = frame.vertices(&p);
@@ -228,7 +251,7 @@ mod tests {
     fn polygon_behind_the_eye_vanishes() {
         let behind = quad([[-1., -1., 2.], [1., -1., 2.], [1., 1., 2.], [-1., 1., 2.]]);
         let mut frame = ProjectedFrame::new();
-        assert!(!Projector::new(&camera()).project(&behind, [0; 3], &mut frame));
+        assert!(!Projector::new(&camera()).project(&behind, [0; 3], 255, &mut frame));
         assert!(frame.polygons().is_empty());
     }
 
@@ -238,7 +261,7 @@ mod tests {
         let z = -1.0001;
         let grazing = quad([[-1e6, -1., z], [1e6, -1., z], [1e6, 1., z], [-1e6, 1., z]]);
         let mut frame = ProjectedFrame::new();
-        assert!(Projector::new(&camera()).project(&grazing, [0; 3], &mut frame));
+        assert!(Projector::new(&camera()).project(&grazing, [0; 3], 255, &mut frame));
         let limit = (GUARD_BAND + 1.0) * 50.0;
         for v in frame.vertices(&frame.polygons()[0]) {
             assert!(
@@ -259,7 +282,7 @@ mod tests {
         let mut projector = Projector::new(&camera());
         let mut frame = ProjectedFrame::new();
         for _ in 0..3 {
-            projector.project(&q, [0; 3], &mut frame);
+            projector.project(&q, [0; 3], 255, &mut frame);
         }
         frame.truncate(1);
         assert_eq!(frame.polygons().len(), 1);

@@ -1,8 +1,10 @@
-//! Colours: flat Lambert shading from a headlight, and face-id colours.
+//! Colours: flat Lambert shading from a headlight, unlit material colours, face-id colours;
+//! and each fragment's opacity.
 
+use super::PaintOptions;
 use crate::camera::Camera;
 use crate::geom::{FaceId, Polygon};
-use crate::scene::Scene;
+use crate::scene::{Opacity, Scene};
 
 /// How fragments are coloured.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
@@ -12,6 +14,9 @@ pub enum Shading {
     /// the fragments of one face get one colour and splits do not show.
     #[default]
     Flat,
+    /// The material's diffuse colour as it is, `round(255 * Kd)` per channel, no lighting:
+    /// the colours external checks compare with.
+    Unlit,
     /// Face `id` in the 24-bit colour `id + 1` (red the high byte), on black: an image from
     /// which the visible face at every pixel can be read back.
     FaceId,
@@ -23,16 +28,19 @@ pub struct Shader<'a> {
     scene: &'a Scene,
     light: glam::DVec3,
     shading: Shading,
+    opacity: Option<Opacity>,
 }
 
 impl<'a> Shader<'a> {
-    /// A shader for `scene` seen by `camera`.
+    /// A shader for `scene` seen by `camera`, drawn with `options` (its shading and
+    /// opacity override).
     #[must_use]
-    pub fn new(scene: &'a Scene, camera: &Camera, shading: Shading) -> Self {
+    pub fn new(scene: &'a Scene, camera: &Camera, options: &PaintOptions) -> Self {
         Self {
             scene,
             light: camera.forward(),
-            shading,
+            shading: options.shading,
+            opacity: options.opacity,
         }
     }
 
@@ -46,6 +54,20 @@ impl<'a> Shader<'a> {
                 let kd = self.scene.material(polygon.material()).diffuse;
                 kd.map(|c| to_byte(c * lambert))
             }
+            Shading::Unlit => self.scene.material(polygon.material()).diffuse.map(to_byte),
+        }
+    }
+
+    /// The 8-bit alpha a fragment composites with: its material's opacity (or the
+    /// override); face-id images are always opaque.
+    #[must_use]
+    pub fn alpha(&self, polygon: &Polygon) -> u8 {
+        match self.shading {
+            Shading::FaceId => 255,
+            Shading::Flat | Shading::Unlit => self
+                .opacity
+                .unwrap_or_else(|| self.scene.material(polygon.material()).opacity)
+                .alpha(),
         }
     }
 }

@@ -22,6 +22,7 @@ use tiny_skia::Pixmap;
 use super::frame::{FrameSink, RasterSink};
 use super::ids::{IdImage, pixmap_from_colours};
 use super::project::{ProjectedFrame, ScreenVertex};
+use super::rasterise::Setup;
 use super::{PaintOptions, Shading};
 use crate::geom::FaceId;
 
@@ -34,10 +35,6 @@ pub enum DepthPrecision {
     /// 64-bit floats.
     F64,
 }
-
-/// Sub-pixel precision of snapped vertex positions: 1/256 pixel.
-const SUBPIXEL_BITS: u32 = 8;
-const SUBPIXEL: f64 = (1u32 << SUBPIXEL_BITS) as f64;
 
 /// The z-buffer renderer's state: depth, colour and face per pixel.
 #[derive(Clone, Debug)]
@@ -165,7 +162,7 @@ impl ZBuffer {
         self.ranks = ranks;
     }
 
-    /// Walks the pixels inside the polygon, row by row, with incremental edge functions.
+    /// Walks the pixels inside the polygon; where `depth_test` passes, the polygon shows.
     fn scan(
         &mut self,
         s: &Setup,
@@ -174,33 +171,12 @@ impl ZBuffer {
         mut depth_test: impl FnMut(usize, f64) -> bool,
     ) {
         let id = face.0 + 1;
-        let width = self.width as usize;
-        let mut row_start = s.edges_at_origin;
-        for y in s.y0..s.y1 {
-            let mut e = row_start;
-            let mut entered = false;
-            let mut z = s.depth_at(s.x0, y);
-            for x in s.x0..s.x1 {
-                let inside = (0..s.count).all(|k| e[k] > s.bias[k]);
-                if inside {
-                    entered = true;
-                    let index = y as usize * width + x as usize;
-                    if depth_test(index, z) {
-                        self.colour[index] = colour;
-                        self.ids.ids[index] = id;
-                    }
-                } else if entered {
-                    break; // Convex: once out of the span, out for the rest of the row.
-                }
-                for (e, step) in e[..s.count].iter_mut().zip(&s.step_x) {
-                    *e += step;
-                }
-                z += s.dz_dx;
+        s.for_each_pixel(self.width, |index, z| {
+            if depth_test(index, z) {
+                self.colour[index] = colour;
+                self.ids.ids[index] = id;
             }
-            for (e, step) in row_start[..s.count].iter_mut().zip(&s.step_y) {
-                *e += step;
-            }
-        }
+        });
     }
 
     /// The face-id image.
@@ -246,7 +222,7 @@ impl FrameSink for ZBuffer {
 impl RasterSink for ZBuffer {
     fn picture(&self) -> Cow<'_, Pixmap> {
         Cow::Owned(match self.shading {
-            Shading::Flat => self.colour_pixmap(self.background),
+            Shading::Flat | Shading::Unlit => self.colour_pixmap(self.background),
             Shading::FaceId => self.ids.to_pixmap(),
         })
     }
@@ -265,139 +241,6 @@ fn test_and_set<T: PartialOrd + Copy>(stored: &mut T, z: T) -> bool {
     } else {
         false
     }
-}
-
-/// Most vertices a clipped polygon can have: a triangle gains one per clip plane.
-const MAX_EDGES: usize = 32;
-
-/// Rasterisation set-up for one polygon: integer edge functions, their steps, the fill
-/// rule's bias, the bounding box and the depth plane.
-struct Setup {
-    count: usize,
-    edges_at_origin: [i64; MAX_EDGES],
-    step_x: [i64; MAX_EDGES],
-    step_y: [i64; MAX_EDGES],
-    /// A pixel is inside when `E > bias`: bias -1 admits `E == 0` (top and left edges).
-    bias: [i64; MAX_EDGES],
-    x0: u32,
-    x1: u32,
-    y0: u32,
-    y1: u32,
-    /// Window depth `z = z0 + dz_dx * x + dz_dy * y` at pixel centres.
-    z0: f64,
-    dz_dx: f64,
-    dz_dy: f64,
-}
-
-impl Setup {
-    fn new(vertices: &[ScreenVertex], width: u32, height: u32) -> Option<Self> {
-        let n = vertices.len();
-        if !(3..=MAX_EDGES).contains(&n) {
-            return None;
-        }
-        let snap = |v: f64| (v * SUBPIXEL).round() as i64;
-        let points: Vec<(i64, i64)> = vertices.iter().map(|v| (snap(v.x), snap(v.y))).collect();
-        let doubled_area: i64 = (0..n)
-            .map(|i| {
-                let (a, b) = (points[i], points[(i + 1) % n]);
-                a.0 * b.1 - b.0 * a.1
-            })
-            .sum();
-        if doubled_area == 0 {
-            return None;
-        }
-        // Orient so the interior is where every edge function is positive.
-        let orient = doubled_area.signum();
-        let (min_x, max_x) = min_max(points.iter().map(|p| p.0));
-        let (min_y, max_y) = min_max(points.iter().map(|p| p.1));
-        let x0 = pixel_floor(min_x).clamp(0, i64::from(width)) as u32;
-        let x1 = (pixel_floor(max_x) + 1).clamp(0, i64::from(width)) as u32;
-        let y0 = pixel_floor(min_y).clamp(0, i64::from(height)) as u32;
-        let y1 = (pixel_floor(max_y) + 1).clamp(0, i64::from(height)) as u32;
-        if x0 >= x1 || y0 >= y1 {
-            return None;
-        }
-        let half = (SUBPIXEL as i64) / 2;
-        let (origin_x, origin_y) = (
-            i64::from(x0) * SUBPIXEL as i64 + half,
-            i64::from(y0) * SUBPIXEL as i64 + half,
-        );
-        let mut s = Setup {
-            count: n,
-            edges_at_origin: [0; MAX_EDGES],
-            step_x: [0; MAX_EDGES],
-            step_y: [0; MAX_EDGES],
-            bias: [0; MAX_EDGES],
-            x0,
-            x1,
-            y0,
-            y1,
-            z0: 0.0,
-            dz_dx: 0.0,
-            dz_dy: 0.0,
-        };
-        let one = SUBPIXEL as i64;
-        for k in 0..n {
-            let (a, b) = if orient > 0 {
-                (points[k], points[(k + 1) % n])
-            } else {
-                (points[(k + 1) % n], points[k])
-            };
-            let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-            // E(p) = dx * (p.y - a.y) - dy * (p.x - a.x), positive inside.
-            s.edges_at_origin[k] = dx * (origin_y - a.1) - dy * (origin_x - a.0);
-            s.step_x[k] = -dy * one;
-            s.step_y[k] = dx * one;
-            // With y down and this orientation, left edges go up (dy < 0) and top edges
-            // run horizontally to the right (dy == 0, dx > 0).
-            let top_left = dy < 0 || (dy == 0 && dx > 0);
-            s.bias[k] = if top_left { -1 } else { 0 };
-        }
-        s.set_depth_plane(vertices)?;
-        Some(s)
-    }
-
-    /// Fits window depth as a plane over screen space through the polygon's projected
-    /// vertices, using the three that span the largest triangle (the best conditioned).
-    fn set_depth_plane(&mut self, vertices: &[ScreenVertex]) -> Option<()> {
-        let n = vertices.len();
-        let window_z = |v: &ScreenVertex| v.z * 0.5 + 0.5;
-        let mut best = (0.0, 0, 1, 2);
-        for j in 1..n - 1 {
-            for k in j + 1..n {
-                let (a, b, c) = (vertices[0], vertices[j], vertices[k]);
-                let area = ((b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y)).abs();
-                if area > best.0 {
-                    best = (area, 0, j, k);
-                }
-            }
-        }
-        let (_, i, j, k) = best;
-        let (a, b, c) = (vertices[i], vertices[j], vertices[k]);
-        let det = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
-        if det == 0.0 || !det.is_finite() {
-            return None;
-        }
-        let (za, zb, zc) = (window_z(&a), window_z(&b), window_z(&c));
-        self.dz_dx = ((zb - za) * (c.y - a.y) - (zc - za) * (b.y - a.y)) / det;
-        self.dz_dy = ((zc - za) * (b.x - a.x) - (zb - za) * (c.x - a.x)) / det;
-        self.z0 = za - self.dz_dx * a.x - self.dz_dy * a.y;
-        Some(())
-    }
-
-    /// Window depth at the centre of pixel `(x, y)`.
-    fn depth_at(&self, x: u32, y: u32) -> f64 {
-        self.z0 + self.dz_dx * (f64::from(x) + 0.5) + self.dz_dy * (f64::from(y) + 0.5)
-    }
-}
-
-fn min_max(values: impl Iterator<Item = i64>) -> (i64, i64) {
-    values.fold((i64::MAX, i64::MIN), |(lo, hi), v| (lo.min(v), hi.max(v)))
-}
-
-/// The pixel index containing a snapped coordinate.
-fn pixel_floor(v: i64) -> i64 {
-    v.div_euclid(SUBPIXEL as i64)
 }
 
 #[cfg(test)]

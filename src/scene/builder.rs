@@ -2,7 +2,7 @@
 
 use glam::DVec3;
 
-use super::{LoadError, LoadErrorKind, Material, Scene, SceneOptions, SceneStats};
+use super::{LoadError, LoadErrorKind, Material, Opacity, Scene, SceneOptions, SceneStats};
 use crate::geom::{
     Aabb, FaceId, MaterialId, Polygon, PolygonError, Tolerance, dedup_ring, ear_clip, face_plane,
     remove_spikes,
@@ -47,11 +47,22 @@ impl SceneBuilder {
         self.name = name.into();
     }
 
-    /// Adds a material and returns its id.
+    /// Adds an opaque material and returns its id.
     pub fn material(&mut self, name: impl Into<String>, diffuse: [f32; 3]) -> MaterialId {
+        self.translucent_material(name, diffuse, Opacity::OPAQUE)
+    }
+
+    /// Adds a material of any opacity and returns its id.
+    pub fn translucent_material(
+        &mut self,
+        name: impl Into<String>,
+        diffuse: [f32; 3],
+        opacity: Opacity,
+    ) -> MaterialId {
         self.materials.push(Material {
             name: name.into(),
             diffuse,
+            opacity,
         });
         MaterialId((self.materials.len() - 1) as u32)
     }
@@ -136,14 +147,21 @@ impl SceneBuilder {
         }
         let bounds = Aabb::from_points(polygons.iter().flat_map(|p| p.vertices().iter().copied()))
             .unwrap_or(bounds);
+        let materials = self.materials;
+        let translucent = polygons.iter().any(|p| {
+            materials
+                .get(p.material().0 as usize)
+                .is_some_and(|m| !m.opacity.is_opaque())
+        });
         Ok(Scene {
             name: self.name,
             polygons,
-            materials: self.materials,
+            materials,
             bounds,
             tolerance,
             stats,
             warnings: self.warnings,
+            translucent,
         })
     }
 }

@@ -3,7 +3,7 @@
 use glam::DVec3;
 
 use super::builder::cuboid_quads;
-use super::{LoadError, Scene, SceneBuilder, SceneOptions, load_obj_str};
+use super::{LoadError, Material, Opacity, Scene, SceneBuilder, SceneOptions, load_obj_str};
 
 /// The names of the built-in scenes, with a one-line description each. The first is the
 /// default scene.
@@ -26,7 +26,19 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
         "seed",
         "three walls: the third as root forces a split, the other two do not",
     ),
+    (
+        "glass",
+        "three translucent rectangles piercing each other pairwise, over an opaque wall",
+    ),
+    (
+        "glass-cyclic",
+        "three translucent bars overlapping cyclically, over an opaque floor",
+    ),
+    ("teapot-in-glass", "the opaque teapot in a translucent box"),
 ];
+
+/// The opacity of the built-in glass.
+const GLASS: f32 = 0.5;
 
 const TEAPOT_OBJ: &str = include_str!("../../data/teapot.obj");
 const BUNNY_OBJ: &str = include_str!("../../data/bunny.obj");
@@ -45,6 +57,12 @@ pub fn builtin(name: &str, options: &SceneOptions) -> Option<Result<Scene, LoadE
         "depth-range" => super::hard::depth_range(),
         "crossing" => crossing(),
         "seed" => seed(),
+        "glass" => glass(),
+        "glass-cyclic" => glass_cyclic(),
+        "teapot-in-glass" => match teapot_in_glass(options) {
+            Ok(builder) => builder,
+            Err(e) => return Some(Err(e)),
+        },
         _ => return None,
     };
     Some(scene.finish(options))
@@ -76,7 +94,62 @@ fn cube() -> SceneBuilder {
 /// Three mutually perpendicular golden rectangles through the origin (the rectangles of
 /// an icosahedron): every one pierces the other two.
 fn crossing() -> SceneBuilder {
-    let mut b = SceneBuilder::new("crossing");
+    crossing_rectangles(SceneBuilder::new("crossing"), Opacity::OPAQUE)
+}
+
+/// The crossing rectangles in red, green and blue glass, over an opaque wall behind them
+/// (as the default camera sees them).
+fn glass() -> SceneBuilder {
+    let glass = Opacity::new(GLASS).unwrap_or(Opacity::OPAQUE);
+    let mut b = crossing_rectangles(SceneBuilder::new("glass"), glass);
+    let wall = b.material("wall", [0.88, 0.85, 0.78]);
+    let (s, z) = (3.2, -2.4);
+    b.face(
+        vec![v(-s, -s, z), v(s, -s, z), v(s, s, z), v(-s, s, z)],
+        wall,
+    );
+    b
+}
+
+/// The cyclic bars in glass, over an opaque floor below them.
+fn glass_cyclic() -> SceneBuilder {
+    let glass = Opacity::new(GLASS).unwrap_or(Opacity::OPAQUE);
+    let mut b = super::hard::cyclic_bars(SceneBuilder::new("glass-cyclic"), 3, glass);
+    let floor = b.material("floor", [0.82, 0.8, 0.74]);
+    let (s, z) = (3.4, -0.9);
+    b.face(
+        vec![v(-s, -s, z), v(s, -s, z), v(s, s, z), v(-s, s, z)],
+        floor,
+    );
+    b
+}
+
+/// The teapot (faces 0 to 991, opaque grey) in a translucent box around it (faces 992 to
+/// 997, facing out).
+fn teapot_in_glass(options: &SceneOptions) -> Result<SceneBuilder, LoadError> {
+    let teapot = load_obj_str(TEAPOT_OBJ, "teapot", None, options)?;
+    let mut b = SceneBuilder::new("teapot-in-glass");
+    let pot = b.material("teapot", Material::DEFAULT_DIFFUSE);
+    for polygon in teapot.polygons() {
+        b.face_with_id(polygon.vertices().to_vec(), polygon.face(), pot);
+    }
+    let bounds = teapot.bounds();
+    let half = (bounds.max() - bounds.min()) * 0.5 * 1.2;
+    let glass = b.translucent_material(
+        "glass",
+        [0.62, 0.84, 0.95],
+        Opacity::new(0.35).unwrap_or(Opacity::OPAQUE),
+    );
+    b.cuboid(
+        bounds.center(),
+        [DVec3::X * half.x, DVec3::Y * half.y, DVec3::Z * half.z],
+        glass,
+    );
+    Ok(b)
+}
+
+/// The three crossing rectangles, in this opacity, added to `b`.
+fn crossing_rectangles(mut b: SceneBuilder, opacity: Opacity) -> SceneBuilder {
     let (long, short) = (1.618, 1.0);
     let rectangles = [
         (
@@ -108,7 +181,7 @@ fn crossing() -> SceneBuilder {
         ),
     ];
     for (i, (colour, corners)) in rectangles.into_iter().enumerate() {
-        let material = b.material(format!("rect{i}"), colour);
+        let material = b.translucent_material(format!("rect{i}"), colour, opacity);
         b.face(corners.to_vec(), material);
     }
     b

@@ -87,6 +87,15 @@ pub enum LoadErrorKind {
     /// The OBJ parser (tobj) refused the file for a reason the scan did not catch.
     #[error("OBJ parse error: {0}")]
     Parser(tobj::LoadError),
+    /// A material's opacity statement (`d` or `Tr`) has no number, or one that is not
+    /// finite.
+    #[error("`{keyword}` needs a number from 0 to 1, found {found:?}")]
+    BadOpacity {
+        /// `d` or `Tr`.
+        keyword: String,
+        /// What stood where the number should be.
+        found: String,
+    },
     /// A built-in or generated scene was asked for with parameters it cannot use.
     #[error("{0}")]
     BadParameter(String),

@@ -4,8 +4,8 @@
 
 use glam::{DQuat, DVec3};
 
-use super::SceneBuilder;
 use super::builder::cuboid_quads;
+use super::{Opacity, SceneBuilder};
 use crate::rng::SplitMix64;
 
 /// The hard-case families: name, parameter and what each breaks.
@@ -48,7 +48,11 @@ fn v(x: f64, y: f64, z: f64) -> DVec3 {
 /// from its tail to its head, so that at every corner the head of one bar lies over the
 /// tail of the next: a cycle of `n` overlaps.
 pub fn cyclic(n: usize) -> SceneBuilder {
-    let mut b = SceneBuilder::new("cyclic");
+    cyclic_bars(SceneBuilder::new("cyclic"), n, Opacity::OPAQUE)
+}
+
+/// The `n` bars of [`cyclic`], in this opacity, added to `b`.
+pub(crate) fn cyclic_bars(mut b: SceneBuilder, n: usize, opacity: Opacity) -> SceneBuilder {
     let n = n.clamp(3, 12);
     let radius = 2.0;
     let rise = 0.45;
@@ -58,7 +62,7 @@ pub fn cyclic(n: usize) -> SceneBuilder {
     };
     for i in 0..n {
         let hue = i as f32 / n as f32;
-        let material = b.material(format!("bar{i}"), hue_colour(hue));
+        let material = b.translucent_material(format!("bar{i}"), hue_colour(hue), opacity);
         let tail = corner(i) - DVec3::Z * rise;
         let head = corner(i + 1) + DVec3::Z * rise;
         let along = (head - tail).normalize();

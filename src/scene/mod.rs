@@ -25,13 +25,59 @@ use std::path::Path;
 
 use crate::geom::{Aabb, MaterialId, Polygon, Tolerance};
 
-/// A diffuse material: a name and an RGB colour in `[0, 1]` (MTL's `Kd`).
+/// How much of what lies behind a surface it hides: 0 lets everything through, 1 is
+/// opaque. MTL's `d` (or `1 - Tr`). Never NaN, always within `0..=1`.
+#[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
+pub struct Opacity(f32);
+
+/// Opacities are never NaN, so equality is total.
+impl Eq for Opacity {}
+
+impl Opacity {
+    /// Fully opaque.
+    pub const OPAQUE: Opacity = Opacity(1.0);
+
+    /// The opacity `value`, if it is a number within `0..=1`.
+    #[must_use]
+    pub fn new(value: f32) -> Option<Self> {
+        (0.0..=1.0).contains(&value).then_some(Self(value))
+    }
+
+    /// The value.
+    #[must_use]
+    pub fn get(self) -> f32 {
+        self.0
+    }
+
+    /// Whether nothing behind shows through.
+    #[must_use]
+    pub fn is_opaque(self) -> bool {
+        self.0 >= 1.0
+    }
+
+    /// The 8-bit alpha it composites with: `round(255 * opacity)`.
+    #[must_use]
+    pub fn alpha(self) -> u8 {
+        (self.0 * 255.0).round() as u8
+    }
+}
+
+impl Default for Opacity {
+    fn default() -> Self {
+        Self::OPAQUE
+    }
+}
+
+/// A diffuse material: a name, an RGB colour in `[0, 1]` (MTL's `Kd`) and an opacity
+/// (MTL's `d`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {
     /// The material's name (`newmtl` in MTL files).
     pub name: String,
     /// The diffuse colour `Kd`.
     pub diffuse: [f32; 3],
+    /// How opaque the surface is.
+    pub opacity: Opacity,
 }
 
 impl Material {
@@ -44,6 +90,7 @@ impl Material {
         Self {
             name: "default".to_owned(),
             diffuse: Self::DEFAULT_DIFFUSE,
+            opacity: Opacity::OPAQUE,
         }
     }
 }
@@ -80,6 +127,8 @@ pub struct Scene {
     tolerance: Tolerance,
     stats: SceneStats,
     warnings: Vec<String>,
+    /// Whether some polygon's material lets light through.
+    translucent: bool,
 }
 
 impl Scene {
@@ -125,6 +174,12 @@ impl Scene {
     #[must_use]
     pub fn stats(&self) -> SceneStats {
         self.stats
+    }
+
+    /// Whether every polygon's material is opaque.
+    #[must_use]
+    pub fn is_opaque(&self) -> bool {
+        !self.translucent
     }
 
     /// Problems that did not stop loading, such as a missing material library.

@@ -70,6 +70,9 @@ fn load_text(
     }
     let warnings = RefCell::new(Vec::new());
     let libraries = RefCell::new(Vec::<std::path::PathBuf>::new());
+    let opacities = RefCell::new(std::collections::HashMap::new());
+    // A library that must stop the load (tobj's callback can only say "no materials").
+    let fatal = RefCell::new(None::<LoadError>);
     let load_options = tobj::LoadOptions {
         triangulate: false,
         single_index: false,
@@ -100,11 +103,23 @@ fn load_text(
             return Err(tobj::LoadError::OpenFileFailed);
         }
         seen.push(path.clone());
-        let loaded = mtl::load_library(&path);
-        warnings.borrow_mut().extend(loaded.warnings);
-        loaded.result
+        match mtl::load_library(&path) {
+            Ok(loaded) => {
+                warnings.borrow_mut().extend(loaded.warnings);
+                opacities.borrow_mut().extend(loaded.opacities);
+                loaded.result
+            }
+            Err(e) => {
+                fatal.borrow_mut().get_or_insert(e);
+                Err(tobj::LoadError::OpenFileFailed)
+            }
+        }
     })
     .map_err(|e| error(None, LoadErrorKind::Parser(e)))?;
+    if let Some(e) = fatal.into_inner() {
+        return Err(e);
+    }
+    let opacities = opacities.into_inner();
 
     let mut builder = SceneBuilder::new(name);
     let mut warnings = warnings.into_inner();
@@ -112,7 +127,7 @@ fn load_text(
         Ok(list) => {
             let converted: Vec<_> = list
                 .iter()
-                .map(|m| mtl::convert(m, &mut warnings))
+                .map(|m| mtl::convert(m, &opacities, &mut warnings))
                 .collect();
             let count = converted.len() as u32;
             (builder.extend_materials(converted), count)

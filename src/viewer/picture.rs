@@ -253,6 +253,7 @@ impl PictureMaker {
             anti_alias: settings.anti_alias,
             background: self.background,
             cull_back_faces: settings.cull_back_faces,
+            opacity: None,
         };
         let Some(k) = settings.step else {
             self.painter.paint(tree.as_ref(), scene, camera, &options);
@@ -284,7 +285,7 @@ impl PictureMaker {
 
     fn outline(&mut self, polygon: &Polygon, camera: &Camera) {
         let mut frame = ProjectedFrame::new();
-        if Projector::new(camera).project(polygon, STEP_OUTLINE, &mut frame)
+        if Projector::new(camera).project(polygon, STEP_OUTLINE, 255, &mut frame)
             && let Some(projected) = frame.polygons().first()
         {
             self.painter

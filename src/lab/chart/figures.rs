@@ -91,11 +91,11 @@ fn build_chart(dir: &Path, runs: &[BuildRun]) -> Result<Vec<String>, ChartError>
 
 /// Frame time against interior mismatch per method, one chart per scene.
 fn method_charts(dir: &Path, plan: &Plan, runs: &[MethodRun]) -> Result<Vec<String>, ChartError> {
-    const FAMILIES: [&str; 3] = ["BSP painter", "depth sorts (no splitting)", "z-buffer"];
+    const FAMILIES: [&str; 3] = ["BSP painter", "depth sorts (no splitting)", "references"];
     let family = |m: &Method| match m {
         Method::Bsp(_) => FAMILIES[0],
         Method::DepthSort(_) | Method::Newell => FAMILIES[1],
-        Method::ZBuffer(_) => FAMILIES[2],
+        Method::ZBuffer(_) | Method::ABuffer => FAMILIES[2],
     };
     let mut written = Vec::new();
     for scene in distinct(runs, |r| r.scene.clone()) {

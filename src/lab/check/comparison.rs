@@ -1,25 +1,40 @@
-//! How two face-id images differ, pixel by pixel.
+//! How two pictures differ, pixel by pixel: by the face visible at each (face-id images),
+//! or by colour (for translucent scenes, where colour is what a method gets right or wrong).
 
 use rayon::prelude::*;
 use tiny_skia::{Pixmap, PremultipliedColorU8};
 
 use crate::raster::IdImage;
 
-/// How two face-id images differ.
+/// How far a channel may be from the reference's, in 1/255 steps, before a colour counts
+/// as different: rounding in a few compositing steps stays within it, a wrong order does
+/// not.
+pub const COLOUR_TOLERANCE: u8 = 3;
+
+/// How two pictures differ.
+///
+/// For face-id images a pixel is *interior* when its 3x3 neighbourhood holds a single face
+/// (or only background) in both images and it shows a face in at least one; it differs
+/// when the faces do. For colours a pixel is interior when its 3x3 neighbourhood is one
+/// colour in the reference and it is not background in both; it differs when a channel is
+/// more than [`COLOUR_TOLERANCE`] from the reference's.
 #[derive(Clone, Debug)]
 pub struct Comparison {
     width: u32,
     height: u32,
-    /// Pixels showing a face in the first image (the one under test).
+    /// Pixels showing a face (or, for colours, anything but the background) in the image
+    /// under test.
     pub covered_test: usize,
-    /// Pixels showing a face in the reference image.
+    /// Pixels showing a face (or anything but the background) in the reference image.
     pub covered_reference: usize,
-    /// Pixels whose visible face (or background) differs.
+    /// Pixels that differ.
     pub differing: usize,
-    /// Interior pixels (see the module docs).
+    /// Interior pixels.
     pub interior: usize,
-    /// Interior pixels whose faces differ.
+    /// Interior pixels that differ.
     pub interior_differing: usize,
+    /// For colours: the largest channel difference on an interior pixel, in 1/255 steps.
+    pub max_error: Option<u8>,
     marks: Vec<Mark>,
 }
 
@@ -30,8 +45,19 @@ enum Mark {
     InteriorDiffers,
 }
 
+/// Two images as one value per pixel, and what makes pixels count.
+struct Pixels<'a> {
+    test: &'a [u32],
+    reference: &'a [u32],
+    width: usize,
+    height: usize,
+    /// The value that is not covered (no face; the background colour).
+    empty: u32,
+}
+
 impl Comparison {
-    /// Compares the image under test with the reference. Both must have the same size.
+    /// Compares the face-id image under test with the reference. Both must have the same
+    /// size.
     ///
     /// # Panics
     /// If the sizes differ.
@@ -43,25 +69,77 @@ impl Comparison {
             "images to compare must have the same size"
         );
         let (width, height) = test.size();
-        let (w, h) = (width as usize, height as usize);
-        let (a, b) = (test.raw(), reference.raw());
-        let uniform_a = uniform_neighbourhoods(a, w, h);
-        let uniform_b = uniform_neighbourhoods(b, w, h);
+        let pixels = Pixels {
+            test: test.raw(),
+            reference: reference.raw(),
+            width: width as usize,
+            height: height as usize,
+            empty: 0,
+        };
+        let uniform_test = uniform_neighbourhoods(pixels.test, pixels.width, pixels.height);
+        Self::count(&pixels, Some(&uniform_test), |a, b| (a != b, None))
+    }
+
+    /// Compares the colours of the picture under test with the reference's, over a
+    /// background of `background`. Both must have the same size.
+    ///
+    /// # Panics
+    /// If the sizes differ.
+    #[must_use]
+    pub fn of_colours(test: &Pixmap, reference: &Pixmap, background: [u8; 3]) -> Self {
+        assert_eq!(
+            (test.width(), test.height()),
+            (reference.width(), reference.height()),
+            "pictures to compare must have the same size"
+        );
+        let (a, b) = (packed_colours(test), packed_colours(reference));
+        let pixels = Pixels {
+            test: &a,
+            reference: &b,
+            width: test.width() as usize,
+            height: test.height() as usize,
+            empty: pack(background),
+        };
+        Self::count(&pixels, None, |a, b| {
+            let error = channel_error(a, b);
+            (error > COLOUR_TOLERANCE, Some(error))
+        })
+    }
+
+    /// Counts and marks every pixel: interior where the reference's neighbourhood (and the
+    /// test's, if given) is uniform; `differs` says whether two values differ, and by how
+    /// much where that is measured.
+    fn count(
+        pixels: &Pixels<'_>,
+        uniform_test: Option<&[bool]>,
+        differs: impl Fn(u32, u32) -> (bool, Option<u8>) + Sync,
+    ) -> Self {
+        let (w, h) = (pixels.width, pixels.height);
+        let uniform_reference = uniform_neighbourhoods(pixels.reference, w, h);
         let mut marks = vec![Mark::Same; w * h];
-        // Rows in parallel: each marks its own pixels and counts them; the counts add up.
         let rows = w.max(1);
+        let empty = pixels.empty;
+        // Rows in parallel: each marks its own pixels and counts them; the counts add up.
         let counts = marks
             .par_chunks_mut(rows)
-            .zip(a.par_chunks(rows).zip(b.par_chunks(rows)))
-            .zip(uniform_a.par_chunks(rows).zip(uniform_b.par_chunks(rows)))
-            .map(|((marks, (a, b)), (ua, ub))| {
+            .enumerate()
+            .map(|(y, marks)| {
+                let row = y * rows..(y + 1) * rows;
+                let (a, b) = (&pixels.test[row.clone()], &pixels.reference[row.clone()]);
+                let ub = &uniform_reference[row.clone()];
+                let ua = uniform_test.map(|u| &u[row]);
                 let mut counts = Counts::default();
                 for i in 0..marks.len() {
-                    counts.covered_test += usize::from(a[i] != 0);
-                    counts.covered_reference += usize::from(b[i] != 0);
-                    let interior = ua[i] && ub[i] && (a[i] != 0 || b[i] != 0);
+                    counts.covered_test += usize::from(a[i] != empty);
+                    counts.covered_reference += usize::from(b[i] != empty);
+                    let uniform = ub[i] && ua.is_none_or(|ua| ua[i]);
+                    let interior = uniform && (a[i] != empty || b[i] != empty);
                     counts.interior += usize::from(interior);
-                    if a[i] != b[i] {
+                    let (differ, error) = differs(a[i], b[i]);
+                    if interior && let Some(error) = error {
+                        counts.max_error = Some(counts.max_error.unwrap_or(0).max(error));
+                    }
+                    if differ {
                         counts.differing += 1;
                         if interior {
                             counts.interior_differing += 1;
@@ -75,18 +153,19 @@ impl Comparison {
             })
             .reduce(Counts::default, Counts::add);
         Comparison {
-            width,
-            height,
+            width: pixels.width as u32,
+            height: pixels.height as u32,
             covered_test: counts.covered_test,
             covered_reference: counts.covered_reference,
             differing: counts.differing,
             interior: counts.interior,
             interior_differing: counts.interior_differing,
+            max_error: counts.max_error,
             marks,
         }
     }
 
-    /// Interior pixels whose faces differ, as a fraction of interior pixels (0 if none).
+    /// Interior pixels that differ, as a fraction of interior pixels (0 if none).
     #[must_use]
     pub fn interior_mismatch(&self) -> f64 {
         ratio(self.interior_differing, self.interior)
@@ -178,6 +257,7 @@ struct Counts {
     differing: usize,
     interior: usize,
     interior_differing: usize,
+    max_error: Option<u8>,
 }
 
 impl Counts {
@@ -188,8 +268,34 @@ impl Counts {
             differing: self.differing + other.differing,
             interior: self.interior + other.interior,
             interior_differing: self.interior_differing + other.interior_differing,
+            max_error: self.max_error.max(other.max_error),
         }
     }
+}
+
+/// A colour as one value: red the high byte.
+fn pack([r, g, b]: [u8; 3]) -> u32 {
+    (u32::from(r) << 16) | (u32::from(g) << 8) | u32::from(b)
+}
+
+/// Every pixel's colour, packed (the pixmaps are opaque: premultiplied is straight).
+fn packed_colours(pixmap: &Pixmap) -> Vec<u32> {
+    pixmap
+        .pixels()
+        .iter()
+        .map(|p| pack([p.red(), p.green(), p.blue()]))
+        .collect()
+}
+
+/// The largest difference of one channel between two packed colours.
+fn channel_error(a: u32, b: u32) -> u8 {
+    (0..3)
+        .map(|c| {
+            let shift = 8 * c;
+            ((a >> shift) as u8).abs_diff((b >> shift) as u8)
+        })
+        .max()
+        .unwrap_or(0)
 }
 
 #[cfg(test)]
@@ -212,6 +318,30 @@ mod tests {
             [0; 3],
         );
         z.ids().clone()
+    }
+
+    fn solid(w: u32, h: u32, colour: [u8; 3]) -> Pixmap {
+        let mut p = Pixmap::new(w, h).unwrap();
+        p.fill(tiny_skia::Color::from_rgba8(
+            colour[0], colour[1], colour[2], 255,
+        ));
+        p
+    }
+
+    #[test]
+    fn colours_differ_beyond_the_tolerance_and_the_largest_error_is_kept() {
+        let reference = solid(6, 6, [100, 150, 200]);
+        let near = solid(6, 6, [103, 148, 200]);
+        let c = Comparison::of_colours(&near, &reference, [255; 3]);
+        assert_eq!((c.interior, c.interior_differing, c.differing), (16, 0, 0));
+        assert_eq!(c.max_error, Some(3));
+        let off = solid(6, 6, [100, 150, 204]);
+        let c = Comparison::of_colours(&off, &reference, [255; 3]);
+        assert_eq!((c.interior_differing, c.max_error), (16, Some(4)));
+        assert!((c.interior_mismatch() - 1.0).abs() < 1e-12);
+        // The background is not interior where both show it.
+        let white = solid(6, 6, [255; 3]);
+        assert_eq!(Comparison::of_colours(&white, &white, [255; 3]).interior, 0);
     }
 
     #[test]

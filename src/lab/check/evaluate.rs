@@ -7,7 +7,7 @@
 use std::time::{Duration, Instant};
 
 use super::comparison::Comparison;
-use super::reference::{Reference, Truth};
+use super::reference::{Reference, Truth, TruthPicture};
 use crate::camera::Camera;
 use crate::lab::method::{Method, Renderer};
 use crate::raster::PaintOptions;
@@ -114,6 +114,15 @@ impl Evaluation {
         self.mean(|c| c.total_mismatch())
     }
 
+    /// For colour comparisons, the largest channel error on an interior pixel of any view.
+    #[must_use]
+    pub fn max_error(&self) -> Option<u8> {
+        self.views
+            .iter()
+            .filter_map(|v| v.comparison.max_error)
+            .max()
+    }
+
     /// The median over the views of each view's timed frame (zero if none was timed).
     #[must_use]
     pub fn median_frame_time(&self) -> Duration {
@@ -152,9 +161,17 @@ pub fn evaluate(
     let mut views = Vec::with_capacity(truth.views().len());
     for view in truth.views() {
         let start = Instant::now();
-        let ids = renderer.ids(scene, &view.camera);
+        let comparison = match &view.picture {
+            TruthPicture::Ids(reference) => {
+                Comparison::new(&renderer.ids(scene, &view.camera), reference)
+            }
+            TruthPicture::Colours(reference) => {
+                renderer.render(scene, &view.camera, truth.options());
+                let background = truth.options().effective().background;
+                Comparison::of_colours(&renderer.picture(), reference, background)
+            }
+        };
         let method_time = start.elapsed();
-        let comparison = Comparison::new(&ids, &view.ids);
         let frame_time = (timing.frames > 0).then(|| {
             let mut times: Vec<Duration> = (0..timing.frames)
                 .map(|_| {

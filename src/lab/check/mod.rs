@@ -19,7 +19,7 @@ mod reference;
 mod views;
 
 pub use audit::{AuditFailure, Audited, audit};
-pub use comparison::Comparison;
+pub use comparison::{COLOUR_TOLERANCE, Comparison};
 pub use evaluate::{Evaluation, Timing, ViewCheck, evaluate};
-pub use reference::{Reference, Truth, TruthView, coplanar_rule};
+pub use reference::{Reference, Truth, TruthPicture, TruthView, coplanar_rule};
 pub use views::{CheckView, ViewKind, check_views};
