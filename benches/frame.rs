@@ -124,8 +124,50 @@ fn frames(c: &mut Criterion) {
     }
     group.finish();
 
+    translucent_frames(c, &scene, &camera);
+
     #[cfg(feature = "viewer")]
     viewer_frames(c, &scene, &tree, &camera);
+}
+
+/// The same tree drawn opaque and at opacity 0.5, with and without anti-aliasing: what
+/// compositing back to front (every fragment, back faces included, 16-sample masks with
+/// anti-aliasing) costs against the opaque painter (which skips what is hidden when
+/// anti-aliasing). Target: the translucent frame at most 1.3 times the opaque one.
+fn translucent_frames(c: &mut Criterion, scene: &bspaint::Scene, camera: &bspaint::Camera) {
+    let mut renderer = Renderer::new(
+        Method::Bsp(Heuristic::FewestSplits),
+        scene,
+        &BuildOptions::for_scene(scene),
+    )
+    .expect("renderer");
+    let half = bspaint::scene::Opacity::new(0.5);
+    let mut group = c.benchmark_group("translucent_bunny_1280x720");
+    group.measurement_time(Duration::from_secs(4));
+    for (name, anti_alias, opacity) in [
+        ("opaque/aa", true, None),
+        ("opacity_0.5/aa", true, half),
+        ("opaque/no_aa", false, None),
+        ("opacity_0.5/no_aa", false, half),
+    ] {
+        let options = PaintOptions {
+            anti_alias,
+            opacity,
+            ..PaintOptions::default()
+        };
+        group.bench_function(name, |b| {
+            b.iter(|| renderer.time_frame(scene, camera, &options))
+        });
+    }
+    let mut abuffer = Renderer::abuffer();
+    let half_options = PaintOptions {
+        opacity: half,
+        ..PaintOptions::HARD_EDGES
+    };
+    group.bench_function("abuffer/opacity_0.5", |b| {
+        b.iter(|| abuffer.time_frame(scene, camera, &half_options))
+    });
+    group.finish();
 }
 
 /// The viewer's whole picture per mode, as `bspaint view` makes it each time the eye

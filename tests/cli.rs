@@ -299,3 +299,116 @@ fn materials_colour_the_faces() {
     // Head-on, Lambert is 1: pure red.
     assert_eq!(image.get_pixel(32, 32).0, [255, 0, 0]);
 }
+
+/// A one-triangle OBJ using material `glass` from `glass.mtl`, with the library's text.
+fn glass_scene(dir: &std::path::Path, mtl: &str) {
+    let obj = format!("mtllib glass.mtl\nusemtl glass\n{TRIANGLE}f 1 2 3\n");
+    std::fs::write(dir.join("scene.obj"), obj).unwrap();
+    std::fs::write(dir.join("glass.mtl"), mtl).unwrap();
+}
+
+#[test]
+fn an_opacity_that_is_not_a_number_names_the_library_and_line() {
+    for (name, mtl, found) in [
+        ("d-word", "newmtl glass\nKd 0 0 1\nd clear\n", "clear"),
+        ("d-missing", "newmtl glass\nKd 0 0 1\nd\n", "nothing"),
+        ("tr-nan", "newmtl glass\nKd 0 0 1\nTr nan\n", "nan"),
+    ] {
+        let dir = scratch("cli", name);
+        glass_scene(&dir, mtl);
+        let o = bspaint(&["render", "scene.obj", "-o", "out.png"], &dir);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{name}: {err}");
+        assert_eq!(err.lines().count(), 1, "{name}: {err}");
+        assert!(err.contains("glass.mtl:3:"), "{name}: {err}");
+        assert!(err.contains(&format!("{found:?}")), "{name}: {err}");
+        assert!(!dir.join("out.png").exists(), "{name}");
+    }
+}
+
+#[test]
+fn an_opacity_out_of_range_is_clamped_with_a_warning_and_d_wins_over_tr() {
+    let dir = scratch("cli", "opacity-clamped");
+    glass_scene(&dir, "newmtl glass\nKd 0 0 1\nTr 0.9\nd 1.7\n");
+    let o = run_ok(
+        &["render", "scene.obj", "--shade", "unlit", "--size", "40x40"],
+        &dir,
+    );
+    let err = stderr(&o);
+    assert!(
+        err.contains("glass.mtl:4:") && err.contains("clamped to 1"),
+        "{err}"
+    );
+    // d (clamped to 1) wins over Tr: the triangle is opaque blue.
+    let picture = image::open(dir.join("out.png")).unwrap().to_rgb8();
+    let blue = picture.pixels().filter(|p| p.0 == [0, 0, 255]).count();
+    assert!(blue > 100, "{blue} opaque blue pixels");
+}
+
+#[test]
+fn a_translucent_material_blends_over_the_background() {
+    let dir = scratch("cli", "opacity-half");
+    glass_scene(&dir, "newmtl glass\nKd 0 0 1\nTr 0.5\n");
+    run_ok(
+        &[
+            "render",
+            "scene.obj",
+            "--shade",
+            "unlit",
+            "--size",
+            "40x40",
+            "--no-aa",
+        ],
+        &dir,
+    );
+    let picture = image::open(dir.join("out.png")).unwrap().to_rgb8();
+    // Alpha round(255 * 0.5) = 128 of blue over white: 127, 127, 255.
+    let blended = picture.pixels().filter(|p| p.0 == [127, 127, 255]).count();
+    assert!(blended > 100, "{blended} blended pixels");
+}
+
+#[test]
+fn a_bad_opacity_flag_is_one_line_exit_one_and_no_output() {
+    let dir = scratch("cli", "opacity-flag");
+    for bad in ["1.5", "-0.2", "nan", "opaque"] {
+        let o = bspaint(
+            &["render", "glass", "--opacity", bad, "-o", "out.png"],
+            &dir,
+        );
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{bad}: {err}");
+        assert_eq!(err.lines().count(), 1, "{bad}: {err}");
+        assert!(err.contains("--opacity"), "{bad}: {err}");
+        assert!(!dir.join("out.png").exists());
+    }
+}
+
+#[test]
+fn compare_on_a_translucent_scene_measures_colour_against_the_a_buffer() {
+    let dir = scratch("cli", "compare-glass");
+    let o = run_ok(
+        &["compare", "glass", "--views", "5", "--size", "160x120"],
+        &dir,
+    );
+    let text = stdout(&o);
+    assert!(text.contains("reference=a-buffer"), "{text}");
+    assert!(text.contains("max_error=0"), "{text}");
+    assert_eq!(summary(&o)["interior_mismatch"], "0");
+    // The centroid sort is wrong there, and the comparison says so.
+    let o = bspaint(
+        &[
+            "compare",
+            "glass",
+            "--method",
+            "centroid-sort",
+            "--views",
+            "5",
+            "--size",
+            "160x120",
+            "--max-interior",
+            "0.01",
+        ],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+}

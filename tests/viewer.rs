@@ -311,3 +311,41 @@ fn keys_fly_and_r_resets() {
     harness.run();
     assert_eq!(harness.state().eye(), start);
 }
+
+#[test]
+fn a_translucent_scene_is_diffed_against_the_a_buffer_and_its_opacity_overridden() {
+    let mut harness = viewer("glass");
+    let painter = picture(&harness);
+
+    harness.get_by_label("A-buffer").click();
+    harness.run();
+    assert_eq!(harness.state().settings().mode, Mode::ABuffer);
+    let figures = harness.state().figures().expect("figures");
+    assert!(figures.abuffer.is_some() && figures.painter.is_none());
+
+    harness.get_by_label("Diff").click();
+    harness.run();
+    let figures = harness.state().figures().expect("figures");
+    assert!(
+        figures.abuffer.is_some(),
+        "translucent: the A-buffer is the reference"
+    );
+    assert!(figures.zbuffer.is_none());
+    let (interior, differing) = figures.interior.expect("the diff counts mismatches");
+    assert!(interior > 10_000, "{interior}");
+    assert_eq!(differing, 0, "the painter composites as the A-buffer does");
+
+    harness.get_by_label("Painter").click();
+    harness.run();
+    harness
+        .get_by_label("Override every material's opacity")
+        .click();
+    harness.run();
+    let settings = harness.state().settings();
+    assert_eq!(settings.opacity.map(|o| o.get()), Some(0.5));
+    assert_ne!(
+        picture(&harness).pixels,
+        painter.pixels,
+        "the wall turns to glass"
+    );
+}

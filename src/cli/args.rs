@@ -176,7 +176,7 @@ pub struct StyleArgs {
 
     /// Every material's opacity replaced by A, from 0 (invisible) to 1 (opaque) [default:
     /// each material's MTL `d`, or 1 - `Tr`].
-    #[arg(long, value_name = "A", value_parser = parse_opacity)]
+    #[arg(long, value_name = "A", value_parser = parse_opacity, allow_hyphen_values = true)]
     pub opacity: Option<Opacity>,
 }
 

@@ -54,7 +54,7 @@ pub struct CompareArgs {
     /// pictures are compared by colour (unlit, no anti-aliasing) with the A-buffer's: an
     /// interior pixel (3x3 of one colour in the A-buffer's picture) differs when a channel
     /// is more than 3/255 off.
-    #[arg(long, value_name = "A", value_parser = parse_opacity)]
+    #[arg(long, value_name = "A", value_parser = parse_opacity, allow_hyphen_values = true)]
     opacity: Option<Opacity>,
 }
 

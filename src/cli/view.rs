@@ -7,10 +7,11 @@ use glam::DVec3;
 
 use bspaint::Heuristic;
 use bspaint::camera::DEFAULT_FOV_Y;
+use bspaint::scene::Opacity;
 use bspaint::viewer::{DrawSettings, Eye, HeuristicChoice, Mode, ViewerOptions};
 
 use super::CliError;
-use super::args::{ShadeArg, parse_size, parse_vec3};
+use super::args::{ShadeArg, parse_opacity, parse_size, parse_vec3};
 
 /// Arguments of `bspaint view`.
 #[derive(Args, Debug)]
@@ -52,6 +53,10 @@ pub struct ViewArgs {
     #[arg(long)]
     cull_back_faces: bool,
 
+    /// Start with every material's opacity replaced by A (0 to 1).
+    #[arg(long, value_name = "A", value_parser = parse_opacity, allow_hyphen_values = true)]
+    opacity: Option<Opacity>,
+
     /// Start stepping through the painter's order at the K-th fragment.
     #[arg(long, value_name = "K")]
     step: Option<usize>,
@@ -74,9 +79,12 @@ enum ModeArg {
     Painter,
     /// The z-buffer reference's picture.
     Zbuffer,
-    /// Pixels where the painter differs from the z-buffer, in red.
+    /// The A-buffer reference's picture (translucency composited by depth).
+    Abuffer,
+    /// Pixels where the painter differs from the reference (z-buffer, or A-buffer where
+    /// anything is translucent), in red.
     Diff,
-    /// Painter and z-buffer side by side.
+    /// Painter and reference side by side.
     Split,
 }
 
@@ -85,6 +93,7 @@ impl From<ModeArg> for Mode {
         match m {
             ModeArg::Painter => Mode::Painter,
             ModeArg::Zbuffer => Mode::ZBuffer,
+            ModeArg::Abuffer => Mode::ABuffer,
             ModeArg::Diff => Mode::Diff,
             ModeArg::Split => Mode::Split,
         }
@@ -118,6 +127,7 @@ pub fn run(args: &ViewArgs) -> Result<(), CliError> {
             shading: args.shade.into(),
             cull_back_faces: args.cull_back_faces,
             step: args.step,
+            opacity: args.opacity,
         },
         heuristic: HeuristicChoice::from(args.heuristic),
         window_size: (args.size.0 as f32, args.size.1 as f32),

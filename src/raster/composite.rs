@@ -17,9 +17,11 @@
 //!
 //! Two fragments that share an edge must split its samples exactly, none counted twice and
 //! none missed. Each edge's function `a x + b y + c` is therefore evaluated afresh at every
-//! point (never stepped incrementally), so the neighbour across the edge, whose function
-//! is exactly the negation, sees exactly the negated value; a sample exactly on an edge
-//! belongs to one side, by the edge's direction.
+//! pixel corner (never stepped incrementally), and at a sample as the corner's value plus
+//! the sample's offset `a dx + b dy` (fixed per edge): the neighbour across the edge, whose
+//! coefficients are exactly the negations, sees exactly the negated values, since IEEE
+//! rounding is symmetric. A sample exactly on an edge belongs to one side, by the edge's
+//! direction. The samples are tested in `f32`, eight to a vector register pair.
 //!
 //! Most pixels never need samples: a fragment that covers a whole pixel blends it once.
 //! A pixel gets its 16 samples (copies of its colour) when a fragment first covers part of
@@ -51,6 +53,10 @@ const fn sample_positions(step: usize) -> [f64; SAMPLES] {
     out
 }
 
+/// The most edges one polygon is composited with at once (a bit each in a `u32`); larger
+/// ones go as fans of pieces.
+const MAX_EDGES: usize = 16;
+
 /// A pixel without samples of its own.
 const NO_SLOT: u32 = u32::MAX;
 
@@ -79,6 +85,11 @@ struct Edge {
     /// Whether a point exactly on the edge is inside: fixed by the edge's direction, so
     /// that of two polygons sharing the edge (in opposite directions) exactly one has it.
     inclusive: bool,
+    /// `a dx + b dy` for each sample's offset in its pixel.
+    offsets: [f32; SAMPLES],
+    /// The least and the greatest of `a dx + b dy` over the pixel's square.
+    low: f64,
+    high: f64,
 }
 
 impl Edge {
@@ -94,7 +105,29 @@ impl Edge {
             b,
             c,
             inclusive: a > 0.0 || (a == 0.0 && b > 0.0),
+            offsets: std::array::from_fn(|i| (a * SAMPLE_X[i] + b * SAMPLE_Y[i]) as f32),
+            low: a.min(0.0) + b.min(0.0),
+            high: a.max(0.0) + b.max(0.0),
         }
+    }
+
+    /// The samples of a pixel inside this edge, given the edge's value at the pixel's
+    /// top-left corner: those whose `corner + offset` is positive (or zero, for an
+    /// inclusive edge).
+    #[inline]
+    fn sample_mask(&self, corner: f64) -> u16 {
+        let corner = corner as f32;
+        let mut mask = 0u16;
+        if self.inclusive {
+            for (i, offset) in self.offsets.iter().enumerate() {
+                mask |= u16::from(corner + offset >= 0.0) << i;
+            }
+        } else {
+            for (i, offset) in self.offsets.iter().enumerate() {
+                mask |= u16::from(corner + offset > 0.0) << i;
+            }
+        }
+        mask
     }
 
     #[inline]
@@ -108,20 +141,77 @@ impl Edge {
     }
 }
 
+/// For each byte value, its eight bits as bytes of 0 or 255: lane masks for blends.
+const EXPAND: [[u8; 8]; 256] = {
+    let mut table = [[0u8; 8]; 256];
+    let mut v = 0;
+    while v < 256 {
+        let mut bit = 0;
+        while bit < 8 {
+            table[v][bit] = if v & (1 << bit) != 0 { 255 } else { 0 };
+            bit += 1;
+        }
+        v += 1;
+    }
+    table
+};
+
+/// One pixel's samples, channel by channel, so that the 16 lanes of a blend run as vectors.
+#[derive(Clone, Copy, Debug)]
+struct Samples {
+    channels: [[u8; SAMPLES]; 3],
+}
+
+impl Samples {
+    /// Every sample of this colour.
+    fn uniform(colour: [u8; 3]) -> Self {
+        Self {
+            channels: colour.map(|c| [c; SAMPLES]),
+        }
+    }
+
+    /// Composites the colour over the samples in `mask`.
+    #[inline]
+    fn blend(&mut self, mask: u16, colour: [u8; 3], alpha: u8) {
+        let (low, high) = (
+            EXPAND[usize::from(mask & 0xFF)],
+            EXPAND[usize::from(mask >> 8)],
+        );
+        let lanes: [u8; SAMPLES] =
+            std::array::from_fn(|i| if i < 8 { low[i] } else { high[i - 8] });
+        let (a, rest) = (u16::from(alpha), 255 - u16::from(alpha));
+        for (channel, &c) in self.channels.iter_mut().zip(&colour) {
+            // `over` for 16 lanes at once: round((c a + v (255 - a)) / 255), then keep the
+            // old value outside the mask.
+            let source = u16::from(c) * a + 128;
+            for (v, &lane) in channel.iter_mut().zip(&lanes) {
+                let t = source + u16::from(*v) * rest;
+                let blended = ((t + (t >> 8)) >> 8) as u8;
+                *v = (blended & lane) | (*v & !lane);
+            }
+        }
+    }
+
+    /// The mean of the samples, rounded.
+    fn mean(&self) -> [u8; 3] {
+        self.channels.map(|channel| {
+            let sum: u32 = channel.iter().map(|&v| u32::from(v)).sum();
+            ((sum + SAMPLES as u32 / 2) / SAMPLES as u32) as u8
+        })
+    }
+}
+
 /// The compositing state of one band of rows: samples of the pixels that have them, and
 /// scratch space.
 #[derive(Clone, Debug, Default)]
 pub(super) struct Compositor {
-    /// Per pixel of the band: [`NO_SLOT`], or the first of its samples in `samples`.
+    /// Per pixel of the band: [`NO_SLOT`], or its samples' index in `samples`.
     slots: Vec<u32>,
-    /// Sample colours, [`SAMPLES`] per pixel that has them.
-    samples: Vec<[u8; 3]>,
+    /// The samples of the pixels that have them.
+    samples: Vec<Samples>,
     /// The band's pixels that have samples, for the resolve.
     sampled: Vec<u32>,
     edges: Vec<Edge>,
-    /// Edge values at the lattice points of the rows above and below a pixel row.
-    top: Vec<f64>,
-    bottom: Vec<f64>,
 }
 
 /// The pixels one band composites into: its rows of the canvas, RGBA8.
@@ -149,8 +239,34 @@ impl BandPixels<'_> {
 
 impl Compositor {
     /// Composites one polygon over the band: with anti-aliasing by 16-sample masks, else
-    /// at pixel centres.
+    /// at pixel centres. A polygon of more than [`MAX_EDGES`] edges goes as a fan of
+    /// pieces around its first vertex, which share their edges exactly and so composite
+    /// as the whole would.
     pub(super) fn fill(
+        &mut self,
+        pixels: &mut BandPixels<'_>,
+        vertices: &[ScreenVertex],
+        colour: [u8; 3],
+        alpha: u8,
+        anti_alias: bool,
+    ) {
+        if vertices.len() > MAX_EDGES {
+            let mut piece = Vec::with_capacity(MAX_EDGES);
+            let mut start = 1;
+            while start + 1 < vertices.len() {
+                let end = (start + MAX_EDGES - 1).min(vertices.len());
+                piece.clear();
+                piece.push(vertices[0]);
+                piece.extend_from_slice(&vertices[start..end]);
+                self.fill_convex(pixels, &piece, colour, alpha, anti_alias);
+                start = end - 1;
+            }
+            return;
+        }
+        self.fill_convex(pixels, vertices, colour, alpha, anti_alias);
+    }
+
+    fn fill_convex(
         &mut self,
         pixels: &mut BandPixels<'_>,
         vertices: &[ScreenVertex],
@@ -241,6 +357,12 @@ impl Compositor {
 
     /// Sixteen samples per pixel: whole pixels blended at once, partly covered ones by
     /// their samples.
+    ///
+    /// For each pixel and edge the edge's value `E` at the pixel's top-left corner is
+    /// computed afresh; over the pixel's square it lies within `E + low` and `E + high`
+    /// (`low = min(0, a) + min(0, b)`, `high` likewise), which says whether the edge misses
+    /// the pixel, holds all of it, or crosses it. A neighbour across a shared edge computes
+    /// exactly the negated values, so the two always decide the same samples oppositely.
     fn fill_masked(
         &mut self,
         pixels: &mut BandPixels<'_>,
@@ -248,72 +370,44 @@ impl Compositor {
         colour: [u8; 3],
         alpha: u8,
     ) {
-        let columns = (x1 - x0) as usize;
-        let stride = columns + 1;
-        let lattice = self.edges.len() * stride;
-        self.top.resize(lattice, 0.0);
-        self.bottom.resize(lattice, 0.0);
-        fill_lattice_row(&self.edges, &mut self.top, x0, stride, f64::from(y0));
         let width = pixels.width as usize;
+        let edges = self.edges.len();
+        let mut row_terms = [0.0f64; MAX_EDGES];
+        let mut corners = [0.0f64; MAX_EDGES];
         for y in y0..y1 {
-            fill_lattice_row(&self.edges, &mut self.bottom, x0, stride, f64::from(y + 1));
+            for (term, edge) in row_terms.iter_mut().zip(&self.edges) {
+                *term = edge.b * f64::from(y) + edge.c;
+            }
             let row = (y - pixels.y0) as usize * width;
-            for i in 0..columns {
-                let x = x0 + i as u32;
-                let mask = match self.corner_class(i, stride) {
-                    Coverage::None => continue,
-                    Coverage::Whole => ALL_SAMPLES,
-                    Coverage::Part => self.sample_mask(f64::from(x), f64::from(y)),
-                };
+            // The pixels no edge leaves wholly outside form one run along the row (each
+            // edge's form one, the polygon being convex): the row ends with that run.
+            let mut entered = false;
+            'pixels: for x in x0..x1 {
+                let mut crossing = 0u32;
+                for k in 0..edges {
+                    let edge = &self.edges[k];
+                    let corner = edge.a * f64::from(x) + row_terms[k];
+                    if corner + edge.high < 0.0 {
+                        if entered {
+                            break 'pixels;
+                        }
+                        continue 'pixels;
+                    }
+                    crossing |= u32::from(corner + edge.low <= 0.0) << k;
+                    corners[k] = corner;
+                }
+                entered = true;
+                let mut mask = ALL_SAMPLES;
+                while crossing != 0 && mask != 0 {
+                    let k = crossing.trailing_zeros() as usize;
+                    crossing &= crossing - 1;
+                    mask &= self.edges[k].sample_mask(corners[k]);
+                }
                 if mask != 0 {
                     self.apply(pixels, row + x as usize, mask, colour, alpha);
                 }
             }
-            std::mem::swap(&mut self.top, &mut self.bottom);
         }
-    }
-
-    /// Whether the polygon covers the whole of pixel `i` of the row, none of it, or part:
-    /// from the edge values at its four corners.
-    fn corner_class(&self, i: usize, stride: usize) -> Coverage {
-        let mut whole = true;
-        for k in 0..self.edges.len() {
-            let at = k * stride + i;
-            let corners = [
-                self.top[at],
-                self.top[at + 1],
-                self.bottom[at],
-                self.bottom[at + 1],
-            ];
-            let (min, max) = corners
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-                    (lo.min(v), hi.max(v))
-                });
-            if max < 0.0 {
-                return Coverage::None;
-            }
-            whole &= min > 0.0;
-        }
-        if whole {
-            Coverage::Whole
-        } else {
-            Coverage::Part
-        }
-    }
-
-    /// Which of pixel `(x, y)`'s samples the polygon covers.
-    fn sample_mask(&self, x: f64, y: f64) -> u16 {
-        let mut inside = [true; SAMPLES];
-        for edge in &self.edges {
-            for (i, inside) in inside.iter_mut().enumerate() {
-                *inside &= edge.holds(edge.at(x + SAMPLE_X[i], y + SAMPLE_Y[i]));
-            }
-        }
-        inside
-            .iter()
-            .enumerate()
-            .fold(0u16, |mask, (i, &inside)| mask | (u16::from(inside) << i))
     }
 
     /// Composites the colour over the masked samples of one pixel.
@@ -333,16 +427,11 @@ impl Compositor {
                 return;
             }
             slot = self.samples.len() as u32;
-            self.samples.extend([under; SAMPLES]);
+            self.samples.push(Samples::uniform(under));
             self.slots[pixel] = slot;
             self.sampled.push(pixel as u32);
         }
-        let samples = &mut self.samples[slot as usize..slot as usize + SAMPLES];
-        for (i, sample) in samples.iter_mut().enumerate() {
-            if mask & (1 << i) != 0 {
-                *sample = over(*sample, colour, alpha);
-            }
-        }
+        self.samples[slot as usize].blend(mask, colour, alpha);
     }
 
     /// Writes the mean of each sampled pixel's samples back to the pixel, and forgets the
@@ -350,32 +439,11 @@ impl Compositor {
     pub(super) fn resolve(&mut self, pixels: &mut BandPixels<'_>) {
         for &pixel in &self.sampled {
             let slot = self.slots[pixel as usize] as usize;
-            let samples = &self.samples[slot..slot + SAMPLES];
-            let mean: [u8; 3] = std::array::from_fn(|c| {
-                let sum: u32 = samples.iter().map(|s| u32::from(s[c])).sum();
-                ((sum + SAMPLES as u32 / 2) / SAMPLES as u32) as u8
-            });
-            pixels.set(pixel as usize, mean);
+            pixels.set(pixel as usize, self.samples[slot].mean());
             self.slots[pixel as usize] = NO_SLOT;
         }
         self.sampled.clear();
         self.samples.clear();
-    }
-}
-
-/// How much of a pixel a polygon covers, by its corners.
-enum Coverage {
-    None,
-    Whole,
-    Part,
-}
-
-/// Every edge's value at the lattice points `(x0 + i, y)`, `i` in `0..stride`.
-fn fill_lattice_row(edges: &[Edge], out: &mut [f64], x0: u32, stride: usize, y: f64) {
-    for (k, edge) in edges.iter().enumerate() {
-        for (i, value) in out[k * stride..(k + 1) * stride].iter_mut().enumerate() {
-            *value = edge.at(f64::from(x0) + i as f64, y);
-        }
     }
 }
 
@@ -417,6 +485,48 @@ mod tests {
     }
 
     #[test]
+    fn a_sample_blend_is_over_on_the_masked_lanes_only() {
+        let mut samples = Samples::uniform([200, 100, 0]);
+        samples.blend(0b101, [0, 50, 255], 77);
+        let blended = over([200, 100, 0], [0, 50, 255], 77);
+        for i in 0..SAMPLES {
+            let got = [0, 1, 2].map(|c| samples.channels[c][i]);
+            let want = if i == 0 || i == 2 {
+                blended
+            } else {
+                [200, 100, 0]
+            };
+            assert_eq!(got, want, "sample {i}");
+        }
+    }
+
+    #[test]
+    fn an_edges_sample_mask_is_the_samples_on_its_inner_side_ties_by_direction() {
+        // The vertical edge x = 0.5 of a pixel, once each way.
+        let left = Edge::new((0.5, 1.0), (0.5, 0.0));
+        let right = Edge::new((0.5, 0.0), (0.5, 1.0));
+        let expected = |inside: &dyn Fn(f64) -> bool| {
+            (0..SAMPLES).fold(0u16, |m, i| m | (u16::from(inside(SAMPLE_X[i])) << i))
+        };
+        let (l, r) = (
+            left.sample_mask(left.at(0.0, 0.0)),
+            right.sample_mask(right.at(0.0, 0.0)),
+        );
+        assert_eq!(l | r, ALL_SAMPLES);
+        assert_eq!(l & r, 0);
+        assert_eq!(l, expected(&|x| x > 0.5));
+        assert_eq!(r, expected(&|x| x < 0.5));
+        // A sample exactly on an edge goes to one side only: the line x = 3/32 meets the
+        // sample in column 1.
+        let (a, b) = (
+            Edge::new((3.0 / 32.0, 1.0), (3.0 / 32.0, 0.0)),
+            Edge::new((3.0 / 32.0, 0.0), (3.0 / 32.0, 1.0)),
+        );
+        let (ma, mb) = (a.sample_mask(a.at(0.0, 0.0)), b.sample_mask(b.at(0.0, 0.0)));
+        assert_eq!((ma | mb, ma & mb), (ALL_SAMPLES, 0));
+    }
+
+    #[test]
     fn samples_are_n_rooks() {
         let column = |xs: &[f64; SAMPLES]| {
             let mut seen: Vec<usize> = xs.iter().map(|x| (x * 16.0) as usize).collect();
@@ -445,6 +555,30 @@ mod tests {
             let whole = composite(8, 6, &[(&[a, b, c, d], 128)], anti_alias);
             let split = composite(8, 6, &[(&[a, b, c], 128), (&[a, c, d], 128)], anti_alias);
             assert_eq!(whole, split, "anti-aliasing {anti_alias}");
+        }
+    }
+
+    #[test]
+    fn a_polygon_of_many_edges_composites_as_its_fan_of_pieces_would() {
+        // A 40-gon: more than one piece; its pieces share edges, so no seam.
+        let ring: Vec<ScreenVertex> = (0..40)
+            .map(|i| {
+                let a = std::f64::consts::TAU * f64::from(i) / 40.0;
+                v(6.0 + 5.3 * a.cos(), 6.0 + 5.3 * a.sin())
+            })
+            .collect();
+        let pixels = composite(12, 12, &[(&ring, 128)], true);
+        let centre = &pixels[(6 * 12 + 6) * 4..(6 * 12 + 6) * 4 + 3];
+        assert_eq!(centre, over([255; 3], [0, 0, 200], 128));
+        // Every pixel well inside is the one colour: no seam along the fan's diagonals.
+        for y in 2..10 {
+            for x in 2..10 {
+                let (dx, dy) = (f64::from(x) + 0.5 - 6.0, f64::from(y) + 0.5 - 6.0);
+                if (dx * dx + dy * dy).sqrt() < 4.0 {
+                    let at = ((y * 12 + x) * 4) as usize;
+                    assert_eq!(&pixels[at..at + 3], centre, "({x}, {y})");
+                }
+            }
         }
     }
 

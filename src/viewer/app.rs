@@ -507,6 +507,9 @@ fn heads_up(ui: &egui::Ui, rect: Rect, figures: &FrameFigures, fps: Option<f64>)
     if let Some(z) = figures.zbuffer {
         parts.push(format!("z-buffer {:.1} ms", ms(z.total())));
     }
+    if let Some(a) = figures.abuffer {
+        parts.push(format!("A-buffer {:.1} ms", ms(a.total())));
+    }
     if let Some((interior, differing)) = figures.interior {
         parts.push(format!("interior mismatch {differing} of {interior} px"));
     }

@@ -15,6 +15,7 @@ use super::picture::{DrawSettings, FrameFigures, StepInfo};
 use super::{HeuristicChoice, Mode};
 use crate::Shading;
 use crate::bsp::{Heuristic, Parameter};
+use crate::scene::Opacity;
 
 /// What the user asked for this frame.
 #[derive(Clone, Debug, PartialEq)]
@@ -259,6 +260,7 @@ fn view_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) 
         ui.selectable_value(&mut settings.shading, Shading::FaceId, "Face id");
     });
     ui.checkbox(&mut settings.cull_back_faces, "Cull back faces");
+    opacity_control(ui, &mut settings.opacity);
     if settings != input.controls.settings {
         actions.push(Action::SetSettings(settings));
     }
@@ -271,11 +273,32 @@ fn view_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) 
     }
     if settings.mode == Mode::Diff {
         ui.label(
-            RichText::new("The diff compares every fragment, culling off, with the z-buffer.")
-                .small(),
+            RichText::new(
+                "The diff compares every fragment, culling off, with the z-buffer; where \
+                 anything is translucent, by colour with the A-buffer.",
+            )
+            .small(),
         );
     }
     ui.separator();
+}
+
+/// The opacity override: a checkbox, and a slider while it is on.
+fn opacity_control(ui: &mut Ui, opacity: &mut Option<Opacity>) {
+    let mut overriding = opacity.is_some();
+    if ui
+        .checkbox(&mut overriding, "Override every material's opacity")
+        .changed()
+    {
+        *opacity = overriding.then_some(Opacity::new(0.5).unwrap_or(Opacity::OPAQUE));
+    }
+    if let Some(current) = opacity {
+        let mut value = current.get();
+        ui.add(egui::Slider::new(&mut value, 0.0..=1.0).text("opacity"));
+        if let Some(changed) = Opacity::new(value) {
+            *current = changed;
+        }
+    }
 }
 
 fn camera_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) {
@@ -507,6 +530,9 @@ fn frame_section(input: &PanelInput<'_>, ui: &mut Ui) {
         }
         if let Some(z) = f.zbuffer {
             row("z-buffer", ms(z.total()));
+        }
+        if let Some(a) = f.abuffer {
+            row("A-buffer", ms(a.total()));
         }
         if let Some(d) = f.diff {
             row("diff", ms(d));

@@ -19,7 +19,7 @@ use crate::lab::method::Renderer;
 use crate::raster::{
     DepthPrecision, FirstOf, PaintOptions, Painter, ProjectedFrame, Projector, Shading,
 };
-use crate::scene::Scene;
+use crate::scene::{Opacity, Scene};
 
 /// What the picture shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
@@ -29,15 +29,24 @@ pub enum Mode {
     Painter,
     /// The z-buffer reference's picture.
     ZBuffer,
-    /// The painter's picture in grey, pixels where it differs from the z-buffer in red.
+    /// The A-buffer reference's picture: every fragment per pixel, sorted and composited.
+    ABuffer,
+    /// The painter's picture in grey, pixels where it differs from the reference in red
+    /// (the z-buffer by face; the A-buffer by colour where anything is translucent).
     Diff,
-    /// Painter on the left, z-buffer on the right, each half the width.
+    /// Painter on the left, the reference on the right, each half the width.
     Split,
 }
 
 impl Mode {
     /// Every mode, in the order the viewer lists them.
-    pub const ALL: [Mode; 4] = [Mode::Painter, Mode::ZBuffer, Mode::Diff, Mode::Split];
+    pub const ALL: [Mode; 5] = [
+        Mode::Painter,
+        Mode::ZBuffer,
+        Mode::ABuffer,
+        Mode::Diff,
+        Mode::Split,
+    ];
 
     /// The name shown on the mode's button.
     #[must_use]
@@ -45,6 +54,7 @@ impl Mode {
         match self {
             Mode::Painter => "Painter",
             Mode::ZBuffer => "Z-buffer",
+            Mode::ABuffer => "A-buffer",
             Mode::Diff => "Diff",
             Mode::Split => "Split",
         }
@@ -67,6 +77,8 @@ pub struct DrawSettings {
     /// Draw only the first `k` fragments of the back-to-front order and outline the
     /// `k`-th. `None` draws them all. The diff always compares the whole order.
     pub step: Option<usize>,
+    /// Every material's opacity replaced by this one; `None` keeps the scene's.
+    pub opacity: Option<Opacity>,
 }
 
 impl Default for DrawSettings {
@@ -77,6 +89,21 @@ impl Default for DrawSettings {
             shading: Shading::Flat,
             cull_back_faces: false,
             step: None,
+            opacity: None,
+        }
+    }
+}
+
+impl DrawSettings {
+    /// The painter's options for these settings, over `background`.
+    #[must_use]
+    pub fn paint_options(&self, background: [u8; 3]) -> PaintOptions {
+        PaintOptions {
+            shading: self.shading,
+            anti_alias: self.anti_alias,
+            background,
+            cull_back_faces: self.cull_back_faces,
+            opacity: self.opacity,
         }
     }
 }
@@ -105,6 +132,8 @@ pub struct FrameFigures {
     pub painter: Option<crate::raster::FrameTimes>,
     /// The z-buffer's stages (projection, rasterisation), when drawn.
     pub zbuffer: Option<crate::raster::FrameTimes>,
+    /// The A-buffer's stages (projection, rasterisation and compositing), when drawn.
+    pub abuffer: Option<crate::raster::FrameTimes>,
     /// The painter's face-id picture and the comparison, in the diff mode.
     pub diff: Option<Duration>,
     /// Fragments in this eye's back-to-front order (after culling).
@@ -132,8 +161,8 @@ pub struct Picture {
 /// The outline colour of the step-through's current fragment.
 const STEP_OUTLINE: [u8; 3] = [255, 0, 200];
 
-/// The reference the diff mode checks the painter against.
-const DIFF_REFERENCE: Reference = Reference::ZBuffer(DepthPrecision::F64);
+/// The depth precision of the z-buffer the diff mode checks opaque scenes against.
+const DIFF_PRECISION: DepthPrecision = DepthPrecision::F64;
 
 /// The methods the pictures are drawn with, their buffers kept from frame to frame: the
 /// painter (on the core's path, cut short for the step-through), the z-buffer reference,
@@ -141,6 +170,7 @@ const DIFF_REFERENCE: Reference = Reference::ZBuffer(DepthPrecision::F64);
 pub struct PictureMaker {
     painter: Painter,
     zbuffer: Renderer,
+    abuffer: Renderer,
     /// The BSP method the diff mode checks, with the tree it was made for.
     checked: Option<(Arc<BspTree>, Renderer)>,
     background: [u8; 3],
@@ -151,6 +181,7 @@ impl Default for PictureMaker {
         Self {
             painter: Painter::new(),
             zbuffer: Renderer::zbuffer(DepthPrecision::F64),
+            abuffer: Renderer::abuffer(),
             checked: None,
             background: [255, 255, 255],
         }
@@ -187,8 +218,8 @@ impl PictureMaker {
                 let step = self.paint(&shot, &mut figures);
                 finish(&[self.painter.canvas().pixmap()], figures, step)
             }
-            Mode::ZBuffer => {
-                let pixmap = self.reference_picture(&shot, &mut figures);
+            Mode::ZBuffer | Mode::ABuffer => {
+                let pixmap = self.reference_picture(&shot, settings.mode, &mut figures);
                 finish(&[&pixmap], figures, None)
             }
             Mode::Diff => self.diff(&shot, figures),
@@ -209,8 +240,18 @@ impl PictureMaker {
         };
         self.paint(&whole, &mut figures);
         let start = Instant::now();
-        let truth = Truth::new(DIFF_REFERENCE, shot.scene, [shot.camera]);
-        figures.zbuffer = truth.views().first().map(|v| v.times);
+        // Compared by face where all is opaque; by colour, hard-edged, where not.
+        let options = PaintOptions {
+            anti_alias: false,
+            ..shot.settings.paint_options(self.background)
+        };
+        let reference = Reference::for_scene(shot.scene, &options, DIFF_PRECISION);
+        let truth = Truth::with_options(reference, shot.scene, [shot.camera], &options);
+        let times = truth.views().first().map(|v| v.times);
+        match reference {
+            Reference::ABuffer => figures.abuffer = times,
+            _ => figures.zbuffer = times,
+        }
         let checked = match &mut self.checked {
             Some((checked_tree, renderer)) if Arc::ptr_eq(checked_tree, shot.tree) => renderer,
             slot => {
@@ -240,7 +281,13 @@ impl PictureMaker {
             camera: camera.resized((w, height)).unwrap_or(camera),
             ..*shot
         };
-        let reference = self.reference_picture(&half(right_width), &mut figures);
+        let options = shot.settings.paint_options(self.background);
+        let mode = if options.is_translucent(shot.scene) {
+            Mode::ABuffer
+        } else {
+            Mode::ZBuffer
+        };
+        let reference = self.reference_picture(&half(right_width), mode, &mut figures);
         let step = self.paint(&half(left_width), &mut figures);
         finish(&[self.painter.canvas().pixmap(), &reference], figures, step)
     }
@@ -248,13 +295,7 @@ impl PictureMaker {
     /// The painter's picture, drawn up to the step limit, its last fragment outlined.
     fn paint(&mut self, shot: &Shot<'_>, figures: &mut FrameFigures) -> Option<StepInfo> {
         let (tree, scene, camera, settings) = (shot.tree, shot.scene, &shot.camera, shot.settings);
-        let options = PaintOptions {
-            shading: settings.shading,
-            anti_alias: settings.anti_alias,
-            background: self.background,
-            cull_back_faces: settings.cull_back_faces,
-            opacity: None,
-        };
+        let options = settings.paint_options(self.background);
         let Some(k) = settings.step else {
             self.painter.paint(tree.as_ref(), scene, camera, &options);
             figures.painter = Some(self.painter.times());
@@ -294,14 +335,23 @@ impl PictureMaker {
         }
     }
 
-    fn reference_picture(&mut self, shot: &Shot<'_>, figures: &mut FrameFigures) -> Pixmap {
+    /// The z-buffer's picture (`mode` [`Mode::ZBuffer`]) or the A-buffer's.
+    fn reference_picture(
+        &mut self,
+        shot: &Shot<'_>,
+        mode: Mode,
+        figures: &mut FrameFigures,
+    ) -> Pixmap {
         let options = PaintOptions {
-            shading: shot.settings.shading,
-            background: self.background,
-            ..PaintOptions::HARD_EDGES
+            anti_alias: false,
+            ..shot.settings.paint_options(self.background)
         };
-        let pixmap = self.zbuffer.draw(shot.scene, &shot.camera, &options);
-        figures.zbuffer = Some(self.zbuffer.times());
+        let (renderer, slot) = match mode {
+            Mode::ABuffer => (&mut self.abuffer, &mut figures.abuffer),
+            _ => (&mut self.zbuffer, &mut figures.zbuffer),
+        };
+        let pixmap = renderer.draw(shot.scene, &shot.camera, &options);
+        *slot = Some(renderer.times());
         pixmap
     }
 }
