@@ -52,6 +52,7 @@ pub fn run(args: &ChartArgs) -> Result<(), CliError> {
         size: args.size,
         frames: args.frames,
         scaling: Plan::scaling_sizes(args.full),
+        translucent: Plan::translucent_scenes(),
     };
     // Every scene loads (and says what is wrong with it) before minutes of measuring.
     for scene in &plan.scenes {

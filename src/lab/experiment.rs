@@ -103,6 +103,8 @@ pub struct MethodRun {
     pub scene: String,
     /// The method.
     pub method: Method,
+    /// What it was checked against (by face, or for translucent scenes by colour).
+    pub reference: Reference,
     /// Median frame time over the views (no anti-aliasing), milliseconds.
     pub frame_ms: f64,
     /// Mean interior mismatch over the views.
@@ -112,6 +114,9 @@ pub struct MethodRun {
     pub worst_interior: f64,
     /// Mean of all mismatching pixels over covered pixels.
     pub total_mismatch: f64,
+    /// For colour comparisons: the largest channel error on an interior pixel of any
+    /// view, in 1/255 steps.
+    pub max_error: Option<u8>,
 }
 
 /// The reference every method is checked against in [`method_runs`]: the z-buffer with
@@ -119,18 +124,19 @@ pub struct MethodRun {
 pub const CHART_REFERENCE: Reference = Reference::ZBuffer(DepthPrecision::F64);
 
 /// Draws every view with each method: the median frame time of `frames` timed frames per
-/// view, and the interior mismatch of its face-id image against the reference
-/// ([`CHART_REFERENCE`]). `trees` supplies built trees for BSP methods (by heuristic);
-/// others are built here. `progress` is called after each method.
+/// view, and the interior mismatch of its picture against `reference`'s (by face for
+/// [`CHART_REFERENCE`]; by colour, unlit, for the A-buffer on translucent scenes).
+/// `trees` supplies built trees for BSP methods (by heuristic); others are built here.
+/// `progress` is called after each method.
 pub fn method_runs(
     scene: &Scene,
     methods: &[Method],
     trees: &[(Heuristic, Arc<BspTree>)],
-    views: &[CheckView],
+    (views, reference): (&[CheckView], Reference),
     frames: usize,
     mut progress: impl FnMut(&MethodRun),
 ) -> Result<Vec<MethodRun>, BuildError> {
-    let truth = Truth::new(CHART_REFERENCE, scene, views.iter().map(|v| v.camera));
+    let truth = Truth::new(reference, scene, views.iter().map(|v| v.camera));
     let mut out = Vec::with_capacity(methods.len());
     for &method in methods {
         let built = trees.iter().find(|(h, _)| Method::Bsp(*h) == method);
@@ -148,10 +154,12 @@ pub fn method_runs(
         let run = MethodRun {
             scene: scene.name().to_owned(),
             method,
+            reference,
             frame_ms: ms(evaluation.median_frame_time()),
             interior_mismatch: evaluation.mean_interior(),
             worst_interior: evaluation.worst_interior(),
             total_mismatch: evaluation.mean_total(),
+            max_error: evaluation.max_error(),
         };
         progress(&run);
         out.push(run);
@@ -299,6 +307,8 @@ pub struct Plan {
     pub frames: usize,
     /// The scaling families and their sizes.
     pub scaling: Vec<(&'static str, Vec<u32>)>,
+    /// Translucent scenes whose methods are checked by colour against the A-buffer.
+    pub translucent: Vec<String>,
 }
 
 impl Plan {
@@ -312,6 +322,14 @@ impl Plan {
     #[must_use]
     pub fn methods() -> Vec<Method> {
         Method::catalogue()
+    }
+
+    /// The translucent scenes a chart run checks by default.
+    #[must_use]
+    pub fn translucent_scenes() -> Vec<String> {
+        ["glass", "glass-cyclic", "teapot-in-glass"]
+            .map(str::to_owned)
+            .to_vec()
     }
 
     /// The heuristics of the scaling runs.
@@ -348,7 +366,8 @@ impl Plan {
             .iter()
             .map(|(_, sizes)| sizes.len() * Self::SCALING_HEURISTICS.len())
             .sum();
-        self.scenes.len() * per_scene + scaling + Self::TOLERANCES.len()
+        let translucent = self.translucent.len() * Method::translucent_catalogue().len();
+        self.scenes.len() * per_scene + scaling + Self::TOLERANCES.len() + translucent
     }
 }
 
@@ -363,6 +382,8 @@ pub struct Measurements {
     pub scaling: Vec<ScalingRun>,
     /// The tolerance sweep of the first scene.
     pub tolerance: Vec<ToleranceRun>,
+    /// Frame time and colour error per translucent scene and method.
+    pub translucent: Vec<MethodRun>,
 }
 
 /// What a long measurement is doing, for a progress bar.
@@ -399,7 +420,20 @@ pub fn measure(
             &scene,
             &Plan::methods(),
             &trees,
-            &views,
+            (&views, CHART_REFERENCE),
+            plan.frames,
+            |_| progress(Progress::Step),
+        )?);
+    }
+    for name in &plan.translucent {
+        let scene = crate::scene::load(name, &SceneOptions::default())?;
+        progress(Progress::Stage(format!("{name}: translucent methods")));
+        let views = check_views(&scene, &[], plan.views, plan.size);
+        out.translucent.extend(method_runs(
+            &scene,
+            &Method::translucent_catalogue(),
+            &[],
+            (&views, Reference::ABuffer),
             plan.frames,
             |_| progress(Progress::Step),
         )?);

@@ -17,7 +17,7 @@ use super::composite::over;
 use super::frame::{FrameSink, RasterSink};
 use super::ids::{IdImage, pixmap_from_colours};
 use super::project::{ProjectedFrame, ProjectedPolygon};
-use super::rasterise::Setup;
+use super::rasterise::for_each_piece;
 
 /// One polygon at one pixel centre.
 #[derive(Clone, Copy, Debug)]
@@ -87,21 +87,21 @@ impl ABuffer {
         polygon: &ProjectedPolygon,
         (class, rank): (u32, u32),
     ) {
-        let Some(setup) = Setup::new(frame.vertices(polygon), self.width, self.height) else {
-            return;
-        };
         let order = self.fragments.last().map_or(0, |f| f.order + 1);
+        let (width, height) = (self.width, self.height);
         let fragments = &mut self.fragments;
-        setup.for_each_pixel(self.width, |pixel, depth| {
-            fragments.push(Fragment {
-                pixel: pixel as u32,
-                depth,
-                order,
-                colour: polygon.colour,
-                alpha: polygon.alpha,
-                id: polygon.face.0 + 1,
-                class,
-                rank,
+        for_each_piece(frame.vertices(polygon), width, height, |setup| {
+            setup.for_each_pixel(width, |pixel, depth| {
+                fragments.push(Fragment {
+                    pixel: pixel as u32,
+                    depth,
+                    order,
+                    colour: polygon.colour,
+                    alpha: polygon.alpha,
+                    id: polygon.face.0 + 1,
+                    class,
+                    rank,
+                });
             });
         });
     }

@@ -18,6 +18,35 @@ const MAX_EDGES: usize = 32;
 
 /// Rasterisation set-up for one polygon: integer edge functions, their steps, the fill
 /// rule's bias, the bounding box and the depth plane.
+/// Calls `f` with the set-up of each piece of a convex polygon: the polygon itself, or
+/// for more than [`MAX_EDGES`] vertices a fan of pieces around its first vertex (which
+/// share their edges exactly, so the top-left rule gives each pixel to one piece).
+pub(super) fn for_each_piece(
+    vertices: &[ScreenVertex],
+    width: u32,
+    height: u32,
+    mut f: impl FnMut(&Setup),
+) {
+    if vertices.len() <= MAX_EDGES {
+        if let Some(setup) = Setup::new(vertices, width, height) {
+            f(&setup);
+        }
+        return;
+    }
+    let mut piece = Vec::with_capacity(MAX_EDGES);
+    let mut start = 1;
+    while start + 1 < vertices.len() {
+        let end = (start + MAX_EDGES - 1).min(vertices.len());
+        piece.clear();
+        piece.push(vertices[0]);
+        piece.extend_from_slice(&vertices[start..end]);
+        if let Some(setup) = Setup::new(&piece, width, height) {
+            f(&setup);
+        }
+        start = end - 1;
+    }
+}
+
 pub(super) struct Setup {
     count: usize,
     edges_at_origin: [i64; MAX_EDGES],

@@ -22,7 +22,7 @@ use tiny_skia::Pixmap;
 use super::frame::{FrameSink, RasterSink};
 use super::ids::{IdImage, pixmap_from_colours};
 use super::project::{ProjectedFrame, ScreenVertex};
-use super::rasterise::Setup;
+use super::rasterise::{Setup, for_each_piece};
 use super::{PaintOptions, Shading};
 use crate::geom::FaceId;
 
@@ -99,21 +99,26 @@ impl ZBuffer {
 
     /// Rasterises one convex screen polygon.
     pub fn draw_polygon(&mut self, vertices: &[ScreenVertex], face: FaceId, colour: [u8; 3]) {
-        let Some(setup) = Setup::new(vertices, self.width, self.height) else {
-            return;
-        };
+        let (width, height) = (self.width, self.height);
+        for_each_piece(vertices, width, height, |setup| {
+            self.draw_piece(setup, face, colour);
+        });
+    }
+
+    /// Rasterises one set-up piece, depth-tested at the buffer's precision.
+    fn draw_piece(&mut self, setup: &Setup, face: FaceId, colour: [u8; 3]) {
         match self.precision {
             DepthPrecision::F32 => {
                 let depth = std::mem::take(&mut self.depth32);
                 let mut depth = depth;
-                self.scan(&setup, face, colour, |i, z| {
+                self.scan(setup, face, colour, |i, z| {
                     test_and_set(&mut depth[i], z as f32)
                 });
                 self.depth32 = depth;
             }
             DepthPrecision::F64 => {
                 let mut depth = std::mem::take(&mut self.depth64);
-                self.scan(&setup, face, colour, |i, z| test_and_set(&mut depth[i], z));
+                self.scan(setup, face, colour, |i, z| test_and_set(&mut depth[i], z));
                 self.depth64 = depth;
             }
         }
@@ -133,9 +138,19 @@ impl ZBuffer {
         class: u32,
         rank: u32,
     ) {
-        let Some(setup) = Setup::new(vertices, self.width, self.height) else {
-            return;
-        };
+        let (width, height) = (self.width, self.height);
+        for_each_piece(vertices, width, height, |setup| {
+            self.draw_ranked_piece(setup, face, colour, (class, rank));
+        });
+    }
+
+    fn draw_ranked_piece(
+        &mut self,
+        setup: &Setup,
+        face: FaceId,
+        colour: [u8; 3],
+        (class, rank): (u32, u32),
+    ) {
         let pixels = self.width as usize * self.height as usize;
         if self.depth64.len() != pixels {
             self.depth64 = vec![f64::INFINITY; pixels];
@@ -145,7 +160,7 @@ impl ZBuffer {
         }
         let mut depth = std::mem::take(&mut self.depth64);
         let mut ranks = std::mem::take(&mut self.ranks);
-        self.scan(&setup, face, colour, |i, z| {
+        self.scan(setup, face, colour, |i, z| {
             let (stored_class, stored_rank) = ranks[i];
             let wins = if stored_class == class {
                 rank > stored_rank
@@ -297,6 +312,32 @@ mod tests {
         assert_eq!(covered(1.0, 3.0), [(1, 1), (2, 1), (1, 2), (2, 2)]);
         // Edges through pixel centres: x = 0.5 (left, included) and x = 2.5 (right, not).
         assert_eq!(covered(0.5, 2.5), [(0, 0), (1, 0), (0, 1), (1, 1)]);
+    }
+
+    #[test]
+    fn a_face_of_many_vertices_is_drawn_whole() {
+        // A 100-gon (more than one piece of at most 32 edges): every pixel well inside is
+        // covered, and nothing outside.
+        let mut z = ZBuffer::new(40, 40, DepthPrecision::F32);
+        let ring: Vec<ScreenVertex> = (0..100)
+            .map(|i| {
+                let a = std::f64::consts::TAU * f64::from(i) / 100.0;
+                v(20.0 + 15.0 * a.cos(), 20.0 + 15.0 * a.sin(), 0.0)
+            })
+            .collect();
+        draw(&ring, 1, &mut z);
+        for y in 0..40 {
+            for x in 0..40 {
+                let r = ((f64::from(x) + 0.5 - 20.0).powi(2) + (f64::from(y) + 0.5 - 20.0).powi(2))
+                    .sqrt();
+                let shown = z.ids().face(x, y).is_some();
+                if r < 14.5 {
+                    assert!(shown, "({x}, {y}) inside");
+                } else if r > 15.5 {
+                    assert!(!shown, "({x}, {y}) outside");
+                }
+            }
+        }
     }
 
     #[test]

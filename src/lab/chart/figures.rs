@@ -22,6 +22,7 @@ pub fn write_figures(
     written.extend(method_charts(dir, plan, &measured.methods)?);
     written.extend(scaling_charts(dir, &measured.scaling)?);
     written.extend(tolerance_charts(dir, &measured.tolerance)?);
+    written.extend(translucent_charts(dir, plan, &measured.translucent)?);
     Ok(written)
 }
 
@@ -130,6 +131,44 @@ fn method_charts(dir: &Path, plan: &Plan, runs: &[MethodRun]) -> Result<Vec<Stri
         written.extend(write_chart(dir, &stem, &chart)?);
     }
     written.push(write_table(dir, "frame_vs_mismatch", runs)?);
+    Ok(written)
+}
+
+/// For translucent scenes: frame time against colour error per method, one chart per
+/// scene (the z-buffer, which keeps one surface a pixel, and the sorts against the BSP
+/// painter, all checked by colour against the A-buffer).
+fn translucent_charts(
+    dir: &Path,
+    plan: &Plan,
+    runs: &[MethodRun],
+) -> Result<Vec<String>, ChartError> {
+    if runs.is_empty() {
+        return Ok(Vec::new());
+    }
+    let mut written = Vec::new();
+    for scene in distinct(runs, |r| r.scene.clone()) {
+        let points = runs
+            .iter()
+            .filter(|r| r.scene == scene && r.method != Method::ABuffer)
+            .map(|r| {
+                let label = format!("{} (max {})", r.method, r.max_error.unwrap_or(0));
+                Point::labelled(r.frame_ms, r.interior_mismatch * 100.0, label)
+            })
+            .collect();
+        let (w, h) = plan.size;
+        let x = Axis::linear(format!("median frame time, {w}x{h}, no anti-aliasing (ms)"));
+        let y = Axis::linear("interior pixels more than 3/255 off the A-buffer (%)");
+        let note = format!(
+            "{} views, unlit; labels give the largest channel error (1/255 steps); 0 % means every interior pixel right",
+            plan.views
+        );
+        let title = format!("{scene} (translucent): frame time against colour error");
+        let chart =
+            Chart::new(title, x, y, vec![Series::points("methods", points)]).with_notes(vec![note]);
+        let stem = format!("frame_vs_colour_{}", file_safe(&scene));
+        written.extend(write_chart(dir, &stem, &chart)?);
+    }
+    written.push(write_table(dir, "frame_vs_colour", runs)?);
     Ok(written)
 }
 
