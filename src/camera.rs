@@ -1,20 +1,42 @@
-//! The camera: exactly OpenGL's `gluLookAt` and `gluPerspective`.
+//! The camera: exactly OpenGL's `gluLookAt`, then `gluPerspective` or `glOrtho`.
 //!
 //! Right-handed, y up by default, looking down the view space's `-z`. NDC maps to pixels
 //! with `x = (ndc_x + 1) / 2 * W` and `y = (1 - ndc_y) / 2 * H`, so row 0 is the top of the
 //! image and the centre of pixel `(i, j)` is `(i + 0.5, j + 0.5)`.
+//!
+//! An orthographic camera (`--ortho H`) is `glOrtho(-H*W/(2*Hpx), H*W/(2*Hpx), -H/2, H/2,
+//! near, far)` after the same look-at: a view volume `H` scene units high, as wide as the
+//! image's aspect asks. Its rays are parallel, so the painter's order is taken from the
+//! direction it looks along, not from the eye point ([`Viewpoint`]).
 
 use glam::{DMat4, DVec2, DVec3, DVec4};
 
 use crate::geom::Aabb;
+pub use crate::geom::Viewpoint;
 
-/// A validated perspective camera and image size.
+/// How a camera projects onto the image.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Projection {
+    /// `gluPerspective` with this vertical field of view, in degrees.
+    Perspective {
+        /// The vertical field of view in degrees, strictly between 0 and 180.
+        fov_y_degrees: f64,
+    },
+    /// `glOrtho`: a view volume this many scene units high, as wide as the image's
+    /// aspect asks.
+    Orthographic {
+        /// The view volume's height in scene units, positive.
+        height: f64,
+    },
+}
+
+/// A validated camera (perspective or orthographic) and image size.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
     eye: DVec3,
     target: DVec3,
     up: DVec3,
-    fov_y_degrees: f64,
+    projection: Projection,
     width: u32,
     height: u32,
     near: f64,
@@ -36,6 +58,9 @@ pub enum CameraError {
     /// The field of view is not strictly between 0 and 180 degrees.
     #[error("the field of view must be between 0 and 180 degrees, not {0}")]
     BadFov(f64),
+    /// The orthographic view volume's height is not positive.
+    #[error("the orthographic height must be positive, not {0}")]
+    BadOrthoHeight(f64),
     /// Width or height is zero, or too large for a canvas.
     #[error("the image size {0}x{1} is not usable (each side 1 to 16384 pixels)")]
     BadSize(u32, u32),
@@ -48,22 +73,58 @@ impl Camera {
     /// The largest image side accepted.
     pub const MAX_SIDE: u32 = 16384;
 
-    /// A camera at `eye` looking at `target` with `up` towards the top of the image, a
-    /// vertical field of view in degrees, an image size in pixels and the depth range.
+    /// A perspective camera at `eye` looking at `target` with `up` towards the top of the
+    /// image, a vertical field of view in degrees, an image size in pixels and the depth
+    /// range.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         eye: DVec3,
         target: DVec3,
         up: DVec3,
         fov_y_degrees: f64,
+        size: (u32, u32),
+        near: f64,
+        far: f64,
+    ) -> Result<Self, CameraError> {
+        let projection = Projection::Perspective { fov_y_degrees };
+        Self::with_projection(eye, target, up, projection, size, near, far)
+    }
+
+    /// An orthographic camera: as [`Camera::new`], with a view volume `height` scene units
+    /// high instead of a field of view.
+    #[allow(clippy::too_many_arguments)]
+    pub fn orthographic(
+        eye: DVec3,
+        target: DVec3,
+        up: DVec3,
+        height: f64,
+        size: (u32, u32),
+        near: f64,
+        far: f64,
+    ) -> Result<Self, CameraError> {
+        let projection = Projection::Orthographic { height };
+        Self::with_projection(eye, target, up, projection, size, near, far)
+    }
+
+    /// A camera of either projection.
+    #[allow(clippy::too_many_arguments)]
+    pub fn with_projection(
+        eye: DVec3,
+        target: DVec3,
+        up: DVec3,
+        projection: Projection,
         (width, height): (u32, u32),
         near: f64,
         far: f64,
     ) -> Result<Self, CameraError> {
+        let parameter = match projection {
+            Projection::Perspective { fov_y_degrees } => fov_y_degrees,
+            Projection::Orthographic { height } => height,
+        };
         let finite = eye.is_finite()
             && target.is_finite()
             && up.is_finite()
-            && fov_y_degrees.is_finite()
+            && parameter.is_finite()
             && near.is_finite()
             && far.is_finite();
         if !finite {
@@ -76,8 +137,16 @@ impl Camera {
         if forward.normalize().cross(up.normalize_or_zero()).length() < 1e-9 {
             return Err(CameraError::BadUp);
         }
-        if !(fov_y_degrees > 0.0 && fov_y_degrees < 180.0) {
-            return Err(CameraError::BadFov(fov_y_degrees));
+        match projection {
+            Projection::Perspective { fov_y_degrees }
+                if !(fov_y_degrees > 0.0 && fov_y_degrees < 180.0) =>
+            {
+                return Err(CameraError::BadFov(fov_y_degrees));
+            }
+            Projection::Orthographic { height } if height <= 0.0 => {
+                return Err(CameraError::BadOrthoHeight(height));
+            }
+            _ => {}
         }
         if width == 0 || height == 0 || width > Self::MAX_SIDE || height > Self::MAX_SIDE {
             return Err(CameraError::BadSize(width, height));
@@ -89,7 +158,7 @@ impl Camera {
             eye,
             target,
             up,
-            fov_y_degrees,
+            projection,
             width,
             height,
             near,
@@ -115,10 +184,31 @@ impl Camera {
         self.up
     }
 
-    /// The vertical field of view in degrees.
+    /// How the camera projects.
     #[must_use]
-    pub fn fov_y_degrees(&self) -> f64 {
-        self.fov_y_degrees
+    pub fn projection_kind(&self) -> Projection {
+        self.projection
+    }
+
+    /// The vertical field of view in degrees, for a perspective camera.
+    #[must_use]
+    pub fn fov_y_degrees(&self) -> Option<f64> {
+        match self.projection {
+            Projection::Perspective { fov_y_degrees } => Some(fov_y_degrees),
+            Projection::Orthographic { .. } => None,
+        }
+    }
+
+    /// Where the picture is seen from, for putting surfaces in order.
+    #[must_use]
+    pub fn viewpoint(&self) -> Viewpoint {
+        match self.projection {
+            Projection::Perspective { .. } => Viewpoint::Point(self.eye),
+            Projection::Orthographic { .. } => Viewpoint::Direction {
+                forward: self.forward(),
+                eye: self.eye,
+            },
+        }
     }
 
     /// The image width in pixels.
@@ -160,12 +250,23 @@ impl Camera {
 
     /// `gluPerspective(fov_y, width / height, near, far)`: glam's OpenGL perspective
     /// (`DMat4::perspective_rh_gl` before glam 0.34 moved it to
-    /// `dcamera::rh::proj::opengl::perspective`), NDC depth in `[-1, 1]`.
+    /// `dcamera::rh::proj::opengl::perspective`), NDC depth in `[-1, 1]`; or
+    /// `glOrtho(-h * aspect / 2, h * aspect / 2, -h / 2, h / 2, near, far)`.
     #[must_use]
     pub fn projection(&self) -> DMat4 {
         let aspect = f64::from(self.width) / f64::from(self.height);
-        let fov = self.fov_y_degrees.to_radians();
-        glam::dcamera::rh::proj::opengl::perspective(fov, aspect, self.near, self.far)
+        match self.projection {
+            Projection::Perspective { fov_y_degrees } => {
+                let fov = fov_y_degrees.to_radians();
+                glam::dcamera::rh::proj::opengl::perspective(fov, aspect, self.near, self.far)
+            }
+            Projection::Orthographic { height } => {
+                let (half_w, half_h) = (0.5 * height * aspect, 0.5 * height);
+                glam::dcamera::rh::proj::opengl::orthographic(
+                    -half_w, half_w, -half_h, half_h, self.near, self.far,
+                )
+            }
+        }
     }
 
     /// Projection times view: world to clip space.
@@ -199,11 +300,11 @@ impl Camera {
     /// # Errors
     /// If the size is not usable.
     pub fn resized(&self, size: (u32, u32)) -> Result<Self, CameraError> {
-        Self::new(
+        Self::with_projection(
             self.eye,
             self.target,
             self.up,
-            self.fov_y_degrees,
+            self.projection,
             size,
             self.near,
             self.far,
@@ -212,11 +313,11 @@ impl Camera {
 
     /// The same camera with another eye and target (other settings kept), if valid.
     pub fn looking(&self, eye: DVec3, target: DVec3) -> Result<Self, CameraError> {
-        Self::new(
+        Self::with_projection(
             eye,
             target,
             self.up,
-            self.fov_y_degrees,
+            self.projection,
             (self.width, self.height),
             self.near,
             self.far,
@@ -242,6 +343,9 @@ pub struct CameraSettings {
     pub near: Option<f64>,
     /// Far distance; default: just past the scene's bounding sphere.
     pub far: Option<f64>,
+    /// An orthographic camera with a view volume this many scene units high, instead of
+    /// the perspective (whose field of view is then ignored).
+    pub ortho: Option<f64>,
 }
 
 /// The direction from the target to the default eye: in front, to the right and above.
@@ -274,7 +378,11 @@ impl CameraSettings {
         let near = self
             .near
             .unwrap_or(((to_center - radius) * 0.99).max(radius * 1e-3));
-        Camera::new(eye, target, up, fov, size, near, far.max(near * 2.0))
+        let projection = match self.ortho {
+            Some(height) => Projection::Orthographic { height },
+            None => Projection::Perspective { fov_y_degrees: fov },
+        };
+        Camera::with_projection(eye, target, up, projection, size, near, far.max(near * 2.0))
     }
 }
 
@@ -332,6 +440,30 @@ mod tests {
     fn points_behind_the_eye_do_not_project() {
         let c = camera(DVec3::ZERO, DVec3::new(0.0, 0.0, -1.0), DVec3::Y);
         assert!(c.project_point(DVec3::new(0.0, 0.0, 1.0)).is_none());
+    }
+
+    #[test]
+    fn an_orthographic_view_volume_is_as_high_as_asked_and_as_wide_as_the_aspect() {
+        let c = Camera::orthographic(
+            DVec3::new(0.0, 0.0, 10.0),
+            DVec3::ZERO,
+            DVec3::Y,
+            4.0,
+            (200, 100),
+            0.5,
+            100.0,
+        )
+        .unwrap();
+        // 4 units high, 8 wide: (0, 2) at the top edge, (4, 0) at the right edge.
+        let (top, _) = c.project_point(DVec3::new(0.0, 2.0, 0.0)).unwrap();
+        assert!((top - DVec2::new(100.0, 0.0)).length() < 1e-9, "{top}");
+        let (right, _) = c.project_point(DVec3::new(4.0, 0.0, -30.0)).unwrap();
+        assert!((right - DVec2::new(200.0, 50.0)).length() < 1e-9, "{right}");
+        // Parallel rays: distance does not shrink anything.
+        let (far, _) = c.project_point(DVec3::new(0.0, 2.0, -50.0)).unwrap();
+        assert!((far - top).length() < 1e-9);
+        assert_eq!(c.fov_y_degrees(), None);
+        assert!(matches!(c.viewpoint(), Viewpoint::Direction { .. }));
     }
 
     #[test]

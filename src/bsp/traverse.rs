@@ -1,11 +1,10 @@
-//! View-dependent in-order traversal: the painter's order for an eye point.
+//! View-dependent in-order traversal: the painter's order for a viewpoint (an eye point,
+//! or the direction of an orthographic camera's parallel rays).
 
 use std::ops::Range;
 
-use glam::DVec3;
-
 use super::{BspTree, NodeId};
-use crate::geom::{Plane, Polygon};
+use crate::geom::{Plane, Polygon, Viewpoint};
 
 /// Which way to walk the tree for an eye point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
@@ -38,7 +37,7 @@ pub enum Order {
 #[derive(Clone, Debug)]
 pub struct Traversal<'a> {
     tree: &'a BspTree,
-    eye: DVec3,
+    viewpoint: Viewpoint,
     order: Order,
     cull_back_faces: bool,
     stack: Vec<Step>,
@@ -52,12 +51,13 @@ enum Step {
 }
 
 impl BspTree {
-    /// The fragments in `order` for an eye at `eye`, with the node each lies in.
+    /// The fragments in `order` for a viewpoint (an eye point converts into one), with
+    /// the node each lies in.
     #[must_use]
-    pub fn traverse(&self, eye: DVec3, order: Order) -> Traversal<'_> {
+    pub fn traverse(&self, viewpoint: impl Into<Viewpoint>, order: Order) -> Traversal<'_> {
         Traversal {
             tree: self,
-            eye,
+            viewpoint: viewpoint.into(),
             order,
             cull_back_faces: false,
             stack: self.root().map(Step::Visit).into_iter().collect(),
@@ -65,14 +65,14 @@ impl BspTree {
         }
     }
 
-    /// The fragments back to front for an eye at `eye`: the painter's order.
-    pub fn back_to_front(&self, eye: DVec3) -> impl Iterator<Item = &Polygon> {
-        self.traverse(eye, Order::BackToFront).map(|(_, p)| p)
+    /// The fragments back to front for a viewpoint: the painter's order.
+    pub fn back_to_front(&self, viewpoint: impl Into<Viewpoint>) -> impl Iterator<Item = &Polygon> {
+        self.traverse(viewpoint, Order::BackToFront).map(|(_, p)| p)
     }
 
-    /// The fragments front to back for an eye at `eye`.
-    pub fn front_to_back(&self, eye: DVec3) -> impl Iterator<Item = &Polygon> {
-        self.traverse(eye, Order::FrontToBack).map(|(_, p)| p)
+    /// The fragments front to back for a viewpoint.
+    pub fn front_to_back(&self, viewpoint: impl Into<Viewpoint>) -> impl Iterator<Item = &Polygon> {
+        self.traverse(viewpoint, Order::FrontToBack).map(|(_, p)| p)
     }
 }
 
@@ -85,7 +85,7 @@ impl Traversal<'_> {
     }
 
     fn eye_in_front(&self, plane: &Plane) -> bool {
-        plane.signed_distance(self.eye) >= 0.0
+        self.viewpoint.in_front_of(plane)
     }
 
     /// The node's fragment ranges in drawing order: facing away first, then facing the eye

@@ -107,6 +107,11 @@ pub struct CameraArgs {
     /// Far clipping distance [default: just past the scene as seen from the eye].
     #[arg(long, value_name = "F", value_parser = parse_positive)]
     pub far: Option<f64>,
+
+    /// An orthographic camera (glOrtho) whose view volume is H scene units high and as
+    /// wide as the image's aspect; --fov is then ignored.
+    #[arg(long, value_name = "H", value_parser = parse_positive)]
+    pub ortho: Option<f64>,
 }
 
 impl CameraArgs {
@@ -120,6 +125,7 @@ impl CameraArgs {
             size: Some(self.size),
             near: self.near,
             far: self.far,
+            ortho: self.ortho,
         }
     }
 

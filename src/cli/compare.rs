@@ -5,6 +5,7 @@ use std::time::Duration;
 
 use clap::Args;
 
+use bspaint::camera::Projection;
 use bspaint::lab::check::{Reference, Timing, Truth, ViewCheck, check_views, evaluate};
 use bspaint::output::write_png;
 use bspaint::scene::Opacity;
@@ -190,12 +191,15 @@ fn ms(d: Duration) -> f64 {
 /// The camera as flags that reproduce it.
 pub fn camera_flags(c: &Camera) -> String {
     let v = |p: glam::DVec3| format!("{},{},{}", p.x, p.y, p.z);
+    let projection = match c.projection_kind() {
+        Projection::Perspective { fov_y_degrees } => format!("--fov {fov_y_degrees}"),
+        Projection::Orthographic { height } => format!("--ortho {height}"),
+    };
     format!(
-        "--eye {} --target {} --up {} --fov {} --size {}x{} --near {} --far {}",
+        "--eye {} --target {} --up {} {projection} --size {}x{} --near {} --far {}",
         v(c.eye()),
         v(c.target()),
         v(c.up()),
-        c.fov_y_degrees(),
         c.width(),
         c.height(),
         c.near(),

@@ -11,7 +11,7 @@ use bspaint::scene::Opacity;
 use bspaint::viewer::{DrawSettings, Eye, HeuristicChoice, Mode, ViewerOptions};
 
 use super::CliError;
-use super::args::{ShadeArg, parse_opacity, parse_size, parse_vec3};
+use super::args::{ShadeArg, parse_opacity, parse_positive, parse_size, parse_vec3};
 
 /// Arguments of `bspaint view`.
 #[derive(Args, Debug)]
@@ -32,6 +32,10 @@ pub struct ViewArgs {
     /// Vertical field of view in degrees.
     #[arg(long, value_name = "DEG", default_value_t = DEFAULT_FOV_Y)]
     fov: f64,
+
+    /// Start with an orthographic camera whose view volume is H scene units high.
+    #[arg(long, value_name = "H", value_parser = parse_positive)]
+    ortho: Option<f64>,
 
     /// The window's inner size in points.
     #[arg(long, value_name = "WxH", value_parser = parse_size, default_value = "1280x800")]
@@ -108,6 +112,7 @@ pub fn run(args: &ViewArgs) -> Result<(), CliError> {
                 eye,
                 target,
                 fov_y_degrees: args.fov,
+                ortho: args.ortho,
             };
             if !eye.is_usable() {
                 return Err(CliError::Usage(
@@ -121,6 +126,7 @@ pub fn run(args: &ViewArgs) -> Result<(), CliError> {
     let options = ViewerOptions {
         scene: args.scene.clone(),
         eye,
+        ortho: args.ortho,
         settings: DrawSettings {
             mode: args.mode.into(),
             anti_alias: !args.no_aa,

@@ -9,6 +9,7 @@ mod plane;
 mod polygon;
 mod tolerance;
 mod triangulate;
+mod viewpoint;
 
 pub use aabb::Aabb;
 pub use clip::clip_convex;
@@ -20,3 +21,4 @@ pub use polygon::{
 pub(crate) use polygon::{dedup_ring, face_plane, remove_spikes};
 pub use tolerance::Tolerance;
 pub use triangulate::ear_clip;
+pub use viewpoint::Viewpoint;

@@ -20,13 +20,13 @@
 use glam::{DVec2, DVec3};
 
 use crate::camera::Camera;
-use crate::geom::{Polygon, Tolerance, clip_convex};
+use crate::geom::{Polygon, Tolerance, Viewpoint, clip_convex};
 use crate::raster::{OrderSource, SceneView};
 
 /// What a plain depth sort sorts by.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum SortKey {
-    /// Distance from the eye to the polygon's centroid.
+    /// Distance from the eye (depth along the view, orthographic) to the polygon's centroid.
     Centroid,
     /// Distance from the eye to the polygon's farthest vertex.
     FarthestVertex,
@@ -46,7 +46,9 @@ impl OrderSource for Baseline {
     fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<&'a Polygon>) {
         let polygons = view.scene.polygons();
         match *self {
-            Baseline::DepthSort(key) => out.extend(depth_sorted(polygons, view.camera.eye(), key)),
+            Baseline::DepthSort(key) => {
+                out.extend(depth_sorted(polygons, view.camera.viewpoint(), key));
+            }
             Baseline::Newell => {
                 out.extend(newell_order(polygons, &view.camera, view.scene.tolerance()));
             }
@@ -56,14 +58,19 @@ impl OrderSource for Baseline {
 
 /// The polygons farthest first by `key` (ties keep scene order).
 #[must_use]
-pub fn depth_sorted(polygons: &[Polygon], eye: DVec3, key: SortKey) -> Vec<&Polygon> {
+pub fn depth_sorted(
+    polygons: &[Polygon],
+    viewpoint: impl Into<Viewpoint>,
+    key: SortKey,
+) -> Vec<&Polygon> {
+    let viewpoint = viewpoint.into();
     let distance = |p: &Polygon| match key {
-        SortKey::Centroid => p.centroid().distance_squared(eye),
+        SortKey::Centroid => viewpoint.distance_key(p.centroid()),
         SortKey::FarthestVertex => p
             .vertices()
             .iter()
-            .map(|v| v.distance_squared(eye))
-            .fold(0.0, f64::max),
+            .map(|&v| viewpoint.distance_key(v))
+            .fold(f64::NEG_INFINITY, f64::max),
     };
     let mut keyed: Vec<(f64, &Polygon)> = polygons.iter().map(|p| (distance(p), p)).collect();
     keyed.sort_by(|a, b| b.0.total_cmp(&a.0));
@@ -179,14 +186,14 @@ pub fn newell_order<'a>(
                 continue;
             }
             let (p, q) = (&list[head], &list[k]);
-            if !may_obscure(p, q, camera.eye(), tolerance) {
+            if !may_obscure(p, q, camera.viewpoint(), tolerance) {
                 k += 1;
                 continue;
             }
             // P may hide part of Q. If Q can go first, move it to the head. A polygon
             // moved too often is taken to be in a cycle, which only splitting could
             // break: it stays where it is.
-            if moves[k] < NEWELL_MOVES && !may_obscure(q, p, camera.eye(), tolerance) {
+            if moves[k] < NEWELL_MOVES && !may_obscure(q, p, camera.viewpoint(), tolerance) {
                 let q = list.remove(k);
                 let count = moves.remove(k);
                 list.insert(head, q);
@@ -207,7 +214,7 @@ pub fn newell_order<'a>(
 /// Whether `p` may be in front of `q` where they overlap on screen, which would make
 /// drawing `p` before `q` wrong. `false` as soon as one of Newell's tests proves that
 /// drawing `p` first is safe.
-fn may_obscure(p: &Extent<'_>, q: &Extent<'_>, eye: DVec3, tolerance: Tolerance) -> bool {
+fn may_obscure(p: &Extent<'_>, q: &Extent<'_>, viewpoint: Viewpoint, tolerance: Tolerance) -> bool {
     // 1. P entirely farther than Q.
     if p.near >= q.far {
         return false;
@@ -219,7 +226,7 @@ fn may_obscure(p: &Extent<'_>, q: &Extent<'_>, eye: DVec3, tolerance: Tolerance)
     // 4. P wholly on the far side of Q's plane from the eye.
     let eps = tolerance.get();
     let q_plane = q.polygon.plane();
-    let eye_side = q_plane.signed_distance(eye).signum();
+    let eye_side = viewpoint.side(q_plane).signum();
     if p.visible
         .iter()
         .all(|&v| q_plane.signed_distance(v) * eye_side <= eps)
@@ -228,7 +235,7 @@ fn may_obscure(p: &Extent<'_>, q: &Extent<'_>, eye: DVec3, tolerance: Tolerance)
     }
     // 5. Q wholly on the eye's side of P's plane.
     let p_plane = p.polygon.plane();
-    let eye_side = p_plane.signed_distance(eye).signum();
+    let eye_side = viewpoint.side(p_plane).signum();
     if q.visible
         .iter()
         .all(|&v| p_plane.signed_distance(v) * eye_side >= -eps)

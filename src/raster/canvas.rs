@@ -647,7 +647,7 @@ mod tests {
         .expect("camera");
         let mut frame = ProjectedFrame::new();
         super::super::project_fragments(
-            tree.back_to_front(camera.eye()),
+            tree.back_to_front(camera.viewpoint()),
             &scene,
             &camera,
             &PaintOptions::DEFAULT,

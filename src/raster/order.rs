@@ -32,7 +32,7 @@ pub trait OrderSource {
 impl OrderSource for BspTree {
     fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<&'a Polygon>) {
         out.extend(
-            self.traverse(view.camera.eye(), Order::BackToFront)
+            self.traverse(view.camera.viewpoint(), Order::BackToFront)
                 .cull_back_faces(view.cull_back_faces)
                 .map(|(_, polygon)| polygon),
         );
@@ -63,8 +63,8 @@ impl<'p> FromIterator<&'p Polygon> for GivenOrder<'p> {
 
 impl OrderSource for GivenOrder<'_> {
     fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<&'a Polygon>) {
-        let eye = view.camera.eye();
-        let shown = |p: &&Polygon| !view.cull_back_faces || p.plane().signed_distance(eye) >= 0.0;
+        let viewpoint = view.camera.viewpoint();
+        let shown = |p: &&Polygon| !view.cull_back_faces || viewpoint.in_front_of(p.plane());
         out.extend(self.0.iter().copied().filter(shown));
     }
 }

@@ -70,6 +70,8 @@ pub struct ViewerApp {
     /// The eye asked for on the command line, used for the first scene instead of the
     /// framing one.
     initial_eye: Option<Eye>,
+    /// The orthographic height asked for on the command line, for the first scene.
+    initial_ortho: Option<f64>,
     /// Set when a scripted screenshot failed: the process exits with this error.
     pub(super) exit_error: Rc<RefCell<Option<ViewerError>>>,
     wake: egui::Context,
@@ -87,6 +89,7 @@ impl ViewerApp {
                     eye: glam::DVec3::new(0.0, 0.0, 1.0),
                     target: glam::DVec3::ZERO,
                     fov_y_degrees: crate::camera::DEFAULT_FOV_Y,
+                    ortho: None,
                 },
                 settings: options.settings,
                 choice: options.heuristic,
@@ -107,6 +110,7 @@ impl ViewerApp {
             last_redraw: None,
             script: options.screenshot.map(Script::new),
             initial_eye: options.eye,
+            initial_ortho: options.ortho,
             exit_error: Rc::new(RefCell::new(None)),
             wake: ctx.clone(),
         };
@@ -184,11 +188,13 @@ impl ViewerApp {
         self.shown.as_ref().and_then(|s| s.step)
     }
 
-    /// Puts the eye back where a new scene starts.
+    /// Puts the eye back where a new scene starts, keeping the projection's kind: an
+    /// orthographic view stays orthographic, as high as the framing perspective shows.
     pub fn reset_eye(&mut self) {
         if let Some(built) = &self.built
-            && let Ok(eye) = Eye::framing(built.scene.bounds())
+            && let Ok(mut eye) = Eye::framing(built.scene.bounds())
         {
+            eye.set_orthographic(self.controls.eye.ortho.is_some());
             self.controls.eye = eye;
         }
     }
@@ -224,6 +230,9 @@ impl ViewerApp {
                     match self.initial_eye.take() {
                         Some(eye) if eye.is_usable() => self.controls.eye = eye,
                         _ => self.reset_eye(),
+                    }
+                    if let Some(height) = self.initial_ortho.take() {
+                        self.controls.eye.ortho = Some(height);
                     }
                 }
             }

@@ -10,15 +10,18 @@ use glam::DVec3;
 use crate::camera::{Camera, CameraError, CameraSettings};
 use crate::geom::Aabb;
 
-/// The eye, the target it looks at and the vertical field of view; up is always `+y`.
+/// The eye, the target it looks at and the vertical field of view (or the orthographic
+/// view volume's height); up is always `+y`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Eye {
     /// The eye position.
     pub eye: DVec3,
     /// The point looked at, the centre of orbiting.
     pub target: DVec3,
-    /// Vertical field of view, degrees.
+    /// Vertical field of view, degrees (kept while orthographic, for switching back).
     pub fov_y_degrees: f64,
+    /// An orthographic view volume this many scene units high, instead of the perspective.
+    pub ortho: Option<f64>,
 }
 
 /// The steepest the eye may look up or down, short of straight along the up axis, where
@@ -39,7 +42,10 @@ impl Eye {
         Ok(Self {
             eye: camera.eye(),
             target: camera.target(),
-            fov_y_degrees: camera.fov_y_degrees(),
+            fov_y_degrees: camera
+                .fov_y_degrees()
+                .unwrap_or(crate::camera::DEFAULT_FOV_Y),
+            ortho: None,
         })
     }
 
@@ -63,7 +69,28 @@ impl Eye {
             size: Some(size),
             near: None,
             far: None,
+            ortho: self.ortho,
         }
+    }
+
+    /// The height in scene units that the image shows at the target's distance: the
+    /// orthographic height, or what the field of view spans there.
+    #[must_use]
+    pub fn height_at_target(&self) -> f64 {
+        match self.ortho {
+            Some(height) => height,
+            None => 2.0 * self.distance() * (self.fov_y_degrees.to_radians() * 0.5).tan(),
+        }
+    }
+
+    /// Switches between perspective and an orthographic view of the same height at the
+    /// target, so the target's surroundings keep their size on screen.
+    pub fn set_orthographic(&mut self, orthographic: bool) {
+        self.ortho = if orthographic {
+            Some(self.height_at_target())
+        } else {
+            None
+        };
     }
 
     /// From the eye towards the target, unit length.
@@ -112,8 +139,7 @@ impl Eye {
     /// Moves eye and target together by a drag of `(dx, dy)` pixels in an image
     /// `height` pixels high, so that the target follows the pointer.
     pub fn pan(&mut self, dx: f64, dy: f64, height: f64) {
-        let half_height = self.distance() * (self.fov_y_degrees.to_radians() * 0.5).tan();
-        let per_pixel = 2.0 * half_height / height.max(1.0);
+        let per_pixel = self.height_at_target() / height.max(1.0);
         let shift = (-dx * self.right() + dy * self.image_up()) * per_pixel;
         self.eye += shift;
         self.target += shift;
@@ -121,10 +147,17 @@ impl Eye {
 
     /// Moves the eye towards the target by a scroll of `points` (positive: closer). The eye
     /// never reaches the target: within `min_distance` of it, the target is pushed ahead,
-    /// so scrolling on carries the eye into and through the scene.
+    /// so scrolling on carries the eye into and through the scene. An orthographic view
+    /// has no perspective to approach with: there the scroll zooms (the view volume's
+    /// height shrinks by the factor the distance would) and the eye stays.
     pub fn dolly(&mut self, points: f64, min_distance: f64) {
+        let factor = (-points * DOLLY_PER_POINT).exp();
+        if let Some(height) = self.ortho.as_mut() {
+            *height *= factor;
+            return;
+        }
         let distance = self.distance();
-        let wanted = distance * (-points * DOLLY_PER_POINT).exp();
+        let wanted = distance * factor;
         if wanted >= min_distance {
             self.eye = self.target - self.forward() * wanted;
         } else {
@@ -153,6 +186,7 @@ impl Eye {
             && self.forward().cross(DVec3::Y).length() > 1e-9
             && self.fov_y_degrees > 0.0
             && self.fov_y_degrees < 180.0
+            && self.ortho.is_none_or(|h| h.is_finite() && h > 0.0)
     }
 }
 
@@ -165,6 +199,7 @@ mod tests {
             eye: DVec3::new(0.0, 0.0, 10.0),
             target: DVec3::ZERO,
             fov_y_degrees: 45.0,
+            ortho: None,
         }
     }
 
@@ -230,6 +265,23 @@ mod tests {
             e.eye
         );
         assert!((e.target - DVec3::new(2.0, 3.0, -1.0)).length() < 1e-12);
+    }
+
+    #[test]
+    fn orthographic_keeps_the_size_at_the_target_and_scroll_zooms() {
+        let mut e = eye();
+        let before = e.height_at_target();
+        e.set_orthographic(true);
+        assert!((e.ortho.unwrap() - before).abs() < 1e-12);
+        e.dolly(100.0, 0.1);
+        assert_eq!(e.eye, DVec3::new(0.0, 0.0, 10.0), "the eye stays");
+        assert!(e.ortho.unwrap() < before && e.is_usable());
+        // A drag of the full image height pans by the view volume's height.
+        let height = e.ortho.unwrap();
+        e.pan(0.0, 600.0, 600.0);
+        assert!((e.target.y - height).abs() < 1e-9);
+        e.set_orthographic(false);
+        assert_eq!(e.ortho, None);
     }
 
     #[test]

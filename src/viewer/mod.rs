@@ -38,6 +38,9 @@ pub struct ViewerOptions {
     pub scene: String,
     /// The eye to start from; `None` frames the scene as `bspaint render` does.
     pub eye: Option<Eye>,
+    /// Start orthographic with a view volume this many scene units high (`--ortho H`),
+    /// whether or not `eye` is given.
+    pub ortho: Option<f64>,
     /// The first mode and drawing options.
     pub settings: DrawSettings,
     /// The heuristic the first tree is built with.
@@ -53,6 +56,7 @@ impl Default for ViewerOptions {
         Self {
             scene: "teapot".into(),
             eye: None,
+            ortho: None,
             settings: DrawSettings::default(),
             heuristic: HeuristicChoice::from(Heuristic::default()),
             window_size: (1280.0, 800.0),

@@ -326,7 +326,26 @@ fn camera_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>
             ui.end_row();
         }
     });
-    ui.add(egui::Slider::new(&mut eye.fov_y_degrees, 5.0..=150.0).text("field of view (°)"));
+    let mut orthographic = eye.ortho.is_some();
+    if ui.checkbox(&mut orthographic, "Orthographic").changed() {
+        eye.set_orthographic(orthographic);
+    }
+    match eye.ortho.as_mut() {
+        Some(height) => {
+            ui.add(
+                egui::DragValue::new(height)
+                    .speed(scale * 0.002)
+                    .range(scale * 1e-4..=scale * 100.0)
+                    .prefix("view height "),
+            )
+            .accessible_name("orthographic height");
+        }
+        None => {
+            ui.add(
+                egui::Slider::new(&mut eye.fov_y_degrees, 5.0..=150.0).text("field of view (°)"),
+            );
+        }
+    }
     if eye != input.controls.eye && eye.is_usable() {
         actions.push(Action::SetEye(eye));
     }

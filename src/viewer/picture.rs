@@ -305,7 +305,7 @@ impl PictureMaker {
         };
         // Stepping: the first k of the whole order, the k-th outlined.
         let in_order = || {
-            tree.traverse(camera.eye(), Order::BackToFront)
+            tree.traverse(camera.viewpoint(), Order::BackToFront)
                 .cull_back_faces(settings.cull_back_faces)
         };
         let total = in_order().count();
@@ -369,7 +369,7 @@ fn step_info(
         node,
         depth: tree.node(node).depth(),
         plane,
-        eye_in_front: plane.signed_distance(camera.eye()) >= 0.0,
+        eye_in_front: camera.viewpoint().in_front_of(&plane),
     }
 }
 

@@ -166,15 +166,18 @@ fn save(
             None => println!("overlay=none"),
         }
         let e = shown.eye;
+        let projection = match e.ortho {
+            Some(height) => format!("--ortho {height}"),
+            None => format!("--fov {}", e.fov_y_degrees),
+        };
         println!(
-            "camera=--eye {},{},{} --target {},{},{} --fov {} --size {}x{}",
+            "camera=--eye {},{},{} --target {},{},{} {projection} --size {}x{}",
             e.eye.x,
             e.eye.y,
             e.eye.z,
             e.target.x,
             e.target.y,
             e.target.z,
-            e.fov_y_degrees,
             shown.size.0,
             shown.size.1
         );

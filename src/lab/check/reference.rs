@@ -277,7 +277,7 @@ pub fn coplanar_rule_picture(scene: &Scene, camera: &Camera, options: &PaintOpti
 /// A polygon's place in the coplanar rule: facing the eye above facing away, then the
 /// later in input order above the earlier.
 fn coplanar_rank(polygon: &Polygon, index: usize, camera: &Camera) -> u32 {
-    let facing_eye = u32::from(polygon.plane().signed_distance(camera.eye()) > 0.0);
+    let facing_eye = u32::from(camera.viewpoint().side(polygon.plane()) > 0.0);
     facing_eye << 31 | index as u32
 }
 
