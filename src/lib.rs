@@ -15,8 +15,8 @@
 //!        ▼
 //!  ProjectedFrame (screen polygons, colours)
 //!        │  raster::FrameSink      the painter's Canvas (tiny-skia: opaque fills back to
-//!        ▼                         front, or exact-area coverage front to back), ZBuffer
-//!  Pixmap → PNG
+//!        ▼                         front, or exact-area coverage front to back), ZBuffer,
+//!  Pixmap → PNG                    ABuffer, or vector::VectorSink → SVG / PDF
 //! ```
 //!
 //! No depth buffer is used anywhere on the painter's path: the order alone hides surfaces.
@@ -26,7 +26,8 @@
 //!
 //! The crate has three layers, each using only those before it:
 //!
-//! - **core**: [`geom`], [`scene`], [`camera`], [`bsp`], [`raster`], [`output`];
+//! - **core**: [`geom`], [`scene`], [`camera`], [`bsp`], [`raster`], [`vector`],
+//!   [`output`];
 //! - **lab** ([`lab`]): baselines (depth sorts, Newell–Newell–Sancha) as order sources,
 //!   [`Method`]s behind one [`Renderer`], the one evaluation path of [`lab::check`]
 //!   (an independent software z-buffer as the reference, compared by *interior
@@ -36,7 +37,7 @@
 //!   `viewer` (feature `viewer`, on by default), the eframe/egui app behind `bspaint view`.
 //!
 //! Without default features the library depends only on what drawing and checking need
-//! (glam, tiny-skia, tobj, image, rayon, thiserror, serde, csv).
+//! (glam, tiny-skia, tobj, image, pdf-writer, rayon, thiserror, serde, csv).
 //!
 //! ## Conventions
 //!
@@ -49,7 +50,8 @@
 //!   `1e-6` of the scene's bounding-box diagonal ([`Tolerance::for_bounds`]); it is carried
 //!   in [`BuildOptions`] and printed in reports.
 //! - **Camera.** Exactly `gluLookAt(eye, target, up)` and
-//!   `gluPerspective(fov_y, width / height, near, far)`: right-handed, y up by default.
+//!   `gluPerspective(fov_y, width / height, near, far)`, or with `--ortho H`
+//!   `glOrtho(-H*W/(2*Hpx), H*W/(2*Hpx), -H/2, H/2, near, far)`: right-handed, y up by default.
 //!   NDC to pixels: `x = (ndc_x + 1) / 2 * W`, `y = (1 - ndc_y) / 2 * H` (row 0 at the top);
 //!   the centre of pixel `(i, j)` is `(i + 0.5, j + 0.5)`. Polygons are clipped against the
 //!   near plane in view space before the divide.
@@ -57,6 +59,9 @@
 //!   order across objects and groups; a built-in scene numbers its polygons in order. Every
 //!   fragment keeps its face's id. An id image paints face `id` in the 24-bit colour
 //!   `id + 1` (red the high byte), without anti-aliasing, on black.
+//! - **Vector output.** An SVG's `viewBox` is `0 0 W H`, y down, the PNG's pixel
+//!   coordinates; the painter's order is the document order; `--no-aa` writes
+//!   `shape-rendering="crispEdges"`; a PDF page is `W x H` points (see [`vector`]).
 //!
 //! ## Example
 //!
@@ -87,6 +92,7 @@ pub mod output;
 pub mod raster;
 mod rng;
 pub mod scene;
+pub mod vector;
 
 // Lab: other methods, checks and measurements.
 pub mod lab;

@@ -1,4 +1,5 @@
-//! Writing images: PNG through the `image` crate, atomically.
+//! Writing images: PNG through the `image` crate, SVG and PDF from [`crate::vector`], all
+//! atomically.
 //!
 //! The picture goes to a temporary file beside the target, which is renamed over the
 //! target only once fully written, so a failure never leaves a partial file behind.
@@ -17,6 +18,94 @@ pub struct OutputError {
     /// Why.
     #[source]
     pub source: std::io::Error,
+}
+
+/// The file formats a picture can be written in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ImageFormat {
+    /// Pixels, from the canvas.
+    Png,
+    /// Vectors: an SVG document.
+    Svg,
+    /// Vectors: a one-page PDF.
+    Pdf,
+}
+
+/// No format could be chosen for an output path.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum FormatError {
+    /// The extension names no format and none was given.
+    #[error("{}: unknown image format (use .png, .svg or .pdf, or give --format)", .0.display())]
+    Unknown(PathBuf),
+    /// The extension names one format and `--format` another.
+    #[error("{}: the extension says {extension} but --format says {given}", path.display())]
+    Conflict {
+        /// The output path.
+        path: PathBuf,
+        /// The format its extension names.
+        extension: ImageFormat,
+        /// The format asked for.
+        given: ImageFormat,
+    },
+}
+
+impl ImageFormat {
+    /// The format an extension names (any case), if any.
+    #[must_use]
+    pub fn from_extension(path: &Path) -> Option<Self> {
+        let extension = path.extension()?.to_str()?.to_ascii_lowercase();
+        match extension.as_str() {
+            "png" => Some(Self::Png),
+            "svg" => Some(Self::Svg),
+            "pdf" => Some(Self::Pdf),
+            _ => None,
+        }
+    }
+
+    /// The format to write `path` in: the one given, or the one its extension names.
+    ///
+    /// # Errors
+    /// If neither names a format, or they name different ones.
+    pub fn for_path(path: &Path, given: Option<Self>) -> Result<Self, FormatError> {
+        match (Self::from_extension(path), given) {
+            (Some(extension), Some(given)) if extension != given => Err(FormatError::Conflict {
+                path: path.to_owned(),
+                extension,
+                given,
+            }),
+            (_, Some(format)) | (Some(format), None) => Ok(format),
+            (None, None) => Err(FormatError::Unknown(path.to_owned())),
+        }
+    }
+
+    /// The vector format, for SVG and PDF.
+    #[must_use]
+    pub fn vector(self) -> Option<crate::vector::VectorFormat> {
+        match self {
+            Self::Png => None,
+            Self::Svg => Some(crate::vector::VectorFormat::Svg),
+            Self::Pdf => Some(crate::vector::VectorFormat::Pdf),
+        }
+    }
+}
+
+impl std::fmt::Display for ImageFormat {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Png => "png",
+            Self::Svg => "svg",
+            Self::Pdf => "pdf",
+        })
+    }
+}
+
+/// Writes a vector picture as SVG or PDF to `path`, atomically.
+pub fn write_vector(
+    picture: &crate::vector::VectorPicture,
+    format: crate::vector::VectorFormat,
+    path: &Path,
+) -> Result<(), OutputError> {
+    write_atomically(path, &crate::vector::encode(picture, format))
 }
 
 /// The pixmap as straight (not premultiplied) RGBA.
@@ -94,4 +183,34 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
         let _ = std::fs::remove_file(&temporary);
     }
     result.map_err(error)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_format_comes_from_the_extension_or_the_flag_and_they_must_agree() {
+        let path = Path::new;
+        assert_eq!(
+            ImageFormat::for_path(path("a.SVG"), None),
+            Ok(ImageFormat::Svg)
+        );
+        assert_eq!(
+            ImageFormat::for_path(path("a.pdf"), None),
+            Ok(ImageFormat::Pdf)
+        );
+        assert_eq!(
+            ImageFormat::for_path(path("figure"), Some(ImageFormat::Pdf)),
+            Ok(ImageFormat::Pdf)
+        );
+        assert!(matches!(
+            ImageFormat::for_path(path("a.jpg"), None),
+            Err(FormatError::Unknown(_))
+        ));
+        assert!(matches!(
+            ImageFormat::for_path(path("a.png"), Some(ImageFormat::Svg)),
+            Err(FormatError::Conflict { .. })
+        ));
+    }
 }

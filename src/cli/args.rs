@@ -7,7 +7,8 @@ use glam::DVec3;
 
 use bspaint::bsp::BuildOptions;
 use bspaint::camera::{CameraError, DEFAULT_FOV_Y};
-use bspaint::raster::DepthPrecision;
+use bspaint::output::{FormatError, ImageFormat};
+use bspaint::raster::{DepthPrecision, EdgeStyle};
 use bspaint::scene::Opacity;
 use bspaint::{
     Camera, CameraSettings, Heuristic, PaintOptions, Scene, SceneOptions, Shading, Tolerance,
@@ -184,6 +185,37 @@ pub struct StyleArgs {
     /// each material's MTL `d`, or 1 - `Tr`].
     #[arg(long, value_name = "A", value_parser = parse_opacity, allow_hyphen_values = true)]
     pub opacity: Option<Opacity>,
+
+    #[command(flatten)]
+    pub edges: EdgeArgs,
+}
+
+/// `--edges` and its style.
+#[derive(Args, Debug, Clone, Default)]
+pub struct EdgeArgs {
+    /// Draw each face's own outline (never the lines splitting made), hidden lines
+    /// removed: each outline is drawn right after its face, so anything nearer covers it.
+    /// Painter methods only.
+    #[arg(long)]
+    pub edges: bool,
+
+    /// The outline colour as RRGGBB hex (with --edges).
+    #[arg(long, value_name = "RRGGBB", value_parser = parse_colour, default_value = "000000")]
+    pub edge_colour: [u8; 3],
+
+    /// The outline width in pixels (with --edges).
+    #[arg(long, value_name = "PX", value_parser = parse_positive, default_value_t = 1.0)]
+    pub edge_width: f64,
+}
+
+impl EdgeArgs {
+    /// The edge style asked for, if any.
+    pub fn style(&self) -> Option<EdgeStyle> {
+        self.edges.then_some(EdgeStyle {
+            colour: self.edge_colour,
+            width: self.edge_width,
+        })
+    }
 }
 
 impl StyleArgs {
@@ -195,6 +227,7 @@ impl StyleArgs {
             background: self.background,
             cull_back_faces: self.cull_back_faces,
             opacity: self.opacity,
+            edges: self.edges.style(),
         }
     }
 }
@@ -217,12 +250,45 @@ impl From<DepthArg> for DepthPrecision {
     }
 }
 
-/// Output file flag.
+/// Output file flags.
 #[derive(Args, Debug, Clone)]
 pub struct OutputArg {
-    /// The PNG file to write.
+    /// The file to write: .png (pixels), .svg or .pdf (vectors: each fragment a path in
+    /// painter's order, hidden surfaces right in any viewer).
     #[arg(short, long, default_value = "out.png", value_name = "FILE")]
     pub output: PathBuf,
+
+    /// The format, where the extension does not say (it must agree where it does).
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    pub format: Option<FormatArg>,
+}
+
+impl OutputArg {
+    /// The format to write in.
+    pub fn format(&self) -> Result<ImageFormat, FormatError> {
+        ImageFormat::for_path(&self.output, self.format.map(ImageFormat::from))
+    }
+}
+
+/// `--format`.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FormatArg {
+    /// A PNG image.
+    Png,
+    /// An SVG document.
+    Svg,
+    /// A one-page PDF, W x H points.
+    Pdf,
+}
+
+impl From<FormatArg> for ImageFormat {
+    fn from(f: FormatArg) -> Self {
+        match f {
+            FormatArg::Png => ImageFormat::Png,
+            FormatArg::Svg => ImageFormat::Svg,
+            FormatArg::Pdf => ImageFormat::Pdf,
+        }
+    }
 }
 
 /// `X,Y,Z` with any real numbers, e.g. `-4,2,10`.

@@ -93,6 +93,9 @@ pub enum CliError {
     /// An output file could not be written.
     #[error(transparent)]
     Output(#[from] bspaint::output::OutputError),
+    /// No format could be chosen for an output file.
+    #[error(transparent)]
+    Format(#[from] bspaint::output::FormatError),
     /// An experiment could not run.
     #[error(transparent)]
     Experiment(#[from] bspaint::lab::experiment::ExperimentError),

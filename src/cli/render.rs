@@ -1,11 +1,14 @@
-//! `bspaint render`: a scene to a PNG, by any method, optionally timed over many frames.
+//! `bspaint render`: a scene to a PNG, SVG or PDF, by any method (vectors by a painter's),
+//! optionally timed over many frames.
 
 use std::time::Duration;
 
 use clap::Args;
 
-use bspaint::output::write_png;
+use bspaint::Renderer;
+use bspaint::output::{write_png, write_vector};
 use bspaint::raster::FrameTimes;
+use bspaint::vector::{VectorFormat, VectorSink};
 
 use super::CliError;
 use super::args::{BuildArgs, CameraArgs, OutputArg, SceneArgs, StyleArgs};
@@ -32,7 +35,8 @@ pub struct RenderArgs {
     /// Drawing method: bsp (painter over the BSP tree, --heuristic chooses the tree),
     /// centroid-sort or farthest-sort (painter over a depth sort, no tree), newell
     /// (Newell-Newell-Sancha, no splitting), zbuffer or zbuffer/f64 (the reference; no
-    /// anti-aliasing).
+    /// anti-aliasing), abuffer (the translucency reference). SVG, PDF and --edges need a
+    /// painter's order: any method but the z-buffer and the A-buffer.
     #[arg(long, default_value = "bsp", value_name = "METHOD")]
     method: String,
 
@@ -44,13 +48,28 @@ pub struct RenderArgs {
 
 /// Loads, builds, draws, writes, and prints the summary line (then the timing line).
 pub fn run(args: &RenderArgs) -> Result<(), CliError> {
+    let format = args.output.format()?.vector();
     let scene = args.scene.load()?;
     let camera = args.camera.camera(&scene)?;
     let (mut renderer, build_time) = prepare_method(&scene, &args.method, &args.build)?;
     let options = args.style.options();
-    let pixmap = renderer.draw(&scene, &camera, &options);
+    let needs_order = format.is_some() || options.edges.is_some();
+    if needs_order && !renderer.method().is_painter() {
+        return Err(CliError::Usage(format!(
+            "{} has no drawing order to write as vectors or to draw edges in: use a painter's \
+             method (bsp, centroid-sort, farthest-sort, newell)",
+            renderer.method()
+        )));
+    }
+    let written = match format {
+        None => {
+            let pixmap = renderer.draw(&scene, &camera, &options);
+            write_png(&pixmap, &args.output.output)?;
+            String::new()
+        }
+        Some(format) => write_vectors(&mut renderer, &scene, &camera, &options, format, args)?,
+    };
     let draw_time = renderer.times().total();
-    write_png(&pixmap, &args.output.output)?;
     let (fragments, splits, nodes, depth) = match renderer.tree() {
         Some(tree) => {
             let s = tree.stats();
@@ -60,7 +79,7 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
     };
     println!(
         "scene={} method={} polygons={} dropped={} fragments={fragments} splits={splits} \
-         nodes={nodes} max_depth={depth} build_ms={:.1} draw_ms={:.1} output={}",
+         nodes={nodes} max_depth={depth} build_ms={:.1} draw_ms={:.1}{written} output={}",
         scene.name(),
         renderer.method(),
         scene.polygons().len(),
@@ -76,6 +95,27 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
         print_timing(&frames);
     }
     Ok(())
+}
+
+/// Draws into a vector sink and writes the file; returns the summary's extra keys: the
+/// fragments written and the file's size.
+fn write_vectors(
+    renderer: &mut Renderer,
+    scene: &bspaint::Scene,
+    camera: &bspaint::Camera,
+    options: &bspaint::PaintOptions,
+    format: VectorFormat,
+    args: &RenderArgs,
+) -> Result<String, CliError> {
+    let mut sink = VectorSink::new();
+    renderer.render_into(scene, camera, options, &mut sink);
+    let picture = sink.picture();
+    write_vector(picture, format, &args.output.output)?;
+    let bytes = std::fs::metadata(&args.output.output).map_or(0, |m| m.len());
+    Ok(format!(
+        " written={} bytes={bytes}",
+        picture.polygons().len()
+    ))
 }
 
 fn print_timing(frames: &[FrameTimes]) {

@@ -11,7 +11,7 @@ use bspaint::scene::Opacity;
 use bspaint::viewer::{DrawSettings, Eye, HeuristicChoice, Mode, ViewerOptions};
 
 use super::CliError;
-use super::args::{ShadeArg, parse_opacity, parse_positive, parse_size, parse_vec3};
+use super::args::{EdgeArgs, ShadeArg, parse_opacity, parse_positive, parse_size, parse_vec3};
 
 /// Arguments of `bspaint view`.
 #[derive(Args, Debug)]
@@ -60,6 +60,9 @@ pub struct ViewArgs {
     /// Start with every material's opacity replaced by A (0 to 1).
     #[arg(long, value_name = "A", value_parser = parse_opacity, allow_hyphen_values = true)]
     opacity: Option<Opacity>,
+
+    #[command(flatten)]
+    edges: EdgeArgs,
 
     /// Start stepping through the painter's order at the K-th fragment.
     #[arg(long, value_name = "K")]
@@ -134,6 +137,7 @@ pub fn run(args: &ViewArgs) -> Result<(), CliError> {
             cull_back_faces: args.cull_back_faces,
             step: args.step,
             opacity: args.opacity,
+            edges: args.edges.style(),
         },
         heuristic: HeuristicChoice::from(args.heuristic),
         window_size: (args.size.0 as f32, args.size.1 as f32),

@@ -11,6 +11,28 @@ pub fn clip_convex<P>(input: &[P], output: &mut Vec<P>, inside: impl Fn(P) -> f6
 where
     P: Copy + Add<Output = P> + Sub<Output = P> + Mul<f64, Output = P>,
 {
+    clip_convex_by(input, output, inside, |a, b, t, _| a + (b - a) * t);
+}
+
+/// Which edge a new vertex of [`clip_convex_by`] starts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cut {
+    /// Where the ring comes back inside: the vertex starts the rest of the edge it is on.
+    Entering,
+    /// Where the ring leaves: the vertex starts an edge along the clipping plane.
+    Leaving,
+}
+
+/// As [`clip_convex`], for vertices that carry more than a position: `cut(a, b, t, kind)`
+/// makes the vertex at `a + (b - a) t` on the edge from `a` to `b`. A vertex that tags the
+/// edge it starts (as an outline flag does) keeps `a`'s tag where the cut is
+/// [`Cut::Entering`] and takes the clipping plane's where it is [`Cut::Leaving`].
+pub fn clip_convex_by<P: Copy>(
+    input: &[P],
+    output: &mut Vec<P>,
+    inside: impl Fn(P) -> f64,
+    cut: impl Fn(P, P, f64, Cut) -> P,
+) {
     output.clear();
     let n = input.len();
     for i in 0..n {
@@ -21,7 +43,12 @@ where
         }
         if (da >= 0.0) != (db >= 0.0) {
             let t = da / (da - db);
-            output.push(a + (b - a) * t);
+            let kind = if da >= 0.0 {
+                Cut::Leaving
+            } else {
+                Cut::Entering
+            };
+            output.push(cut(a, b, t, kind));
         }
     }
 }
@@ -55,5 +82,26 @@ mod tests {
         assert!(out.is_empty(), "wholly outside");
         clip_convex(&square, &mut out, |p| p.y + 1.0);
         assert_eq!(out, square, "wholly inside");
+    }
+
+    #[test]
+    fn a_tag_on_the_edge_a_vertex_starts_survives_the_cut() {
+        // Edges tagged 0, 1, 2, 3 from each corner; cut at x = 1.
+        let square = [
+            (DVec2::new(0.0, 0.0), 0),
+            (DVec2::new(2.0, 0.0), 1),
+            (DVec2::new(2.0, 2.0), 2),
+            (DVec2::new(0.0, 2.0), 3),
+        ];
+        let mut out = Vec::new();
+        let cut = |(a, tag): (DVec2, u8), (b, _): (DVec2, u8), t: f64, kind: Cut| {
+            let tag = if kind == Cut::Entering { tag } else { 9 };
+            (a + (b - a) * t, tag)
+        };
+        clip_convex_by(&square, &mut out, |(p, _)| 1.0 - p.x, cut);
+        let tags: Vec<u8> = out.iter().map(|&(_, tag)| tag).collect();
+        // The bottom edge keeps 0, the cut runs up the plane (9), the top edge's rest is
+        // still 2, and the left edge 3.
+        assert_eq!(tags, [0, 9, 2, 3]);
     }
 }

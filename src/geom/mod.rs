@@ -5,6 +5,7 @@
 
 mod aabb;
 mod clip;
+mod outline;
 mod plane;
 mod polygon;
 mod tolerance;
@@ -12,7 +13,8 @@ mod triangulate;
 mod viewpoint;
 
 pub use aabb::Aabb;
-pub use clip::clip_convex;
+pub use clip::{Cut, clip_convex, clip_convex_by};
+pub use outline::{FaceOutlines, OutlineSegment};
 pub use plane::{Plane, PointSide, side_of_distance};
 pub use polygon::{
     Classification, FaceId, Facing, MaterialId, PointSides, Polygon, PolygonError, Split,

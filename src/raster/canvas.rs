@@ -36,6 +36,7 @@ use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, PixmapMut, Shader, Transfo
 use super::PaintOptions;
 use super::composite::{BandPixels, Compositor, div_255};
 use super::coverage::Coverage;
+use super::edges::{EdgeStyle, with_outline_quads};
 use super::frame::{FrameSink, RasterSink};
 use super::ids::IdImage;
 use super::project::{ProjectedFrame, ScreenVertex};
@@ -62,6 +63,10 @@ pub struct Canvas {
     /// Per pixel, the sum of coverage times colour (at most 255 * 255, so `u16` holds it).
     colour: Vec<[u16; 3]>,
     bands: Vec<Band>,
+    /// The outline style of the picture being drawn, if edges are drawn.
+    edges: Option<EdgeStyle>,
+    /// The frame with outline quads after each polygon (scratch, kept between frames).
+    outlined: ProjectedFrame,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -132,6 +137,8 @@ impl Canvas {
             coverage: vec![0; pixels],
             colour: vec![[0; 3]; pixels],
             bands,
+            edges: None,
+            outlined: ProjectedFrame::new(),
         })
     }
 
@@ -378,10 +385,20 @@ impl FrameSink for Canvas {
             *self = canvas;
         }
         self.start(options.anti_alias, options.background);
+        self.edges = options.edges;
     }
 
+    /// Fills the frame's polygons; with edges, each followed by its outline as quads.
     fn draw(&mut self, frame: &ProjectedFrame) {
-        self.fill_frame(frame);
+        match self.edges {
+            Some(style) => {
+                let mut outlined = std::mem::take(&mut self.outlined);
+                with_outline_quads(frame, &style, &mut outlined);
+                self.fill_frame(&outlined);
+                self.outlined = outlined;
+            }
+            None => self.fill_frame(frame),
+        }
     }
 
     fn end(&mut self) {

@@ -7,6 +7,7 @@ use std::time::{Duration, Instant};
 use tiny_skia::Pixmap;
 
 use super::PaintOptions;
+use super::edges::classify_edges;
 use super::ids::IdImage;
 use super::order::{OrderSource, SceneView};
 use super::project::{ProjectedFrame, Projector};
@@ -28,6 +29,11 @@ pub trait FrameSink {
     fn draw(&mut self, frame: &ProjectedFrame);
     /// Ends the picture.
     fn end(&mut self);
+    /// Whether the sink needs to know what each edge is ([`EdgeFlags`](super::EdgeFlags)) even without
+    /// `--edges`: a vector picture does, to hide seams.
+    fn wants_edge_flags(&self) -> bool {
+        false
+    }
 }
 
 /// A sink whose picture is pixels.
@@ -59,7 +65,8 @@ impl FrameTimes {
     }
 }
 
-/// Clips, projects and shades polygons in the given order, appending to `frame`.
+/// Clips, projects and shades polygons in the given order, appending to `frame`; with
+/// `options.edges`, says what each edge is.
 pub fn project_fragments<'a>(
     fragments: impl IntoIterator<Item = &'a Polygon>,
     scene: &Scene,
@@ -67,11 +74,37 @@ pub fn project_fragments<'a>(
     options: &PaintOptions,
     frame: &mut ProjectedFrame,
 ) {
+    project_classified(
+        fragments,
+        scene,
+        camera,
+        options,
+        options.edges.is_some(),
+        frame,
+    );
+}
+
+/// As [`project_fragments`], saying what each edge is when `classify` holds.
+fn project_classified<'a>(
+    fragments: impl IntoIterator<Item = &'a Polygon>,
+    scene: &Scene,
+    camera: &Camera,
+    options: &PaintOptions,
+    classify: bool,
+    frame: &mut ProjectedFrame,
+) {
     let shader = Shader::new(scene, camera, options);
     let mut projector = Projector::new(camera);
+    let viewpoint = camera.viewpoint();
+    let mut flags = Vec::new();
     for polygon in fragments {
         let (colour, alpha) = (shader.colour(polygon), shader.alpha(polygon));
-        projector.project(polygon, colour, alpha, frame);
+        if classify {
+            classify_edges(polygon, scene, &viewpoint, &mut flags);
+            projector.project_flagged(polygon, Some(&flags), colour, alpha, frame);
+        } else {
+            projector.project(polygon, colour, alpha, frame);
+        }
     }
 }
 
@@ -113,7 +146,8 @@ impl FrameDrawer {
         self.ordered = order.len();
         let ordered = Instant::now();
         self.frame.clear();
-        project_fragments(order, scene, camera, &options, &mut self.frame);
+        let classify = options.edges.is_some() || sink.wants_edge_flags();
+        project_classified(order, scene, camera, &options, classify, &mut self.frame);
         let projected = Instant::now();
         sink.begin((camera.width(), camera.height()), &options);
         sink.draw(&self.frame);

@@ -7,7 +7,8 @@
 //!    tree's walk; [`SceneOrder`] for sinks that test depth themselves);
 //! 2. a [`FrameDrawer`] clips them at the near plane and a guard band, projects and shades
 //!    them into a [`ProjectedFrame`];
-//! 3. a [`FrameSink`] takes the frame: the painter's [`Canvas`] or the [`ZBuffer`].
+//! 3. a [`FrameSink`] takes the frame: the painter's [`Canvas`], the [`ZBuffer`], the
+//!    [`ABuffer`], or a vector picture ([`crate::vector`]).
 //!
 //! A [`Painter`] is that path with a canvas at its end.
 
@@ -15,6 +16,7 @@ mod abuffer;
 mod canvas;
 mod composite;
 mod coverage;
+mod edges;
 mod frame;
 mod ids;
 mod order;
@@ -26,6 +28,7 @@ mod zbuffer;
 
 pub use abuffer::ABuffer;
 pub use canvas::Canvas;
+pub use edges::{EdgeFlags, EdgeStyle, classify_edges, with_outline_quads};
 pub use frame::{FrameDrawer, FrameSink, FrameTimes, RasterSink, project_fragments};
 pub use ids::IdImage;
 pub use order::{FirstOf, GivenOrder, OrderSource, SceneOrder, SceneView};
@@ -37,7 +40,7 @@ pub use zbuffer::{DepthPrecision, ZBuffer};
 use crate::scene::{Opacity, Scene};
 
 /// How a picture is drawn.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PaintOptions {
     /// How fragments are coloured.
     pub shading: Shading,
@@ -50,6 +53,9 @@ pub struct PaintOptions {
     pub cull_back_faces: bool,
     /// Every material's opacity replaced by this one (`--opacity`).
     pub opacity: Option<Opacity>,
+    /// Each face's own outline drawn after it, in this style (`--edges`): hidden lines
+    /// removed by the painter's order. Painters only; never in face-id images.
+    pub edges: Option<EdgeStyle>,
 }
 
 impl Default for PaintOptions {
@@ -66,6 +72,7 @@ impl PaintOptions {
         background: [255, 255, 255],
         cull_back_faces: false,
         opacity: None,
+        edges: None,
     };
 
     /// As [`DEFAULT`](Self::DEFAULT) without anti-aliasing: the options frames are timed
@@ -84,6 +91,7 @@ impl PaintOptions {
             background: [0, 0, 0],
             cull_back_faces: false,
             opacity: None,
+            edges: None,
         }
     }
 
@@ -94,8 +102,8 @@ impl PaintOptions {
             && self.opacity.map_or(!scene.is_opaque(), |o| !o.is_opaque())
     }
 
-    /// The options as actually applied: face-id images force anti-aliasing off and a
-    /// black background.
+    /// The options as actually applied: face-id images force anti-aliasing off, a black
+    /// background and no edges.
     #[must_use]
     pub fn effective(self) -> Self {
         match self.shading {

@@ -9,8 +9,9 @@
 
 use glam::{DMat4, DVec3, DVec4};
 
+use super::edges::EdgeFlags;
 use crate::camera::Camera;
-use crate::geom::{FaceId, Polygon, clip_convex};
+use crate::geom::{Cut, FaceId, Polygon, clip_convex_by};
 
 /// The guard band as a multiple of the viewport's half-size in NDC: clipped polygons stay
 /// within `[-GUARD_BAND, GUARD_BAND]` in NDC, about three image sizes beyond each border.
@@ -43,10 +44,12 @@ pub struct ProjectedPolygon {
 }
 
 /// Projected polygons in drawing order, their vertices in one buffer (no allocation per
-/// polygon once the buffers have grown).
+/// polygon once the buffers have grown), with what each edge is.
 #[derive(Clone, Debug, Default)]
 pub struct ProjectedFrame {
     vertices: Vec<ScreenVertex>,
+    /// Per vertex, what the edge from it to the next vertex is.
+    edge_flags: Vec<EdgeFlags>,
     polygons: Vec<ProjectedPolygon>,
 }
 
@@ -60,6 +63,7 @@ impl ProjectedFrame {
     /// Removes every polygon, keeping the buffers.
     pub fn clear(&mut self) {
         self.vertices.clear();
+        self.edge_flags.clear();
         self.polygons.clear();
     }
 
@@ -75,10 +79,47 @@ impl ProjectedFrame {
         &self.vertices[polygon.start as usize..polygon.end as usize]
     }
 
-    /// Appends a polygon already on the screen (for sinks tested on their own).
+    /// What each edge of one polygon is: entry `i` for the edge from vertex `i` to the
+    /// next. All [`EdgeFlags::NONE`] unless the frame was projected with edges classified.
+    #[must_use]
+    pub fn edge_flags(&self, polygon: &ProjectedPolygon) -> &[EdgeFlags] {
+        &self.edge_flags[polygon.start as usize..polygon.end as usize]
+    }
+
+    /// Appends a polygon already on the screen (for sinks tested on their own), its edges
+    /// unclassified.
     pub fn push(&mut self, vertices: &[ScreenVertex], face: FaceId, colour: [u8; 3], alpha: u8) {
+        self.push_with_flags(vertices, None, face, colour, alpha);
+    }
+
+    /// Appends a polygon already on the screen with what each of its edges is.
+    pub fn push_flagged(
+        &mut self,
+        vertices: &[ScreenVertex],
+        flags: &[EdgeFlags],
+        face: FaceId,
+        colour: [u8; 3],
+        alpha: u8,
+    ) {
+        self.push_with_flags(vertices, Some(flags), face, colour, alpha);
+    }
+
+    fn push_with_flags(
+        &mut self,
+        vertices: &[ScreenVertex],
+        flags: Option<&[EdgeFlags]>,
+        face: FaceId,
+        colour: [u8; 3],
+        alpha: u8,
+    ) {
         let start = self.vertices.len() as u32;
         self.vertices.extend_from_slice(vertices);
+        match flags {
+            Some(flags) => self.edge_flags.extend_from_slice(&flags[..vertices.len()]),
+            None => self
+                .edge_flags
+                .extend(std::iter::repeat_n(EdgeFlags::NONE, vertices.len())),
+        }
         self.polygons.push(ProjectedPolygon {
             start,
             end: self.vertices.len() as u32,
@@ -98,6 +139,7 @@ impl ProjectedFrame {
     pub fn truncate(&mut self, n: usize) {
         if let Some(p) = self.polygons.get(n) {
             self.vertices.truncate(p.start as usize);
+            self.edge_flags.truncate(p.start as usize);
         }
         self.polygons.truncate(n);
     }
@@ -111,10 +153,27 @@ pub struct Projector {
     near: f64,
     width: f64,
     height: f64,
-    view_space: Vec<DVec3>,
-    clipped: Vec<DVec3>,
-    clip_space: Vec<DVec4>,
-    clip_scratch: Vec<DVec4>,
+    view_space: Vec<(DVec3, EdgeFlags)>,
+    clipped: Vec<(DVec3, EdgeFlags)>,
+    clip_space: Vec<(DVec4, EdgeFlags)>,
+    clip_scratch: Vec<(DVec4, EdgeFlags)>,
+}
+
+/// The vertex where a clipping plane cuts the edge from `a` to `b`: a cut where the ring
+/// comes back inside continues `a`'s edge, one where it leaves starts an edge along the
+/// clipping plane, which is no edge of the scene's.
+fn cut<P>((a, flags): (P, EdgeFlags), (b, _): (P, EdgeFlags), t: f64, kind: Cut) -> (P, EdgeFlags)
+where
+    P: Copy
+        + std::ops::Add<Output = P>
+        + std::ops::Sub<Output = P>
+        + std::ops::Mul<f64, Output = P>,
+{
+    let flags = match kind {
+        Cut::Entering => flags,
+        Cut::Leaving => EdgeFlags::NONE,
+    };
+    (a + (b - a) * t, flags)
 }
 
 impl Projector {
@@ -143,22 +202,43 @@ impl Projector {
         alpha: u8,
         frame: &mut ProjectedFrame,
     ) -> bool {
+        self.project_flagged(polygon, None, colour, alpha, frame)
+    }
+
+    /// As [`project`](Self::project), carrying what each edge of `polygon` is (`flags[i]`
+    /// for the edge from vertex `i`) through the clipping; edges along a clipping plane
+    /// get [`EdgeFlags::NONE`].
+    pub fn project_flagged(
+        &mut self,
+        polygon: &Polygon,
+        flags: Option<&[EdgeFlags]>,
+        colour: [u8; 3],
+        alpha: u8,
+        frame: &mut ProjectedFrame,
+    ) -> bool {
         self.view_space.clear();
+        let vertices = polygon.vertices();
+        let flag = |i: usize| flags.map_or(EdgeFlags::NONE, |f| f[i]);
         self.view_space.extend(
-            polygon
-                .vertices()
-                .iter()
-                .map(|&v| self.view.transform_point3(v)),
+            (0..vertices.len()).map(|i| (self.view.transform_point3(vertices[i]), flag(i))),
         );
         // Near plane in view space: inside where -z - near >= 0.
         let near = self.near;
-        clip_convex(&self.view_space, &mut self.clipped, |p| -p.z - near);
+        clip_convex_by(
+            &self.view_space,
+            &mut self.clipped,
+            |(p, _)| -p.z - near,
+            cut,
+        );
         if self.clipped.len() < 3 {
             return false;
         }
         self.clip_space.clear();
-        self.clip_space
-            .extend(self.clipped.iter().map(|p| self.projection * p.extend(1.0)));
+        self.clip_space.extend(
+            self.clipped
+                .iter()
+                .map(|&(p, f)| (self.projection * p.extend(1.0), f)),
+        );
         let planes: [fn(DVec4) -> f64; 5] = [
             |c| c.w - c.z,
             |c| GUARD_BAND * c.w - c.x,
@@ -167,7 +247,12 @@ impl Projector {
             |c| GUARD_BAND * c.w + c.y,
         ];
         for inside in planes {
-            clip_convex(&self.clip_space, &mut self.clip_scratch, inside);
+            clip_convex_by(
+                &self.clip_space,
+                &mut self.clip_scratch,
+                |(c, _)| inside(c),
+                cut,
+            );
             std::mem::swap(&mut self.clip_space, &mut self.clip_scratch);
             if self.clip_space.len() < 3 {
                 return false;
@@ -175,7 +260,10 @@ impl Projector {
         }
         let start = frame.vertices.len() as u32;
         let (w, h) = (self.width, self.height);
-        frame.vertices.extend(self.clip_space.iter().map(|c| {
+        frame
+            .edge_flags
+            .extend(self.clip_space.iter().map(|&(_, f)| f));
+        frame.vertices.extend(self.clip_space.iter().map(|&(c, _)| {
             let inv_w = 1.0 / c.w;
             ScreenVertex {
                 x: (c.x * inv_w + 1.0) * 0.5 * w,

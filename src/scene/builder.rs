@@ -162,6 +162,7 @@ impl SceneBuilder {
             stats,
             warnings: self.warnings,
             translucent,
+            outlines: std::sync::OnceLock::new(),
         })
     }
 }

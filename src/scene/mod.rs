@@ -23,7 +23,7 @@ pub use obj::{MAX_LIBRARIES, MAX_OBJ_BYTES, load_obj, load_obj_bytes, load_obj_s
 
 use std::path::Path;
 
-use crate::geom::{Aabb, MaterialId, Polygon, Tolerance};
+use crate::geom::{Aabb, FaceOutlines, MaterialId, Polygon, Tolerance};
 
 /// How much of what lies behind a surface it hides: 0 lets everything through, 1 is
 /// opaque. MTL's `d` (or `1 - Tr`). Never NaN, always within `0..=1`.
@@ -129,6 +129,8 @@ pub struct Scene {
     warnings: Vec<String>,
     /// Whether some polygon's material lets light through.
     translucent: bool,
+    /// The faces' outlines, found the first time edges are drawn.
+    outlines: std::sync::OnceLock<FaceOutlines>,
 }
 
 impl Scene {
@@ -186,6 +188,14 @@ impl Scene {
     #[must_use]
     pub fn warnings(&self) -> &[String] {
         &self.warnings
+    }
+
+    /// Each face's own outline (no triangulation diagonals), and the face across each of
+    /// its edges: found once, on first use.
+    #[must_use]
+    pub fn outlines(&self) -> &FaceOutlines {
+        self.outlines
+            .get_or_init(|| FaceOutlines::new(&self.polygons))
     }
 }
 

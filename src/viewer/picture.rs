@@ -17,7 +17,7 @@ use crate::geom::{FaceId, Plane, Polygon};
 use crate::lab::check::{Reference, Timing, Truth, evaluate};
 use crate::lab::method::Renderer;
 use crate::raster::{
-    DepthPrecision, FirstOf, PaintOptions, Painter, ProjectedFrame, Projector, Shading,
+    DepthPrecision, EdgeStyle, FirstOf, PaintOptions, Painter, ProjectedFrame, Projector, Shading,
 };
 use crate::scene::{Opacity, Scene};
 
@@ -79,6 +79,8 @@ pub struct DrawSettings {
     pub step: Option<usize>,
     /// Every material's opacity replaced by this one; `None` keeps the scene's.
     pub opacity: Option<Opacity>,
+    /// Each face's outline drawn after it, hidden lines removed (painter only).
+    pub edges: Option<EdgeStyle>,
 }
 
 impl Default for DrawSettings {
@@ -90,6 +92,7 @@ impl Default for DrawSettings {
             cull_back_faces: false,
             step: None,
             opacity: None,
+            edges: None,
         }
     }
 }
@@ -104,6 +107,7 @@ impl DrawSettings {
             background,
             cull_back_faces: self.cull_back_faces,
             opacity: self.opacity,
+            edges: self.edges,
         }
     }
 }

@@ -1,0 +1,147 @@
+//! Polygon edges: which are a face's own outline (drawn by `--edges`) and which lie inside
+//! the picture of one surface (seams a vector picture must hide), and the outlines drawn as
+//! thin quads for the raster sinks.
+//!
+//! Hidden lines need no test of their own: each fragment's outline is drawn right after the
+//! fragment, so whatever is nearer, drawn later, covers both.
+
+use glam::DVec2;
+
+use super::project::{ProjectedFrame, ProjectedPolygon, ScreenVertex};
+use crate::geom::{Polygon, Viewpoint};
+use crate::scene::Scene;
+
+/// What one edge of a polygon is (the edge from a vertex to the next), as bits.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct EdgeFlags(u8);
+
+impl EdgeFlags {
+    /// Neither: an edge made by clipping to the view volume.
+    pub const NONE: EdgeFlags = EdgeFlags(0);
+    /// On the outline of the face the polygon came from.
+    pub const OUTLINE: EdgeFlags = EdgeFlags(1);
+    /// Inside the picture of one surface: the polygon on the other side faces the eye the
+    /// same way (another piece of its face, or the next face of the mesh), so the edge is
+    /// no contour and background must not show through it.
+    pub const SEAM: EdgeFlags = EdgeFlags(2);
+
+    /// Both sets of bits.
+    #[must_use]
+    pub const fn union(self, other: EdgeFlags) -> EdgeFlags {
+        EdgeFlags(self.0 | other.0)
+    }
+
+    /// Whether the edge is on its face's outline.
+    #[must_use]
+    pub const fn is_outline(self) -> bool {
+        self.0 & Self::OUTLINE.0 != 0
+    }
+
+    /// Whether the edge is a seam inside one surface.
+    #[must_use]
+    pub const fn is_seam(self) -> bool {
+        self.0 & Self::SEAM.0 != 0
+    }
+}
+
+/// How outlines are drawn: `--edges`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EdgeStyle {
+    /// The line colour, 8-bit sRGB.
+    pub colour: [u8; 3],
+    /// The line width in pixels.
+    pub width: f64,
+}
+
+impl EdgeStyle {
+    /// Black lines one pixel wide.
+    pub const DEFAULT: EdgeStyle = EdgeStyle {
+        colour: [0, 0, 0],
+        width: 1.0,
+    };
+}
+
+impl Default for EdgeStyle {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// Classifies each edge of `polygon` (a fragment of one of `scene`'s faces) into `out`
+/// (cleared first), one entry per vertex for the edge it starts.
+pub fn classify_edges(
+    polygon: &Polygon,
+    scene: &Scene,
+    viewpoint: &Viewpoint,
+    out: &mut Vec<EdgeFlags>,
+) {
+    out.clear();
+    let outlines = scene.outlines();
+    let tolerance = scene.tolerance();
+    let facing = viewpoint.side(polygon.plane()) >= 0.0;
+    let vertices = polygon.vertices();
+    let n = vertices.len();
+    out.extend((0..n).map(|i| {
+        let (a, b) = (vertices[i], vertices[(i + 1) % n]);
+        match outlines.segment_under(polygon.face(), a, b, tolerance) {
+            // Made by splitting or triangulating: the same face lies on the other side.
+            None => EdgeFlags::SEAM,
+            Some(segment) => match segment.neighbour {
+                Some(plane) if (viewpoint.side(&plane) >= 0.0) == facing => {
+                    EdgeFlags::OUTLINE.union(EdgeFlags::SEAM)
+                }
+                _ => EdgeFlags::OUTLINE,
+            },
+        }
+    }));
+}
+
+/// Appends to `out` the polygons of `frame`, each followed by its outline edges drawn as
+/// quads `style.width` wide, squarely capped (half the width past each end, so that the
+/// quads of one outline close its corners).
+pub fn with_outline_quads(frame: &ProjectedFrame, style: &EdgeStyle, out: &mut ProjectedFrame) {
+    out.clear();
+    for polygon in frame.polygons() {
+        let vertices = frame.vertices(polygon);
+        out.push_flagged(
+            vertices,
+            frame.edge_flags(polygon),
+            polygon.face,
+            polygon.colour,
+            polygon.alpha,
+        );
+        push_outline_quads(frame, polygon, style, out);
+    }
+}
+
+fn push_outline_quads(
+    frame: &ProjectedFrame,
+    polygon: &ProjectedPolygon,
+    style: &EdgeStyle,
+    out: &mut ProjectedFrame,
+) {
+    let vertices = frame.vertices(polygon);
+    let flags = frame.edge_flags(polygon);
+    let n = vertices.len();
+    let half = 0.5 * style.width;
+    for i in (0..n).filter(|&i| flags[i].is_outline()) {
+        let (a, b) = (vertices[i], vertices[(i + 1) % n]);
+        let (pa, pb) = (DVec2::new(a.x, a.y), DVec2::new(b.x, b.y));
+        let Some(along) = (pb - pa).try_normalize() else {
+            continue;
+        };
+        let (along, across) = (along * half, along.perp() * half);
+        let at = |v: ScreenVertex, p: DVec2| ScreenVertex {
+            x: p.x,
+            y: p.y,
+            ..v
+        };
+        let quad = [
+            at(a, pa - along - across),
+            at(b, pb + along - across),
+            at(b, pb + along + across),
+            at(a, pa - along + across),
+        ];
+        out.push(&quad, polygon.face, style.colour, 255);
+    }
+}
