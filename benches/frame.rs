@@ -125,6 +125,7 @@ fn frames(c: &mut Criterion) {
     group.finish();
 
     translucent_frames(c, &scene, &camera);
+    vector_output(c, &scene, &camera);
 
     #[cfg(feature = "viewer")]
     viewer_frames(c, &scene, &tree, &camera);
@@ -167,6 +168,47 @@ fn translucent_frames(c: &mut Criterion, scene: &bspaint::Scene, camera: &bspain
     group.bench_function("abuffer/opacity_0.5", |b| {
         b.iter(|| abuffer.time_frame(scene, camera, &half_options))
     });
+    group.finish();
+}
+
+/// A whole picture made and encoded, as `bspaint render` writes it (the file's bytes in
+/// memory, so the disk does not count): PNG (the anti-aliased canvas, then PNG encoding)
+/// against SVG and PDF (the vector sink, then the document). Target: SVG at most 2 times
+/// the PNG.
+fn vector_output(c: &mut Criterion, scene: &bspaint::Scene, camera: &bspaint::Camera) {
+    use bspaint::vector::{VectorFormat, VectorSink, encode};
+
+    let mut renderer = Renderer::new(
+        Method::Bsp(Heuristic::FewestSplits),
+        scene,
+        &BuildOptions::for_scene(scene),
+    )
+    .expect("renderer");
+    let options = PaintOptions::default();
+    let mut group = c.benchmark_group("output_bunny_1280x720");
+    group.measurement_time(Duration::from_secs(4));
+    group.bench_function("png", |b| {
+        b.iter(|| {
+            let pixmap = renderer.draw(scene, camera, &options);
+            let mut bytes = Vec::new();
+            bspaint::output::to_rgba_image(&pixmap)
+                .write_to(
+                    &mut std::io::Cursor::new(&mut bytes),
+                    image::ImageFormat::Png,
+                )
+                .expect("PNG encoding");
+            black_box(bytes.len())
+        })
+    });
+    let mut sink = VectorSink::new();
+    for (name, format) in [("svg", VectorFormat::Svg), ("pdf", VectorFormat::Pdf)] {
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                renderer.render_into(scene, camera, &options, &mut sink);
+                black_box(encode(sink.picture(), format).len())
+            })
+        });
+    }
     group.finish();
 }
 

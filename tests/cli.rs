@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::cli::{bspaint, run_ok, scratch, stderr, stdout, summary};
+use common::cli::{assert_clean_failure, bspaint, run_ok, scratch, stderr, stdout, summary};
 
 #[test]
 fn render_with_no_arguments_draws_the_teapot_to_out_png() {
@@ -411,4 +411,86 @@ fn compare_on_a_translucent_scene_measures_colour_against_the_a_buffer() {
         &dir,
     );
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+}
+
+/// The names in a directory, sorted.
+fn files_in(dir: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn svg_and_pdf_by_extension_or_format() {
+    let dir = scratch("cli", "vector");
+    let o = run_ok(&["render", "cube", "-o", "cube.svg"], &dir);
+    let s = summary(&o);
+    assert_eq!(
+        s["written"], "6",
+        "six faces, none hidden from the SVG's order"
+    );
+    let svg = std::fs::read_to_string(dir.join("cube.svg")).unwrap();
+    assert!(svg.starts_with("<svg"));
+    assert!(svg.contains(r#"viewBox="0 0 800 600""#));
+    assert!(!svg.contains("crispEdges"));
+    assert_eq!(s["bytes"], svg.len().to_string());
+    run_ok(&["render", "cube", "-o", "cube.pdf", "--edges"], &dir);
+    let pdf = std::fs::read(dir.join("cube.pdf")).unwrap();
+    assert!(pdf.starts_with(b"%PDF-"));
+    assert!(String::from_utf8_lossy(&pdf).contains("/MediaBox [0 0 800 600]"));
+    run_ok(
+        &[
+            "render", "cube", "--format", "svg", "-o", "figure", "--no-aa",
+        ],
+        &dir,
+    );
+    let crisp = std::fs::read_to_string(dir.join("figure")).unwrap();
+    assert!(crisp.contains(r#"shape-rendering="crispEdges""#));
+    run_ok(
+        &[
+            "render", "cube", "--shade", "id", "-o", "ids.svg", "--ortho", "3",
+        ],
+        &dir,
+    );
+    let ids = std::fs::read_to_string(dir.join("ids.svg")).unwrap();
+    assert!(ids.contains(r##"fill="#000""##), "id pictures are on black");
+    assert!(ids.contains(r##"color="#000001""##), "face 0 in colour 1");
+    assert_eq!(
+        files_in(&dir),
+        ["cube.pdf", "cube.svg", "figure", "ids.svg"]
+    );
+}
+
+#[test]
+fn vector_output_refuses_what_it_cannot_write_and_leaves_nothing() {
+    let dir = scratch("cli", "vector-bad");
+    std::fs::create_dir(dir.join("figures.svg")).unwrap();
+    let cases: [(&[&str], &str); 8] = [
+        (&["-o", "picture.jpg"], "unknown image format"),
+        (&["-o", "picture"], "give --format"),
+        (
+            &["-o", "picture.png", "--format", "svg"],
+            "the extension says png",
+        ),
+        (&["-o", "figures.svg"], "it is a directory"),
+        (&["-o", "missing/picture.svg"], "missing/picture.svg"),
+        (&["-o", "picture.svg", "--method", "zbuffer"], "painter's"),
+        (&["--edges", "--method", "abuffer"], "painter's"),
+        (&["--ortho", "-2"], "--ortho"),
+    ];
+    for (args, needle) in cases {
+        let mut all = vec!["render", "cube"];
+        all.extend_from_slice(args);
+        assert_clean_failure(&bspaint(&all, &dir), &[needle]);
+    }
+    let o = bspaint(&["render", "cube", "--edges", "--edge-width", "0"], &dir);
+    assert_clean_failure(&o, &["--edge-width"]);
+    assert_eq!(files_in(&dir), ["figures.svg"]);
+    assert_eq!(
+        std::fs::read_dir(dir.join("figures.svg")).unwrap().count(),
+        0
+    );
 }

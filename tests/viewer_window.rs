@@ -119,11 +119,29 @@ fn the_viewer_window_shows_the_painters_picture() {
     let Some(xvfb) = Xvfb::start_or_skip() else {
         return;
     };
-    let dir = scratch("window");
+    window_matches_render(&xvfb, "window", &[], &[]);
+}
+
+#[test]
+fn an_orthographic_view_with_outlines_matches_render_too() {
+    let Some(xvfb) = Xvfb::start_or_skip() else {
+        return;
+    };
+    window_matches_render(&xvfb, "window-ortho", &["--ortho", "0.3"], &["--edges"]);
+}
+
+/// Opens the viewer on the bunny with `camera` and `style` flags, screenshots it, and
+/// checks that the picture in the window is what `render` draws with the camera flags the
+/// viewer printed and the same `style` flags.
+fn window_matches_render(xvfb: &Xvfb, name: &str, camera_flags: &[&str], style: &[&str]) {
+    let dir = scratch(name);
     let screenshot = dir.join("window.png");
     let output = xvfb
         .viewer()
-        .args(["bunny", "--size", "1000x700", "--screenshot"])
+        .args(["bunny", "--size", "1000x700"])
+        .args(camera_flags)
+        .args(style)
+        .arg("--screenshot")
         .arg(&screenshot)
         .output()
         .expect("the viewer runs");
@@ -162,9 +180,15 @@ fn the_viewer_window_shows_the_painters_picture() {
     // Where the picture is, the window shows exactly what `render` draws.
     let reference = dir.join("render.png");
     let camera = field(&stdout, "camera=");
+    assert_eq!(
+        camera.contains("--ortho"),
+        camera_flags.contains(&"--ortho"),
+        "the printed camera keeps the projection: {camera}"
+    );
     let rendered = bspaint()
         .args(["render", "bunny"])
         .args(camera.split_whitespace())
+        .args(style)
         .arg("-o")
         .arg(&reference)
         .output()

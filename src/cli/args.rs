@@ -111,7 +111,7 @@ pub struct CameraArgs {
 
     /// An orthographic camera (glOrtho) whose view volume is H scene units high and as
     /// wide as the image's aspect; --fov is then ignored.
-    #[arg(long, value_name = "H", value_parser = parse_positive)]
+    #[arg(long, value_name = "H", value_parser = parse_positive, allow_hyphen_values = true)]
     pub ortho: Option<f64>,
 }
 

@@ -34,7 +34,7 @@ pub struct ViewArgs {
     fov: f64,
 
     /// Start with an orthographic camera whose view volume is H scene units high.
-    #[arg(long, value_name = "H", value_parser = parse_positive)]
+    #[arg(long, value_name = "H", value_parser = parse_positive, allow_hyphen_values = true)]
     ortho: Option<f64>,
 
     /// The window's inner size in points.

@@ -3,12 +3,13 @@
 //! The page's coordinates are flipped once (`1 0 0 -1 0 H cm`) so that the fragments keep
 //! the PNG's pixel coordinates; each opacity other than 1 is one extended graphics state
 //! (`/ca`), shared by every fragment that uses it. Seams are hidden as in the SVG: opaque
-//! fragments stroked in their own colour along their seam edges.
+//! fragments stroked in their own colour along their seam edges. The page's content is
+//! deflated.
 
 use std::collections::BTreeSet;
 
 use pdf_writer::types::{LineCapStyle, LineJoinStyle};
-use pdf_writer::{Content, Finish, Name, Pdf, Rect, Ref};
+use pdf_writer::{Content, Filter, Finish, Name, Pdf, Rect, Ref};
 
 use super::{Point, SEAM_STROKE, SeamStroke, VectorPicture, VectorPolygon};
 use crate::raster::EdgeFlags;
@@ -47,9 +48,15 @@ pub fn write_pdf(picture: &VectorPicture) -> Vec<u8> {
         pdf.ext_graphics(state_ref(i))
             .non_stroking_alpha(f32::from(alpha) / 255.0);
     }
-    pdf.stream(contents, &page_content(picture).finish());
+    // Deflated at a fast level: path data shrinks about fourfold for little time.
+    let content = page_content(picture).finish();
+    let deflated = miniz_oxide::deflate::compress_to_vec_zlib(&content, DEFLATE_LEVEL);
+    pdf.stream(contents, &deflated).filter(Filter::FlateDecode);
     pdf.finish()
 }
+
+/// miniz's compression level for the page's content (1 fastest, 9 smallest).
+const DEFLATE_LEVEL: u8 = 2;
 
 fn state_name(alpha: u8) -> String {
     format!("A{alpha}")

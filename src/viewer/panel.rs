@@ -15,6 +15,7 @@ use super::picture::{DrawSettings, FrameFigures, StepInfo};
 use super::{HeuristicChoice, Mode};
 use crate::Shading;
 use crate::bsp::{Heuristic, Parameter};
+use crate::raster::EdgeStyle;
 use crate::scene::Opacity;
 
 /// What the user asked for this frame.
@@ -260,6 +261,13 @@ fn view_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) 
         ui.selectable_value(&mut settings.shading, Shading::FaceId, "Face id");
     });
     ui.checkbox(&mut settings.cull_back_faces, "Cull back faces");
+    let mut edges = settings.edges.is_some();
+    if ui
+        .checkbox(&mut edges, "Face outlines (hidden lines removed)")
+        .changed()
+    {
+        settings.edges = edges.then_some(EdgeStyle::DEFAULT);
+    }
     opacity_control(ui, &mut settings.opacity);
     if settings != input.controls.settings {
         actions.push(Action::SetSettings(settings));
