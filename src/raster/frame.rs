@@ -41,7 +41,7 @@ pub trait RasterSink: FrameSink {
     /// The picture drawn last, in colour.
     fn picture(&self) -> Cow<'_, Pixmap>;
     /// The face visible at each pixel of the picture drawn last; meaningful for a canvas
-    /// only when it was drawn with [`Shading::FaceId`].
+    /// only when it was drawn with [`Shading::FaceId`](super::Shading::FaceId).
     fn id_image(&self) -> IdImage;
 }
 

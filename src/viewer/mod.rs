@@ -10,7 +10,7 @@
 //! The modules: [`eye`] (camera motion, no egui), [`picture`] (one frame's pixels and
 //! figures), [`jobs`] (background loading and building), `app` (state, frame loop, eye
 //! controls), `panel` (the side panel, menus and status bar, which read a snapshot of the
-//! app and return [actions](panel::Action) for it to apply) and `script` (a scripted
+//! app and return actions for it to apply) and `script` (a scripted
 //! screenshot). Imports run one way: `app` uses the others, none of them uses `app`.
 
 mod app;
