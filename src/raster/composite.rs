@@ -29,6 +29,7 @@
 //! at the pixel centre.
 
 use super::project::ScreenVertex;
+use super::rasterise::for_each_fan_piece;
 
 /// Samples per pixel with anti-aliasing.
 pub(super) const SAMPLES: usize = 16;
@@ -250,20 +251,9 @@ impl Compositor {
         alpha: u8,
         anti_alias: bool,
     ) {
-        if vertices.len() > MAX_EDGES {
-            let mut piece = Vec::with_capacity(MAX_EDGES);
-            let mut start = 1;
-            while start + 1 < vertices.len() {
-                let end = (start + MAX_EDGES - 1).min(vertices.len());
-                piece.clear();
-                piece.push(vertices[0]);
-                piece.extend_from_slice(&vertices[start..end]);
-                self.fill_convex(pixels, &piece, colour, alpha, anti_alias);
-                start = end - 1;
-            }
-            return;
-        }
-        self.fill_convex(pixels, vertices, colour, alpha, anti_alias);
+        for_each_fan_piece(vertices, MAX_EDGES, |piece| {
+            self.fill_convex(pixels, piece, colour, alpha, anti_alias);
+        });
     }
 
     fn fill_convex(

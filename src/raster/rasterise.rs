@@ -16,8 +16,6 @@ const SUBPIXEL: f64 = (1u32 << SUBPIXEL_BITS) as f64;
 /// Most vertices a clipped polygon can have: a triangle gains one per clip plane.
 const MAX_EDGES: usize = 32;
 
-/// Rasterisation set-up for one polygon: integer edge functions, their steps, the fill
-/// rule's bias, the bounding box and the depth plane.
 /// Calls `f` with the set-up of each piece of a convex polygon: the polygon itself, or
 /// for more than [`MAX_EDGES`] vertices a fan of pieces around its first vertex (which
 /// share their edges exactly, so the top-left rule gives each pixel to one piece).
@@ -27,26 +25,39 @@ pub(super) fn for_each_piece(
     height: u32,
     mut f: impl FnMut(&Setup),
 ) {
-    if vertices.len() <= MAX_EDGES {
-        if let Some(setup) = Setup::new(vertices, width, height) {
+    for_each_fan_piece(vertices, MAX_EDGES, |piece| {
+        if let Some(setup) = Setup::new(piece, width, height) {
             f(&setup);
         }
+    });
+}
+
+/// Calls `f` with a convex polygon whole if it has at most `max_vertices` vertices, else
+/// with each piece of a fan around its first vertex, each of at most `max_vertices`.
+/// Neighbouring pieces share an edge exactly (the same two vertices).
+pub(super) fn for_each_fan_piece<V: Copy>(
+    vertices: &[V],
+    max_vertices: usize,
+    mut f: impl FnMut(&[V]),
+) {
+    if vertices.len() <= max_vertices {
+        f(vertices);
         return;
     }
-    let mut piece = Vec::with_capacity(MAX_EDGES);
+    let mut piece = Vec::with_capacity(max_vertices);
     let mut start = 1;
     while start + 1 < vertices.len() {
-        let end = (start + MAX_EDGES - 1).min(vertices.len());
+        let end = (start + max_vertices - 1).min(vertices.len());
         piece.clear();
         piece.push(vertices[0]);
         piece.extend_from_slice(&vertices[start..end]);
-        if let Some(setup) = Setup::new(&piece, width, height) {
-            f(&setup);
-        }
+        f(&piece);
         start = end - 1;
     }
 }
 
+/// Rasterisation set-up for one polygon: integer edge functions, their steps, the fill
+/// rule's bias, the bounding box and the depth plane.
 pub(super) struct Setup {
     count: usize,
     edges_at_origin: [i64; MAX_EDGES],
