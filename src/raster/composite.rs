@@ -17,11 +17,13 @@
 //!
 //! Two fragments that share an edge must split its samples exactly, none counted twice and
 //! none missed. Each edge's function `a x + b y + c` is therefore evaluated afresh at every
-//! pixel corner (never stepped incrementally), and at a sample as the corner's value plus
-//! the sample's offset `a dx + b dy` (fixed per edge): the neighbour across the edge, whose
-//! coefficients are exactly the negations, sees exactly the negated values, since IEEE
-//! rounding is symmetric. A sample exactly on an edge belongs to one side, by the edge's
-//! direction. The samples are tested in `f32`, eight to a vector register pair.
+//! pixel corner (never stepped incrementally), as `a x + t` in `f32` from the row's term
+//! `t = b y + c`, and at a sample as the corner's value plus the sample's offset
+//! `a dx + b dy` (fixed per edge): the neighbour across the edge, whose coefficients are
+//! exactly the negations, sees exactly the negated values, since IEEE rounding is
+//! symmetric. A sample exactly on an edge belongs to one side, by the edge's direction.
+//! Pixels are tested against four edges at once and samples sixteen at once, as vector
+//! lanes.
 //!
 //! Most pixels never need samples: a fragment that covers a whole pixel blends it once.
 //! A pixel gets its 16 samples (copies of its colour) when a fragment first covers part of
@@ -34,8 +36,39 @@ use super::rasterise::for_each_fan_piece;
 /// Samples per pixel with anti-aliasing.
 pub(super) const SAMPLES: usize = 16;
 
-/// Every sample of a pixel.
-const ALL_SAMPLES: u16 = u16::MAX;
+/// A set of one pixel's samples, as a 16-bit lane per sample: all ones for a sample in
+/// the set, zero for one not in it. The comparisons that make a set produce such lanes,
+/// and blending masks its alphas with them, both as vector instructions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct SampleSet([u16; SAMPLES]);
+
+impl SampleSet {
+    /// Every sample of a pixel.
+    const ALL: Self = Self([u16::MAX; SAMPLES]);
+
+    /// The set of the samples for which `inside(i)` holds.
+    #[inline]
+    fn from_fn(inside: impl Fn(usize) -> bool) -> Self {
+        // Lanes of -1 or 0, narrowed with saturation (a vector pack).
+        let wide: [i32; SAMPLES] = std::array::from_fn(|i| -i32::from(inside(i)));
+        Self(wide.map(|v| v.clamp(i32::from(i16::MIN), i32::from(i16::MAX)) as i16 as u16))
+    }
+
+    #[inline]
+    fn and(self, other: Self) -> Self {
+        Self(std::array::from_fn(|i| self.0[i] & other.0[i]))
+    }
+
+    #[inline]
+    fn is_empty(self) -> bool {
+        self.0.iter().fold(0, |any, &lane| any | lane) == 0
+    }
+
+    #[cfg(test)]
+    fn contains(self, i: usize) -> bool {
+        self.0[i] != 0
+    }
+}
 
 /// Where the samples sit in a pixel, as fractions of its side: one in each row and column
 /// of a 16x16 grid (n-rooks), so that edges of every slope sweep through 16 coverage steps.
@@ -116,19 +149,12 @@ impl Edge {
     /// top-left corner: those whose `corner + offset` is positive (or zero, for an
     /// inclusive edge).
     #[inline]
-    fn sample_mask(&self, corner: f64) -> u16 {
-        let corner = corner as f32;
-        let mut mask = 0u16;
+    fn sample_mask(&self, corner: f32) -> SampleSet {
         if self.inclusive {
-            for (i, offset) in self.offsets.iter().enumerate() {
-                mask |= u16::from(corner + offset >= 0.0) << i;
-            }
+            SampleSet::from_fn(|i| corner + self.offsets[i] >= 0.0)
         } else {
-            for (i, offset) in self.offsets.iter().enumerate() {
-                mask |= u16::from(corner + offset > 0.0) << i;
-            }
+            SampleSet::from_fn(|i| corner + self.offsets[i] > 0.0)
         }
-        mask
     }
 
     #[inline]
@@ -142,20 +168,38 @@ impl Edge {
     }
 }
 
-/// For each byte value, its eight bits as bytes of 0 or 255: lane masks for blends.
-const EXPAND: [[u8; 8]; 256] = {
-    let mut table = [[0u8; 8]; 256];
-    let mut v = 0;
-    while v < 256 {
-        let mut bit = 0;
-        while bit < 8 {
-            table[v][bit] = if v & (1 << bit) != 0 { 255 } else { 0 };
-            bit += 1;
+/// Groups of four edges side by side, for the per-pixel tests: one pixel is tested against
+/// four edges at once (the loops over the four lanes become vector instructions).
+const EDGE_QUADS: usize = MAX_EDGES / 4;
+
+/// Four edges' coefficients `a` and bounds `low`, `high` (see [`Edge`]) in `f32`. Lanes
+/// without an edge have `a = 0` and bounds 0 and are given a row term of 1: such a lane
+/// holds every pixel whole.
+#[derive(Clone, Copy, Debug, Default)]
+struct EdgeQuad {
+    a: [f32; 4],
+    low: [f32; 4],
+    high: [f32; 4],
+}
+
+/// The row term of a lane without an edge: positive, so the lane holds every pixel.
+const EMPTY_LANE_TERM: f32 = 1.0;
+
+impl EdgeQuad {
+    /// The four edges' values at a pixel's top-left corner `x`, given their row terms
+    /// `b y + c`; with the lanes that leave the pixel wholly outside and those that cross
+    /// it, as bits.
+    #[inline]
+    fn test(&self, x: f32, terms: &[f32; 4]) -> ([f32; 4], u32, u32) {
+        let corner: [f32; 4] = std::array::from_fn(|i| self.a[i] * x + terms[i]);
+        let (mut outside, mut crossing) = (0u32, 0u32);
+        for (i, value) in corner.iter().enumerate() {
+            outside |= u32::from(value + self.high[i] < 0.0) << i;
+            crossing |= u32::from(value + self.low[i] <= 0.0) << i;
         }
-        v += 1;
+        (corner, outside, crossing)
     }
-    table
-};
+}
 
 /// One pixel's samples, channel by channel, so that the 16 lanes of a blend run as vectors.
 #[derive(Clone, Copy, Debug)]
@@ -171,24 +215,19 @@ impl Samples {
         }
     }
 
-    /// Composites the colour over the samples in `mask`.
+    /// Composites the colour over the samples in `mask`: `over` on every lane, with the
+    /// alpha 0 outside the mask (which leaves a value exactly as it is), so that the 16
+    /// lanes run as vectors without a select.
     #[inline]
-    fn blend(&mut self, mask: u16, colour: [u8; 3], alpha: u8) {
-        let (low, high) = (
-            EXPAND[usize::from(mask & 0xFF)],
-            EXPAND[usize::from(mask >> 8)],
-        );
-        let lanes: [u8; SAMPLES] =
-            std::array::from_fn(|i| if i < 8 { low[i] } else { high[i - 8] });
-        let (a, rest) = (u16::from(alpha), 255 - u16::from(alpha));
+    fn blend(&mut self, mask: SampleSet, colour: [u8; 3], alpha: u8) {
+        let alpha = u16::from(alpha);
+        let alphas: [u16; SAMPLES] = std::array::from_fn(|i| mask.0[i] & alpha);
         for (channel, &c) in self.channels.iter_mut().zip(&colour) {
-            // `over` for 16 lanes at once: round((c a + v (255 - a)) / 255), then keep the
-            // old value outside the mask.
-            let source = u16::from(c) * a + 128;
-            for (v, &lane) in channel.iter_mut().zip(&lanes) {
-                let t = source + u16::from(*v) * rest;
-                let blended = ((t + (t >> 8)) >> 8) as u8;
-                *v = (blended & lane) | (*v & !lane);
+            let c = u16::from(c);
+            for (v, &a) in channel.iter_mut().zip(&alphas) {
+                // round((c a + v (255 - a)) / 255), as `div_255` computes it.
+                let t = c * a + u16::from(*v) * (255 - a) + 128;
+                *v = ((t + (t >> 8)) >> 8) as u8;
             }
         }
     }
@@ -213,6 +252,8 @@ pub(super) struct Compositor {
     /// The band's pixels that have samples, for the resolve.
     sampled: Vec<u32>,
     edges: Vec<Edge>,
+    /// The same edges four by four, for the per-pixel tests.
+    quads: [EdgeQuad; EDGE_QUADS],
 }
 
 /// The pixels one band composites into: its rows of the canvas, RGBA8.
@@ -307,6 +348,13 @@ impl Compositor {
             let (p, q) = if doubled_area > 0.0 { (p, q) } else { (q, p) };
             self.edges.push(Edge::new(p, q));
         }
+        self.quads = [EdgeQuad::default(); EDGE_QUADS];
+        for (k, edge) in self.edges.iter().enumerate() {
+            let quad = &mut self.quads[k / 4];
+            quad.a[k % 4] = edge.a as f32;
+            quad.low[k % 4] = edge.low as f32;
+            quad.high[k % 4] = edge.high as f32;
+        }
         let (mut lo, mut hi) = (
             (f64::INFINITY, f64::INFINITY),
             (f64::NEG_INFINITY, f64::NEG_INFINITY),
@@ -361,39 +409,40 @@ impl Compositor {
         alpha: u8,
     ) {
         let width = pixels.width as usize;
-        let edges = self.edges.len();
-        let mut row_terms = [0.0f64; MAX_EDGES];
-        let mut corners = [0.0f64; MAX_EDGES];
+        let quads = self.edges.len().div_ceil(4);
+        let mut row_terms = [[EMPTY_LANE_TERM; 4]; EDGE_QUADS];
+        let mut corners = [[0.0f32; 4]; EDGE_QUADS];
         for y in y0..y1 {
-            for (term, edge) in row_terms.iter_mut().zip(&self.edges) {
-                *term = edge.b * f64::from(y) + edge.c;
+            for (k, edge) in self.edges.iter().enumerate() {
+                row_terms[k / 4][k % 4] = (edge.b * f64::from(y) + edge.c) as f32;
             }
             let row = (y - pixels.y0) as usize * width;
             // The pixels no edge leaves wholly outside form one run along the row (each
             // edge's form one, the polygon being convex): the row ends with that run.
             let mut entered = false;
-            'pixels: for x in x0..x1 {
+            for x in x0..x1 {
                 let mut crossing = 0u32;
-                for k in 0..edges {
-                    let edge = &self.edges[k];
-                    let corner = edge.a * f64::from(x) + row_terms[k];
-                    if corner + edge.high < 0.0 {
-                        if entered {
-                            break 'pixels;
-                        }
-                        continue 'pixels;
+                let mut outside = 0u32;
+                for q in 0..quads {
+                    let (corner, out, cross) = self.quads[q].test(x as f32, &row_terms[q]);
+                    corners[q] = corner;
+                    outside |= out;
+                    crossing |= cross << (4 * q);
+                }
+                if outside != 0 {
+                    if entered {
+                        break;
                     }
-                    crossing |= u32::from(corner + edge.low <= 0.0) << k;
-                    corners[k] = corner;
+                    continue;
                 }
                 entered = true;
-                let mut mask = ALL_SAMPLES;
-                while crossing != 0 && mask != 0 {
+                let mut mask = SampleSet::ALL;
+                while crossing != 0 && !mask.is_empty() {
                     let k = crossing.trailing_zeros() as usize;
                     crossing &= crossing - 1;
-                    mask &= self.edges[k].sample_mask(corners[k]);
+                    mask = mask.and(self.edges[k].sample_mask(corners[k / 4][k % 4]));
                 }
-                if mask != 0 {
+                if !mask.is_empty() {
                     self.apply(pixels, row + x as usize, mask, colour, alpha);
                 }
             }
@@ -405,14 +454,14 @@ impl Compositor {
         &mut self,
         pixels: &mut BandPixels<'_>,
         pixel: usize,
-        mask: u16,
+        mask: SampleSet,
         colour: [u8; 3],
         alpha: u8,
     ) {
         let mut slot = self.slots[pixel];
         if slot == NO_SLOT {
             let under = pixels.colour(pixel);
-            if mask == ALL_SAMPLES {
+            if mask == SampleSet::ALL {
                 pixels.set(pixel, over(under, colour, alpha));
                 return;
             }
@@ -477,7 +526,7 @@ mod tests {
     #[test]
     fn a_sample_blend_is_over_on_the_masked_lanes_only() {
         let mut samples = Samples::uniform([200, 100, 0]);
-        samples.blend(0b101, [0, 50, 255], 77);
+        samples.blend(SampleSet::from_fn(|i| i == 0 || i == 2), [0, 50, 255], 77);
         let blended = over([200, 100, 0], [0, 50, 255], 77);
         for i in 0..SAMPLES {
             let got = [0, 1, 2].map(|c| samples.channels[c][i]);
@@ -495,15 +544,11 @@ mod tests {
         // The vertical edge x = 0.5 of a pixel, once each way.
         let left = Edge::new((0.5, 1.0), (0.5, 0.0));
         let right = Edge::new((0.5, 0.0), (0.5, 1.0));
-        let expected = |inside: &dyn Fn(f64) -> bool| {
-            (0..SAMPLES).fold(0u16, |m, i| m | (u16::from(inside(SAMPLE_X[i])) << i))
-        };
-        let (l, r) = (
-            left.sample_mask(left.at(0.0, 0.0)),
-            right.sample_mask(right.at(0.0, 0.0)),
-        );
-        assert_eq!(l | r, ALL_SAMPLES);
-        assert_eq!(l & r, 0);
+        let expected = |inside: &dyn Fn(f64) -> bool| SampleSet::from_fn(|i| inside(SAMPLE_X[i]));
+        let mask_at_origin = |edge: &Edge| edge.sample_mask(edge.at(0.0, 0.0) as f32);
+        let (l, r) = (mask_at_origin(&left), mask_at_origin(&right));
+        assert!((0..SAMPLES).all(|i| l.contains(i) != r.contains(i)));
+        assert!(l.and(r).is_empty());
         assert_eq!(l, expected(&|x| x > 0.5));
         assert_eq!(r, expected(&|x| x < 0.5));
         // A sample exactly on an edge goes to one side only: the line x = 3/32 meets the
@@ -512,8 +557,8 @@ mod tests {
             Edge::new((3.0 / 32.0, 1.0), (3.0 / 32.0, 0.0)),
             Edge::new((3.0 / 32.0, 0.0), (3.0 / 32.0, 1.0)),
         );
-        let (ma, mb) = (a.sample_mask(a.at(0.0, 0.0)), b.sample_mask(b.at(0.0, 0.0)));
-        assert_eq!((ma | mb, ma & mb), (ALL_SAMPLES, 0));
+        let (ma, mb) = (mask_at_origin(&a), mask_at_origin(&b));
+        assert!((0..SAMPLES).all(|i| ma.contains(i) != mb.contains(i)));
     }
 
     #[test]
