@@ -239,6 +239,16 @@ fn split_pieces_of_a_translucent_polygon_composite_as_the_whole() {
     assert!(c.interior > 20_000);
 }
 
+/// The scene's default camera at the tests' size.
+fn default_camera(scene: &bspaint::Scene) -> bspaint::Camera {
+    bspaint::CameraSettings {
+        size: Some(SIZE),
+        ..Default::default()
+    }
+    .resolve(scene.bounds())
+    .unwrap()
+}
+
 #[test]
 fn opacity_one_everywhere_draws_the_opaque_picture_byte_for_byte() {
     // Overriding every opacity with 1 takes the opaque path: the very same pixels.
@@ -246,12 +256,7 @@ fn opacity_one_everywhere_draws_the_opaque_picture_byte_for_byte() {
     for name in ["teapot", "cube", "cyclic", "glass", "teapot-in-glass"] {
         let scene = scene(name);
         let tree = checked_tree(&scene, bspaint::Heuristic::FewestSplits);
-        let camera = bspaint::CameraSettings {
-            size: Some(SIZE),
-            ..Default::default()
-        }
-        .resolve(scene.bounds())
-        .unwrap();
+        let camera = default_camera(&scene);
         for options in [PaintOptions::default(), PaintOptions::HARD_EDGES] {
             let forced = PaintOptions {
                 opacity: opaque,
@@ -276,12 +281,7 @@ fn back_faces_are_drawn_where_translucency_is_seen() {
     // Culling asked for, but the glass box's far side must show through its near side.
     let scene = scene("teapot-in-glass");
     let tree = checked_tree(&scene, bspaint::Heuristic::FewestSplits);
-    let camera = bspaint::CameraSettings {
-        size: Some(SIZE),
-        ..Default::default()
-    }
-    .resolve(scene.bounds())
-    .unwrap();
+    let camera = default_camera(&scene);
     let plain = PaintOptions::HARD_EDGES;
     let culling = PaintOptions {
         cull_back_faces: true,
