@@ -59,6 +59,7 @@
 //!   order across objects and groups; a built-in scene numbers its polygons in order. Every
 //!   fragment keeps its face's id. An id image paints face `id` in the 24-bit colour
 //!   `id + 1` (red the high byte), without anti-aliasing, on black.
+//!   [`scene::export_obj`] writes any scene back as OBJ with these ids kept.
 //! - **Vector output.** An SVG's `viewBox` is `0 0 W H`, y down, the PNG's pixel
 //!   coordinates; the painter's order is the document order; `--no-aa` writes
 //!   `shape-rendering="crispEdges"`; a PDF page is `W x H` points (see [`vector`]).

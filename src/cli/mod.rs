@@ -3,6 +3,7 @@
 mod args;
 mod chart;
 mod compare;
+mod export;
 mod progress;
 mod render;
 mod report;
@@ -65,6 +66,15 @@ enum Command {
     /// inside meshes, soups, a 100,000-level staircase) against every method, with
     /// interior mismatch, fragments, build time and a verdict.
     Stability(stability::StabilityArgs),
+
+    /// Write a scene (a built-in or generated one, or an OBJ file) as an OBJ file with its
+    /// MTL, for any outside tool.
+    ///
+    /// Face k of the scene is the k-th f statement of the file, so face-id pictures agree:
+    /// a face the loader triangulated is written as given (and triangulates the same again),
+    /// a dropped degenerate face as a placeholder point. Coordinates and colours read back
+    /// exactly. Prints one key=value summary line.
+    Export(export::ExportArgs),
 
     /// Open the interactive viewer: move the eye through the scene and watch the BSP
     /// painter, the z-buffer and where they differ.
@@ -140,6 +150,7 @@ pub fn main() -> ExitCode {
         Command::Report(args) => report::run(&args),
         Command::Chart(args) => chart::run(&args),
         Command::Stability(args) => stability::run(&args),
+        Command::Export(args) => export::run(&args),
         #[cfg(feature = "viewer")]
         Command::View(args) => view::run(&args),
     };

@@ -128,16 +128,20 @@ impl SceneBuilder {
             ..SceneStats::default()
         };
         let mut polygons = Vec::with_capacity(self.faces.len());
+        let mut triangulated_rings = Vec::new();
         for raw in self.faces {
+            let (face, points) = (raw.face, raw.points.clone());
             match prepare_face(raw, tolerance) {
                 Prepared::Whole(polygon) => polygons.push(polygon),
                 Prepared::Triangulated(triangles) => {
                     stats.triangulated += 1;
                     polygons.extend(triangles);
+                    triangulated_rings.push((face, points));
                 }
                 Prepared::Dropped => stats.dropped += 1,
             }
         }
+        triangulated_rings.sort_by_key(|(face, _)| *face);
         if polygons.is_empty() {
             return Err(LoadError::new(
                 self.name,
@@ -160,6 +164,7 @@ impl SceneBuilder {
             bounds,
             tolerance,
             stats,
+            triangulated_rings,
             warnings: self.warnings,
             translucent,
             outlines: std::sync::OnceLock::new(),

@@ -3,10 +3,12 @@
 //! A scene is a flat list of convex polygons ready for the BSP build. Faces that are not
 //! convex or not planar are triangulated on the way in; degenerate faces are dropped and
 //! counted. Nothing else is modelled: no scene graph, no material beyond a diffuse colour.
+//! [`export_obj`] writes a scene back as OBJ and MTL text, face ids kept.
 
 mod builder;
 mod builtin;
 mod error;
+mod export;
 mod generate;
 mod hard;
 mod mtl;
@@ -17,13 +19,16 @@ mod read;
 pub use builder::SceneBuilder;
 pub use builtin::{BUILTIN_SCENES, builtin};
 pub use error::{LoadError, LoadErrorKind};
+pub use export::{ObjExport, export_obj};
 pub use generate::{GENERATED_SCENES, soup, sphere, staircase, terrain};
 pub use hard::{HARD_SCENES, coplanar, cyclic, depth_range, far, near_coplanar, pierce, slivers};
 pub use obj::{MAX_LIBRARIES, MAX_OBJ_BYTES, load_obj, load_obj_bytes, load_obj_str};
 
 use std::path::Path;
 
-use crate::geom::{Aabb, FaceOutlines, MaterialId, Polygon, Tolerance};
+use glam::DVec3;
+
+use crate::geom::{Aabb, FaceId, FaceOutlines, MaterialId, Polygon, Tolerance};
 
 /// How much of what lies behind a surface it hides: 0 lets everything through, 1 is
 /// opaque. MTL's `d` (or `1 - Tr`). Never NaN, always within `0..=1`.
@@ -126,6 +131,9 @@ pub struct Scene {
     bounds: Aabb,
     tolerance: Tolerance,
     stats: SceneStats,
+    /// The points as given of each face that was triangulated on the way in, by face id
+    /// (ascending): what an exported OBJ writes, so that it triangulates the same again.
+    triangulated_rings: Vec<(FaceId, Vec<DVec3>)>,
     warnings: Vec<String>,
     /// Whether some polygon's material lets light through.
     translucent: bool,
@@ -176,6 +184,15 @@ impl Scene {
     #[must_use]
     pub fn stats(&self) -> SceneStats {
         self.stats
+    }
+
+    /// The points as given of a face that was triangulated on the way in (its triangles
+    /// are among the polygons); `None` for a face kept whole or dropped.
+    #[must_use]
+    pub fn triangulated_ring(&self, face: FaceId) -> Option<&[DVec3]> {
+        let rings = &self.triangulated_rings;
+        let at = rings.binary_search_by_key(&face, |(id, _)| *id).ok()?;
+        Some(&rings[at].1)
     }
 
     /// Whether every polygon's material is opaque.
