@@ -16,6 +16,7 @@ mod abuffer;
 mod canvas;
 mod composite;
 mod coverage;
+mod edge_flags;
 mod edges;
 mod frame;
 mod ids;
@@ -28,7 +29,8 @@ mod zbuffer;
 
 pub use abuffer::ABuffer;
 pub use canvas::Canvas;
-pub use edges::{EdgeFlags, EdgeStyle, classify_edges, with_outline_quads};
+pub use edge_flags::EdgeFlags;
+pub use edges::{EdgeStyle, classify_edges, with_outline_quads};
 pub use frame::{FrameDrawer, FrameSink, FrameTimes, RasterSink, project_fragments};
 pub use ids::IdImage;
 pub use order::{FirstOf, GivenOrder, OrderSource, SceneOrder, SceneView};

@@ -9,7 +9,7 @@
 
 use glam::{DMat4, DVec3, DVec4};
 
-use super::edges::EdgeFlags;
+use super::edge_flags::EdgeFlags;
 use crate::camera::Camera;
 use crate::geom::{Cut, FaceId, Polygon, clip_convex_by};
 
