@@ -39,6 +39,7 @@ fn soup(triangles: &[[DVec3; 3]], exponent: f64) -> Option<Scene> {
     }
     b.finish(&SceneOptions {
         tolerance: Some(tolerance),
+        ..SceneOptions::default()
     })
     .ok()
 }

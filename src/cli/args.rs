@@ -19,7 +19,9 @@ use super::CliError;
 /// The scene to load and how to prepare it.
 #[derive(Args, Debug, Clone)]
 pub struct SceneArgs {
-    /// An OBJ file, or a built-in scene: teapot, bunny, cube, cyclic, crossing, seed.
+    /// An OBJ file, or a built-in scene: teapot, bunny, cube, cyclic, crossing, seed, ...
+    /// (see the README), a generated one such as terrain:40, or an animated one: orbit, or
+    /// a .json description.
     #[arg(default_value = "teapot", value_name = "SCENE")]
     pub scene: String,
 
@@ -27,19 +29,30 @@ pub struct SceneArgs {
     /// bounding-box diagonal].
     #[arg(long, value_name = "EPS", value_parser = parse_positive)]
     pub tolerance: Option<f64>,
+
+    /// The time in seconds an animated scene (orbit, or a .json description) is posed at;
+    /// static scenes are the same at every time.
+    #[arg(long, value_name = "T", default_value_t = 0.0, value_parser = parse_finite, allow_hyphen_values = true)]
+    pub time: f64,
 }
 
 impl SceneArgs {
     /// Loads the scene, printing its warnings to stderr.
     pub fn load(&self) -> Result<Scene, CliError> {
-        load_scene(&self.scene, self.tolerance)
+        load_scene_at(&self.scene, self.tolerance, self.time)
     }
 }
 
 /// Loads a scene by name or path with an optional absolute tolerance; warnings to stderr.
 pub fn load_scene(scene: &str, tolerance: Option<f64>) -> Result<Scene, CliError> {
+    load_scene_at(scene, tolerance, 0.0)
+}
+
+/// [`load_scene`], an animated scene posed at `time` seconds.
+pub fn load_scene_at(scene: &str, tolerance: Option<f64>, time: f64) -> Result<Scene, CliError> {
     let options = SceneOptions {
         tolerance: tolerance.and_then(Tolerance::new),
+        time,
     };
     let scene = bspaint::scene::load(scene, &options)?;
     for warning in scene.warnings() {
@@ -327,6 +340,14 @@ pub fn parse_positive(s: &str) -> Result<f64, String> {
         .ok()
         .filter(|v| v.is_finite() && *v > 0.0)
         .ok_or_else(|| format!("{s:?} is not a positive number"))
+}
+
+/// A finite number.
+pub fn parse_finite(s: &str) -> Result<f64, String> {
+    s.parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| format!("{s:?} is not a finite number"))
 }
 
 /// An opacity: a number from 0 to 1.

@@ -17,9 +17,14 @@ use super::args::{EdgeArgs, ShadeArg, parse_opacity, parse_positive, parse_size,
 #[derive(Args, Debug)]
 pub struct ViewArgs {
     /// An OBJ file, or a built-in scene: teapot, bunny, cube, cyclic, crossing, seed, or a
-    /// generated one such as sphere:3 or terrain:40.
+    /// generated one such as sphere:3 or terrain:40, or an animated one (orbit, or a .json
+    /// description).
     #[arg(default_value = "teapot", value_name = "SCENE")]
     scene: String,
+
+    /// The time in seconds an animated scene is posed at.
+    #[arg(long, value_name = "T", default_value_t = 0.0, value_parser = super::args::parse_finite, allow_hyphen_values = true)]
+    time: f64,
 
     /// Eye position to start from [default: framing the scene, as `render` does].
     #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true, requires = "target")]
@@ -130,6 +135,7 @@ pub fn run(args: &ViewArgs) -> Result<(), CliError> {
         scene: args.scene.clone(),
         eye,
         ortho: args.ortho,
+        time: args.time,
         settings: DrawSettings {
             mode: args.mode.into(),
             anti_alias: !args.no_aa,

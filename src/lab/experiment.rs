@@ -271,6 +271,7 @@ pub fn tolerance_runs(
             scene_name,
             &SceneOptions {
                 tolerance: Some(tolerance),
+                ..SceneOptions::default()
             },
         )?;
         let tree = BspTree::build_scene(&scene, &BuildOptions::for_scene(&scene))?;

@@ -99,4 +99,7 @@ pub enum LoadErrorKind {
     /// A built-in or generated scene was asked for with parameters it cannot use.
     #[error("{0}")]
     BadParameter(String),
+    /// An animated scene's description file is malformed or asks for the impossible.
+    #[error("animated scene description: {0}")]
+    Description(String),
 }

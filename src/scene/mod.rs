@@ -5,23 +5,27 @@
 //! counted. Nothing else is modelled: no scene graph, no material beyond a diffuse colour.
 //! [`export_obj`] writes a scene back as OBJ and MTL text, face ids kept.
 
+mod animated;
 mod builder;
 mod builtin;
 mod error;
 mod export;
 mod generate;
 mod hard;
+mod motion;
 mod mtl;
 mod obj;
 mod obj_scan;
 mod read;
 
+pub use animated::{ANIMATED_SCENES, AnimatedScene, ORBIT_PERIOD, Part};
 pub use builder::SceneBuilder;
 pub use builtin::{BUILTIN_SCENES, builtin};
 pub use error::{LoadError, LoadErrorKind};
 pub use export::{ObjExport, export_obj};
 pub use generate::{GENERATED_SCENES, soup, sphere, staircase, terrain};
 pub use hard::{HARD_SCENES, coplanar, cyclic, depth_range, far, near_coplanar, pierce, slivers};
+pub use motion::{Keyframe, Motion, RigidPose};
 pub use obj::{MAX_LIBRARIES, MAX_OBJ_BYTES, load_obj, load_obj_bytes, load_obj_str};
 
 use std::path::Path;
@@ -117,6 +121,8 @@ pub struct SceneOptions {
     /// The tolerance for planarity and degeneracy, and the default for the build.
     /// `None` means [`Tolerance::for_bounds`] of the scene.
     pub tolerance: Option<Tolerance>,
+    /// The time, in seconds, an animated scene is posed at (static scenes ignore it).
+    pub time: f64,
 }
 
 /// A polygon scene ready for the BSP build.
@@ -216,11 +222,32 @@ impl Scene {
     }
 }
 
-/// Loads a scene by name or path: a built-in scene's name, else an OBJ file.
+/// An animated scene by name or path: a built-in animated scene, or a description file
+/// (`.json`); `None` for anything else.
+#[must_use]
+pub fn load_animated(
+    scene: &str,
+    options: &SceneOptions,
+) -> Option<Result<AnimatedScene, LoadError>> {
+    if let Some(built) = animated::builtin(scene, options) {
+        return Some(built);
+    }
+    let path = Path::new(scene);
+    let is_description = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    is_description.then(|| AnimatedScene::load(path, options))
+}
+
+/// Loads a scene by name or path: a built-in scene's name, else an OBJ file. An animated
+/// scene (built in, or a `.json` description) is posed at `options.time`.
 ///
 /// A name that is not built in and has no file of that name gives the file's error, so a
 /// mistyped path reports the path.
 pub fn load(scene: &str, options: &SceneOptions) -> Result<Scene, LoadError> {
+    if let Some(animated) = load_animated(scene, options) {
+        return animated.and_then(|a| a.pose(options.time, options));
+    }
     if let Some(built) = builtin(scene, options) {
         return built;
     }

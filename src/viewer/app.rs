@@ -72,6 +72,8 @@ pub struct ViewerApp {
     initial_eye: Option<Eye>,
     /// The orthographic height asked for on the command line, for the first scene.
     initial_ortho: Option<f64>,
+    /// The time every scene loaded is posed at (animated scenes only).
+    time: f64,
     /// Set when a scripted screenshot failed: the process exits with this error.
     pub(super) exit_error: Rc<RefCell<Option<ViewerError>>>,
     wake: egui::Context,
@@ -111,6 +113,7 @@ impl ViewerApp {
             script: options.screenshot.map(Script::new),
             initial_eye: options.eye,
             initial_ortho: options.ortho,
+            time: options.time,
             exit_error: Rc::new(RefCell::new(None)),
             wake: ctx.clone(),
         };
@@ -127,6 +130,7 @@ impl ViewerApp {
             scene,
             self.controls.choice.heuristic(),
             self.controls.choice.seed,
+            self.time,
             move || wake.request_repaint(),
         ));
     }

@@ -108,6 +108,7 @@ impl Job {
         scene: Option<Arc<Scene>>,
         heuristic: Heuristic,
         seed: u64,
+        time: f64,
         wake: impl Fn() + Send + 'static,
     ) -> Self {
         let description = match &task {
@@ -120,7 +121,7 @@ impl Job {
         let thread = {
             let (progress, cancel) = (Arc::clone(&progress), Arc::clone(&cancel));
             std::thread::spawn(move || {
-                let outcome = run(&task, scene, heuristic, seed, &progress, &cancel);
+                let outcome = run(&task, scene, (heuristic, seed), time, &progress, &cancel);
                 // The receiver is gone when the job was replaced; nobody wants the result.
                 let _ = send.send(outcome);
                 wake();
@@ -182,18 +183,23 @@ impl Drop for Job {
     }
 }
 
+/// Runs a task: an animated scene is loaded posed at `time` seconds.
 fn run(
     task: &Task,
     scene: Option<Arc<Scene>>,
-    heuristic: Heuristic,
-    seed: u64,
+    (heuristic, seed): (Heuristic, u64),
+    time: f64,
     progress: &Progress,
     cancel: &AtomicBool,
 ) -> Result<Built, JobError> {
     let scene = match task {
         Task::Load(source) => {
             progress.loading.store(true, Ordering::Relaxed);
-            let loaded = crate::scene::load(source, &SceneOptions::default())?;
+            let options = SceneOptions {
+                time,
+                ..SceneOptions::default()
+            };
+            let loaded = crate::scene::load(source, &options)?;
             progress.loading.store(false, Ordering::Relaxed);
             Arc::new(loaded)
         }

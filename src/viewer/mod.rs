@@ -41,6 +41,8 @@ pub struct ViewerOptions {
     /// Start orthographic with a view volume this many scene units high (`--ortho H`),
     /// whether or not `eye` is given.
     pub ortho: Option<f64>,
+    /// The time an animated scene is posed at, in seconds (`--time T`).
+    pub time: f64,
     /// The first mode and drawing options.
     pub settings: DrawSettings,
     /// The heuristic the first tree is built with.
@@ -57,6 +59,7 @@ impl Default for ViewerOptions {
             scene: "teapot".into(),
             eye: None,
             ortho: None,
+            time: 0.0,
             settings: DrawSettings::default(),
             heuristic: HeuristicChoice::from(Heuristic::default()),
             window_size: (1280.0, 800.0),

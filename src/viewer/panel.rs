@@ -108,7 +108,10 @@ pub fn menu_bar(ui: &mut Ui) -> Vec<Action> {
     egui::Panel::top("menu").show(ui, |ui| {
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button("Scene", |ui| {
-                for (name, description) in crate::scene::BUILTIN_SCENES {
+                let listed = crate::scene::BUILTIN_SCENES
+                    .iter()
+                    .chain(crate::scene::ANIMATED_SCENES);
+                for (name, description) in listed {
                     if ui.button(*name).on_hover_text(*description).clicked() {
                         actions.push(Action::Start(Task::Load((*name).to_owned())));
                         ui.close();

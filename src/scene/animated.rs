@@ -1,0 +1,457 @@
+//! Animated scenes: static parts, and rigid objects moving through them over time.
+//!
+//! An animated scene is a list of parts, each a scene of its own (an OBJ file or a built-in
+//! scene): static parts stay where they are put, moving objects follow a [`Motion`]. Posed
+//! at a time it is one ordinary [`Scene`] whose face ids follow the parts in order (static
+//! parts first, then the objects, each part's faces in its own order), as `export` writes
+//! them.
+//!
+//! # The description file (JSON)
+//!
+//! ```json
+//! {
+//!   "static": [
+//!     "room.obj",
+//!     { "scene": "crossing", "scale": 1.5, "at": [0, 1.5, 0] }
+//!   ],
+//!   "objects": [
+//!     { "scene": "bunny", "scale": 0.3,
+//!       "motion": { "orbit": { "centre": [0, 1.5, 0], "axis": [0, 1, 0], "radius": 3,
+//!                              "period": 8, "phase": 0 } } },
+//!     { "scene": "teapot", "scale": 0.2,
+//!       "motion": { "spin": { "centre": [0, 1, 4], "axis": [0, 1, 0], "period": 5 } } },
+//!     { "scene": "cube",
+//!       "motion": { "keyframes": [
+//!         { "time": 0, "at": [-4, 1, 0] },
+//!         { "time": 4, "at": [4, 1, 0], "axis": [0, 1, 0], "degrees": 180 } ] } }
+//!   ]
+//! }
+//! ```
+//!
+//! A static part is its scene scaled by `scale` (default 1) about the origin and moved by
+//! `at` (default none). A moving object is its scene with the centre of its bounding box
+//! moved to the origin and scaled, then posed by its motion (see [`Motion`]): an orbit or
+//! a spin turns it, keyframes give positions (`at`) and rotations (`axis` and `degrees`).
+//! File names are relative to the description's directory.
+
+use std::path::Path;
+
+use glam::{DQuat, DVec3};
+use serde::Deserialize;
+
+use super::motion::{Keyframe, Motion, RigidPose};
+use super::{LoadError, LoadErrorKind, Scene, SceneBuilder, SceneOptions};
+use crate::geom::{FaceId, MaterialId};
+
+/// The largest description file read, in bytes.
+const MAX_DESCRIPTION_BYTES: u64 = 1 << 20;
+
+/// One part of an animated scene: a scene, how it is scaled and where it is at each time.
+#[derive(Clone, Debug)]
+pub struct Part {
+    /// The part's own geometry.
+    pub scene: Scene,
+    /// The point of the part's geometry that the motion moves (the origin for a static
+    /// part, the centre of its bounding box for a moving one).
+    pub origin: DVec3,
+    /// The scale about `origin`.
+    pub scale: f64,
+    /// Where the part is at each time (a single keyframe for a static part).
+    pub motion: Motion,
+    /// Whether the part moves.
+    pub moving: bool,
+}
+
+impl Part {
+    /// A point of the part's geometry, posed at `time`.
+    fn place(&self, pose: &RigidPose, point: DVec3) -> DVec3 {
+        pose.apply((point - self.origin) * self.scale)
+    }
+}
+
+/// Static parts and moving objects; [`pose`](Self::pose) makes the scene at one time.
+#[derive(Clone, Debug)]
+pub struct AnimatedScene {
+    name: String,
+    parts: Vec<Part>,
+}
+
+impl AnimatedScene {
+    /// An animated scene of these parts (static ones first, by convention).
+    #[must_use]
+    pub fn new(name: impl Into<String>, parts: Vec<Part>) -> Self {
+        Self {
+            name: name.into(),
+            parts,
+        }
+    }
+
+    /// The parts, in face-id order.
+    #[must_use]
+    pub fn parts(&self) -> &[Part] {
+        &self.parts
+    }
+
+    /// The scene at `time`, seconds: every part posed, face ids in part order. A face
+    /// the part's loader triangulated is added as it was given, so it triangulates alike.
+    pub fn pose(&self, time: f64, options: &SceneOptions) -> Result<Scene, LoadError> {
+        let mut builder = SceneBuilder::new(self.name.clone());
+        let mut first_id = 0u32;
+        for part in &self.parts {
+            let pose = part.motion.at(time);
+            let materials = builder.extend_materials(part.scene.materials().iter().cloned());
+            let mut last_face = None;
+            for polygon in part.scene.polygons() {
+                if last_face == Some(polygon.face()) {
+                    // Another triangle of a face already added whole.
+                    continue;
+                }
+                let points = match part.scene.triangulated_ring(polygon.face()) {
+                    Some(ring) => {
+                        last_face = Some(polygon.face());
+                        ring.to_vec()
+                    }
+                    None => polygon.vertices().to_vec(),
+                };
+                let points = points.into_iter().map(|p| part.place(&pose, p)).collect();
+                let material = MaterialId(materials + polygon.material().0);
+                builder.face_with_id(points, FaceId(first_id + polygon.face().0), material);
+            }
+            first_id += part.scene.stats().faces as u32;
+        }
+        builder.finish(options)
+    }
+
+    /// Reads a description file (see the module docs).
+    pub fn load(path: &Path, options: &SceneOptions) -> Result<Self, LoadError> {
+        let file = path.display().to_string();
+        let error = |line, kind| LoadError::new(file.clone(), line, kind);
+        let size = std::fs::metadata(path)
+            .map_err(|e| error(None, LoadErrorKind::Io(e)))?
+            .len();
+        if size > MAX_DESCRIPTION_BYTES {
+            let what = format!("the description is {size} bytes; at most {MAX_DESCRIPTION_BYTES}");
+            return Err(error(None, LoadErrorKind::Description(what)));
+        }
+        let text = std::fs::read_to_string(path).map_err(|e| error(None, LoadErrorKind::Io(e)))?;
+        let description: Description = serde_json::from_str(&text).map_err(|e| {
+            let line = (e.line() > 0).then_some(e.line());
+            error(line, LoadErrorKind::Description(e.to_string()))
+        })?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let name = path.file_stem().map_or_else(
+            || "animated".to_owned(),
+            |s| s.to_string_lossy().into_owned(),
+        );
+        let mut parts = Vec::new();
+        for entry in description.statics {
+            let entry = entry.into_placed();
+            let scene = load_part(dir, &entry.scene, options, &file)?;
+            parts.push(Part {
+                scene,
+                origin: DVec3::ZERO,
+                scale: check_scale(entry.scale, &entry.scene, &file)?,
+                motion: Motion::Keyframes(vec![Keyframe {
+                    time: 0.0,
+                    pose: RigidPose {
+                        rotation: DQuat::IDENTITY,
+                        translation: vector(entry.at, &entry.scene, &file)?,
+                    },
+                }]),
+                moving: false,
+            });
+        }
+        for object in description.objects {
+            let scene = load_part(dir, &object.scene, options, &file)?;
+            let motion = object.motion.into_motion();
+            if !motion.is_valid() {
+                let what = format!(
+                    "{}: a motion needs finite numbers, positive periods and keyframes in \
+                     increasing time",
+                    object.scene
+                );
+                return Err(error(None, LoadErrorKind::Description(what)));
+            }
+            parts.push(Part {
+                origin: scene.bounds().center(),
+                scene,
+                scale: check_scale(object.scale, &object.scene, &file)?,
+                motion,
+                moving: true,
+            });
+        }
+        if parts.is_empty() {
+            return Err(error(None, LoadErrorKind::NoFaces));
+        }
+        Ok(Self::new(name, parts))
+    }
+}
+
+/// Loads a part's scene: a built-in name, or a file relative to the description.
+fn load_part(
+    dir: &Path,
+    scene: &str,
+    options: &SceneOptions,
+    file: &str,
+) -> Result<Scene, LoadError> {
+    if scene.ends_with(".json") {
+        let what = format!("{scene}: a part cannot be another animated scene");
+        return Err(LoadError::new(file, None, LoadErrorKind::Description(what)));
+    }
+    let static_options = SceneOptions {
+        time: 0.0,
+        ..*options
+    };
+    if let Some(built) = super::builtin(scene, &static_options) {
+        return built;
+    }
+    super::load_obj(&dir.join(scene), &static_options)
+}
+
+fn check_scale(scale: f64, scene: &str, file: &str) -> Result<f64, LoadError> {
+    if scale.is_finite() && scale > 0.0 {
+        Ok(scale)
+    } else {
+        let what = format!("{scene}: scale must be a positive number, found {scale}");
+        Err(LoadError::new(file, None, LoadErrorKind::Description(what)))
+    }
+}
+
+fn vector(v: [f64; 3], scene: &str, file: &str) -> Result<DVec3, LoadError> {
+    let v = DVec3::from_array(v);
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        let what = format!("{scene}: coordinates must be finite");
+        Err(LoadError::new(file, None, LoadErrorKind::Description(what)))
+    }
+}
+
+/// The description file, as read.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Description {
+    #[serde(rename = "static", default)]
+    statics: Vec<StaticEntry>,
+    #[serde(default)]
+    objects: Vec<ObjectEntry>,
+}
+
+/// A static part: a scene name, or a scene with a scale and a place.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum StaticEntry {
+    Name(String),
+    Placed(Placed),
+}
+
+impl StaticEntry {
+    fn into_placed(self) -> Placed {
+        match self {
+            StaticEntry::Name(scene) => Placed {
+                scene,
+                scale: 1.0,
+                at: [0.0; 3],
+            },
+            StaticEntry::Placed(placed) => placed,
+        }
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Placed {
+    scene: String,
+    #[serde(default = "one")]
+    scale: f64,
+    #[serde(default)]
+    at: [f64; 3],
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObjectEntry {
+    scene: String,
+    #[serde(default = "one")]
+    scale: f64,
+    motion: MotionEntry,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "lowercase", deny_unknown_fields)]
+enum MotionEntry {
+    Orbit {
+        centre: [f64; 3],
+        #[serde(default = "up")]
+        axis: [f64; 3],
+        radius: f64,
+        period: f64,
+        #[serde(default)]
+        phase: f64,
+    },
+    Spin {
+        centre: [f64; 3],
+        #[serde(default = "up")]
+        axis: [f64; 3],
+        period: f64,
+        #[serde(default)]
+        phase: f64,
+    },
+    Keyframes(Vec<KeyframeEntry>),
+}
+
+fn up() -> [f64; 3] {
+    [0.0, 1.0, 0.0]
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct KeyframeEntry {
+    time: f64,
+    #[serde(default)]
+    at: [f64; 3],
+    #[serde(default = "up")]
+    axis: [f64; 3],
+    #[serde(default)]
+    degrees: f64,
+}
+
+impl MotionEntry {
+    fn into_motion(self) -> Motion {
+        let v = DVec3::from_array;
+        match self {
+            MotionEntry::Orbit {
+                centre,
+                axis,
+                radius,
+                period,
+                phase,
+            } => Motion::Orbit {
+                centre: v(centre),
+                axis: v(axis),
+                radius,
+                period,
+                phase,
+            },
+            MotionEntry::Spin {
+                centre,
+                axis,
+                period,
+                phase,
+            } => Motion::Spin {
+                centre: v(centre),
+                axis: v(axis),
+                period,
+                phase,
+            },
+            MotionEntry::Keyframes(frames) => Motion::Keyframes(
+                frames
+                    .into_iter()
+                    .map(|k| Keyframe {
+                        time: k.time,
+                        pose: RigidPose {
+                            rotation: DQuat::from_axis_angle(
+                                v(k.axis).normalize_or(DVec3::Y),
+                                k.degrees.to_radians(),
+                            ),
+                            translation: v(k.at),
+                        },
+                    })
+                    .collect(),
+            ),
+        }
+    }
+}
+
+/// The built-in animated scenes: name and description.
+pub const ANIMATED_SCENES: &[(&str, &str)] = &[(
+    "orbit",
+    "two bunnies and two teapots orbiting and spinning through three piercing rectangles \
+     and three cyclically overlapping bars on a floor, 12 s a period",
+)];
+
+/// The seconds after which every motion of `orbit` is where it started.
+pub const ORBIT_PERIOD: f64 = 12.0;
+
+/// A built-in animated scene by name, or `None` if there is none of that name.
+#[must_use]
+pub fn builtin(name: &str, options: &SceneOptions) -> Option<Result<AnimatedScene, LoadError>> {
+    (name == "orbit").then(|| orbit(options))
+}
+
+/// `orbit`: the static setting has piercing and cyclic geometry; the objects pass through
+/// its planes and through each other over one period.
+fn orbit(options: &SceneOptions) -> Result<AnimatedScene, LoadError> {
+    let load = |name: &str| load_part(Path::new("."), name, options, "orbit");
+    let centre = DVec3::new(0.0, 2.0, 0.0);
+    let still = |scene: Scene, scale: f64, at: DVec3| Part {
+        scene,
+        origin: DVec3::ZERO,
+        scale,
+        motion: Motion::Keyframes(vec![Keyframe {
+            time: 0.0,
+            pose: RigidPose {
+                rotation: DQuat::IDENTITY,
+                translation: at,
+            },
+        }]),
+        moving: false,
+    };
+    // An object of about `size` across (its bounding box's diagonal).
+    let moving = |scene: Scene, size: f64, motion: Motion| {
+        let diagonal = (scene.bounds().max() - scene.bounds().min()).length();
+        Part {
+            origin: scene.bounds().center(),
+            scale: size / diagonal.max(f64::MIN_POSITIVE),
+            scene,
+            motion,
+            moving: true,
+        }
+    };
+    let orbit = |axis: DVec3, radius: f64, turns: f64, phase: f64| Motion::Orbit {
+        centre,
+        axis,
+        radius,
+        period: ORBIT_PERIOD / turns,
+        phase,
+    };
+    let mut floor = SceneBuilder::new("floor");
+    let grey = floor.material("floor", [0.55, 0.55, 0.5]);
+    let corner = |x: f64, z: f64| DVec3::new(x, 0.0, z);
+    floor.face(
+        vec![
+            corner(-4.5, -4.5),
+            corner(-4.5, 4.5),
+            corner(4.5, 4.5),
+            corner(4.5, -4.5),
+        ],
+        grey,
+    );
+    let parts = vec![
+        still(floor.finish(options)?, 1.0, DVec3::ZERO),
+        still(load("crossing")?, 1.4, centre),
+        still(load("cyclic")?, 0.8, DVec3::new(0.0, 0.6, 0.0)),
+        moving(load("bunny")?, 2.4, orbit(DVec3::Y, 2.2, 1.0, 0.0)),
+        moving(
+            load("bunny")?,
+            2.0,
+            orbit(DVec3::new(1.0, 1.0, 0.0), 1.9, 2.0, 0.5),
+        ),
+        moving(load("teapot")?, 2.2, orbit(DVec3::X, 1.6, 1.0, 0.25)),
+        moving(
+            load("teapot")?,
+            1.8,
+            Motion::Spin {
+                centre,
+                axis: DVec3::new(0.0, 1.0, 1.0),
+                period: ORBIT_PERIOD / 3.0,
+                phase: 0.0,
+            },
+        ),
+    ];
+    Ok(AnimatedScene::new("orbit", parts))
+}
