@@ -63,6 +63,37 @@ pub struct Part {
 }
 
 impl Part {
+    /// A static part: the scene scaled about the origin, then moved by `at`.
+    #[must_use]
+    pub fn fixed(scene: Scene, scale: f64, at: DVec3) -> Self {
+        Self {
+            scene,
+            origin: DVec3::ZERO,
+            scale,
+            motion: Motion::Keyframes(vec![Keyframe {
+                time: 0.0,
+                pose: RigidPose {
+                    rotation: DQuat::IDENTITY,
+                    translation: at,
+                },
+            }]),
+            moving: false,
+        }
+    }
+
+    /// A moving object: the scene with the centre of its bounding box at the origin,
+    /// scaled, then posed by the motion.
+    #[must_use]
+    pub fn moving(scene: Scene, scale: f64, motion: Motion) -> Self {
+        Self {
+            origin: scene.bounds().center(),
+            scene,
+            scale,
+            motion,
+            moving: true,
+        }
+    }
+
     /// A point of the part's geometry, posed at `time`.
     fn place(&self, pose: &RigidPose, point: DVec3) -> DVec3 {
         pose.apply((point - self.origin) * self.scale)
@@ -147,19 +178,9 @@ impl AnimatedScene {
         for entry in description.statics {
             let entry = entry.into_placed();
             let scene = load_part(dir, &entry.scene, options, &file)?;
-            parts.push(Part {
-                scene,
-                origin: DVec3::ZERO,
-                scale: check_scale(entry.scale, &entry.scene, &file)?,
-                motion: Motion::Keyframes(vec![Keyframe {
-                    time: 0.0,
-                    pose: RigidPose {
-                        rotation: DQuat::IDENTITY,
-                        translation: vector(entry.at, &entry.scene, &file)?,
-                    },
-                }]),
-                moving: false,
-            });
+            let scale = check_scale(entry.scale, &entry.scene, &file)?;
+            let at = vector(entry.at, &entry.scene, &file)?;
+            parts.push(Part::fixed(scene, scale, at));
         }
         for object in description.objects {
             let scene = load_part(dir, &object.scene, options, &file)?;
@@ -172,13 +193,8 @@ impl AnimatedScene {
                 );
                 return Err(error(None, LoadErrorKind::Description(what)));
             }
-            parts.push(Part {
-                origin: scene.bounds().center(),
-                scene,
-                scale: check_scale(object.scale, &object.scene, &file)?,
-                motion,
-                moving: true,
-            });
+            let scale = check_scale(object.scale, &object.scene, &file)?;
+            parts.push(Part::moving(scene, scale, motion));
         }
         if parts.is_empty() {
             return Err(error(None, LoadErrorKind::NoFaces));
@@ -388,29 +404,11 @@ pub fn builtin(name: &str, options: &SceneOptions) -> Option<Result<AnimatedScen
 fn orbit(options: &SceneOptions) -> Result<AnimatedScene, LoadError> {
     let load = |name: &str| load_part(Path::new("."), name, options, "orbit");
     let centre = DVec3::new(0.0, 2.0, 0.0);
-    let still = |scene: Scene, scale: f64, at: DVec3| Part {
-        scene,
-        origin: DVec3::ZERO,
-        scale,
-        motion: Motion::Keyframes(vec![Keyframe {
-            time: 0.0,
-            pose: RigidPose {
-                rotation: DQuat::IDENTITY,
-                translation: at,
-            },
-        }]),
-        moving: false,
-    };
+    let still = Part::fixed;
     // An object of about `size` across (its bounding box's diagonal).
     let moving = |scene: Scene, size: f64, motion: Motion| {
         let diagonal = (scene.bounds().max() - scene.bounds().min()).length();
-        Part {
-            origin: scene.bounds().center(),
-            scale: size / diagonal.max(f64::MIN_POSITIVE),
-            scene,
-            motion,
-            moving: true,
-        }
+        Part::moving(scene, size / diagonal.max(f64::MIN_POSITIVE), motion)
     };
     let orbit = |axis: DVec3, radius: f64, turns: f64, phase: f64| Motion::Orbit {
         centre,

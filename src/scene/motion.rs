@@ -124,13 +124,12 @@ impl Motion {
     /// keyframes in increasing time: what the description loader checks.
     #[must_use]
     pub fn is_valid(&self) -> bool {
-        let finite = |v: DVec3| v.is_finite();
         match self {
             Motion::Keyframes(frames) => {
                 !frames.is_empty()
                     && frames.iter().all(|k| {
                         k.time.is_finite()
-                            && finite(k.pose.translation)
+                            && k.pose.translation.is_finite()
                             && k.pose.rotation.is_finite()
                     })
                     && frames.windows(2).all(|w| w[0].time < w[1].time)
@@ -141,28 +140,24 @@ impl Motion {
                 radius,
                 period,
                 phase,
-            } => {
-                finite(*centre)
-                    && finite(*axis)
-                    && radius.is_finite()
-                    && period.is_finite()
-                    && *period > 0.0
-                    && phase.is_finite()
-            }
+            } => radius.is_finite() && turning_is_valid(*centre, *axis, *period, *phase),
             Motion::Spin {
                 centre,
                 axis,
                 period,
                 phase,
-            } => {
-                finite(*centre)
-                    && finite(*axis)
-                    && period.is_finite()
-                    && *period > 0.0
-                    && phase.is_finite()
-            }
+            } => turning_is_valid(*centre, *axis, *period, *phase),
         }
     }
+}
+
+/// Whether a turning motion's numbers are finite and its period positive.
+fn turning_is_valid(centre: DVec3, axis: DVec3, period: f64, phase: f64) -> bool {
+    centre.is_finite()
+        && axis.is_finite()
+        && period.is_finite()
+        && period > 0.0
+        && phase.is_finite()
 }
 
 /// The angle, in radians, after `t` seconds of one turn per `period`, `phase` turns in.
