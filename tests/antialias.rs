@@ -6,48 +6,11 @@
 
 mod common;
 
-use bspaint::raster::{ProjectedFrame, project_fragments};
 use bspaint::scene::SceneBuilder;
 use bspaint::{BspTree, BuildOptions, Camera, PaintOptions, Scene, SceneOptions};
+use common::naive_paint;
 use glam::DVec3;
-use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, Transform};
-
-/// The naive anti-aliased painter: every polygon filled with its own coverage, in order.
-fn naive_paint(tree: &BspTree, scene: &Scene, camera: &Camera) -> Pixmap {
-    let mut frame = ProjectedFrame::new();
-    project_fragments(
-        tree.back_to_front(camera.eye()),
-        scene,
-        camera,
-        &PaintOptions::DEFAULT,
-        &mut frame,
-    );
-    let mut pixmap = Pixmap::new(camera.width(), camera.height()).unwrap();
-    pixmap.fill(tiny_skia::Color::WHITE);
-    for p in frame.polygons() {
-        let mut pb = PathBuilder::new();
-        for (i, v) in frame.vertices(p).iter().enumerate() {
-            if i == 0 {
-                pb.move_to(v.x as f32, v.y as f32);
-            } else {
-                pb.line_to(v.x as f32, v.y as f32);
-            }
-        }
-        pb.close();
-        let Some(path) = pb.finish() else { continue };
-        let mut paint = Paint::default();
-        paint.set_color_rgba8(p.colour[0], p.colour[1], p.colour[2], 255);
-        paint.anti_alias = true;
-        pixmap.fill_path(
-            &path,
-            &paint,
-            FillRule::Winding,
-            Transform::identity(),
-            None,
-        );
-    }
-    pixmap
-}
+use tiny_skia::Pixmap;
 
 fn rgb(pixmap: &Pixmap, x: u32, y: u32) -> [u8; 3] {
     let p = pixmap.pixel(x, y).unwrap().demultiply();
@@ -99,7 +62,7 @@ fn a_triangulated_square_has_no_seams_on_white() {
     let ours = common::paint(&tree, &scene, &camera, &PaintOptions::default());
     assert_eq!(seam_pixels(&ours, &camera, face), 0);
     // The naive painter leaks white through the 200-odd shared edges.
-    let naive = naive_paint(&tree, &scene, &camera);
+    let naive = naive_paint(&tree, &scene, &camera, &PaintOptions::DEFAULT);
     assert!(
         seam_pixels(&naive, &camera, face) > 200,
         "the check must be able to fail"
@@ -166,7 +129,7 @@ fn a_closed_mesh_shows_neither_background_nor_hidden_surfaces_through_its_edges(
     let hard = common::paint(&tree, &scene, &camera, &hard_options);
     let ids = common::paint(&tree, &scene, &camera, &PaintOptions::face_ids());
     assert_eq!(leaks(&aa, &hard, &ids, wall_id), 0);
-    let naive = naive_paint(&tree, &scene, &camera);
+    let naive = naive_paint(&tree, &scene, &camera, &PaintOptions::DEFAULT);
     assert!(
         leaks(&naive, &hard, &ids, wall_id) > 100,
         "the check must be able to fail"

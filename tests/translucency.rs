@@ -7,7 +7,7 @@ use bspaint::lab::check::{Reference, Truth, check_views, evaluate};
 use bspaint::lab::method::{Method, Renderer};
 use bspaint::scene::Opacity;
 use bspaint::{PaintOptions, Shading};
-use common::{checked_tree, paint, scene};
+use common::{checked_tree, naive_paint, paint, scene};
 use tiny_skia::Pixmap;
 
 const SIZE: (u32, u32) = (320, 240);
@@ -167,46 +167,6 @@ fn spread(colours: &[[u8; 3]]) -> u8 {
         .map(|c| (0..3).map(|i| c[i].abs_diff(first[i])).max().unwrap_or(0))
         .max()
         .unwrap_or(0)
-}
-
-/// tiny-skia's anti-aliased fills with alpha, one polygon at a time, back to front.
-fn naive_paint(
-    tree: &bspaint::BspTree,
-    scene: &bspaint::Scene,
-    camera: &bspaint::Camera,
-    options: &PaintOptions,
-) -> Pixmap {
-    let mut frame = bspaint::raster::ProjectedFrame::new();
-    bspaint::raster::project_fragments(
-        tree.back_to_front(camera.eye()),
-        scene,
-        camera,
-        options,
-        &mut frame,
-    );
-    let mut pixmap = Pixmap::new(camera.width(), camera.height()).unwrap();
-    pixmap.fill(tiny_skia::Color::WHITE);
-    for p in frame.polygons() {
-        let mut path = tiny_skia::PathBuilder::new();
-        for (i, v) in frame.vertices(p).iter().enumerate() {
-            if i == 0 {
-                path.move_to(v.x as f32, v.y as f32);
-            } else {
-                path.line_to(v.x as f32, v.y as f32);
-            }
-        }
-        path.close();
-        let Some(path) = path.finish() else { continue };
-        let mut paint = tiny_skia::Paint::default();
-        paint.set_color_rgba8(p.colour[0], p.colour[1], p.colour[2], p.alpha);
-        paint.anti_alias = true;
-        let (rule, identity) = (
-            tiny_skia::FillRule::Winding,
-            tiny_skia::Transform::identity(),
-        );
-        pixmap.fill_path(&path, &paint, rule, identity, None);
-    }
-    pixmap
 }
 
 #[test]

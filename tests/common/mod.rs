@@ -59,6 +59,47 @@ pub fn paint(
     Painter::new().paint(source, scene, camera, options).clone()
 }
 
+/// The naive anti-aliased painter: each fragment back to front filled by tiny-skia with its
+/// own coverage and alpha, over white; what conflation at shared edges looks like.
+pub fn naive_paint(
+    tree: &BspTree,
+    scene: &Scene,
+    camera: &Camera,
+    options: &PaintOptions,
+) -> Pixmap {
+    let mut frame = bspaint::raster::ProjectedFrame::new();
+    bspaint::raster::project_fragments(
+        tree.back_to_front(camera.eye()),
+        scene,
+        camera,
+        options,
+        &mut frame,
+    );
+    let mut pixmap = Pixmap::new(camera.width(), camera.height()).unwrap();
+    pixmap.fill(tiny_skia::Color::WHITE);
+    for p in frame.polygons() {
+        let mut path = tiny_skia::PathBuilder::new();
+        for (i, v) in frame.vertices(p).iter().enumerate() {
+            if i == 0 {
+                path.move_to(v.x as f32, v.y as f32);
+            } else {
+                path.line_to(v.x as f32, v.y as f32);
+            }
+        }
+        path.close();
+        let Some(path) = path.finish() else { continue };
+        let mut paint = tiny_skia::Paint::default();
+        paint.set_color_rgba8(p.colour[0], p.colour[1], p.colour[2], p.alpha);
+        paint.anti_alias = true;
+        let (rule, identity) = (
+            tiny_skia::FillRule::Winding,
+            tiny_skia::Transform::identity(),
+        );
+        pixmap.fill_path(&path, &paint, rule, identity, None);
+    }
+    pixmap
+}
+
 /// The painter's face-id image of any order source's order.
 pub fn ids_of(source: &dyn OrderSource, scene: &Scene, camera: &Camera) -> IdImage {
     IdImage::from_pixmap(&paint(source, scene, camera, &PaintOptions::face_ids()))
