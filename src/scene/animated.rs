@@ -429,19 +429,17 @@ fn orbit(options: &SceneOptions) -> Result<AnimatedScene, LoadError> {
         ],
         grey,
     );
+    // Each mesh read once, used twice.
+    let (bunny, teapot) = (load("bunny")?, load("teapot")?);
     let parts = vec![
         still(floor.finish(options)?, 1.0, DVec3::ZERO),
         still(load("crossing")?, 1.4, centre),
         still(load("cyclic")?, 0.8, DVec3::new(0.0, 0.6, 0.0)),
-        moving(load("bunny")?, 2.4, orbit(DVec3::Y, 2.2, 1.0, 0.0)),
+        moving(bunny.clone(), 2.4, orbit(DVec3::Y, 2.2, 1.0, 0.0)),
+        moving(bunny, 2.0, orbit(DVec3::new(1.0, 1.0, 0.0), 1.9, 2.0, 0.5)),
+        moving(teapot.clone(), 2.2, orbit(DVec3::X, 1.6, 1.0, 0.25)),
         moving(
-            load("bunny")?,
-            2.0,
-            orbit(DVec3::new(1.0, 1.0, 0.0), 1.9, 2.0, 0.5),
-        ),
-        moving(load("teapot")?, 2.2, orbit(DVec3::X, 1.6, 1.0, 0.25)),
-        moving(
-            load("teapot")?,
+            teapot,
             1.8,
             Motion::Spin {
                 centre,

@@ -130,13 +130,13 @@ impl SceneBuilder {
         let mut polygons = Vec::with_capacity(self.faces.len());
         let mut triangulated_rings = Vec::new();
         for raw in self.faces {
-            let (face, points) = (raw.face, raw.points.clone());
+            let face = raw.face;
             match prepare_face(raw, tolerance) {
                 Prepared::Whole(polygon) => polygons.push(polygon),
-                Prepared::Triangulated(triangles) => {
+                Prepared::Triangulated(triangles, given) => {
                     stats.triangulated += 1;
                     polygons.extend(triangles);
-                    triangulated_rings.push((face, points));
+                    triangulated_rings.push((face, given));
                 }
                 Prepared::Dropped => stats.dropped += 1,
             }
@@ -208,7 +208,8 @@ pub(crate) fn cuboid_quads(center: DVec3, half_axes: [DVec3; 3]) -> [[DVec3; 4];
 /// What became of one input face.
 enum Prepared {
     Whole(Polygon),
-    Triangulated(Vec<Polygon>),
+    /// The triangles, and the points as given (kept for export).
+    Triangulated(Vec<Polygon>, Vec<DVec3>),
     Dropped,
 }
 
@@ -222,7 +223,7 @@ fn prepare_face(raw: RawFace, tolerance: Tolerance) -> Prepared {
         Ok(polygon) => Prepared::Whole(polygon),
         Err(PolygonError::TooFewPoints | PolygonError::ZeroArea) => Prepared::Dropped,
         Err(PolygonError::NotPlanar | PolygonError::NotConvex) => {
-            let ring = remove_spikes(dedup_ring(points, tolerance.get()), tolerance.get());
+            let ring = remove_spikes(dedup_ring(points.clone(), tolerance.get()), tolerance.get());
             let Ok(plane) = face_plane(&ring, tolerance) else {
                 return Prepared::Dropped;
             };
@@ -242,7 +243,7 @@ fn prepare_face(raw: RawFace, tolerance: Tolerance) -> Prepared {
             if triangles.is_empty() {
                 Prepared::Dropped
             } else {
-                Prepared::Triangulated(triangles)
+                Prepared::Triangulated(triangles, points)
             }
         }
     }
