@@ -137,14 +137,14 @@ impl AnimatedScene {
                     // Another triangle of a face already added whole.
                     continue;
                 }
-                let points = match part.scene.triangulated_ring(polygon.face()) {
+                let given = match part.scene.triangulated_ring(polygon.face()) {
                     Some(ring) => {
                         last_face = Some(polygon.face());
-                        ring.to_vec()
+                        ring
                     }
-                    None => polygon.vertices().to_vec(),
+                    None => polygon.vertices(),
                 };
-                let points = points.into_iter().map(|p| part.place(&pose, p)).collect();
+                let points = given.iter().map(|&p| part.place(&pose, p)).collect();
                 let material = MaterialId(materials + polygon.material().0);
                 builder.face_with_id(points, FaceId(first_id + polygon.face().0), material);
             }
