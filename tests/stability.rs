@@ -10,7 +10,11 @@ use glam::DVec3;
 fn every_bsp_heuristic_is_right_on_every_hard_case() {
     for case in cases(true) {
         let rows = run_case(&case, |_| {}).unwrap_or_else(|e| panic!("{}: {e}", case.name));
-        for row in rows.iter().filter(|r| r.method.starts_with("bsp/")) {
+        let exact = |r: &&_| {
+            let r: &bspaint::lab::stability::StabilityRow = r;
+            r.method.starts_with("bsp/") || r.method.starts_with("moving/")
+        };
+        for row in rows.iter().filter(exact) {
             assert_eq!(
                 row.verdict, "right",
                 "{} {}: {:?}",
@@ -31,6 +35,8 @@ fn the_baselines_fail_where_they_must() {
     for method in ["centroid-sort", "farthest-sort", "newell"] {
         assert!(find("pierce-12", method).worst_interior > 0.1, "{method}");
     }
+    // Objects straddling a plane: placed whole by their centres, they are misordered.
+    assert!(find("straddle", "centre-placement/fewest-splits").worst_interior > 0.01);
     // A cycle defeats even Newell's repairs (without splitting).
     assert!(find("cyclic-3", "newell").worst_interior > 0.01);
     // Coplanar overlaps: a depth test cannot give the documented order.

@@ -59,6 +59,17 @@ impl BuildOptions {
     }
 }
 
+/// How many builds this process has started: moving scenes are tested by it to build
+/// their static tree once, never per frame.
+static BUILDS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+/// How many tree builds this process has started so far (every call of
+/// [`BspTree::build`] and its variants counts, finished or not).
+#[must_use]
+pub fn builds_started() -> u64 {
+    BUILDS.load(std::sync::atomic::Ordering::Relaxed)
+}
+
 /// Why a build stopped.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum BuildError {
@@ -141,6 +152,7 @@ impl BspTree {
         options: &BuildOptions,
         mut control: impl FnMut(BuildProgress) -> ControlFlow<()>,
     ) -> Result<BspTree, BuildError> {
+        BUILDS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let input_polygons = polygons.len();
         if input_polygons > options.max_fragments {
             return Err(BuildError::TooManyFragments {

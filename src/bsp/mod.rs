@@ -10,14 +10,16 @@
 mod build;
 mod dot;
 mod heuristic;
+mod moving;
 mod pilot;
 mod select;
 mod stats;
 mod traverse;
 mod validate;
 
-pub use build::{BuildError, BuildOptions, BuildProgress};
+pub use build::{BuildError, BuildOptions, BuildProgress, builds_started};
 pub use heuristic::{Heuristic, HeuristicFamily, Parameter, ParseHeuristicError};
+pub use moving::{MovingFrame, MovingScene, MovingSceneError, Placement, UpdateStats};
 pub use stats::TreeStats;
 pub use traverse::{Order, Traversal};
 pub use validate::ValidationError;

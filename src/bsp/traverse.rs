@@ -55,12 +55,23 @@ impl BspTree {
     /// the node each lies in.
     #[must_use]
     pub fn traverse(&self, viewpoint: impl Into<Viewpoint>, order: Order) -> Traversal<'_> {
+        self.traverse_from(self.root(), viewpoint, order)
+    }
+
+    /// The fragments of the subtree under `node` (none for `None`) in `order`.
+    #[must_use]
+    pub fn traverse_from(
+        &self,
+        node: Option<NodeId>,
+        viewpoint: impl Into<Viewpoint>,
+        order: Order,
+    ) -> Traversal<'_> {
         Traversal {
             tree: self,
             viewpoint: viewpoint.into(),
             order,
             cull_back_faces: false,
-            stack: self.root().map(Step::Visit).into_iter().collect(),
+            stack: node.map(Step::Visit).into_iter().collect(),
             current: None,
         }
     }

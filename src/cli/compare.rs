@@ -28,7 +28,8 @@ pub struct CompareArgs {
     build: BuildArgs,
 
     /// The method under test (as `render --method`): bsp (with --heuristic),
-    /// centroid-sort, farthest-sort, newell, zbuffer or zbuffer/f64.
+    /// centroid-sort, farthest-sort, newell, zbuffer or zbuffer/f64; on an animated scene
+    /// also moving or centre-placement.
     #[arg(long, default_value = "bsp", value_name = "METHOD")]
     method: String,
 
@@ -62,7 +63,7 @@ pub struct CompareArgs {
 /// Runs the comparison(s), prints the figures, and fails above `--max-interior`.
 pub fn run(args: &CompareArgs) -> Result<(), CliError> {
     let scene = args.scene.load()?;
-    let (mut renderer, _) = prepare_method(&scene, &args.method, &args.build)?;
+    let (mut renderer, _) = prepare_method(&scene, &args.scene, &args.method, &args.build)?;
     let (labels, cameras): (Vec<String>, Vec<Camera>) = match args.views {
         None => (vec!["camera".into()], vec![args.camera.camera(&scene)?]),
         Some(n) => {

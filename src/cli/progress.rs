@@ -4,11 +4,12 @@ use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use bspaint::bsp::{BuildError, BuildOptions};
-use bspaint::{BspTree, Method, Renderer, Scene};
+use bspaint::bsp::{BuildError, BuildOptions, MovingSceneError};
+use bspaint::scene::AnimatedScene;
+use bspaint::{BspTree, Method, Renderer, Scene, SceneOptions};
 
 use super::CliError;
-use super::args::BuildArgs;
+use super::args::{BuildArgs, SceneArgs};
 
 /// A bar counting up to `len` items of `what`, drawn on stderr only if it is a terminal.
 pub fn bar(len: u64, what: &str) -> ProgressBar {
@@ -23,15 +24,19 @@ pub fn bar(len: u64, what: &str) -> ProgressBar {
 /// Above this many polygons an exhaustive heuristic gets a warning before it starts.
 const EXHAUSTIVE_WARNING: usize = 50_000;
 
-/// The method `--method` names (`bsp` with `--heuristic`'s tree), ready to draw `scene`,
-/// and how long its tree took to build (zero for methods without one).
+/// The method `--method` names (`bsp`, `moving` and `centre-placement` with
+/// `--heuristic`'s trees), ready to draw `scene` (as `scene_args` loaded it), and how long
+/// its trees took to build and merge (zero for methods without one).
 pub fn prepare_method(
     scene: &Scene,
+    scene_args: &SceneArgs,
     method: &str,
     build: &BuildArgs,
 ) -> Result<(Renderer, Duration), CliError> {
     let method = match method {
         "bsp" => Method::Bsp(build.heuristic),
+        "moving" => Method::Moving(build.heuristic),
+        "centre-placement" => Method::CentrePlacement(build.heuristic),
         other => other.parse()?,
     };
     let options = build.options(scene);
@@ -40,8 +45,48 @@ pub fn prepare_method(
             let (tree, time) = build_tree(scene, &options.with_heuristic(heuristic))?;
             (Renderer::bsp(tree), time)
         }
+        Method::Moving(_) | Method::CentrePlacement(_) => {
+            let options = SceneOptions {
+                tolerance: Some(options.tolerance),
+                time: scene_args.time,
+            };
+            match bspaint::scene::load_animated(&scene_args.scene, &options) {
+                Some(animated) => {
+                    prepare_moving(&animated?, method, scene_args.time, build, scene)?
+                }
+                None => (
+                    Renderer::new(method, scene, &build.options(scene))?,
+                    Duration::ZERO,
+                ),
+            }
+        }
         _ => (Renderer::new(method, scene, &options)?, Duration::ZERO),
     })
+}
+
+/// A moving method on an animated scene: the static and object trees built (with a
+/// spinner, as the builds take seconds) and merged at `time`.
+fn prepare_moving(
+    animated: &AnimatedScene,
+    method: Method,
+    time: f64,
+    build: &BuildArgs,
+    scene: &Scene,
+) -> Result<(Renderer, Duration), CliError> {
+    let spinner = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr_with_hz(8));
+    spinner.set_message(format!(
+        "building the static and object trees of {}",
+        scene.name()
+    ));
+    spinner.enable_steady_tick(Duration::from_millis(125));
+    let start = Instant::now();
+    let renderer = Renderer::for_animated(method, animated, time, &build.options(scene));
+    spinner.finish_and_clear();
+    let renderer = renderer.map_err(|e| match e {
+        MovingSceneError::Load(e) => CliError::Load(e),
+        MovingSceneError::Build(e) => CliError::Build(e),
+    })?;
+    Ok((renderer, start.elapsed()))
 }
 
 /// Builds the scene's tree with a progress bar; returns the tree and the build time.

@@ -35,8 +35,12 @@ pub struct RenderArgs {
     /// Drawing method: bsp (painter over the BSP tree, --heuristic chooses the tree),
     /// centroid-sort or farthest-sort (painter over a depth sort, no tree), newell
     /// (Newell-Newell-Sancha, no splitting), zbuffer or zbuffer/f64 (the reference; no
-    /// anti-aliasing), abuffer (the translucency reference). SVG, PDF and --edges need a
-    /// painter's order: any method but the z-buffer and the A-buffer.
+    /// anti-aliasing), abuffer (the translucency reference). On an animated scene also
+    /// moving (the static tree built once, the posed objects merged into it: what the
+    /// viewer animates with; bsp rebuilds the posed scene's tree) or centre-placement
+    /// (objects placed whole by their centres: misorders objects straddling a plane).
+    /// SVG, PDF and --edges need a painter's order: any method but the z-buffer and the
+    /// A-buffer.
     #[arg(long, default_value = "bsp", value_name = "METHOD")]
     method: String,
 
@@ -51,7 +55,8 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
     let format = args.output.format()?.vector();
     let scene = args.scene.load()?;
     let camera = args.camera.camera(&scene)?;
-    let (mut renderer, build_time) = prepare_method(&scene, &args.method, &args.build)?;
+    let (mut renderer, build_time) =
+        prepare_method(&scene, &args.scene, &args.method, &args.build)?;
     let options = args.style.options();
     let needs_order = format.is_some() || options.edges.is_some();
     if needs_order && !renderer.method().is_painter() {
@@ -70,16 +75,24 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
         Some(format) => write_vectors(&mut renderer, &scene, &camera, &options, format, args)?,
     };
     let draw_time = renderer.times().total();
-    let (fragments, splits, nodes, depth) = match renderer.tree() {
-        Some(tree) => {
+    let (fragments, splits, nodes, depth) = match (renderer.tree(), renderer.update_stats()) {
+        (Some(tree), _) => {
             let s = tree.stats();
             (s.fragments, s.splits, s.nodes, s.max_depth)
         }
-        None => (scene.polygons().len(), 0, 0, 0),
+        (None, Some(update)) => (update.fragments, update.splits, update.nodes, 0),
+        (None, None) => (scene.polygons().len(), 0, 0, 0),
     };
+    let update = renderer.update_stats().map_or_else(String::new, |u| {
+        format!(
+            " update_ms={:.2} separators={}",
+            u.duration.as_secs_f64() * 1e3,
+            u.separators
+        )
+    });
     println!(
         "scene={} method={} polygons={} dropped={} fragments={fragments} splits={splits} \
-         nodes={nodes} max_depth={depth} build_ms={:.1} draw_ms={:.1}{written} output={}",
+         nodes={nodes} max_depth={depth} build_ms={:.1}{update} draw_ms={:.1}{written} output={}",
         scene.name(),
         renderer.method(),
         scene.polygons().len(),

@@ -82,7 +82,7 @@ fn print_text(chosen: &[Case], rows: &[StabilityRow]) {
             case.name, case.scene, case.about, case.reference
         );
         println!(
-            "  {:<20} {:>10} {:>9} {:>7} {:>9} {:>8} {:>10} {:>9}  verdict",
+            "  {:<30} {:>10} {:>9} {:>7} {:>9} {:>8} {:>10} {:>9}  verdict",
             "method",
             "interior%",
             "total%",
@@ -98,7 +98,7 @@ fn print_text(chosen: &[Case], rows: &[StabilityRow]) {
             let build = dash(r.build_ms.map(|b| format!("{b:.1}")));
             let error = dash(r.max_error.map(|e| e.to_string()));
             println!(
-                "  {:<20} {:>10.4} {:>9.4} {:>7} {:>9} {:>8} {:>10} {:>9.2}  {}",
+                "  {:<30} {:>10.4} {:>9.4} {:>7} {:>9} {:>8} {:>10} {:>9.2}  {}",
                 r.method,
                 r.worst_interior * 100.0,
                 r.worst_total * 100.0,
@@ -126,13 +126,13 @@ fn print_summary(chosen: &[Case], rows: &[StabilityRow]) {
     println!("summary (worst interior mismatch over the views; ok = exactly right):");
     // Each column as wide as its case's name, so that no two names read the same.
     let width = |case: &Case| case.name.len().max(7);
-    print!("  {:<20}", "method");
+    print!("  {:<30}", "method");
     for case in chosen {
         print!(" {:>w$}", case.name, w = width(case));
     }
     println!();
     for method in methods {
-        print!("  {method:<20}");
+        print!("  {method:<30}");
         for case in chosen {
             let cell = rows
                 .iter()

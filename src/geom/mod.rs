@@ -8,6 +8,7 @@ mod clip;
 mod outline;
 mod plane;
 mod polygon;
+mod sphere;
 mod tolerance;
 mod triangulate;
 mod viewpoint;
@@ -21,6 +22,7 @@ pub use polygon::{
     polygon_area, sides_of,
 };
 pub(crate) use polygon::{dedup_ring, face_plane, remove_spikes};
+pub use sphere::{Sphere, SphereSide};
 pub use tolerance::Tolerance;
 pub use triangulate::ear_clip;
 pub use viewpoint::Viewpoint;

@@ -1,6 +1,6 @@
 //! Planes `n·p + d = 0` with unit normals.
 
-use glam::DVec3;
+use glam::{DQuat, DVec3};
 
 use super::Tolerance;
 
@@ -80,6 +80,17 @@ impl Plane {
     #[inline]
     pub fn side_of(&self, p: DVec3, tolerance: Tolerance) -> PointSide {
         side_of_distance(self.signed_distance(p), tolerance)
+    }
+
+    /// The plane moved rigidly with what lies in it: rotated about the origin, then
+    /// translated. Distances to moved points are the distances to the points before.
+    #[must_use]
+    pub fn moved_rigidly(&self, rotation: DQuat, translation: DVec3) -> Plane {
+        let normal = rotation * self.normal;
+        Plane {
+            normal,
+            d: self.d - normal.dot(translation),
+        }
     }
 
     /// The same plane facing the other way.

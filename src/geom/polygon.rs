@@ -1,6 +1,6 @@
 //! Convex planar polygons, their classification against a plane, and splitting.
 
-use glam::DVec3;
+use glam::{DQuat, DVec3};
 
 use super::plane::{PointSide, newell_normal, side_of_distance};
 use super::{Plane, Tolerance};
@@ -124,6 +124,18 @@ impl Polygon {
             face: parent.face,
             material: parent.material,
         }
+    }
+
+    /// Makes `self` the rigid move of `source` (rotated about the origin, then translated),
+    /// reusing `self`'s vertex storage: a moving object's fragments are posed this way each
+    /// frame without allocating.
+    pub fn move_rigidly_from(&mut self, source: &Polygon, rotation: DQuat, translation: DVec3) {
+        self.vertices.clear();
+        self.vertices
+            .extend(source.vertices.iter().map(|&v| rotation * v + translation));
+        self.plane = source.plane.moved_rigidly(rotation, translation);
+        self.face = source.face;
+        self.material = source.material;
     }
 
     /// The vertices, counter-clockwise around the plane's normal.

@@ -468,6 +468,9 @@ pub enum ExperimentError {
     /// A tree could not be built.
     #[error(transparent)]
     Build(#[from] BuildError),
+    /// A moving scene's trees could not be built or merged.
+    #[error(transparent)]
+    Moving(#[from] crate::bsp::MovingSceneError),
 }
 
 /// A duration in milliseconds, to the microsecond.

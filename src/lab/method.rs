@@ -13,13 +13,16 @@ use std::sync::Arc;
 use tiny_skia::Pixmap;
 
 use super::baselines::{Baseline, SortKey};
-use crate::bsp::{BspTree, BuildError, BuildOptions, Heuristic};
+use crate::bsp::{
+    BspTree, BuildError, BuildOptions, Heuristic, MovingFrame, MovingScene, MovingSceneError,
+    Placement, UpdateStats,
+};
 use crate::camera::Camera;
 use crate::raster::{
     ABuffer, Canvas, DepthPrecision, FrameDrawer, FrameSink, FrameTimes, IdImage, OrderSource,
     PaintOptions, RasterSink, SceneOrder, ZBuffer,
 };
-use crate::scene::Scene;
+use crate::scene::{AnimatedScene, Scene, SceneOptions};
 
 /// A hidden-surface method.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -35,6 +38,13 @@ pub enum Method {
     /// The A-buffer: every fragment kept per pixel, sorted by depth and composited; the
     /// reference for translucent scenes.
     ABuffer,
+    /// For animated scenes: the static parts' tree built once, each moving object's own
+    /// tree built once, and the posed objects merged into the static tree per frame
+    /// ([`MovingFrame`]). On a static scene, the BSP painter.
+    Moving(Heuristic),
+    /// Like [`Moving`](Method::Moving), but each object placed whole by its centre: the
+    /// shortcut that misorders objects straddling a plane (a baseline).
+    CentrePlacement(Heuristic),
 }
 
 impl Method {
@@ -90,6 +100,8 @@ impl fmt::Display for Method {
             Method::ZBuffer(DepthPrecision::F32) => write!(f, "zbuffer/f32"),
             Method::ZBuffer(DepthPrecision::F64) => write!(f, "zbuffer/f64"),
             Method::ABuffer => write!(f, "abuffer"),
+            Method::Moving(h) => write!(f, "moving/{h}"),
+            Method::CentrePlacement(h) => write!(f, "centre-placement/{h}"),
         }
     }
 }
@@ -104,15 +116,16 @@ impl serde::Serialize for Method {
 /// A method name that [`Method::from_str`] does not know.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "unknown method {0:?}: expected bsp, bsp/HEURISTIC, centroid-sort, farthest-sort, newell, zbuffer, zbuffer/f32, zbuffer/f64 or abuffer"
+    "unknown method {0:?}: expected bsp, bsp/HEURISTIC, centroid-sort, farthest-sort, newell, zbuffer, zbuffer/f32, zbuffer/f64, abuffer, moving, moving/HEURISTIC, centre-placement or centre-placement/HEURISTIC"
 )]
 pub struct ParseMethodError(String);
 
 impl FromStr for Method {
     type Err = ParseMethodError;
 
-    /// Parses the names [`Display`](fmt::Display) writes; `bsp` alone is
-    /// `bsp/fewest-splits` and `zbuffer` alone `zbuffer/f32`.
+    /// Parses the names [`Display`](fmt::Display) writes; `bsp`, `moving` and
+    /// `centre-placement` alone take the default heuristic (fewest-splits), and `zbuffer`
+    /// alone is `zbuffer/f32`.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let bad = || ParseMethodError(s.to_owned());
         match s.split_once('/') {
@@ -123,9 +136,15 @@ impl FromStr for Method {
                 "newell" => Ok(Method::Newell),
                 "zbuffer" => Ok(Method::ZBuffer(DepthPrecision::F32)),
                 "abuffer" => Ok(Method::ABuffer),
+                "moving" => Ok(Method::Moving(Heuristic::default())),
+                "centre-placement" => Ok(Method::CentrePlacement(Heuristic::default())),
                 _ => Err(bad()),
             },
             Some(("bsp", h)) => h.parse().map(Method::Bsp).map_err(|_| bad()),
+            Some(("moving", h)) => h.parse().map(Method::Moving).map_err(|_| bad()),
+            Some(("centre-placement", h)) => {
+                h.parse().map(Method::CentrePlacement).map_err(|_| bad())
+            }
             Some(("zbuffer", "f32")) => Ok(Method::ZBuffer(DepthPrecision::F32)),
             Some(("zbuffer", "f64")) => Ok(Method::ZBuffer(DepthPrecision::F64)),
             _ => Err(bad()),
@@ -138,6 +157,8 @@ impl FromStr for Method {
 pub struct Renderer {
     method: Method,
     tree: Option<Arc<BspTree>>,
+    /// For the moving methods: what the frame's update did.
+    update: Option<UpdateStats>,
     source: Arc<dyn OrderSource + Send + Sync>,
     drawer: FrameDrawer,
     sink: Sink,
@@ -187,6 +208,14 @@ impl Renderer {
                 let tree = BspTree::build_scene(scene, &options.with_heuristic(heuristic))?;
                 return Ok(Self::bsp(tree));
             }
+            Method::Moving(heuristic) | Method::CentrePlacement(heuristic) => {
+                // A static scene is all static parts: its tree is the static tree.
+                let tree = BspTree::build_scene(scene, &options.with_heuristic(heuristic))?;
+                return Ok(Self {
+                    method,
+                    ..Self::bsp(tree)
+                });
+            }
             Method::DepthSort(key) => (
                 Arc::new(Baseline::DepthSort(key)),
                 Sink::Canvas(Canvas::blank()),
@@ -198,10 +227,51 @@ impl Renderer {
         Ok(Self {
             method,
             tree: None,
+            update: None,
             source,
             drawer: FrameDrawer::new(),
             sink,
         })
+    }
+
+    /// Prepares `method` for an animated scene at `time` (seconds). The moving methods
+    /// build the static and object trees and merge the objects posed at `time`; any
+    /// other method draws the scene posed at `time` as a static one.
+    pub fn for_animated(
+        method: Method,
+        animated: &AnimatedScene,
+        time: f64,
+        options: &BuildOptions,
+    ) -> Result<Self, MovingSceneError> {
+        let (heuristic, placement) = match method {
+            Method::Moving(h) => (h, Placement::Exact),
+            Method::CentrePlacement(h) => (h, Placement::ByCentre),
+            _ => {
+                let scene_options = SceneOptions {
+                    tolerance: Some(options.tolerance),
+                    time,
+                };
+                let posed = animated.pose(time, &scene_options)?;
+                return Ok(Self::new(method, &posed, options)?);
+            }
+        };
+        let moving = MovingScene::build(animated, &options.with_heuristic(heuristic))?;
+        let mut frame = MovingFrame::new(Arc::new(moving), placement);
+        let update = frame.update(time)?;
+        Ok(Self {
+            method,
+            tree: None,
+            update: Some(update),
+            source: Arc::new(frame),
+            drawer: FrameDrawer::new(),
+            sink: Sink::Canvas(Canvas::blank()),
+        })
+    }
+
+    /// For the moving methods, what the frame's update did (splits, fragments, time).
+    #[must_use]
+    pub fn update_stats(&self) -> Option<UpdateStats> {
+        self.update
     }
 
     /// The z-buffer reference at a depth precision (needs no tree, so cannot fail).
@@ -210,6 +280,7 @@ impl Renderer {
         Self {
             method: Method::ZBuffer(precision),
             tree: None,
+            update: None,
             source: Arc::new(SceneOrder),
             drawer: FrameDrawer::new(),
             sink: Sink::ZBuffer(ZBuffer::new(1, 1, precision)),
@@ -222,6 +293,7 @@ impl Renderer {
         Self {
             method: Method::ABuffer,
             tree: None,
+            update: None,
             source: Arc::new(SceneOrder),
             drawer: FrameDrawer::new(),
             sink: Sink::ABuffer(ABuffer::new(1, 1)),
@@ -236,6 +308,7 @@ impl Renderer {
             method: Method::Bsp(tree.heuristic()),
             source: Arc::clone(&tree) as Arc<dyn OrderSource + Send + Sync>,
             tree: Some(tree),
+            update: None,
             drawer: FrameDrawer::new(),
             sink: Sink::Canvas(Canvas::blank()),
         }
@@ -325,11 +398,20 @@ mod tests {
 
     #[test]
     fn names_round_trip() {
-        for m in Method::catalogue().into_iter().chain([Method::ABuffer]) {
+        let moving = [
+            Method::ABuffer,
+            Method::Moving(Heuristic::Sampled { k: 8 }),
+            Method::CentrePlacement(Heuristic::FewestSplits),
+        ];
+        for m in Method::catalogue().into_iter().chain(moving) {
             assert_eq!(m.to_string().parse::<Method>(), Ok(m));
         }
         assert_eq!("bsp".parse(), Ok(Method::Bsp(Heuristic::FewestSplits)));
         assert!("bsp/nope".parse::<Method>().is_err());
+        assert_eq!(
+            "moving".parse(),
+            Ok(Method::Moving(Heuristic::FewestSplits))
+        );
         assert!("zbuffer/f16".parse::<Method>().is_err());
     }
 }

@@ -115,6 +115,23 @@ pub fn cases(quick: bool) -> Vec<Case> {
             ZBUFFER64,
             "twelve quads piercing each other",
         ),
+        Case {
+            methods: Methods::Only(vec![
+                Method::Moving(Heuristic::default()),
+                Method::CentrePlacement(Heuristic::default()),
+                Method::Bsp(Heuristic::default()),
+                Method::DepthSort(SortKey::Centroid),
+                Method::ZBuffer(DepthPrecision::F32),
+            ]),
+            ..case(
+                "straddle",
+                "straddle",
+                CameraPlan::Check(10),
+                ZBUFFER64,
+                "moving bars straddling a wall and each other: placed by their centres, they \
+                 misorder",
+            )
+        },
         case(
             "coplanar",
             "coplanar:6",
@@ -301,6 +318,8 @@ pub fn run_case(
     mut progress: impl FnMut(&StabilityRow),
 ) -> Result<Vec<StabilityRow>, ExperimentError> {
     let scene = crate::scene::load(&case.scene, &SceneOptions::default())?;
+    let animated =
+        crate::scene::load_animated(&case.scene, &SceneOptions::default()).transpose()?;
     let colours = PaintOptions {
         opacity: case.opacity,
         ..Reference::COLOUR_OPTIONS
@@ -320,7 +339,11 @@ pub fn run_case(
     let mut rows = Vec::with_capacity(methods.len());
     for method in methods {
         let start = Instant::now();
-        let mut renderer = Renderer::new(method, &scene, &BuildOptions::for_scene(&scene))?;
+        let options = BuildOptions::for_scene(&scene);
+        let mut renderer = match &animated {
+            Some(animated) => Renderer::for_animated(method, animated, 0.0, &options)?,
+            None => Renderer::new(method, &scene, &options)?,
+        };
         let build = start.elapsed();
         let evaluation = evaluate(&mut renderer, &scene, &truth, timing, |_| {});
         let tree = renderer.tree();
@@ -331,7 +354,11 @@ pub fn run_case(
             worst_interior: evaluation.worst_interior(),
             worst_total: evaluation.worst_total(),
             max_error: evaluation.max_error(),
-            fragments: tree.map_or(scene.polygons().len(), |t| t.fragments().len()),
+            fragments: match (tree, renderer.update_stats()) {
+                (Some(tree), _) => tree.fragments().len(),
+                (None, Some(update)) => update.fragments,
+                (None, None) => scene.polygons().len(),
+            },
             max_depth: tree.map(|t| t.stats().max_depth),
             build_ms: tree.map(|_| ms(build)),
             frame_ms: ms(evaluation.median_frame_time()),
@@ -350,7 +377,8 @@ fn verdict(method: Method, reference: Reference, worst: f64) -> String {
         (Method::ZBuffer(p), Reference::ZBuffer(q)) if p == q => "reference".into(),
         (Method::ABuffer, Reference::ABuffer) => "reference".into(),
         _ if worst == 0.0 => "right".into(),
-        (Method::Bsp(_), _) => format!("WRONG {percent}"),
+        (Method::Bsp(_) | Method::Moving(_), _) => format!("WRONG {percent}"),
+        (Method::CentrePlacement(_), _) => format!("misplaced {percent}"),
         (Method::ZBuffer(_), Reference::CoplanarRule) => format!("z-fights {percent}"),
         (Method::ZBuffer(_), Reference::ZBuffer(_)) => format!("depth precision {percent}"),
         (Method::ZBuffer(_), Reference::ABuffer) => format!("one surface per pixel {percent}"),

@@ -5,7 +5,7 @@
 //! depth itself); the lab's depth sorts and Newell's method are others. [`FirstOf`] cuts
 //! any of them short, for the viewer's step-through.
 
-use crate::bsp::{BspTree, Order};
+use crate::bsp::{BspTree, MovingFrame, Order};
 use crate::camera::Camera;
 use crate::geom::Polygon;
 use crate::scene::Scene;
@@ -36,6 +36,13 @@ impl OrderSource for BspTree {
                 .cull_back_faces(view.cull_back_faces)
                 .map(|(_, polygon)| polygon),
         );
+    }
+}
+
+/// A moving scene's frame: the static tree with the posed objects merged in.
+impl OrderSource for MovingFrame {
+    fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<&'a Polygon>) {
+        self.back_to_front(view.camera.viewpoint(), view.cull_back_faces, out);
     }
 }
 

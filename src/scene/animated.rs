@@ -126,27 +126,40 @@ impl AnimatedScene {
     /// The scene at `time`, seconds: every part posed, face ids in part order. A face
     /// the part's loader triangulated is added as it was given, so it triangulates alike.
     pub fn pose(&self, time: f64, options: &SceneOptions) -> Result<Scene, LoadError> {
+        self.pose_parts(options, |_, part| Some(part.motion.at(time)))
+    }
+
+    /// The static parts alone, where they stand: what the static tree of a moving scene
+    /// is built over. Its face ids and materials are those of the posed scene. `None` if
+    /// there are no static parts.
+    pub fn statics(&self, options: &SceneOptions) -> Option<Result<Scene, LoadError>> {
+        self.parts.iter().any(|p| !p.moving).then(|| {
+            self.pose_parts(options, |_, part| {
+                (!part.moving).then(|| part.motion.at(0.0))
+            })
+        })
+    }
+
+    /// One part alone at rest, in its own space (centred and scaled, not posed): what a
+    /// moving object's own tree is built over. Posing it by the part's motion gives its
+    /// faces in the posed scene, with the same face ids and materials.
+    pub fn part_at_rest(&self, index: usize, options: &SceneOptions) -> Result<Scene, LoadError> {
+        self.pose_parts(options, |i, _| (i == index).then_some(RigidPose::IDENTITY))
+    }
+
+    /// The scene of the parts `pose_of` gives a pose, face and material ids numbered as
+    /// if every part were there.
+    fn pose_parts(
+        &self,
+        options: &SceneOptions,
+        pose_of: impl Fn(usize, &Part) -> Option<RigidPose>,
+    ) -> Result<Scene, LoadError> {
         let mut builder = SceneBuilder::new(self.name.clone());
         let mut first_id = 0u32;
-        for part in &self.parts {
-            let pose = part.motion.at(time);
+        for (index, part) in self.parts.iter().enumerate() {
             let materials = builder.extend_materials(part.scene.materials().iter().cloned());
-            let mut last_face = None;
-            for polygon in part.scene.polygons() {
-                if last_face == Some(polygon.face()) {
-                    // Another triangle of a face already added whole.
-                    continue;
-                }
-                let given = match part.scene.triangulated_ring(polygon.face()) {
-                    Some(ring) => {
-                        last_face = Some(polygon.face());
-                        ring
-                    }
-                    None => polygon.vertices(),
-                };
-                let points = given.iter().map(|&p| part.place(&pose, p)).collect();
-                let material = MaterialId(materials + polygon.material().0);
-                builder.face_with_id(points, FaceId(first_id + polygon.face().0), material);
+            if let Some(pose) = pose_of(index, part) {
+                add_part(&mut builder, part, &pose, first_id, materials);
             }
             first_id += part.scene.stats().faces as u32;
         }
@@ -200,6 +213,34 @@ impl AnimatedScene {
             return Err(error(None, LoadErrorKind::NoFaces));
         }
         Ok(Self::new(name, parts))
+    }
+}
+
+/// Adds a part's faces, posed, with face ids from `first_id` and materials from
+/// `first_material`. A triangulated face is added once, as it was given.
+fn add_part(
+    builder: &mut SceneBuilder,
+    part: &Part,
+    pose: &RigidPose,
+    first_id: u32,
+    first_material: u32,
+) {
+    let mut last_face = None;
+    for polygon in part.scene.polygons() {
+        if last_face == Some(polygon.face()) {
+            // Another triangle of a face already added whole.
+            continue;
+        }
+        let given = match part.scene.triangulated_ring(polygon.face()) {
+            Some(ring) => {
+                last_face = Some(polygon.face());
+                ring
+            }
+            None => polygon.vertices(),
+        };
+        let points = given.iter().map(|&p| part.place(pose, p)).collect();
+        let material = MaterialId(first_material + polygon.material().0);
+        builder.face_with_id(points, FaceId(first_id + polygon.face().0), material);
     }
 }
 
@@ -384,11 +425,21 @@ impl MotionEntry {
 }
 
 /// The built-in animated scenes: name and description.
-pub const ANIMATED_SCENES: &[(&str, &str)] = &[(
-    "orbit",
-    "two bunnies and two teapots orbiting and spinning through three piercing rectangles \
-     and three cyclically overlapping bars on a floor, 12 s a period",
-)];
+pub const ANIMATED_SCENES: &[(&str, &str)] = &[
+    (
+        "orbit",
+        "two bunnies and two teapots orbiting and spinning through three piercing rectangles \
+         and three cyclically overlapping bars on a floor, 12 s a period",
+    ),
+    (
+        "straddle",
+        "a long bar sliding through a wall, a second bar crossing it: each object's centre \
+         lies on one side of a plane it straddles (where centre placement misorders), 4 s",
+    ),
+];
+
+/// The seconds `straddle`'s bars take to slide through the wall.
+pub const STRADDLE_DURATION: f64 = 4.0;
 
 /// The seconds after which every motion of `orbit` is where it started.
 pub const ORBIT_PERIOD: f64 = 12.0;
@@ -396,7 +447,73 @@ pub const ORBIT_PERIOD: f64 = 12.0;
 /// A built-in animated scene by name, or `None` if there is none of that name.
 #[must_use]
 pub fn builtin(name: &str, options: &SceneOptions) -> Option<Result<AnimatedScene, LoadError>> {
-    (name == "orbit").then(|| orbit(options))
+    match name {
+        "orbit" => Some(orbit(options)),
+        "straddle" => Some(straddle(options)),
+        _ => None,
+    }
+}
+
+/// `straddle`: a wall, a bar through it and a bar through that bar. At time 0 the first
+/// bar's centre is in front of the wall while a third of it reaches behind, and the second
+/// bar's centre lies on one side of the first bar's faces while its ends pass both sides.
+fn straddle(options: &SceneOptions) -> Result<AnimatedScene, LoadError> {
+    let mut wall = SceneBuilder::new("wall");
+    let grey = wall.material("wall", [0.7, 0.7, 0.65]);
+    let at = |x: f64, y: f64| DVec3::new(x, y, 0.0);
+    wall.face(
+        vec![at(-2.0, 0.0), at(2.0, 0.0), at(2.0, 3.0), at(-2.0, 3.0)],
+        grey,
+    );
+    let slide = |from: DVec3, to: DVec3, degrees: f64| {
+        let turn = DQuat::from_axis_angle(DVec3::Y, degrees.to_radians());
+        Motion::Keyframes(vec![
+            Keyframe {
+                time: 0.0,
+                pose: RigidPose {
+                    rotation: DQuat::IDENTITY,
+                    translation: from,
+                },
+            },
+            Keyframe {
+                time: STRADDLE_DURATION,
+                pose: RigidPose {
+                    rotation: turn,
+                    translation: to,
+                },
+            },
+        ])
+    };
+    let bar = |name: &str, colour: [f32; 3], half: DVec3| -> Result<Scene, LoadError> {
+        let mut bar = SceneBuilder::new(name);
+        let material = bar.material(name, colour);
+        bar.cuboid(
+            DVec3::ZERO,
+            [half * DVec3::X, half * DVec3::Y, half * DVec3::Z],
+            material,
+        );
+        bar.finish(options)
+    };
+    let through_wall = bar("bar", [0.8, 0.3, 0.2], DVec3::new(0.3, 0.3, 1.5))?;
+    let across = bar("crossbar", [0.2, 0.4, 0.8], DVec3::new(1.5, 0.2, 0.2))?;
+    let parts = vec![
+        Part::fixed(wall.finish(options)?, 1.0, DVec3::ZERO),
+        Part::moving(
+            through_wall,
+            1.0,
+            slide(DVec3::new(0.0, 1.5, 0.6), DVec3::new(0.3, 1.5, -0.6), 30.0),
+        ),
+        Part::moving(
+            across,
+            1.0,
+            slide(
+                DVec3::new(0.4, 1.6, 1.3),
+                DVec3::new(-0.2, 1.4, -0.4),
+                -40.0,
+            ),
+        ),
+    ];
+    Ok(AnimatedScene::new("straddle", parts))
 }
 
 /// `orbit`: the static setting has piercing and cyclic geometry; the objects pass through

@@ -18,7 +18,7 @@ mod obj;
 mod obj_scan;
 mod read;
 
-pub use animated::{ANIMATED_SCENES, AnimatedScene, ORBIT_PERIOD, Part};
+pub use animated::{ANIMATED_SCENES, AnimatedScene, ORBIT_PERIOD, Part, STRADDLE_DURATION};
 pub use builder::SceneBuilder;
 pub use builtin::{BUILTIN_SCENES, builtin};
 pub use error::{LoadError, LoadErrorKind};

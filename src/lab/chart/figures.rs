@@ -94,8 +94,8 @@ fn build_chart(dir: &Path, runs: &[BuildRun]) -> Result<Vec<String>, ChartError>
 fn method_charts(dir: &Path, plan: &Plan, runs: &[MethodRun]) -> Result<Vec<String>, ChartError> {
     const FAMILIES: [&str; 3] = ["BSP painter", "depth sorts (no splitting)", "references"];
     let family = |m: &Method| match m {
-        Method::Bsp(_) => FAMILIES[0],
-        Method::DepthSort(_) | Method::Newell => FAMILIES[1],
+        Method::Bsp(_) | Method::Moving(_) => FAMILIES[0],
+        Method::DepthSort(_) | Method::Newell | Method::CentrePlacement(_) => FAMILIES[1],
         Method::ZBuffer(_) | Method::ABuffer => FAMILIES[2],
     };
     let mut written = Vec::new();

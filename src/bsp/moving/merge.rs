@@ -1,0 +1,378 @@
+//! The frame's tree: links into the static tree, the posed object trees and nodes made
+//! for the frame; inserting an object, partitioning it by a plane, and the walk.
+
+use std::ops::Range;
+
+use super::{MovingFrame, Placement};
+use crate::bsp::{BspTree, BuildError, Node, NodeId, Order};
+use crate::geom::{Classification, Facing, Plane, Polygon, Sphere, SphereSide, Split, Viewpoint};
+
+/// A subtree of the frame's tree.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Link {
+    /// No subtree.
+    Empty,
+    /// A subtree of the static tree, untouched this frame.
+    Static(NodeId),
+    /// A subtree of a posed object's tree (object index, node), untouched this frame.
+    Object(u32, NodeId),
+    /// A node made for this frame.
+    Frame(u32),
+}
+
+/// Which polygons a [`Run`] indexes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Store {
+    /// The static tree's fragments.
+    Static,
+    /// A posed object's fragments.
+    Object(u32),
+    /// The fragments this frame's splits made.
+    Pool,
+}
+
+/// A node's fragments: `start..same_end` face the node's plane's way, `same_end..end`
+/// the other way.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Run {
+    store: Store,
+    start: u32,
+    same_end: u32,
+    end: u32,
+}
+
+impl Run {
+    const EMPTY: Run = Run {
+        store: Store::Pool,
+        start: 0,
+        same_end: 0,
+        end: 0,
+    };
+
+    fn of(store: Store, node: &Node) -> Run {
+        Run {
+            store,
+            start: node.start,
+            same_end: node.same_end,
+            end: node.end,
+        }
+    }
+
+    fn is_empty(&self) -> bool {
+        self.start == self.end
+    }
+
+    fn same_facing(&self) -> Range<usize> {
+        self.start as usize..self.same_end as usize
+    }
+
+    fn opposite_facing(&self) -> Range<usize> {
+        self.same_end as usize..self.end as usize
+    }
+}
+
+/// A node of the frame's tree: a copy of a static or object node on an object's path, a
+/// piece of a partitioned object node, or a free plane between two objects.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct FrameNode {
+    plane: Plane,
+    run: Run,
+    /// A sphere around everything in the subtree, where one is known (object nodes and the
+    /// planes between objects; not static nodes).
+    sphere: Option<Sphere>,
+    front: Link,
+    back: Link,
+}
+
+impl MovingFrame {
+    /// Inserts `piece` (a subtree of one object, bounded by `bound`) into the subtree at
+    /// `at`, and returns the subtree that holds both.
+    pub(super) fn insert(
+        &mut self,
+        at: Link,
+        piece: Link,
+        bound: Sphere,
+    ) -> Result<Link, BuildError> {
+        if piece == Link::Empty {
+            return Ok(at);
+        }
+        if at == Link::Empty {
+            return Ok(piece);
+        }
+        let bound = self.sphere(piece).unwrap_or(bound);
+        let tolerance = self.moving.tolerance;
+        if let Some(there) = self.sphere(at)
+            && let Some(plane) = bound.separating_plane(&there, tolerance)
+        {
+            self.stats.separators += 1;
+            return Ok(self.push(FrameNode {
+                plane,
+                run: Run::EMPTY,
+                sphere: Some(there.union(&bound)),
+                front: piece,
+                back: at,
+            }));
+        }
+        let Some(node) = self.view(at) else {
+            return Ok(piece);
+        };
+        let (to_front, to_back) = match self.placement {
+            Placement::Exact => self.partition(piece, &node.plane)?,
+            Placement::ByCentre if node.plane.signed_distance(bound.centre) >= 0.0 => {
+                (piece, Link::Empty)
+            }
+            Placement::ByCentre => (Link::Empty, piece),
+        };
+        let front = self.insert(node.front, to_front, bound)?;
+        let back = self.insert(node.back, to_back, bound)?;
+        let merged = FrameNode {
+            sphere: node.sphere.map(|s| s.union(&bound)),
+            front,
+            back,
+            ..node
+        };
+        Ok(match at {
+            Link::Frame(index) => {
+                self.nodes[index as usize] = merged;
+                at
+            }
+            _ => self.push(merged),
+        })
+    }
+
+    /// Cuts the subtree at `link` by `plane` into what lies in front and what lies behind
+    /// (coplanar fragments go to the side they face). A subtree whose sphere the plane
+    /// misses, or that turns out wholly on one side, comes back as it was.
+    fn partition(&mut self, link: Link, plane: &Plane) -> Result<(Link, Link), BuildError> {
+        if let Some(sphere) = self.sphere(link) {
+            match sphere.side(plane, self.moving.tolerance) {
+                SphereSide::Front => return Ok((link, Link::Empty)),
+                SphereSide::Back => return Ok((Link::Empty, link)),
+                SphereSide::Straddling => {}
+            }
+        }
+        let Some(node) = self.view(link) else {
+            return Ok((Link::Empty, Link::Empty));
+        };
+        let (front_front, front_back) = self.partition(node.front, plane)?;
+        let (back_front, back_back) = self.partition(node.back, plane)?;
+        let (run_front, run_back) = self.split_run(node.run, plane)?;
+        let untouched = front_front == node.front && back_front == node.back;
+        if run_back.is_empty() && front_back == Link::Empty && back_back == Link::Empty && untouched
+        {
+            return Ok((link, Link::Empty));
+        }
+        let untouched = front_back == node.front && back_back == node.back;
+        if run_front.is_empty()
+            && front_front == Link::Empty
+            && back_front == Link::Empty
+            && untouched
+        {
+            return Ok((Link::Empty, link));
+        }
+        let front = self.join(FrameNode {
+            run: run_front,
+            front: front_front,
+            back: back_front,
+            ..node
+        });
+        let back = self.join(FrameNode {
+            run: run_back,
+            front: front_back,
+            back: back_back,
+            ..node
+        });
+        Ok((front, back))
+    }
+
+    /// Cuts a node's fragments by `plane`: the runs in front and behind. A run wholly on
+    /// one side is kept as it is; otherwise both sides are new runs in the pool.
+    fn split_run(&mut self, run: Run, plane: &Plane) -> Result<(Run, Run), BuildError> {
+        let tolerance = self.moving.tolerance;
+        let fragments = self.fragments(run.store);
+        let mut sides = fragments[run.start as usize..run.end as usize]
+            .iter()
+            .map(|p| goes_front(p.classify(plane, tolerance)));
+        match sides.next() {
+            None => return Ok((run, Run::EMPTY)),
+            Some(Some(first)) if sides.all(|side| side == Some(first)) => {
+                return Ok(if first {
+                    (run, Run::EMPTY)
+                } else {
+                    (Run::EMPTY, run)
+                });
+            }
+            Some(_) => {}
+        }
+        // Per side, the pieces facing the node's way and those facing the other way.
+        let mut front = [Vec::new(), Vec::new()];
+        let mut back = [Vec::new(), Vec::new()];
+        let mut splits = 0;
+        for (group, range) in [run.same_facing(), run.opposite_facing()]
+            .into_iter()
+            .enumerate()
+        {
+            for polygon in &fragments[range] {
+                match polygon.split(plane, tolerance) {
+                    Split::Spanning { front: f, back: b } => {
+                        front[group].push(f);
+                        back[group].push(b);
+                        splits += 1;
+                    }
+                    Split::Front | Split::Coplanar(Facing::Same) => {
+                        front[group].push(polygon.clone());
+                    }
+                    Split::Back | Split::Coplanar(Facing::Opposite) => {
+                        back[group].push(polygon.clone());
+                    }
+                }
+            }
+        }
+        self.stats.splits += splits;
+        self.stats.fragments += splits;
+        if self.stats.fragments > self.moving.max_fragments {
+            return Err(BuildError::TooManyFragments {
+                limit: self.moving.max_fragments,
+            });
+        }
+        let [front_same, front_opposite] = front;
+        let [back_same, back_opposite] = back;
+        Ok((
+            self.pool_run(front_same, front_opposite),
+            self.pool_run(back_same, back_opposite),
+        ))
+    }
+
+    fn pool_run(&mut self, same: Vec<Polygon>, opposite: Vec<Polygon>) -> Run {
+        let start = self.pool.len() as u32;
+        self.pool.extend(same);
+        let same_end = self.pool.len() as u32;
+        self.pool.extend(opposite);
+        Run {
+            store: Store::Pool,
+            start,
+            same_end,
+            end: self.pool.len() as u32,
+        }
+    }
+
+    /// A node, or, if it has no fragments and one side is empty, its other side.
+    fn join(&mut self, node: FrameNode) -> Link {
+        match (node.run.is_empty(), node.front, node.back) {
+            (true, Link::Empty, other) | (true, other, Link::Empty) => other,
+            _ => self.push(node),
+        }
+    }
+
+    fn push(&mut self, node: FrameNode) -> Link {
+        self.nodes.push(node);
+        Link::Frame((self.nodes.len() - 1) as u32)
+    }
+
+    /// The node at `link`, as a frame node (static and object nodes are read in place).
+    fn view(&self, link: Link) -> Option<FrameNode> {
+        let from_tree = |tree: &BspTree, id: NodeId, store, wrap: &dyn Fn(NodeId) -> Link| {
+            let node = tree.node(id);
+            FrameNode {
+                plane: node.plane,
+                run: Run::of(store, node),
+                sphere: None,
+                front: node.front.map_or(Link::Empty, wrap),
+                back: node.back.map_or(Link::Empty, wrap),
+            }
+        };
+        match link {
+            Link::Empty => None,
+            Link::Static(id) => {
+                let tree = self.moving.static_tree.as_ref()?;
+                Some(from_tree(tree, id, Store::Static, &Link::Static))
+            }
+            Link::Object(object, id) => {
+                let tree = &self.posed[object as usize];
+                let wrap = |child| Link::Object(object, child);
+                Some(FrameNode {
+                    sphere: self.sphere(link),
+                    ..from_tree(tree, id, Store::Object(object), &wrap)
+                })
+            }
+            Link::Frame(index) => Some(self.nodes[index as usize]),
+        }
+    }
+
+    /// A sphere around the subtree at `link`, where one is known.
+    fn sphere(&self, link: Link) -> Option<Sphere> {
+        match link {
+            Link::Object(object, id) => Some(self.spheres[object as usize][id.index()]),
+            Link::Frame(index) => self.nodes[index as usize].sphere,
+            Link::Empty | Link::Static(_) => None,
+        }
+    }
+
+    fn fragments(&self, store: Store) -> &[Polygon] {
+        match store {
+            Store::Static => self
+                .moving
+                .static_tree
+                .as_ref()
+                .map_or(&[], |t| t.fragments()),
+            Store::Object(object) => self.posed[object as usize].fragments(),
+            Store::Pool => &self.pool,
+        }
+    }
+
+    /// Appends the subtree at `link` back to front: far side, the node's fragments (facing
+    /// away first), near side.
+    pub(super) fn emit<'a>(
+        &'a self,
+        link: Link,
+        viewpoint: Viewpoint,
+        cull_back_faces: bool,
+        out: &mut Vec<&'a Polygon>,
+    ) {
+        let whole = |tree: &'a BspTree, id| {
+            tree.traverse_from(Some(id), viewpoint, Order::BackToFront)
+                .cull_back_faces(cull_back_faces)
+                .map(|(_, polygon)| polygon)
+        };
+        match link {
+            Link::Empty => {}
+            Link::Static(id) => {
+                if let Some(tree) = &self.moving.static_tree {
+                    out.extend(whole(tree, id));
+                }
+            }
+            Link::Object(object, id) => out.extend(whole(&self.posed[object as usize], id)),
+            Link::Frame(index) => {
+                let node = &self.nodes[index as usize];
+                let in_front = viewpoint.in_front_of(&node.plane);
+                let (near, far) = if in_front {
+                    (node.front, node.back)
+                } else {
+                    (node.back, node.front)
+                };
+                self.emit(far, viewpoint, cull_back_faces, out);
+                let fragments = self.fragments(node.run.store);
+                let (facing_eye, facing_away) = if in_front {
+                    (node.run.same_facing(), node.run.opposite_facing())
+                } else {
+                    (node.run.opposite_facing(), node.run.same_facing())
+                };
+                if !cull_back_faces {
+                    out.extend(&fragments[facing_away]);
+                }
+                out.extend(&fragments[facing_eye]);
+                self.emit(near, viewpoint, cull_back_faces, out);
+            }
+        }
+    }
+}
+
+/// Which side a fragment goes to: `Some(true)` in front (or in the plane facing its
+/// way), `Some(false)` behind (or in it facing the other way), `None` if it must be cut.
+fn goes_front(classification: Classification) -> Option<bool> {
+    match classification {
+        Classification::Front | Classification::Coplanar(Facing::Same) => Some(true),
+        Classification::Back | Classification::Coplanar(Facing::Opposite) => Some(false),
+        Classification::Spanning => None,
+    }
+}
