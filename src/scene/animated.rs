@@ -507,8 +507,8 @@ fn straddle(options: &SceneOptions) -> Result<AnimatedScene, LoadError> {
             across,
             1.0,
             slide(
-                DVec3::new(0.4, 1.6, 1.3),
-                DVec3::new(-0.2, 1.4, -0.4),
+                DVec3::new(0.4, 1.65, 1.3),
+                DVec3::new(-0.2, 1.65, -0.4),
                 -40.0,
             ),
         ),
