@@ -222,7 +222,7 @@ fn viewer_frames(
     tree: &std::sync::Arc<bspaint::BspTree>,
     camera: &bspaint::Camera,
 ) {
-    use bspaint::viewer::picture::PictureMaker;
+    use bspaint::viewer::picture::{PictureMaker, Source};
     use bspaint::viewer::{DrawSettings, Mode};
 
     let mut group = c.benchmark_group("viewer_bunny_1280x720");
@@ -241,7 +241,12 @@ fn viewer_frames(
             ..DrawSettings::default()
         };
         group.bench_function(name, |b| {
-            b.iter(|| maker.make(tree, scene, camera, &settings).image.size)
+            b.iter(|| {
+                maker
+                    .make(Source::Tree(tree), scene, camera, &settings)
+                    .image
+                    .size
+            })
         });
     }
     group.finish();

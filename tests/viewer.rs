@@ -349,3 +349,54 @@ fn a_translucent_scene_is_diffed_against_the_a_buffer_and_its_opacity_overridden
         "the wall turns to glass"
     );
 }
+
+#[test]
+fn an_animated_scene_plays_pauses_and_matches_the_z_buffer_as_it_moves() {
+    let mut harness = viewer_with(ViewerOptions {
+        scene: "straddle".into(),
+        time: 1.0,
+        play: false,
+        ..ViewerOptions::default()
+    });
+    let paused = harness
+        .state()
+        .playback()
+        .expect("an animated scene has a clock");
+    assert_eq!((paused.time, paused.playing), (1.0, false));
+    let update = paused
+        .update
+        .expect("the frame is merged before it is drawn");
+    assert!(update.splits > 0, "the bars straddle the wall: {update:?}");
+    let still = picture(&harness);
+
+    harness.get_by_label("Diff").click();
+    harness.run();
+    let check = |harness: &Harness<'_, ViewerApp>| {
+        let figures = harness.state().figures().expect("figures");
+        let (interior, differing) = figures.interior.expect("the diff counts mismatches");
+        assert!(interior > 10_000, "{interior}");
+        assert_eq!(
+            differing,
+            0,
+            "t = {}",
+            harness.state().playback().unwrap().time
+        );
+    };
+    check(&harness);
+
+    // Playing moves the clock on every frame, and the picture with it.
+    harness.get_by_label("Play").click();
+    for _ in 0..20 {
+        harness.step();
+    }
+    harness.get_by_label("Pause").click();
+    harness.step();
+    harness.run();
+    let played = harness.state().playback().expect("clock");
+    assert!(!played.playing);
+    assert!(played.time > 1.1, "{played:?}");
+    check(&harness);
+    harness.get_by_label("Painter").click();
+    harness.run();
+    assert_ne!(picture(&harness).pixels, still.pixels, "the bars moved");
+}

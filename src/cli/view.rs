@@ -22,9 +22,14 @@ pub struct ViewArgs {
     #[arg(default_value = "teapot", value_name = "SCENE")]
     scene: String,
 
-    /// The time in seconds an animated scene is posed at.
+    /// The time in seconds an animated scene starts at; it then plays (Animation in the
+    /// side panel: play and pause, the time, the speed).
     #[arg(long, value_name = "T", default_value_t = 0.0, value_parser = super::args::parse_finite, allow_hyphen_values = true)]
     time: f64,
+
+    /// Start an animated scene paused at --time (it plays from there by default).
+    #[arg(long)]
+    paused: bool,
 
     /// Eye position to start from [default: framing the scene, as `render` does].
     #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true, requires = "target")]
@@ -136,6 +141,7 @@ pub fn run(args: &ViewArgs) -> Result<(), CliError> {
         eye,
         ortho: args.ortho,
         time: args.time,
+        play: !args.paused,
         settings: DrawSettings {
             mode: args.mode.into(),
             anti_alias: !args.no_aa,

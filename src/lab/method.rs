@@ -268,6 +268,20 @@ impl Renderer {
         })
     }
 
+    /// A painter's method around an order source made elsewhere (a moving scene's frame,
+    /// say), drawing onto the canvas.
+    #[must_use]
+    pub fn painter(method: Method, source: Arc<dyn OrderSource + Send + Sync>) -> Self {
+        Self {
+            method,
+            tree: None,
+            update: None,
+            source,
+            drawer: FrameDrawer::new(),
+            sink: Sink::Canvas(Canvas::blank()),
+        }
+    }
+
     /// For the moving methods, what the frame's update did (splits, fragments, time).
     #[must_use]
     pub fn update_stats(&self) -> Option<UpdateStats> {

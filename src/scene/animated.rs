@@ -117,6 +117,17 @@ impl AnimatedScene {
         }
     }
 
+    /// How long playing the scene once takes, in seconds: the longest of its objects'
+    /// motions (a period, or the last keyframe), at least one second.
+    #[must_use]
+    pub fn duration(&self) -> f64 {
+        self.parts
+            .iter()
+            .filter(|p| p.moving)
+            .map(|p| p.motion.span())
+            .fold(1.0, f64::max)
+    }
+
     /// The parts, in face-id order.
     #[must_use]
     pub fn parts(&self) -> &[Part] {
@@ -438,6 +449,13 @@ pub const ANIMATED_SCENES: &[(&str, &str)] = &[
     ),
 ];
 
+/// The generated animated scenes: pattern and description.
+pub const GENERATED_ANIMATED_SCENES: &[(&str, &str)] = &[(
+    "swarm:N[:S]",
+    "N spheres (subdivided S times, 2 by default) orbiting through orbit's setting: what \
+     the update time is measured against",
+)];
+
 /// The seconds `straddle`'s bars take to slide through the wall.
 pub const STRADDLE_DURATION: f64 = 4.0;
 
@@ -450,7 +468,7 @@ pub fn builtin(name: &str, options: &SceneOptions) -> Option<Result<AnimatedScen
     match name {
         "orbit" => Some(orbit(options)),
         "straddle" => Some(straddle(options)),
-        _ => None,
+        _ => swarm(name, options),
     }
 }
 
@@ -516,24 +534,13 @@ fn straddle(options: &SceneOptions) -> Result<AnimatedScene, LoadError> {
     Ok(AnimatedScene::new("straddle", parts))
 }
 
-/// `orbit`: the static setting has piercing and cyclic geometry; the objects pass through
-/// its planes and through each other over one period.
-fn orbit(options: &SceneOptions) -> Result<AnimatedScene, LoadError> {
-    let load = |name: &str| load_part(Path::new("."), name, options, "orbit");
-    let centre = DVec3::new(0.0, 2.0, 0.0);
-    let still = Part::fixed;
-    // An object of about `size` across (its bounding box's diagonal).
-    let moving = |scene: Scene, size: f64, motion: Motion| {
-        let diagonal = (scene.bounds().max() - scene.bounds().min()).length();
-        Part::moving(scene, size / diagonal.max(f64::MIN_POSITIVE), motion)
-    };
-    let orbit = |axis: DVec3, radius: f64, turns: f64, phase: f64| Motion::Orbit {
-        centre,
-        axis,
-        radius,
-        period: ORBIT_PERIOD / turns,
-        phase,
-    };
+/// The centre the objects of `orbit` and `swarm` move around.
+const ORBIT_CENTRE: DVec3 = DVec3::new(0.0, 2.0, 0.0);
+
+/// The static setting of `orbit` and `swarm`: a floor, three rectangles piercing each
+/// other pairwise at the centre, and three bars overlapping cyclically below it.
+fn orbit_setting(options: &SceneOptions, name: &str) -> Result<Vec<Part>, LoadError> {
+    let load = |scene: &str| load_part(Path::new("."), scene, options, name);
     let mut floor = SceneBuilder::new("floor");
     let grey = floor.material("floor", [0.55, 0.55, 0.5]);
     let corner = |x: f64, z: f64| DVec3::new(x, 0.0, z);
@@ -546,25 +553,98 @@ fn orbit(options: &SceneOptions) -> Result<AnimatedScene, LoadError> {
         ],
         grey,
     );
+    Ok(vec![
+        Part::fixed(floor.finish(options)?, 1.0, DVec3::ZERO),
+        Part::fixed(load("crossing")?, 1.4, ORBIT_CENTRE),
+        Part::fixed(load("cyclic")?, 0.8, DVec3::new(0.0, 0.6, 0.0)),
+    ])
+}
+
+/// A moving object of about `size` across (its bounding box's diagonal).
+fn sized(scene: Scene, size: f64, motion: Motion) -> Part {
+    let diagonal = (scene.bounds().max() - scene.bounds().min()).length();
+    Part::moving(scene, size / diagonal.max(f64::MIN_POSITIVE), motion)
+}
+
+/// An orbit about [`ORBIT_CENTRE`] making `turns` turns a period of `orbit`.
+fn orbit_motion(axis: DVec3, radius: f64, turns: f64, phase: f64) -> Motion {
+    Motion::Orbit {
+        centre: ORBIT_CENTRE,
+        axis,
+        radius,
+        period: ORBIT_PERIOD / turns,
+        phase,
+    }
+}
+
+/// `orbit`: the static setting has piercing and cyclic geometry; the objects pass through
+/// its planes and through each other over one period.
+fn orbit(options: &SceneOptions) -> Result<AnimatedScene, LoadError> {
+    let load = |name: &str| load_part(Path::new("."), name, options, "orbit");
     // Each mesh read once, used twice.
     let (bunny, teapot) = (load("bunny")?, load("teapot")?);
-    let parts = vec![
-        still(floor.finish(options)?, 1.0, DVec3::ZERO),
-        still(load("crossing")?, 1.4, centre),
-        still(load("cyclic")?, 0.8, DVec3::new(0.0, 0.6, 0.0)),
-        moving(bunny.clone(), 2.4, orbit(DVec3::Y, 2.2, 1.0, 0.0)),
-        moving(bunny, 2.0, orbit(DVec3::new(1.0, 1.0, 0.0), 1.9, 2.0, 0.5)),
-        moving(teapot.clone(), 2.2, orbit(DVec3::X, 1.6, 1.0, 0.25)),
-        moving(
+    let mut parts = orbit_setting(options, "orbit")?;
+    parts.extend([
+        sized(bunny.clone(), 2.4, orbit_motion(DVec3::Y, 2.2, 1.0, 0.0)),
+        sized(
+            bunny,
+            2.0,
+            orbit_motion(DVec3::new(1.0, 1.0, 0.0), 1.9, 2.0, 0.5),
+        ),
+        sized(teapot.clone(), 2.2, orbit_motion(DVec3::X, 1.6, 1.0, 0.25)),
+        sized(
             teapot,
             1.8,
             Motion::Spin {
-                centre,
+                centre: ORBIT_CENTRE,
                 axis: DVec3::new(0.0, 1.0, 1.0),
                 period: ORBIT_PERIOD / 3.0,
                 phase: 0.0,
             },
         ),
-    ];
+    ]);
     Ok(AnimatedScene::new("orbit", parts))
+}
+
+/// The most objects `swarm:N` takes, and the finest sphere.
+const SWARM_LIMITS: (usize, u32) = (4096, 5);
+
+/// `swarm:N[:S]`: `orbit`'s setting with `N` spheres (each subdivided `S` times, 2 by
+/// default: 20 * 4^S triangles) on orbits of varied axes, radii and phases, through the
+/// static planes and each other. `None` if the name is not of that form.
+fn swarm(name: &str, options: &SceneOptions) -> Option<Result<AnimatedScene, LoadError>> {
+    let mut fields = name.strip_prefix("swarm:")?.split(':');
+    let count: usize = fields.next()?.parse().ok()?;
+    let subdivisions: u32 = match fields.next() {
+        Some(s) => s.parse().ok()?,
+        None => 2,
+    };
+    if fields.next().is_some() || count == 0 || count > SWARM_LIMITS.0 {
+        return None;
+    }
+    if subdivisions > SWARM_LIMITS.1 {
+        return None;
+    }
+    Some((|| {
+        let mut sphere = super::generate::sphere(subdivisions);
+        sphere.rename("sphere");
+        let sphere = sphere.finish(options)?;
+        let mut parts = orbit_setting(options, name)?;
+        let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+        for i in 0..count {
+            // Axes spread over the sphere of directions (a Fibonacci lattice).
+            let fraction = (i as f64 + 0.5) / count as f64;
+            let (y, around) = (1.0 - 2.0 * fraction, golden * i as f64);
+            let r = (1.0 - y * y).sqrt();
+            let axis = DVec3::new(r * around.cos(), y, r * around.sin());
+            let radius = 1.2 + 1.6 * ((i as f64 * 0.618_034) % 1.0);
+            let turns = 1.0 + (i % 3) as f64;
+            parts.push(sized(
+                sphere.clone(),
+                0.9,
+                orbit_motion(axis, radius, turns, fraction),
+            ));
+        }
+        Ok(AnimatedScene::new(name, parts))
+    })())
 }

@@ -18,7 +18,10 @@ mod obj;
 mod obj_scan;
 mod read;
 
-pub use animated::{ANIMATED_SCENES, AnimatedScene, ORBIT_PERIOD, Part, STRADDLE_DURATION};
+pub use animated::{
+    ANIMATED_SCENES, AnimatedScene, GENERATED_ANIMATED_SCENES, ORBIT_PERIOD, Part,
+    STRADDLE_DURATION,
+};
 pub use builder::SceneBuilder;
 pub use builtin::{BUILTIN_SCENES, builtin};
 pub use error::{LoadError, LoadErrorKind};

@@ -120,6 +120,16 @@ impl Motion {
         }
     }
 
+    /// How long the motion takes to show all it does: a turn's period, or the last
+    /// keyframe's time (zero for a single keyframe).
+    #[must_use]
+    pub fn span(&self) -> f64 {
+        match self {
+            Motion::Keyframes(frames) => frames.last().map_or(0.0, |k| k.time.max(0.0)),
+            Motion::Orbit { period, .. } | Motion::Spin { period, .. } => *period,
+        }
+    }
+
     /// Whether every number in the motion is finite, the periods positive and the
     /// keyframes in increasing time: what the description loader checks.
     #[must_use]

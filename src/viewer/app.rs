@@ -15,7 +15,8 @@ use egui::{Color32, ColorImage, Key, PointerButton, Rect, Sense, TextureHandle, 
 use super::eye::Eye;
 use super::jobs::{Built, Job, JobError, Task};
 use super::panel::{self, Action, Controls, PanelInput, PanelState};
-use super::picture::{DrawSettings, FrameFigures, PictureMaker, StepInfo};
+use super::picture::{DrawSettings, FrameFigures, PictureMaker, Source, StepInfo};
+use super::playback::{Playback, PlaybackState, SPEEDS};
 use super::script::{self, Next, Script};
 use super::{ViewerError, ViewerOptions};
 
@@ -31,6 +32,8 @@ struct PictureKey {
     settings: DrawSettings,
     size: (u32, u32),
     generation: u64,
+    /// An animated scene's time.
+    time: Option<f64>,
 }
 
 /// The last picture drawn, as shown.
@@ -74,6 +77,10 @@ pub struct ViewerApp {
     initial_ortho: Option<f64>,
     /// The time every scene loaded is posed at (animated scenes only).
     time: f64,
+    /// Whether an animated scene plays as soon as it is loaded.
+    play: bool,
+    /// An animated scene's frame and clock.
+    playback: Option<Playback>,
     /// Set when a scripted screenshot failed: the process exits with this error.
     pub(super) exit_error: Rc<RefCell<Option<ViewerError>>>,
     wake: egui::Context,
@@ -114,6 +121,8 @@ impl ViewerApp {
             initial_eye: options.eye,
             initial_ortho: options.ortho,
             time: options.time,
+            play: options.play,
+            playback: None,
             exit_error: Rc::new(RefCell::new(None)),
             wake: ctx.clone(),
         };
@@ -123,7 +132,10 @@ impl ViewerApp {
 
     /// Starts a background job, replacing (and so cancelling) any running one.
     fn start(&mut self, task: Task) {
-        let scene = self.built.as_ref().map(|b| Arc::clone(&b.scene));
+        let scene = self.built.as_ref().map(|b| {
+            let animated = b.animation.as_ref().map(|a| Arc::clone(&a.animated));
+            (Arc::clone(&b.scene), animated)
+        });
         let wake = self.wake.clone();
         self.job = Some(Job::start(
             task,
@@ -222,6 +234,7 @@ impl ViewerApp {
                     .as_ref()
                     .is_none_or(|old| !Arc::ptr_eq(&old.scene, &built.scene));
                 self.panel.path_field = built.scene.name().to_owned();
+                self.start_playback(&built, new_scene);
                 self.built = Some(built);
                 self.generation += 1;
                 self.error = None;
@@ -247,6 +260,46 @@ impl ViewerApp {
         }
     }
 
+    /// A playback for an animated scene: from the loading time for a new scene, from
+    /// where it was for a rebuilt one. It plays at once unless asked not to, and never for
+    /// a scripted screenshot (which shows the time asked for).
+    fn start_playback(&mut self, built: &Built, new_scene: bool) {
+        let Some(trees) = &built.animation else {
+            self.playback = None;
+            return;
+        };
+        let previous = self.playback.take().filter(|_| !new_scene);
+        let time = previous.as_ref().map_or(self.time, Playback::time);
+        let mut playback =
+            Playback::new(Arc::clone(&trees.animated), Arc::clone(&trees.moving), time);
+        playback.playing = previous
+            .as_ref()
+            .map_or(self.play && self.script.is_none(), |p| p.playing);
+        playback.speed = previous.as_ref().map_or(1.0, |p| p.speed);
+        self.playback = Some(playback);
+    }
+
+    /// The playback's state, for the controls and tests.
+    #[must_use]
+    pub fn playback(&self) -> Option<PlaybackState> {
+        self.playback.as_ref().map(Playback::state)
+    }
+
+    /// Moves an animated scene's clock on by the frame's time and brings its frame there.
+    fn advance_playback(&mut self, ctx: &egui::Context) {
+        let Some(playback) = &mut self.playback else {
+            return;
+        };
+        playback.tick(f64::from(ctx.input(|i| i.stable_dt).min(0.1)));
+        if let Err(e) = playback.update() {
+            playback.playing = false;
+            self.error = Some(format!("t = {:.3} s: {e}", playback.time()));
+        }
+        if playback.playing {
+            ctx.request_repaint();
+        }
+    }
+
     /// Does what the controls asked for.
     fn apply(&mut self, actions: Vec<Action>) {
         for action in actions {
@@ -259,6 +312,21 @@ impl ViewerApp {
                 Action::SetSettings(settings) => self.controls.settings = settings,
                 Action::SetChoice(choice) => self.controls.choice = choice,
                 Action::ShowOverlay(show) => self.controls.show_overlay = show,
+                Action::Play(playing) => {
+                    if let Some(p) = &mut self.playback {
+                        p.playing = playing;
+                    }
+                }
+                Action::Seek(time) => {
+                    if let Some(p) = &mut self.playback {
+                        p.seek(time);
+                    }
+                }
+                Action::SetSpeed(speed) => {
+                    if let Some(p) = &mut self.playback {
+                        p.speed = speed.clamp(*SPEEDS.start(), *SPEEDS.end());
+                    }
+                }
             }
         }
     }
@@ -273,6 +341,7 @@ impl ViewerApp {
             figures: self.figures(),
             step: self.step_info(),
             fps: self.fps,
+            playback: self.playback(),
         }
     }
 
@@ -351,9 +420,13 @@ impl ViewerApp {
             _ => centred_text(ui, rect, "loading…", 20.0, Color32::GRAY),
         }
         self.overlay = match &self.shown {
-            Some(shown) if self.controls.show_overlay => {
-                Some(heads_up(ui, rect, &shown.figures, self.fps))
-            }
+            Some(shown) if self.controls.show_overlay => Some(heads_up(
+                ui,
+                rect,
+                &shown.figures,
+                self.fps,
+                self.playback(),
+            )),
             _ => None,
         };
         let hovering = ui.ctx().input(|i| !i.raw.hovered_files.is_empty());
@@ -404,6 +477,7 @@ impl ViewerApp {
             settings: self.controls.settings,
             size,
             generation: self.generation,
+            time: self.playback.as_ref().map(Playback::time),
         };
         if let Some(shown) = &mut self.shown
             && shown.key == key
@@ -412,16 +486,41 @@ impl ViewerApp {
             shown.rect = rect;
             return;
         }
-        let camera = match self.controls.eye.camera(built.scene.bounds(), size) {
+        // An animated scene's depth range is fitted to where it goes over time.
+        let bounds = self
+            .playback
+            .as_ref()
+            .map_or(built.scene.bounds(), Playback::reach);
+        let camera = match self.controls.eye.camera(bounds, size) {
             Ok(camera) => camera,
             Err(e) => {
                 self.error = Some(format!("camera: {e}"));
                 return;
             }
         };
-        let picture = self
-            .maker
-            .make(&built.tree, &built.scene, &camera, &self.controls.settings);
+        let settings = &self.controls.settings;
+        let picture = match &mut self.playback {
+            None => self
+                .maker
+                .make(Source::Tree(&built.tree), &built.scene, &camera, settings),
+            Some(playback) => {
+                // The painter needs only the materials (the same at every time); the
+                // references and the outlines need every polygon where it is now.
+                let posed = settings.mode != super::Mode::Painter || settings.edges.is_some();
+                let scene = match posed {
+                    true => match playback.posed() {
+                        Ok(scene) => scene,
+                        Err(e) => {
+                            self.error = Some(e.to_string());
+                            return;
+                        }
+                    },
+                    false => Arc::clone(&built.scene),
+                };
+                let source = Source::Moving(playback.frame());
+                self.maker.make(source, &scene, &camera, settings)
+            }
+        };
         let image = Arc::new(picture.image);
         match &mut self.texture {
             Some(texture) => texture.set(Arc::clone(&image), TextureOptions::NEAREST),
@@ -505,9 +604,22 @@ fn centred_text(ui: &egui::Ui, rect: Rect, text: &str, size: f32, colour: Color3
 
 /// One line of frame figures over the picture's top-left corner, so that they stay in
 /// sight while the eye moves. Returns the rectangle it covers.
-fn heads_up(ui: &egui::Ui, rect: Rect, figures: &FrameFigures, fps: Option<f64>) -> Rect {
+fn heads_up(
+    ui: &egui::Ui,
+    rect: Rect,
+    figures: &FrameFigures,
+    fps: Option<f64>,
+    playback: Option<PlaybackState>,
+) -> Rect {
     let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
     let mut parts = Vec::new();
+    if let Some(p) = playback {
+        let mut text = format!("t {:.2} s", p.time);
+        if let Some(u) = p.update {
+            text += &format!(" update {:.1} ms ({} splits)", ms(u.duration), u.splits);
+        }
+        parts.push(text);
+    }
     if let Some(p) = figures.painter {
         parts.push(format!(
             "painter {:.1} ms (walk {:.1}, project {:.1}, fill {:.1})",
@@ -546,6 +658,7 @@ impl eframe::App for ViewerApp {
         self.poll_job();
         self.open_dropped_files(&ctx);
         self.fly_by_keys(&ctx);
+        self.advance_playback(&ctx);
         if self.job.is_some() {
             // Progress moves without input; look again soon.
             ctx.request_repaint_after(std::time::Duration::from_millis(100));

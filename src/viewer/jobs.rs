@@ -14,8 +14,8 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use crate::Heuristic;
-use crate::bsp::{BspTree, BuildError, BuildOptions, TreeStats};
-use crate::scene::{LoadError, Scene, SceneOptions};
+use crate::bsp::{BspTree, BuildError, BuildOptions, MovingScene, MovingSceneError, TreeStats};
+use crate::scene::{AnimatedScene, LoadError, Scene, SceneOptions};
 
 /// Why a background job gave no scene and tree.
 #[derive(Debug, thiserror::Error)]
@@ -46,16 +46,27 @@ pub enum JobError {
 /// A scene with its tree, as a finished job hands them over.
 #[derive(Clone)]
 pub struct Built {
-    /// The scene.
+    /// The scene (an animated one posed at the time it was loaded at).
     pub scene: Arc<Scene>,
-    /// Its tree.
+    /// Its tree (an animated scene's static tree).
     pub tree: Arc<BspTree>,
+    /// For an animated scene: the scene and its trees (static and per object).
+    pub animation: Option<AnimatedTrees>,
     /// The report's figures for the tree.
     pub stats: TreeStats,
     /// How long the build took (loading not included).
     pub build_time: Duration,
     /// The options it was built with.
     pub options: BuildOptions,
+}
+
+/// An animated scene and the trees its frames are merged from.
+#[derive(Clone)]
+pub struct AnimatedTrees {
+    /// The scene's parts and motions.
+    pub animated: Arc<AnimatedScene>,
+    /// The static tree and each object's tree, built once.
+    pub moving: Arc<MovingScene>,
 }
 
 /// What a job does.
@@ -101,11 +112,12 @@ pub enum JobProgress {
 }
 
 impl Job {
-    /// Starts `task`. `scene` is the scene to rebuild (ignored when loading); `wake` is
-    /// called when the job is done, so that the UI looks at it.
+    /// Starts `task`. `scene` is the scene to rebuild, with its animation if it has one
+    /// (ignored when loading); `wake` is called when the job is done, so that the UI looks
+    /// at it.
     pub fn start(
         task: Task,
-        scene: Option<Arc<Scene>>,
+        scene: Option<(Arc<Scene>, Option<Arc<AnimatedScene>>)>,
         heuristic: Heuristic,
         seed: u64,
         time: f64,
@@ -186,24 +198,20 @@ impl Drop for Job {
 /// Runs a task: an animated scene is loaded posed at `time` seconds.
 fn run(
     task: &Task,
-    scene: Option<Arc<Scene>>,
+    current: Option<(Arc<Scene>, Option<Arc<AnimatedScene>>)>,
     (heuristic, seed): (Heuristic, u64),
     time: f64,
     progress: &Progress,
     cancel: &AtomicBool,
 ) -> Result<Built, JobError> {
-    let scene = match task {
+    let (scene, animated) = match task {
         Task::Load(source) => {
             progress.loading.store(true, Ordering::Relaxed);
-            let options = SceneOptions {
-                time,
-                ..SceneOptions::default()
-            };
-            let loaded = crate::scene::load(source, &options)?;
+            let loaded = load(source, time)?;
             progress.loading.store(false, Ordering::Relaxed);
-            Arc::new(loaded)
+            loaded
         }
-        Task::Rebuild => scene.ok_or(JobError::NoScene)?,
+        Task::Rebuild => current.ok_or(JobError::NoScene)?,
     };
     let options = BuildOptions {
         heuristic,
@@ -213,8 +221,7 @@ fn run(
     progress
         .total
         .store(scene.polygons().len(), Ordering::Relaxed);
-    let start = Instant::now();
-    let tree = BspTree::build_with_control(scene.polygons().to_vec(), &options, |p| {
+    let control = |p: crate::bsp::BuildProgress| {
         progress.placed.store(p.placed, Ordering::Relaxed);
         progress.total.store(p.total, Ordering::Relaxed);
         if cancel.load(Ordering::Relaxed) {
@@ -222,23 +229,59 @@ fn run(
         } else {
             ControlFlow::Continue(())
         }
-    });
-    let build_time = start.elapsed();
-    let tree = match tree {
-        Ok(tree) => tree,
-        Err(BuildError::Cancelled) => return Err(JobError::Cancelled),
-        Err(source) => {
-            return Err(JobError::Build {
-                scene: scene.name().to_owned(),
-                source,
-            });
+    };
+    let failed = |source: BuildError| match source {
+        BuildError::Cancelled => JobError::Cancelled,
+        source => JobError::Build {
+            scene: scene.name().to_owned(),
+            source,
+        },
+    };
+    let start = Instant::now();
+    let (tree, animation) = match animated {
+        None => {
+            let tree = BspTree::build_with_control(scene.polygons().to_vec(), &options, control);
+            (Arc::new(tree.map_err(failed)?), None)
+        }
+        Some(animated) => {
+            let moving = MovingScene::build_with_control(&animated, &options, control).map_err(
+                |e| match e {
+                    MovingSceneError::Load(e) => JobError::Load(e),
+                    MovingSceneError::Build(e) => failed(e),
+                },
+            )?;
+            let tree = match moving.static_tree() {
+                Some(tree) => Arc::clone(tree),
+                None => Arc::new(BspTree::build(Vec::new(), &options).map_err(failed)?),
+            };
+            let moving = Arc::new(moving);
+            (tree, Some(AnimatedTrees { animated, moving }))
         }
     };
+    let build_time = start.elapsed();
     Ok(Built {
         stats: tree.stats(),
-        tree: Arc::new(tree),
+        tree,
+        animation,
         scene,
         build_time,
         options,
     })
+}
+
+/// Loads a scene: an animated one (built in, or a description) posed at `time`, with its
+/// parts and motions; any other as it is.
+fn load(source: &str, time: f64) -> Result<(Arc<Scene>, Option<Arc<AnimatedScene>>), LoadError> {
+    let options = SceneOptions {
+        time,
+        ..SceneOptions::default()
+    };
+    match crate::scene::load_animated(source, &options) {
+        Some(animated) => {
+            let animated = Arc::new(animated?);
+            let scene = animated.pose(time, &options)?;
+            Ok((Arc::new(scene), Some(animated)))
+        }
+        None => Ok((Arc::new(crate::scene::load(source, &options)?), None)),
+    }
 }

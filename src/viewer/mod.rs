@@ -18,12 +18,14 @@ pub mod eye;
 pub mod jobs;
 mod panel;
 pub mod picture;
+pub mod playback;
 mod script;
 
 pub use app::ViewerApp;
 pub use eye::Eye;
 pub use jobs::JobError;
 pub use picture::{DrawSettings, FrameFigures, Mode, StepInfo};
+pub use playback::PlaybackState;
 
 use std::path::PathBuf;
 
@@ -43,6 +45,9 @@ pub struct ViewerOptions {
     pub ortho: Option<f64>,
     /// The time an animated scene is posed at, in seconds (`--time T`).
     pub time: f64,
+    /// Whether an animated scene plays from `time` at once (`false` with `--paused`; a
+    /// scripted screenshot never plays).
+    pub play: bool,
     /// The first mode and drawing options.
     pub settings: DrawSettings,
     /// The heuristic the first tree is built with.
@@ -60,6 +65,7 @@ impl Default for ViewerOptions {
             eye: None,
             ortho: None,
             time: 0.0,
+            play: true,
             settings: DrawSettings::default(),
             heuristic: HeuristicChoice::from(Heuristic::default()),
             window_size: (1280.0, 800.0),

@@ -12,6 +12,7 @@ use egui::{Color32, RichText, Ui};
 use super::eye::Eye;
 use super::jobs::{Built, Job, JobProgress, Task};
 use super::picture::{DrawSettings, FrameFigures, StepInfo};
+use super::playback::{PlaybackState, SPEEDS};
 use super::{HeuristicChoice, Mode};
 use crate::Shading;
 use crate::bsp::{Heuristic, Parameter};
@@ -37,6 +38,12 @@ pub enum Action {
     SetChoice(HeuristicChoice),
     /// Show or hide the figures over the picture.
     ShowOverlay(bool),
+    /// Start (`true`) or stop an animated scene's clock.
+    Play(bool),
+    /// Move an animated scene's clock to this time, seconds.
+    Seek(f64),
+    /// Play an animated scene this many times real time.
+    SetSpeed(f64),
 }
 
 /// The values the controls edit.
@@ -68,6 +75,8 @@ pub struct PanelInput<'a> {
     pub step: Option<StepInfo>,
     /// Frames per second while the picture is redrawn.
     pub fps: Option<f64>,
+    /// An animated scene's clock and last update.
+    pub playback: Option<PlaybackState>,
 }
 
 /// The panel's own state, kept from frame to frame.
@@ -88,6 +97,7 @@ const GENERATED_EXAMPLES: &[&str] = &[
     "coplanar:6",
     "slivers:40",
     "depth-range",
+    "swarm:16",
 ];
 
 /// The controls, listed in the Help menu and the README.
@@ -184,6 +194,7 @@ pub fn side_panel(input: &PanelInput<'_>, state: &mut PanelState, ui: &mut Ui) -
             egui::ScrollArea::vertical().show(ui, |ui| {
                 error_box(input, ui, &mut actions);
                 scene_section(input, state, ui, &mut actions);
+                animation_section(input, ui, &mut actions);
                 view_section(input, ui, &mut actions);
                 camera_section(input, ui, &mut actions);
                 step_section(input, ui, &mut actions);
@@ -245,6 +256,52 @@ fn scene_section(
         for warning in built.scene.warnings().iter().take(3) {
             ui.label(RichText::new(format!("warning: {warning}")).small());
         }
+    }
+    ui.separator();
+}
+
+/// An animated scene's clock: play and pause, the time, the speed, and what the last
+/// update (posing the objects and merging them into the static tree) cost.
+fn animation_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) {
+    let Some(playback) = input.playback else {
+        return;
+    };
+    ui.heading("Animation");
+    ui.horizontal(|ui| {
+        let label = if playback.playing { "Pause" } else { "Play" };
+        if ui.button(label).clicked() {
+            actions.push(Action::Play(!playback.playing));
+        }
+        let mut time = playback.time;
+        let slider = egui::Slider::new(&mut time, 0.0..=playback.duration)
+            .text("time (s)")
+            .max_decimals(2);
+        if ui.add(slider).changed() {
+            actions.push(Action::Seek(time));
+        }
+    });
+    let mut speed = playback.speed;
+    let slider = egui::Slider::new(&mut speed, SPEEDS)
+        .logarithmic(true)
+        .text("speed (x real time)");
+    if ui.add(slider).changed() {
+        actions.push(Action::SetSpeed(speed));
+    }
+    if let Some(update) = playback.update {
+        figure_grid(ui, "update-figures", |row| {
+            row("update", ms(update.duration));
+            row("splits by objects", update.splits.to_string());
+            row("frame fragments", update.fragments.to_string());
+            row("nodes made", update.nodes.to_string());
+            row("planes between objects", update.separators.to_string());
+        });
+        ui.label(
+            RichText::new(
+                "Each update poses the objects and merges them into the static tree, which \
+                 is never rebuilt.",
+            )
+            .small(),
+        );
     }
     ui.separator();
 }
@@ -439,7 +496,8 @@ fn step_figures(ui: &mut Ui, step: Option<StepInfo>, total: usize) {
 }
 
 fn tree_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) {
-    ui.heading("Tree");
+    let animated = input.built.is_some_and(|b| b.animation.is_some());
+    ui.heading(if animated { "Static tree" } else { "Tree" });
     let mut choice = input.controls.choice;
     ui.horizontal(|ui| {
         ui.label("Heuristic:");
@@ -537,6 +595,21 @@ fn tree_figures(ui: &mut Ui, built: &Built) {
             format!("{} / {:.1}", s.max_depth, s.mean_depth),
         );
         row("balance", format!("{:.3}", s.balance));
+        if let Some(trees) = &built.animation {
+            let objects: Vec<usize> = trees
+                .moving
+                .object_trees()
+                .map(|t| t.fragments().len())
+                .collect();
+            row(
+                "object trees",
+                format!(
+                    "{}, {} fragments",
+                    objects.len(),
+                    objects.iter().sum::<usize>()
+                ),
+            );
+        }
         row("build time", ms(built.build_time));
     });
 }

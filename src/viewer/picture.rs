@@ -11,13 +11,14 @@ use std::time::{Duration, Instant};
 use egui::ColorImage;
 use tiny_skia::Pixmap;
 
-use crate::bsp::{BspTree, NodeId, Order};
+use crate::bsp::{BspTree, MovingFrame, NodeId, Order};
 use crate::camera::Camera;
 use crate::geom::{FaceId, Plane, Polygon};
 use crate::lab::check::{Reference, Timing, Truth, evaluate};
-use crate::lab::method::Renderer;
+use crate::lab::method::{Method, Renderer};
 use crate::raster::{
-    DepthPrecision, EdgeStyle, FirstOf, PaintOptions, Painter, ProjectedFrame, Projector, Shading,
+    DepthPrecision, EdgeStyle, FirstOf, OrderSource, PaintOptions, Painter, ProjectedFrame,
+    Projector, Shading,
 };
 use crate::scene::{Opacity, Scene};
 
@@ -192,26 +193,45 @@ impl Default for PictureMaker {
     }
 }
 
+/// Where the painter's order comes from.
+#[derive(Clone, Copy)]
+pub enum Source<'a> {
+    /// A static scene's tree.
+    Tree(&'a Arc<BspTree>),
+    /// An animated scene's frame: the posed objects merged into the static tree.
+    Moving(&'a Arc<MovingFrame>),
+}
+
+impl Source<'_> {
+    fn order(&self) -> &dyn OrderSource {
+        match self {
+            Source::Tree(tree) => tree.as_ref(),
+            Source::Moving(frame) => frame.as_ref(),
+        }
+    }
+}
+
 /// One picture to make: what, from where, how.
 #[derive(Clone, Copy)]
 struct Shot<'a> {
-    tree: &'a Arc<BspTree>,
+    source: Source<'a>,
     scene: &'a Scene,
     camera: Camera,
     settings: DrawSettings,
 }
 
 impl PictureMaker {
-    /// Draws one frame of `scene` through `tree` for `camera` (whose size is the picture's).
+    /// Draws one frame of `scene` in the order of `source` for `camera` (whose size is the
+    /// picture's).
     pub fn make(
         &mut self,
-        tree: &Arc<BspTree>,
+        source: Source<'_>,
         scene: &Scene,
         camera: &Camera,
         settings: &DrawSettings,
     ) -> Picture {
         let shot = Shot {
-            tree,
+            source,
             scene,
             camera: *camera,
             settings: *settings,
@@ -256,11 +276,24 @@ impl PictureMaker {
             Reference::ABuffer => figures.abuffer = times,
             _ => figures.zbuffer = times,
         }
-        let checked = match &mut self.checked {
-            Some((checked_tree, renderer)) if Arc::ptr_eq(checked_tree, shot.tree) => renderer,
-            slot => {
-                let renderer = Renderer::bsp(Arc::clone(shot.tree));
-                &mut slot.insert((Arc::clone(shot.tree), renderer)).1
+        // A moving frame changes every update: its renderer is made for this check only,
+        // so that the frame is not shared when it is next updated.
+        let mut frame_check;
+        let checked = match (&mut self.checked, shot.source) {
+            (_, Source::Moving(frame)) => {
+                let method = Method::Moving(frame.moving_scene().heuristic());
+                let source = Arc::clone(frame) as Arc<dyn OrderSource + Send + Sync>;
+                frame_check = Renderer::painter(method, source);
+                &mut frame_check
+            }
+            (Some((checked_tree, renderer)), Source::Tree(tree))
+                if Arc::ptr_eq(checked_tree, tree) =>
+            {
+                renderer
+            }
+            (slot, Source::Tree(tree)) => {
+                let renderer = Renderer::bsp(Arc::clone(tree));
+                &mut slot.insert((Arc::clone(tree), renderer)).1
             }
         };
         let evaluation = evaluate(checked, shot.scene, &truth, Timing::NONE, |_| {});
@@ -298,14 +331,22 @@ impl PictureMaker {
 
     /// The painter's picture, drawn up to the step limit, its last fragment outlined.
     fn paint(&mut self, shot: &Shot<'_>, figures: &mut FrameFigures) -> Option<StepInfo> {
-        let (tree, scene, camera, settings) = (shot.tree, shot.scene, &shot.camera, shot.settings);
+        let (scene, camera, settings) = (shot.scene, &shot.camera, shot.settings);
         let options = settings.paint_options(self.background);
         let Some(k) = settings.step else {
-            self.painter.paint(tree.as_ref(), scene, camera, &options);
+            self.painter
+                .paint(shot.source.order(), scene, camera, &options);
             figures.painter = Some(self.painter.times());
             figures.fragments_in_order = self.painter.ordered();
             figures.fragments_drawn = self.painter.ordered();
             return None;
+        };
+        let tree = match shot.source {
+            Source::Tree(tree) => tree,
+            Source::Moving(frame) => {
+                self.step_through_frame(frame, shot, k, figures);
+                return None;
+            }
         };
         // Stepping: the first k of the whole order, the k-th outlined.
         let in_order = || {
@@ -326,6 +367,34 @@ impl PictureMaker {
         let (node, polygon) = in_order().nth(last)?;
         self.outline(polygon, camera);
         Some(step_info(tree, camera, last, (node, polygon)))
+    }
+
+    /// The step-through on a moving frame: the first `k` of its order, the `k`-th
+    /// outlined (a frame's nodes are not the tree's, so there is no node to report).
+    fn step_through_frame(
+        &mut self,
+        frame: &MovingFrame,
+        shot: &Shot<'_>,
+        k: usize,
+        figures: &mut FrameFigures,
+    ) {
+        let options = shot.settings.paint_options(self.background);
+        let mut order = Vec::new();
+        let viewpoint = shot.camera.viewpoint();
+        frame.back_to_front(viewpoint, shot.settings.cull_back_faces, &mut order);
+        let drawn = k.min(order.len());
+        let first = FirstOf {
+            source: frame,
+            count: drawn,
+        };
+        self.painter
+            .paint(&first, shot.scene, &shot.camera, &options);
+        figures.painter = Some(self.painter.times());
+        figures.fragments_in_order = order.len();
+        figures.fragments_drawn = drawn;
+        if let Some(last) = drawn.checked_sub(1) {
+            self.outline(order[last], &shot.camera);
+        }
     }
 
     fn outline(&mut self, polygon: &Polygon, camera: &Camera) {

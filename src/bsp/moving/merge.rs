@@ -3,6 +3,8 @@
 
 use std::ops::Range;
 
+use glam::DVec3;
+
 use super::{MovingFrame, Placement};
 use crate::bsp::{BspTree, BuildError, Node, NodeId, Order};
 use crate::geom::{Classification, Facing, Plane, Polygon, Sphere, SphereSide, Split, Viewpoint};
@@ -18,6 +20,9 @@ pub(super) enum Link {
     Object(u32, NodeId),
     /// A node made for this frame.
     Frame(u32),
+    /// While objects are distributed: a leaf of the static tree that object pieces reached
+    /// (an index into the frame's groups), resolved into a subtree once all are in.
+    Group(u32),
 }
 
 /// Which polygons a [`Run`] indexes.
@@ -85,14 +90,138 @@ pub(super) struct FrameNode {
 }
 
 impl MovingFrame {
-    /// Inserts `piece` (a subtree of one object, bounded by `bound`) into the subtree at
-    /// `at`, and returns the subtree that holds both.
-    pub(super) fn insert(
+    /// Sends `piece` (a subtree of one object, bounded by `bound`) down the static tree from
+    /// `at`, partitioned by each static plane it straddles, into the groups at the static
+    /// tree's leaves; returns the subtree at `at` with the pieces' groups in it.
+    pub(super) fn distribute(
         &mut self,
         at: Link,
         piece: Link,
         bound: Sphere,
     ) -> Result<Link, BuildError> {
+        if piece == Link::Empty {
+            return Ok(at);
+        }
+        let bound = self.sphere(piece).unwrap_or(bound);
+        match at {
+            Link::Empty => {
+                self.groups.push(vec![(piece, bound)]);
+                return Ok(Link::Group((self.groups.len() - 1) as u32));
+            }
+            Link::Group(group) => {
+                self.groups[group as usize].push((piece, bound));
+                return Ok(at);
+            }
+            _ => {}
+        }
+        let Some(node) = self.view(at) else {
+            return Ok(at);
+        };
+        let (to_front, to_back) = self.divide(piece, &node.plane, bound)?;
+        let front = self.distribute(node.front, to_front, bound)?;
+        let back = self.distribute(node.back, to_back, bound)?;
+        Ok(self.place(
+            at,
+            FrameNode {
+                front,
+                back,
+                ..node
+            },
+        ))
+    }
+
+    /// The subtree for the pieces that reached one leaf of the static tree: split into
+    /// groups by free planes through gaps between their bounding spheres (no piece cut)
+    /// while there are such gaps, and where none is left, merged one into another.
+    pub(super) fn resolve(&mut self, mut pieces: Vec<(Link, Sphere)>) -> Result<Link, BuildError> {
+        if pieces.len() == 1 {
+            return Ok(pieces[0].0);
+        }
+        if let Some((plane, front)) = self.gap(&mut pieces) {
+            let back: Vec<_> = pieces.drain(..front).collect();
+            let sphere = pieces
+                .iter()
+                .chain(&back)
+                .map(|(_, s)| *s)
+                .reduce(|a, b| a.union(&b));
+            self.stats.separators += 1;
+            let front = self.resolve(pieces)?;
+            let back = self.resolve(back)?;
+            return Ok(self.push(FrameNode {
+                plane,
+                run: Run::EMPTY,
+                sphere,
+                front,
+                back,
+            }));
+        }
+        let mut merged = Link::Empty;
+        for (piece, bound) in pieces {
+            merged = self.insert(merged, piece, bound)?;
+        }
+        Ok(merged)
+    }
+
+    /// A plane normal to an axis through a gap between the pieces' spheres, with as even a
+    /// share of pieces on each side as the gaps allow: the plane, and the index from which
+    /// the pieces (sorted along that axis in place) lie in front of it.
+    fn gap(&self, pieces: &mut [(Link, Sphere)]) -> Option<(Plane, usize)> {
+        let margin = 4.0 * self.moving.tolerance.get();
+        let n = pieces.len();
+        let mut best: Option<(usize, DVec3, f64, usize)> = None;
+        for axis in [DVec3::X, DVec3::Y, DVec3::Z] {
+            pieces.sort_by(|a, b| axis.dot(a.1.centre).total_cmp(&axis.dot(b.1.centre)));
+            let mut reach = f64::NEG_INFINITY;
+            let mut starts = vec![f64::INFINITY; n + 1];
+            for i in (0..n).rev() {
+                let s = pieces[i].1;
+                starts[i] = starts[i + 1].min(axis.dot(s.centre) - s.radius);
+            }
+            for i in 1..n {
+                let s = pieces[i - 1].1;
+                reach = reach.max(axis.dot(s.centre) + s.radius);
+                let unevenness = i.abs_diff(n - i);
+                if starts[i] - reach > margin && best.is_none_or(|b| unevenness < b.0) {
+                    best = Some((unevenness, axis, (reach + starts[i]) / 2.0, i));
+                }
+            }
+        }
+        let (_, axis, at, index) = best?;
+        pieces.sort_by(|a, b| axis.dot(a.1.centre).total_cmp(&axis.dot(b.1.centre)));
+        Some((Plane::new(axis, -at)?, index))
+    }
+
+    /// `piece` cut by `plane` (exactly, or whole by its centre for [`Placement::ByCentre`]).
+    fn divide(
+        &mut self,
+        piece: Link,
+        plane: &Plane,
+        bound: Sphere,
+    ) -> Result<(Link, Link), BuildError> {
+        Ok(match self.placement {
+            Placement::Exact => self.partition(piece, plane)?,
+            Placement::ByCentre if plane.signed_distance(bound.centre) >= 0.0 => {
+                (piece, Link::Empty)
+            }
+            Placement::ByCentre => (Link::Empty, piece),
+        })
+    }
+
+    /// `node` in place of the subtree at `at`: written over it if it is a frame node,
+    /// else (a static or object node copied) added.
+    fn place(&mut self, at: Link, node: FrameNode) -> Link {
+        match at {
+            Link::Frame(index) => {
+                self.nodes[index as usize] = node;
+                at
+            }
+            _ => self.push(node),
+        }
+    }
+
+    /// Inserts `piece` (a subtree of one object, bounded by `bound`) into the subtree at
+    /// `at` (pieces of other objects), and returns the subtree that holds both.
+    fn insert(&mut self, at: Link, piece: Link, bound: Sphere) -> Result<Link, BuildError> {
         if piece == Link::Empty {
             return Ok(at);
         }
@@ -116,13 +245,7 @@ impl MovingFrame {
         let Some(node) = self.view(at) else {
             return Ok(piece);
         };
-        let (to_front, to_back) = match self.placement {
-            Placement::Exact => self.partition(piece, &node.plane)?,
-            Placement::ByCentre if node.plane.signed_distance(bound.centre) >= 0.0 => {
-                (piece, Link::Empty)
-            }
-            Placement::ByCentre => (Link::Empty, piece),
-        };
+        let (to_front, to_back) = self.divide(piece, &node.plane, bound)?;
         let front = self.insert(node.front, to_front, bound)?;
         let back = self.insert(node.back, to_back, bound)?;
         let merged = FrameNode {
@@ -131,13 +254,7 @@ impl MovingFrame {
             back,
             ..node
         };
-        Ok(match at {
-            Link::Frame(index) => {
-                self.nodes[index as usize] = merged;
-                at
-            }
-            _ => self.push(merged),
-        })
+        Ok(self.place(at, merged))
     }
 
     /// Cuts the subtree at `link` by `plane` into what lies in front and what lies behind
@@ -296,6 +413,7 @@ impl MovingFrame {
                 })
             }
             Link::Frame(index) => Some(self.nodes[index as usize]),
+            Link::Group(_) => None,
         }
     }
 
@@ -304,7 +422,7 @@ impl MovingFrame {
         match link {
             Link::Object(object, id) => Some(self.spheres[object as usize][id.index()]),
             Link::Frame(index) => self.nodes[index as usize].sphere,
-            Link::Empty | Link::Static(_) => None,
+            Link::Empty | Link::Static(_) | Link::Group(_) => None,
         }
     }
 
@@ -335,7 +453,8 @@ impl MovingFrame {
                 .map(|(_, polygon)| polygon)
         };
         match link {
-            Link::Empty => {}
+            // Groups are resolved before the walk.
+            Link::Empty | Link::Group(_) => {}
             Link::Static(id) => {
                 if let Some(tree) = &self.moving.static_tree {
                     out.extend(whole(tree, id));
@@ -374,5 +493,13 @@ fn goes_front(classification: Classification) -> Option<bool> {
         Classification::Front | Classification::Coplanar(Facing::Same) => Some(true),
         Classification::Back | Classification::Coplanar(Facing::Opposite) => Some(false),
         Classification::Spanning => None,
+    }
+}
+
+impl FrameNode {
+    /// Applies `fill` to both child links (to put resolved groups in their place).
+    pub(super) fn fill_groups(&mut self, fill: impl Fn(&mut Link)) {
+        fill(&mut self.front);
+        fill(&mut self.back);
     }
 }

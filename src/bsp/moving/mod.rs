@@ -13,9 +13,11 @@
 //!    (the partition step of Naylor, Amanatides and Thibault's tree merging, 1990): only
 //!    subtrees whose spheres the plane cuts are visited, and only fragments the plane
 //!    crosses are split;
-//! 3. where an object meets an object already placed, the two are kept apart by a free
-//!    plane between their bounding spheres if the spheres are apart, and otherwise the
-//!    newcomer is partitioned by the other's planes as by static ones.
+//! 3. where several objects' pieces reach one leaf of the static tree, they are split into
+//!    groups by free planes through gaps between their bounding spheres (cutting none of
+//!    them) while such gaps remain; pieces whose spheres overlap are merged, each newcomer
+//!    partitioned by the planes of those placed before it as by static ones (or kept apart
+//!    by a plane between the two if their spheres are apart after all).
 //!
 //! The result is a BSP tree of the posed scene, so its in-order walk is an exact painter's
 //! order, as a full rebuild's would be. Only the nodes on the paths the objects took are
@@ -28,10 +30,11 @@
 
 mod merge;
 
+use std::ops::ControlFlow;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use super::{BspTree, BuildError, BuildOptions, NodeId};
+use super::{BspTree, BuildError, BuildOptions, BuildProgress, Heuristic, NodeId};
 use crate::geom::{Aabb, Polygon, Sphere, Tolerance, Viewpoint};
 use crate::scene::{AnimatedScene, LoadError, Motion, Scene, SceneOptions};
 
@@ -55,9 +58,10 @@ pub struct MovingScene {
     /// The scene posed at time 0: its materials and bounds (every pose has the same
     /// materials, in the same order).
     scene: Scene,
-    static_tree: Option<BspTree>,
+    static_tree: Option<Arc<BspTree>>,
     objects: Vec<ObjectTree>,
     tolerance: Tolerance,
+    heuristic: Heuristic,
     max_fragments: usize,
 }
 
@@ -77,13 +81,27 @@ impl MovingScene {
         animated: &AnimatedScene,
         options: &BuildOptions,
     ) -> Result<Self, MovingSceneError> {
+        Self::build_with_control(animated, options, |_| ControlFlow::Continue(()))
+    }
+
+    /// [`build`](Self::build), calling `control` after each node of each tree (the
+    /// progress counts start again with each tree); when it breaks, the build stops with
+    /// [`BuildError::Cancelled`].
+    pub fn build_with_control(
+        animated: &AnimatedScene,
+        options: &BuildOptions,
+        mut control: impl FnMut(BuildProgress) -> ControlFlow<()>,
+    ) -> Result<Self, MovingSceneError> {
+        let mut build = |scene: &Scene| {
+            BspTree::build_with_control(scene.polygons().to_vec(), options, &mut control)
+        };
         let scene_options = SceneOptions {
             tolerance: Some(options.tolerance),
             time: 0.0,
         };
         let scene = animated.pose(0.0, &scene_options)?;
         let static_tree = match animated.statics(&scene_options) {
-            Some(statics) => Some(BspTree::build_scene(&statics?, options)?),
+            Some(statics) => Some(Arc::new(build(&statics?)?)),
             None => None,
         };
         let mut objects = Vec::new();
@@ -92,7 +110,7 @@ impl MovingScene {
                 continue;
             }
             let at_rest = animated.part_at_rest(index, &scene_options)?;
-            let tree = BspTree::build_scene(&at_rest, options)?;
+            let tree = build(&at_rest)?;
             objects.push(ObjectTree {
                 spheres: subtree_spheres(&tree),
                 tree,
@@ -104,6 +122,7 @@ impl MovingScene {
             static_tree,
             objects,
             tolerance: options.tolerance,
+            heuristic: options.heuristic,
             max_fragments: options.max_fragments,
         })
     }
@@ -114,10 +133,43 @@ impl MovingScene {
         &self.scene
     }
 
+    /// The heuristic every tree was built with.
+    #[must_use]
+    pub fn heuristic(&self) -> Heuristic {
+        self.heuristic
+    }
+
+    /// The tolerance every tree was built with.
+    #[must_use]
+    pub fn tolerance(&self) -> Tolerance {
+        self.tolerance
+    }
+
     /// The static parts' tree, if there are static parts.
     #[must_use]
-    pub fn static_tree(&self) -> Option<&BspTree> {
+    pub fn static_tree(&self) -> Option<&Arc<BspTree>> {
         self.static_tree.as_ref()
+    }
+
+    /// A box holding the whole scene at every time of `0..duration` (the static tree's
+    /// fragments, and each object's bounding sphere at 64 times over it): what a camera's
+    /// depth range is fitted to.
+    #[must_use]
+    pub fn reach(&self, duration: f64) -> Aabb {
+        let statics = self
+            .static_tree
+            .iter()
+            .flat_map(|t| t.fragments())
+            .flat_map(|p| p.vertices().iter().copied());
+        let objects = self.objects.iter().flat_map(|object| {
+            (0..64).flat_map(move |i| {
+                let pose = object.motion.at(duration * f64::from(i) / 63.0);
+                let sphere = object.spheres[0].moved_rigidly(pose.rotation, pose.translation);
+                let r = glam::DVec3::splat(sphere.radius);
+                [sphere.centre - r, sphere.centre + r]
+            })
+        });
+        Aabb::from_points(statics.chain(objects)).unwrap_or(*self.scene.bounds())
     }
 
     /// Each moving object's own tree, in part order.
@@ -138,36 +190,51 @@ impl MovingScene {
     }
 }
 
-/// The bounding sphere of each node's subtree, found bottom-up from boxes.
+/// A sphere around each node's subtree, found bottom-up in one pass: centred on the
+/// subtree's bounding box, its radius the farthest of the node's own vertices and the
+/// children's spheres (or half the box's diagonal, if that is less).
 fn subtree_spheres(tree: &BspTree) -> Vec<Sphere> {
     let mut boxes: Vec<Option<Aabb>> = vec![None; tree.nodes().len()];
+    let mut spheres = vec![
+        Sphere {
+            centre: glam::DVec3::ZERO,
+            radius: 0.0,
+        };
+        tree.nodes().len()
+    ];
     // Children are made after their parents, so walking the nodes backwards meets every
     // child before its parent.
     for (index, node) in tree.nodes().iter().enumerate().rev() {
-        let own = tree
-            .node_fragments(NodeId(index as u32))
-            .iter()
-            .flat_map(|p| p.vertices().iter().copied());
-        let children = [node.front, node.back]
-            .into_iter()
-            .flatten()
-            .inspect(|child| debug_assert!(child.index() > index))
-            .filter_map(|child| boxes[child.index()])
+        let own = || {
+            tree.node_fragments(NodeId(index as u32))
+                .iter()
+                .flat_map(|p| p.vertices().iter().copied())
+        };
+        let children = || {
+            [node.front, node.back]
+                .into_iter()
+                .flatten()
+                .inspect(|child| debug_assert!(child.index() > index))
+                .map(NodeId::index)
+        };
+        let corners = children()
+            .filter_map(|child| boxes[child])
             .flat_map(|b| [b.min(), b.max()]);
-        boxes[index] = Aabb::from_points(own.chain(children));
+        let Some(bounds) = Aabb::from_points(own().chain(corners)) else {
+            continue;
+        };
+        let centre = bounds.center();
+        let reach = own()
+            .map(|v| v.distance(centre))
+            .chain(children().map(|c| spheres[c].centre.distance(centre) + spheres[c].radius))
+            .fold(0.0, f64::max);
+        boxes[index] = Some(bounds);
+        spheres[index] = Sphere {
+            centre,
+            radius: reach.min(bounds.diagonal() / 2.0),
+        };
     }
-    boxes
-        .into_iter()
-        .map(|b| {
-            b.map_or(
-                Sphere {
-                    centre: glam::DVec3::ZERO,
-                    radius: 0.0,
-                },
-                |b| Sphere::around(&b),
-            )
-        })
-        .collect()
+    spheres
 }
 
 /// How moving objects are put into the static tree.
@@ -213,6 +280,8 @@ pub struct MovingFrame {
     nodes: Vec<FrameNode>,
     /// Fragments made by this frame's splits.
     pool: Vec<Polygon>,
+    /// While objects are distributed: the pieces (and their bounds) at each static leaf.
+    groups: Vec<Vec<(Link, Sphere)>>,
     root: Link,
     stats: UpdateStats,
 }
@@ -225,7 +294,7 @@ impl MovingFrame {
         let spheres = moving.objects.iter().map(|o| o.spheres.clone()).collect();
         let root = moving
             .static_tree
-            .as_ref()
+            .as_deref()
             .and_then(BspTree::root)
             .map_or(Link::Empty, Link::Static);
         Self {
@@ -235,6 +304,7 @@ impl MovingFrame {
             spheres,
             nodes: Vec::new(),
             pool: Vec::new(),
+            groups: Vec::new(),
             root,
             stats: UpdateStats::default(),
         }
@@ -257,15 +327,31 @@ impl MovingFrame {
         let mut root = self
             .moving
             .static_tree
-            .as_ref()
+            .as_deref()
             .and_then(BspTree::root)
             .map_or(Link::Empty, Link::Static);
+        self.groups.clear();
         for object in 0..self.posed.len() {
             if let Some(object_root) = self.posed[object].root() {
                 let bound = self.spheres[object][0];
-                root = self.insert(root, Link::Object(object as u32, object_root), bound)?;
+                let piece = Link::Object(object as u32, object_root);
+                root = self.distribute(root, piece, bound)?;
             }
         }
+        let groups = std::mem::take(&mut self.groups);
+        let resolved = groups
+            .into_iter()
+            .map(|pieces| self.resolve(pieces))
+            .collect::<Result<Vec<Link>, BuildError>>()?;
+        let fill = |link: &mut Link| {
+            if let Link::Group(group) = *link {
+                *link = resolved[group as usize];
+            }
+        };
+        for node in &mut self.nodes {
+            node.fill_groups(fill);
+        }
+        fill(&mut root);
         self.root = root;
         self.stats.nodes = self.nodes.len();
         self.stats.duration = start.elapsed();
