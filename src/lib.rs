@@ -20,6 +20,12 @@
 //! ```
 //!
 //! No depth buffer is used anywhere on the painter's path: the order alone hides surfaces.
+//!
+//! Changing scenes keep their tree: for an animated scene ([`scene::AnimatedScene`]),
+//! [`bsp::MovingScene`] builds the static parts' tree and each moving object's tree once,
+//! and [`bsp::MovingFrame::update`] poses the objects and merges them into the static tree
+//! each frame, splitting only where an object straddles a plane; the frame's walk is an
+//! exact painter's order like the tree's.
 //! The tree's walk is one [`raster::OrderSource`]; every drawing method is an order source
 //! and every picture a [`raster::FrameSink`], joined by the one loop of
 //! [`raster::FrameDrawer`], so any method can draw into any sink.

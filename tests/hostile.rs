@@ -160,3 +160,40 @@ fn a_million_faces_load_and_meet_the_guard() {
     assert_clean_failure(&o, &["999000", "--max-fragments"]);
     assert!(!dir.join("out.png").exists());
 }
+
+#[test]
+fn moving_scenes_stop_at_the_fragment_limit_and_bad_swarms_say_why() {
+    let dir = scratch("hostile", "moving");
+    // The bars straddle the wall: merging them needs more than 20 fragments.
+    let o = bspaint(
+        &[
+            "render",
+            "straddle",
+            "--method",
+            "moving",
+            "--max-fragments",
+            "20",
+        ],
+        &dir,
+    );
+    assert_clean_failure(&o, &["20 fragments", "--max-fragments"]);
+    for (name, why) in [
+        ("swarm:0", "number of spheres"),
+        ("swarm:5:9", "subdivisions"),
+        ("swarm:2:1:1", "subdivisions"),
+    ] {
+        let o = bspaint(&["render", name, "--method", "moving"], &dir);
+        assert_clean_failure(&o, &[name, why]);
+    }
+    assert!(!dir.join("out.png").exists());
+    // And a good one draws, reporting the update.
+    let o = run_ok(
+        &["render", "straddle", "--method", "moving", "--time", "2"],
+        &dir,
+    );
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("method=moving/fewest-splits") && out.contains("update_ms="),
+        "{out}"
+    );
+}

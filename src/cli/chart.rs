@@ -53,6 +53,7 @@ pub fn run(args: &ChartArgs) -> Result<(), CliError> {
         frames: args.frames,
         scaling: Plan::scaling_sizes(args.full),
         translucent: Plan::translucent_scenes(),
+        moving: Plan::moving_runs(),
     };
     // Every scene loads (and says what is wrong with it) before minutes of measuring.
     for scene in &plan.scenes {

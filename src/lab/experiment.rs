@@ -1,6 +1,6 @@
 //! Measurements behind the charts: builds per heuristic, frame time and accuracy per
-//! method, scaling with scene size, and a tolerance sweep; and the [`Plan`] that says which
-//! of them `bspaint chart` runs.
+//! method, scaling with scene size, moving scenes' updates, and a tolerance sweep; and the
+//! [`Plan`] that says which of them `bspaint chart` runs.
 //!
 //! Times are minimums (builds) or medians (frames) over repeats, measured in this process;
 //! compare them with each other, not with another machine's. Every row derives
@@ -13,7 +13,9 @@ use serde::Serialize;
 
 use super::check::{CheckView, Reference, Timing, Truth, check_views, evaluate};
 use super::method::{Method, Renderer};
-use crate::bsp::{BspTree, BuildError, BuildOptions, Heuristic};
+use crate::bsp::{
+    BspTree, BuildError, BuildOptions, Heuristic, MovingFrame, MovingScene, Placement,
+};
 use crate::geom::Tolerance;
 use crate::raster::DepthPrecision;
 use crate::scene::{LoadError, Scene, SceneOptions};
@@ -211,6 +213,78 @@ pub fn scaling_runs(
     Ok(out)
 }
 
+/// One moving scene's per-frame update against a full rebuild of its posed scene.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MovingRun {
+    /// The animated scene (`swarm:N:S`).
+    pub scene: String,
+    /// Moving objects in it.
+    pub objects: usize,
+    /// Polygons of each object.
+    pub object_polygons: usize,
+    /// The heuristic every tree was built with.
+    pub heuristic: Heuristic,
+    /// The median update (objects posed and merged into the static tree) over the times,
+    /// milliseconds.
+    pub update_ms: f64,
+    /// The median splits the objects' insertion made.
+    pub splits: usize,
+    /// A full rebuild of the scene posed at time 0, milliseconds.
+    pub rebuild_ms: f64,
+}
+
+/// `swarm:N:S` for each count of objects and each subdivision `S` of the spheres: the
+/// median update over `frames` times across a period, against one full rebuild.
+pub fn moving_runs(
+    counts: &[usize],
+    subdivisions: &[u32],
+    frames: usize,
+    mut progress: impl FnMut(&MovingRun),
+) -> Result<Vec<MovingRun>, ExperimentError> {
+    const HEURISTIC: Heuristic = Heuristic::Sampled { k: 8 };
+    let mut out = Vec::new();
+    for &level in subdivisions {
+        for &count in counts {
+            let name = format!("swarm:{count}:{level}");
+            let animated = crate::scene::load_animated(&name, &SceneOptions::default())
+                .transpose()?
+                .ok_or_else(|| ExperimentError::NotAnimated(name.clone()))?;
+            let rest = animated.pose(0.0, &SceneOptions::default())?;
+            let options = BuildOptions::for_scene(&rest).with_heuristic(HEURISTIC);
+            let start = Instant::now();
+            BspTree::build_scene(&rest, &options)?;
+            let rebuild = start.elapsed();
+            let moving = Arc::new(MovingScene::build(&animated, &options)?);
+            let mut frame = MovingFrame::new(moving, Placement::Exact);
+            let mut updates = Vec::with_capacity(frames);
+            let mut splits = Vec::with_capacity(frames);
+            for i in 0..frames.max(1) {
+                let time = animated.duration() * i as f64 / frames.max(1) as f64;
+                let stats = frame.update(time)?;
+                updates.push(stats.duration);
+                splits.push(stats.splits);
+            }
+            updates.sort_unstable();
+            splits.sort_unstable();
+            let run = MovingRun {
+                scene: name,
+                objects: count,
+                object_polygons: animated
+                    .parts()
+                    .last()
+                    .map_or(0, |p| p.scene.polygons().len()),
+                heuristic: HEURISTIC,
+                update_ms: ms(updates[updates.len() / 2]),
+                splits: splits[splits.len() / 2],
+                rebuild_ms: ms(rebuild),
+            };
+            progress(&run);
+            out.push(run);
+        }
+    }
+    Ok(out)
+}
+
 /// The least-squares slope of `log y` against `log x`: the exponent of a power law.
 /// `None` for fewer than two points with positive coordinates.
 #[must_use]
@@ -310,6 +384,8 @@ pub struct Plan {
     pub scaling: Vec<(&'static str, Vec<u32>)>,
     /// Translucent scenes whose methods are checked by colour against the A-buffer.
     pub translucent: Vec<String>,
+    /// The moving-scene runs: counts of objects, and the subdivisions of their spheres.
+    pub moving: (Vec<usize>, Vec<u32>),
 }
 
 impl Plan {
@@ -332,6 +408,15 @@ impl Plan {
             .map(str::to_owned)
             .to_vec()
     }
+
+    /// The moving-scene runs: 1 to 64 spheres of 80, 320 and 1,280 triangles.
+    #[must_use]
+    pub fn moving_runs() -> (Vec<usize>, Vec<u32>) {
+        (vec![1, 2, 4, 8, 16, 32, 64], vec![1, 2, 3])
+    }
+
+    /// Update times taken per moving scene (the median is kept).
+    pub const MOVING_FRAMES: usize = 24;
 
     /// The heuristics of the scaling runs.
     pub const SCALING_HEURISTICS: [Heuristic; 2] =
@@ -368,7 +453,8 @@ impl Plan {
             .map(|(_, sizes)| sizes.len() * Self::SCALING_HEURISTICS.len())
             .sum();
         let translucent = self.translucent.len() * Method::translucent_catalogue().len();
-        self.scenes.len() * per_scene + scaling + Self::TOLERANCES.len() + translucent
+        let moving = self.moving.0.len() * self.moving.1.len();
+        self.scenes.len() * per_scene + scaling + Self::TOLERANCES.len() + translucent + moving
     }
 }
 
@@ -385,6 +471,8 @@ pub struct Measurements {
     pub tolerance: Vec<ToleranceRun>,
     /// Frame time and colour error per translucent scene and method.
     pub translucent: Vec<MethodRun>,
+    /// Per-frame updates of moving scenes against full rebuilds.
+    pub moving: Vec<MovingRun>,
 }
 
 /// What a long measurement is doing, for a progress bar.
@@ -448,6 +536,11 @@ pub fn measure(
             |_| progress(Progress::Step),
         )?);
     }
+    progress(Progress::Stage("moving objects".into()));
+    let (counts, subdivisions) = &plan.moving;
+    out.moving = moving_runs(counts, subdivisions, Plan::MOVING_FRAMES, |_| {
+        progress(Progress::Step)
+    })?;
     progress(Progress::Stage("tolerance sweep".into()));
     if let Some(first) = plan.scenes.first() {
         let scene = crate::scene::load(first, &SceneOptions::default())?;
@@ -471,6 +564,9 @@ pub enum ExperimentError {
     /// A moving scene's trees could not be built or merged.
     #[error(transparent)]
     Moving(#[from] crate::bsp::MovingSceneError),
+    /// A scene that was to be animated is not.
+    #[error("{0}: not an animated scene")]
+    NotAnimated(String),
 }
 
 /// A duration in milliseconds, to the microsecond.

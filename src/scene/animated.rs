@@ -613,18 +613,29 @@ const SWARM_LIMITS: (usize, u32) = (4096, 5);
 /// default: 20 * 4^S triangles) on orbits of varied axes, radii and phases, through the
 /// static planes and each other. `None` if the name is not of that form.
 fn swarm(name: &str, options: &SceneOptions) -> Option<Result<AnimatedScene, LoadError>> {
-    let mut fields = name.strip_prefix("swarm:")?.split(':');
-    let count: usize = fields.next()?.parse().ok()?;
-    let subdivisions: u32 = match fields.next() {
-        Some(s) => s.parse().ok()?,
-        None => 2,
+    let parameters = name.strip_prefix("swarm:")?;
+    let bad = |why: String| LoadError::new(name, None, LoadErrorKind::BadParameter(why));
+    let fields: Vec<&str> = parameters.split(':').collect();
+    let (max_count, max_subdivisions) = SWARM_LIMITS;
+    let count = fields[0]
+        .parse::<usize>()
+        .ok()
+        .filter(|n| (1..=max_count).contains(n));
+    let Some(count) = count else {
+        return Some(Err(bad(format!(
+            "the number of spheres must be an integer from 1 to {max_count}"
+        ))));
     };
-    if fields.next().is_some() || count == 0 || count > SWARM_LIMITS.0 {
-        return None;
-    }
-    if subdivisions > SWARM_LIMITS.1 {
-        return None;
-    }
+    let subdivisions = match fields.get(1) {
+        None => Some(2),
+        Some(s) => s.parse::<u32>().ok().filter(|&s| s <= max_subdivisions),
+    };
+    let Some(subdivisions) = subdivisions.filter(|_| fields.len() <= 2) else {
+        return Some(Err(bad(format!(
+            "the subdivisions (after a second colon, and nothing after them) must be an \
+             integer up to {max_subdivisions}"
+        ))));
+    };
     Some((|| {
         let mut sphere = super::generate::sphere(subdivisions);
         sphere.rename("sphere");

@@ -4,7 +4,8 @@ use std::path::Path;
 
 use super::{Axis, Chart, ChartError, Point, Series};
 use crate::lab::experiment::{
-    BuildRun, Measurements, MethodRun, Plan, ScalingRun, ToleranceRun, log_log_slope, pareto_front,
+    BuildRun, Measurements, MethodRun, MovingRun, Plan, ScalingRun, ToleranceRun, log_log_slope,
+    pareto_front,
 };
 use crate::lab::method::Method;
 use crate::lab::table;
@@ -23,6 +24,7 @@ pub fn write_figures(
     written.extend(scaling_charts(dir, &measured.scaling)?);
     written.extend(tolerance_charts(dir, &measured.tolerance)?);
     written.extend(translucent_charts(dir, plan, &measured.translucent)?);
+    written.extend(moving_chart(dir, &measured.moving)?);
     Ok(written)
 }
 
@@ -208,6 +210,50 @@ fn scaling_charts(dir: &Path, runs: &[ScalingRun]) -> Result<Vec<String>, ChartE
     Ok(written)
 }
 
+/// A moving scene's update time against the number of objects, per object size, with the
+/// full rebuild of the same scenes beside it.
+fn moving_chart(dir: &Path, runs: &[MovingRun]) -> Result<Vec<String>, ChartError> {
+    if runs.is_empty() {
+        return Ok(Vec::new());
+    }
+    let mut series = Vec::new();
+    let mut notes = Vec::new();
+    for size in distinct(runs, |r| r.object_polygons) {
+        let mine: Vec<&MovingRun> = runs.iter().filter(|r| r.object_polygons == size).collect();
+        let points = |pick: fn(&MovingRun) -> f64| -> Vec<(f64, f64)> {
+            mine.iter().map(|r| (r.objects as f64, pick(r))).collect()
+        };
+        let (update, rebuild) = (points(|r| r.update_ms), points(|r| r.rebuild_ms));
+        if let Some(slope) = log_log_slope(&update) {
+            notes.push(format!("update, {size}-triangle objects: slope {slope:.2}"));
+        }
+        let line =
+            |points: Vec<(f64, f64)>| points.iter().map(|&(x, y)| Point::new(x, y)).collect();
+        let mut updates =
+            Series::line(format!("update, objects of {size} triangles"), line(update));
+        updates.emphasis = true;
+        series.push(updates);
+        series.push(Series::line(
+            format!("full rebuild, {size} triangles"),
+            line(rebuild),
+        ));
+    }
+    let heuristic = runs[0].heuristic;
+    notes.push(format!(
+        "swarm:N:S, trees by {heuristic}; update = objects posed and merged into the static tree"
+    ));
+    let chart = Chart::new(
+        "Moving objects: per-frame update against a full rebuild",
+        Axis::log("moving objects (log)"),
+        Axis::log("milliseconds (log)"),
+        series,
+    )
+    .with_notes(notes);
+    let mut written = write_chart(dir, "moving_update", &chart)?.to_vec();
+    written.push(write_table(dir, "moving_update", runs)?);
+    Ok(written)
+}
+
 /// The tolerance against splits and against mismatch.
 fn tolerance_charts(dir: &Path, runs: &[ToleranceRun]) -> Result<Vec<String>, ChartError> {
     let scene = runs.first().map(|r| r.scene.clone()).unwrap_or_default();
@@ -257,4 +303,35 @@ fn file_safe(name: &str) -> String {
     name.chars()
         .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lab::experiment::moving_runs;
+
+    #[test]
+    fn the_moving_chart_and_its_table_are_written() {
+        let runs = moving_runs(&[1, 2, 4], &[1], 3, |_| {}).unwrap();
+        assert_eq!(runs.len(), 3);
+        assert!(
+            runs.iter()
+                .all(|r| r.object_polygons == 80 && r.update_ms > 0.0)
+        );
+        let dir = std::env::temp_dir().join(format!("bspaint-moving-chart-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let written = moving_chart(&dir, &runs).unwrap();
+        assert_eq!(
+            written,
+            [
+                "moving_update.svg",
+                "moving_update.png",
+                "moving_update.csv"
+            ]
+        );
+        let csv = std::fs::read_to_string(dir.join("moving_update.csv")).unwrap();
+        assert_eq!(csv.lines().count(), 4, "{csv}");
+        assert!(csv.starts_with("scene,objects,object_polygons"), "{csv}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
