@@ -171,3 +171,28 @@ fn a_frame_that_needs_too_many_fragments_stops_with_the_limit() {
     let mut unlimited = MovingFrame::new(Arc::new(base), Placement::Exact);
     assert!(unlimited.update(0.0).unwrap().splits > 2);
 }
+
+#[test]
+fn a_convex_object_a_thousand_levels_deep_merges_on_a_small_stack() {
+    // A sphere's tree is a chain (every face has all the others behind it): cutting it
+    // by a plane walks 1,280 levels, which must not take 1,280 frames of the call stack.
+    let animated = animated("swarm:3:3");
+    let (moving, _) = moving(&animated);
+    assert!(moving.object_trees().all(|t| t.stats().max_depth >= 1_000));
+    let worker = std::thread::Builder::new()
+        .stack_size(256 * 1024)
+        .spawn(move || {
+            let mut frame = MovingFrame::new(moving, Placement::Exact);
+            let mut drawn = 0;
+            for step in 0..8 {
+                let stats = frame.update(f64::from(step) * 0.7).unwrap();
+                let mut order = Vec::new();
+                frame.back_to_front(DVec3::new(3.0, 4.0, 5.0).into(), false, &mut order);
+                assert_eq!(order.len(), stats.fragments);
+                drawn += usize::from(stats.splits > 0);
+            }
+            drawn
+        })
+        .unwrap();
+    assert!(worker.join().unwrap() > 0, "no frame cut an object");
+}

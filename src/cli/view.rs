@@ -87,6 +87,11 @@ pub struct ViewArgs {
     /// picture is in it and the camera flags that reproduce it with `render`, and quit.
     #[arg(long, value_name = "FILE")]
     screenshot: Option<PathBuf>,
+
+    /// With --screenshot of an animated scene: play it for N frames before the shot, so
+    /// that the figures on it (frame rate, update time) are those of it playing.
+    #[arg(long, value_name = "N", requires = "screenshot")]
+    play_frames: Option<u32>,
 }
 
 /// `--mode`.
@@ -154,6 +159,7 @@ pub fn run(args: &ViewArgs) -> Result<(), CliError> {
         heuristic: HeuristicChoice::from(args.heuristic),
         window_size: (args.size.0 as f32, args.size.1 as f32),
         screenshot: args.screenshot.clone(),
+        play_frames: args.play_frames,
     };
     Ok(bspaint::viewer::run(options)?)
 }

@@ -79,6 +79,8 @@ pub struct ViewerApp {
     time: f64,
     /// Whether an animated scene plays as soon as it is loaded.
     play: bool,
+    /// Whether a scripted screenshot plays the animation while it warms up.
+    play_frames: bool,
     /// An animated scene's frame and clock.
     playback: Option<Playback>,
     /// Set when a scripted screenshot failed: the process exits with this error.
@@ -117,7 +119,10 @@ impl ViewerApp {
             overlay: None,
             redraw: false,
             last_redraw: None,
-            script: options.screenshot.map(Script::new),
+            script: options
+                .screenshot
+                .map(|path| Script::new(path, options.play_frames.unwrap_or(0))),
+            play_frames: options.play_frames.is_some(),
             initial_eye: options.eye,
             initial_ortho: options.ortho,
             time: options.time,
@@ -261,8 +266,9 @@ impl ViewerApp {
     }
 
     /// A playback for an animated scene: from the loading time for a new scene, from
-    /// where it was for a rebuilt one. It plays at once unless asked not to, and never for
-    /// a scripted screenshot (which shows the time asked for).
+    /// where it was for a rebuilt one. It plays at once unless asked not to, and for a
+    /// scripted screenshot only if asked to play frames first (else the screenshot shows
+    /// the time asked for).
     fn start_playback(&mut self, built: &Built, new_scene: bool) {
         let Some(trees) = &built.animation else {
             self.playback = None;
@@ -272,9 +278,10 @@ impl ViewerApp {
         let time = previous.as_ref().map_or(self.time, Playback::time);
         let mut playback =
             Playback::new(Arc::clone(&trees.animated), Arc::clone(&trees.moving), time);
-        playback.playing = previous
-            .as_ref()
-            .map_or(self.play && self.script.is_none(), |p| p.playing);
+        playback.playing = previous.as_ref().map_or(
+            self.play && (self.script.is_none() || self.play_frames),
+            |p| p.playing,
+        );
         playback.speed = previous.as_ref().map_or(1.0, |p| p.speed);
         self.playback = Some(playback);
     }

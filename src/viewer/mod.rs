@@ -56,6 +56,9 @@ pub struct ViewerOptions {
     pub window_size: (f32, f32),
     /// Save a screenshot of the window here once the scene is shown, then quit.
     pub screenshot: Option<PathBuf>,
+    /// For a screenshot of an animated scene: play it for this many frames first, so
+    /// that the figures on the screenshot are those of the animation playing.
+    pub play_frames: Option<u32>,
 }
 
 impl Default for ViewerOptions {
@@ -70,6 +73,7 @@ impl Default for ViewerOptions {
             heuristic: HeuristicChoice::from(Heuristic::default()),
             window_size: (1280.0, 800.0),
             screenshot: None,
+            play_frames: None,
         }
     }
 }

@@ -22,6 +22,7 @@ pub(super) enum Script {
     Waiting {
         path: PathBuf,
         frames_shown: u32,
+        warm_up: u32,
     },
     Requested {
         path: PathBuf,
@@ -67,18 +68,24 @@ pub(super) enum Next {
 }
 
 impl Script {
-    /// A script that saves a screenshot to `path`.
-    pub(super) fn new(path: PathBuf) -> Self {
+    /// A script that saves a screenshot to `path` after `warm_up` frames of the scene
+    /// (at least [`WARM_UP_FRAMES`]).
+    pub(super) fn new(path: PathBuf, warm_up: u32) -> Self {
         Script::Waiting {
             path,
             frames_shown: 0,
+            warm_up: warm_up.max(WARM_UP_FRAMES),
         }
     }
 
     /// One frame of the script.
     pub(super) fn step(&mut self, ctx: &egui::Context, status: &Status) -> Next {
         let (next, state) = match std::mem::replace(self, Script::Done) {
-            Script::Waiting { path, frames_shown } => Self::wait(ctx, status, path, frames_shown),
+            Script::Waiting {
+                path,
+                frames_shown,
+                warm_up,
+            } => Self::wait(ctx, status, path, (frames_shown, warm_up)),
             Script::Requested { path, slot } => Self::save_when_received(ctx, status, path, slot),
             Script::Done => (Next::Wait, Script::Done),
         };
@@ -90,7 +97,7 @@ impl Script {
         ctx: &egui::Context,
         status: &Status,
         path: PathBuf,
-        frames_shown: u32,
+        (frames_shown, warm_up): (u32, u32),
     ) -> (Next, Script) {
         if !status.busy && status.shown.is_none() && status.failed {
             // Nothing to show and nothing coming: a script wants the error and a failing
@@ -98,12 +105,18 @@ impl Script {
             return (Next::FailWithSceneError, Script::Done);
         }
         if status.busy || status.shown.is_none() {
-            return (Next::Wait, Script::Waiting { path, frames_shown });
+            let waiting = Script::Waiting {
+                path,
+                frames_shown,
+                warm_up,
+            };
+            return (Next::Wait, waiting);
         }
-        if frames_shown < WARM_UP_FRAMES {
+        if frames_shown < warm_up {
             let waiting = Script::Waiting {
                 path,
                 frames_shown: frames_shown + 1,
+                warm_up,
             };
             return (Next::Redraw, waiting);
         }

@@ -89,6 +89,47 @@ pub(super) struct FrameNode {
     back: Link,
 }
 
+/// How a piece sent down a subtree ends where it is not divided further.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Landing {
+    /// At the static tree's leaves, into groups (resolved when every object is in).
+    Group,
+    /// Among other objects' pieces: merged with them.
+    Merge,
+}
+
+/// A step of [`MovingFrame::send`].
+enum Send {
+    /// Send `piece`, bounded by `bound`, into the subtree at `at`.
+    Visit {
+        at: Link,
+        piece: Link,
+        bound: Sphere,
+    },
+    /// Put the node back together from its two sides, just done.
+    Join {
+        at: Link,
+        node: FrameNode,
+        bound: Sphere,
+    },
+}
+
+/// A step of [`MovingFrame::partition`].
+enum Cut {
+    /// Cut the subtree at the link.
+    Visit(Link),
+    /// Put the node's two cuts together from its children's, just done.
+    Join(Link, FrameNode),
+}
+
+/// A step of [`MovingFrame::emit`].
+enum Walk {
+    /// Walk the subtree at the link.
+    Visit(Link),
+    /// Append a frame node's fragments (the eye in front of its plane or not).
+    Run(u32, bool),
+}
+
 impl MovingFrame {
     /// Sends `piece` (a subtree of one object, bounded by `bound`) down the static tree from
     /// `at`, partitioned by each static plane it straddles, into the groups at the static
@@ -99,35 +140,7 @@ impl MovingFrame {
         piece: Link,
         bound: Sphere,
     ) -> Result<Link, BuildError> {
-        if piece == Link::Empty {
-            return Ok(at);
-        }
-        let bound = self.sphere(piece).unwrap_or(bound);
-        match at {
-            Link::Empty => {
-                self.groups.push(vec![(piece, bound)]);
-                return Ok(Link::Group((self.groups.len() - 1) as u32));
-            }
-            Link::Group(group) => {
-                self.groups[group as usize].push((piece, bound));
-                return Ok(at);
-            }
-            _ => {}
-        }
-        let Some(node) = self.view(at) else {
-            return Ok(at);
-        };
-        let (to_front, to_back) = self.divide(piece, &node.plane, bound)?;
-        let front = self.distribute(node.front, to_front, bound)?;
-        let back = self.distribute(node.back, to_back, bound)?;
-        Ok(self.place(
-            at,
-            FrameNode {
-                front,
-                back,
-                ..node
-            },
-        ))
+        self.send(at, piece, bound, Landing::Group)
     }
 
     /// The subtree for the pieces that reached one leaf of the static tree: split into
@@ -222,57 +235,153 @@ impl MovingFrame {
     /// Inserts `piece` (a subtree of one object, bounded by `bound`) into the subtree at
     /// `at` (pieces of other objects), and returns the subtree that holds both.
     fn insert(&mut self, at: Link, piece: Link, bound: Sphere) -> Result<Link, BuildError> {
+        self.send(at, piece, bound, Landing::Merge)
+    }
+
+    /// Sends `piece` down the subtree at `at`, divided by each plane on its way, until
+    /// each part lands ([`land`](Self::land)); returns the subtree with the parts in it.
+    /// The walk keeps its own stack: its depth is the trees', not the call stack's.
+    fn send(
+        &mut self,
+        at: Link,
+        piece: Link,
+        bound: Sphere,
+        landing: Landing,
+    ) -> Result<Link, BuildError> {
+        let mut steps = vec![Send::Visit { at, piece, bound }];
+        let mut done: Vec<Link> = Vec::new();
+        while let Some(step) = steps.pop() {
+            match step {
+                Send::Visit { at, piece, bound } => {
+                    let bound = self.sphere(piece).unwrap_or(bound);
+                    if let Some(landed) = self.land(at, piece, bound, landing) {
+                        done.push(landed);
+                        continue;
+                    }
+                    let Some(node) = self.view(at) else {
+                        done.push(at);
+                        continue;
+                    };
+                    let (to_front, to_back) = self.divide(piece, &node.plane, bound)?;
+                    steps.push(Send::Join { at, node, bound });
+                    steps.push(Send::Visit {
+                        at: node.back,
+                        piece: to_back,
+                        bound,
+                    });
+                    steps.push(Send::Visit {
+                        at: node.front,
+                        piece: to_front,
+                        bound,
+                    });
+                }
+                Send::Join { at, node, bound } => {
+                    let back = done.pop().unwrap_or(Link::Empty);
+                    let front = done.pop().unwrap_or(Link::Empty);
+                    // Below an object's node now lies another's piece: its sphere grows.
+                    let sphere = match landing {
+                        Landing::Merge => node.sphere.map(|s| s.union(&bound)),
+                        Landing::Group => node.sphere,
+                    };
+                    let joined = FrameNode {
+                        sphere,
+                        front,
+                        back,
+                        ..node
+                    };
+                    done.push(self.place(at, joined));
+                }
+            }
+        }
+        Ok(done.pop().unwrap_or(at))
+    }
+
+    /// Where `piece` stops on its way down without being divided, and the subtree it
+    /// makes there: nothing to send; an empty place (a new group of the static tree's
+    /// leaf, or the piece itself among objects); a group (joined); or, among objects, a
+    /// subtree whose sphere is apart from the piece's (a free plane between the two).
+    fn land(&mut self, at: Link, piece: Link, bound: Sphere, landing: Landing) -> Option<Link> {
         if piece == Link::Empty {
-            return Ok(at);
+            return Some(at);
         }
-        if at == Link::Empty {
-            return Ok(piece);
+        match (at, landing) {
+            (Link::Empty, Landing::Group) => {
+                self.groups.push(vec![(piece, bound)]);
+                Some(Link::Group((self.groups.len() - 1) as u32))
+            }
+            (Link::Group(group), _) => {
+                self.groups[group as usize].push((piece, bound));
+                Some(at)
+            }
+            (Link::Empty, Landing::Merge) => Some(piece),
+            (_, Landing::Merge) => {
+                let there = self.sphere(at)?;
+                let plane = bound.separating_plane(&there, self.moving.tolerance)?;
+                self.stats.separators += 1;
+                Some(self.push(FrameNode {
+                    plane,
+                    run: Run::EMPTY,
+                    sphere: Some(there.union(&bound)),
+                    front: piece,
+                    back: at,
+                }))
+            }
+            _ => None,
         }
-        let bound = self.sphere(piece).unwrap_or(bound);
-        let tolerance = self.moving.tolerance;
-        if let Some(there) = self.sphere(at)
-            && let Some(plane) = bound.separating_plane(&there, tolerance)
-        {
-            self.stats.separators += 1;
-            return Ok(self.push(FrameNode {
-                plane,
-                run: Run::EMPTY,
-                sphere: Some(there.union(&bound)),
-                front: piece,
-                back: at,
-            }));
-        }
-        let Some(node) = self.view(at) else {
-            return Ok(piece);
-        };
-        let (to_front, to_back) = self.divide(piece, &node.plane, bound)?;
-        let front = self.insert(node.front, to_front, bound)?;
-        let back = self.insert(node.back, to_back, bound)?;
-        let merged = FrameNode {
-            sphere: node.sphere.map(|s| s.union(&bound)),
-            front,
-            back,
-            ..node
-        };
-        Ok(self.place(at, merged))
     }
 
     /// Cuts the subtree at `link` by `plane` into what lies in front and what lies behind
     /// (coplanar fragments go to the side they face). A subtree whose sphere the plane
-    /// misses, or that turns out wholly on one side, comes back as it was.
+    /// misses, or that turns out wholly on one side, comes back as it was. Children are
+    /// cut before their node, on an explicit stack.
     fn partition(&mut self, link: Link, plane: &Plane) -> Result<(Link, Link), BuildError> {
-        if let Some(sphere) = self.sphere(link) {
-            match sphere.side(plane, self.moving.tolerance) {
-                SphereSide::Front => return Ok((link, Link::Empty)),
-                SphereSide::Back => return Ok((Link::Empty, link)),
-                SphereSide::Straddling => {}
+        let mut steps = vec![Cut::Visit(link)];
+        let mut done: Vec<(Link, Link)> = Vec::new();
+        while let Some(step) = steps.pop() {
+            match step {
+                Cut::Visit(link) => {
+                    if let Some(sides) = self.uncut(link, plane) {
+                        done.push(sides);
+                        continue;
+                    }
+                    let Some(node) = self.view(link) else {
+                        done.push((Link::Empty, Link::Empty));
+                        continue;
+                    };
+                    steps.push(Cut::Join(link, node));
+                    steps.push(Cut::Visit(node.back));
+                    steps.push(Cut::Visit(node.front));
+                }
+                Cut::Join(link, node) => {
+                    let back = done.pop().unwrap_or((Link::Empty, Link::Empty));
+                    let front = done.pop().unwrap_or((Link::Empty, Link::Empty));
+                    let sides = self.join_cut(link, node, front, back, plane)?;
+                    done.push(sides);
+                }
             }
         }
-        let Some(node) = self.view(link) else {
-            return Ok((Link::Empty, Link::Empty));
-        };
-        let (front_front, front_back) = self.partition(node.front, plane)?;
-        let (back_front, back_back) = self.partition(node.back, plane)?;
+        Ok(done.pop().unwrap_or((Link::Empty, Link::Empty)))
+    }
+
+    /// The subtree at `link` whole on one side, if its sphere shows it is.
+    fn uncut(&self, link: Link, plane: &Plane) -> Option<(Link, Link)> {
+        match self.sphere(link)?.side(plane, self.moving.tolerance) {
+            SphereSide::Front => Some((link, Link::Empty)),
+            SphereSide::Back => Some((Link::Empty, link)),
+            SphereSide::Straddling => None,
+        }
+    }
+
+    /// A node cut by `plane`, given its children's cuts: its fragments split, and the node
+    /// as it was if everything turned out on one side.
+    fn join_cut(
+        &mut self,
+        link: Link,
+        node: FrameNode,
+        (front_front, front_back): (Link, Link),
+        (back_front, back_back): (Link, Link),
+        plane: &Plane,
+    ) -> Result<(Link, Link), BuildError> {
         let (run_front, run_back) = self.split_run(node.run, plane)?;
         let untouched = front_front == node.front && back_front == node.back;
         if run_back.is_empty() && front_back == Link::Empty && back_back == Link::Empty && untouched
@@ -439,7 +548,7 @@ impl MovingFrame {
     }
 
     /// Appends the subtree at `link` back to front: far side, the node's fragments (facing
-    /// away first), near side.
+    /// away first), near side; on an explicit stack.
     pub(super) fn emit<'a>(
         &'a self,
         link: Link,
@@ -452,35 +561,45 @@ impl MovingFrame {
                 .cull_back_faces(cull_back_faces)
                 .map(|(_, polygon)| polygon)
         };
-        match link {
-            // Groups are resolved before the walk.
-            Link::Empty | Link::Group(_) => {}
-            Link::Static(id) => {
-                if let Some(tree) = &self.moving.static_tree {
-                    out.extend(whole(tree, id));
+        let mut steps = vec![Walk::Visit(link)];
+        while let Some(step) = steps.pop() {
+            match step {
+                // Groups are resolved before the walk.
+                Walk::Visit(Link::Empty | Link::Group(_)) => {}
+                Walk::Visit(Link::Static(id)) => {
+                    if let Some(tree) = &self.moving.static_tree {
+                        out.extend(whole(tree, id));
+                    }
                 }
-            }
-            Link::Object(object, id) => out.extend(whole(&self.posed[object as usize], id)),
-            Link::Frame(index) => {
-                let node = &self.nodes[index as usize];
-                let in_front = viewpoint.in_front_of(&node.plane);
-                let (near, far) = if in_front {
-                    (node.front, node.back)
-                } else {
-                    (node.back, node.front)
-                };
-                self.emit(far, viewpoint, cull_back_faces, out);
-                let fragments = self.fragments(node.run.store);
-                let (facing_eye, facing_away) = if in_front {
-                    (node.run.same_facing(), node.run.opposite_facing())
-                } else {
-                    (node.run.opposite_facing(), node.run.same_facing())
-                };
-                if !cull_back_faces {
-                    out.extend(&fragments[facing_away]);
+                Walk::Visit(Link::Object(object, id)) => {
+                    out.extend(whole(&self.posed[object as usize], id));
                 }
-                out.extend(&fragments[facing_eye]);
-                self.emit(near, viewpoint, cull_back_faces, out);
+                Walk::Visit(Link::Frame(index)) => {
+                    let node = &self.nodes[index as usize];
+                    let in_front = viewpoint.in_front_of(&node.plane);
+                    let (near, far) = if in_front {
+                        (node.front, node.back)
+                    } else {
+                        (node.back, node.front)
+                    };
+                    // Pushed in reverse: the far side is popped first.
+                    steps.push(Walk::Visit(near));
+                    steps.push(Walk::Run(index, in_front));
+                    steps.push(Walk::Visit(far));
+                }
+                Walk::Run(index, in_front) => {
+                    let run = self.nodes[index as usize].run;
+                    let fragments = self.fragments(run.store);
+                    let (facing_eye, facing_away) = if in_front {
+                        (run.same_facing(), run.opposite_facing())
+                    } else {
+                        (run.opposite_facing(), run.same_facing())
+                    };
+                    if !cull_back_faces {
+                        out.extend(&fragments[facing_away]);
+                    }
+                    out.extend(&fragments[facing_eye]);
+                }
             }
         }
     }

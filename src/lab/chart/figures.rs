@@ -229,10 +229,10 @@ fn moving_chart(dir: &Path, runs: &[MovingRun]) -> Result<Vec<String>, ChartErro
         }
         let line =
             |points: Vec<(f64, f64)>| points.iter().map(|&(x, y)| Point::new(x, y)).collect();
-        let mut updates =
-            Series::line(format!("update, objects of {size} triangles"), line(update));
-        updates.emphasis = true;
-        series.push(updates);
+        series.push(Series::line(
+            format!("update, objects of {size} triangles"),
+            line(update),
+        ));
         series.push(Series::line(
             format!("full rebuild, {size} triangles"),
             line(rebuild),
