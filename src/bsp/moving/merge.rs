@@ -115,7 +115,8 @@ enum Send {
 }
 
 /// A step of [`MovingFrame::partition`].
-enum Cut {
+#[derive(Debug, Clone, Copy)]
+pub(super) enum Cut {
     /// Cut the subtree at the link.
     Visit(Link),
     /// Put the node's two cuts together from its children's, just done.
@@ -335,8 +336,26 @@ impl MovingFrame {
     /// misses, or that turns out wholly on one side, comes back as it was. Children are
     /// cut before their node, on an explicit stack.
     fn partition(&mut self, link: Link, plane: &Plane) -> Result<(Link, Link), BuildError> {
-        let mut steps = vec![Cut::Visit(link)];
-        let mut done: Vec<(Link, Link)> = Vec::new();
+        // Most calls are of a whole object the plane misses: no stack needed for those.
+        if let Some(sides) = self.uncut(link, plane) {
+            return Ok(sides);
+        }
+        let (mut steps, mut done) = std::mem::take(&mut self.cut_stacks);
+        steps.clear();
+        done.clear();
+        steps.push(Cut::Visit(link));
+        let cut = self.cut_with(plane, &mut steps, &mut done);
+        self.cut_stacks = (steps, done);
+        cut
+    }
+
+    /// [`partition`](Self::partition)'s walk, on the stacks given (kept from call to call).
+    fn cut_with(
+        &mut self,
+        plane: &Plane,
+        steps: &mut Vec<Cut>,
+        done: &mut Vec<(Link, Link)>,
+    ) -> Result<(Link, Link), BuildError> {
         while let Some(step) = steps.pop() {
             match step {
                 Cut::Visit(link) => {

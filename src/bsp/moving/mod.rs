@@ -38,7 +38,7 @@ use super::{BspTree, BuildError, BuildOptions, BuildProgress, Heuristic, NodeId}
 use crate::geom::{Aabb, Polygon, Sphere, Tolerance, Viewpoint};
 use crate::scene::{AnimatedScene, LoadError, Motion, Scene, SceneOptions};
 
-use merge::{FrameNode, Link};
+use merge::{Cut, FrameNode, Link};
 
 /// Why a moving scene could not be prepared.
 #[derive(Debug, thiserror::Error)]
@@ -282,6 +282,8 @@ pub struct MovingFrame {
     pool: Vec<Polygon>,
     /// While objects are distributed: the pieces (and their bounds) at each static leaf.
     groups: Vec<Vec<(Link, Sphere)>>,
+    /// The stacks of [`partition`](Self::partition), kept from call to call.
+    cut_stacks: (Vec<Cut>, Vec<(Link, Link)>),
     root: Link,
     stats: UpdateStats,
 }
@@ -305,6 +307,7 @@ impl MovingFrame {
             nodes: Vec::new(),
             pool: Vec::new(),
             groups: Vec::new(),
+            cut_stacks: (Vec::new(), Vec::new()),
             root,
             stats: UpdateStats::default(),
         }
