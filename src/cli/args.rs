@@ -143,9 +143,17 @@ impl CameraArgs {
         }
     }
 
-    /// The camera for a scene.
+    /// The camera for a scene: with neither `--eye` nor `--target`, from the scene's own
+    /// default view if it has one (`city:N` stands in a street), else framing it.
     pub fn camera(&self, scene: &Scene) -> Result<Camera, CameraError> {
-        self.settings().resolve(scene.bounds())
+        let mut settings = self.settings();
+        if let (None, None, Some((eye, target))) =
+            (settings.eye, settings.target, scene.default_view())
+        {
+            settings.eye = Some(eye);
+            settings.target = Some(target);
+        }
+        settings.resolve(scene.bounds())
     }
 }
 

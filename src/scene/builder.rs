@@ -27,6 +27,7 @@ pub struct SceneBuilder {
     materials: Vec<Material>,
     next_face: u32,
     warnings: Vec<String>,
+    default_view: Option<(DVec3, DVec3)>,
 }
 
 impl SceneBuilder {
@@ -39,7 +40,13 @@ impl SceneBuilder {
             materials: vec![Material::default_material()],
             next_face: 0,
             warnings: Vec::new(),
+            default_view: None,
         }
+    }
+
+    /// Where the scene is best seen from when no eye is given: an eye and a target.
+    pub fn set_default_view(&mut self, eye: DVec3, target: DVec3) {
+        self.default_view = Some((eye, target));
     }
 
     /// Renames the scene.
@@ -167,6 +174,7 @@ impl SceneBuilder {
             triangulated_rings,
             warnings: self.warnings,
             translucent,
+            default_view: self.default_view,
             outlines: std::sync::OnceLock::new(),
         })
     }

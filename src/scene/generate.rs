@@ -19,6 +19,11 @@ pub const GENERATED_SCENES: &[(&str, &str)] = &[
         "N random, mutually piercing triangles in a cube (the worst case)",
     ),
     (
+        "city:N[:SEED]",
+        "an N x N grid of city blocks, buildings of 3 to 24 storeys with bays; seen from a \
+         street (city:24: about 200,000 polygons)",
+    ),
+    (
         "staircase:N",
         "N quads along a convex arc: every tree over them is N levels deep",
     ),
@@ -52,6 +57,14 @@ pub(crate) fn generated(spec: &str) -> Option<Result<SceneBuilder, LoadError>> {
             Ok(soup(n.max(1) as usize, seed))
         }),
         "staircase" => count(0, 10_000_000).map(|n| staircase(n.max(1) as usize)),
+        "city" => count(0, 200).and_then(|n| {
+            let seed = if numbers.len() > 1 {
+                count(1, u64::MAX)?
+            } else {
+                1
+            };
+            Ok(super::city::city(n.max(1) as usize, seed))
+        }),
         "cyclic" => count(0, 12).map(|n| super::hard::cyclic(n as usize)),
         "pierce" => count(0, 10_000).map(|n| super::hard::pierce(n as usize)),
         "coplanar" => count(0, 10_000).map(|n| super::hard::coplanar(n as usize)),

@@ -8,6 +8,7 @@
 mod animated;
 mod builder;
 mod builtin;
+mod city;
 mod error;
 mod export;
 mod generate;
@@ -24,6 +25,7 @@ pub use animated::{
 };
 pub use builder::SceneBuilder;
 pub use builtin::{BUILTIN_SCENES, builtin};
+pub use city::city;
 pub use error::{LoadError, LoadErrorKind};
 pub use export::{ObjExport, export_obj};
 pub use generate::{GENERATED_SCENES, soup, sphere, staircase, terrain};
@@ -146,6 +148,8 @@ pub struct Scene {
     warnings: Vec<String>,
     /// Whether some polygon's material lets light through.
     translucent: bool,
+    /// Where the scene is best seen from (eye, target), if it says.
+    default_view: Option<(DVec3, DVec3)>,
     /// The faces' outlines, found the first time edges are drawn.
     outlines: std::sync::OnceLock<FaceOutlines>,
 }
@@ -202,6 +206,13 @@ impl Scene {
         let rings = &self.triangulated_rings;
         let at = rings.binary_search_by_key(&face, |(id, _)| *id).ok()?;
         Some(&rings[at].1)
+    }
+
+    /// Where the scene is best seen from when no eye is given, as an eye and a target
+    /// (`city:N` stands in a street); `None` frames the whole scene from outside.
+    #[must_use]
+    pub fn default_view(&self) -> Option<(DVec3, DVec3)> {
+        self.default_view
     }
 
     /// Whether every polygon's material is opaque.

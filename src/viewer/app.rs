@@ -213,7 +213,7 @@ impl ViewerApp {
     /// orthographic view stays orthographic, as high as the framing perspective shows.
     pub fn reset_eye(&mut self) {
         if let Some(built) = &self.built
-            && let Ok(mut eye) = Eye::framing(built.scene.bounds())
+            && let Ok(mut eye) = Eye::for_scene(&built.scene)
         {
             eye.set_orthographic(self.controls.eye.ortho.is_some());
             self.controls.eye = eye;

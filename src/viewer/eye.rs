@@ -49,6 +49,23 @@ impl Eye {
         })
     }
 
+    /// The eye a scene starts with: its own default view if it has one (`city:N` stands
+    /// in a street), else [`framing`](Self::framing) it.
+    ///
+    /// # Errors
+    /// If the framing camera cannot be made (see [`framing`](Self::framing)).
+    pub fn for_scene(scene: &crate::scene::Scene) -> Result<Self, CameraError> {
+        match scene.default_view() {
+            Some((eye, target)) => Ok(Self {
+                eye,
+                target,
+                fov_y_degrees: crate::camera::DEFAULT_FOV_Y,
+                ortho: None,
+            }),
+            None => Self::framing(scene.bounds()),
+        }
+    }
+
     /// The camera for this eye at an image size, its depth range fitted to the scene as
     /// `bspaint render` fits it (so the same flags reproduce the picture).
     ///

@@ -98,6 +98,7 @@ const GENERATED_EXAMPLES: &[&str] = &[
     "slivers:40",
     "depth-range",
     "swarm:16",
+    "city:8",
 ];
 
 /// The controls, listed in the Help menu and the README.

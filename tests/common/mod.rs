@@ -17,7 +17,7 @@ use tiny_skia::Pixmap;
 pub fn test_scenes() -> Vec<&'static str> {
     let builtin = bspaint::scene::BUILTIN_SCENES.iter().map(|(name, _)| *name);
     builtin
-        .chain(["sphere:2", "terrain:12", "soup:60"])
+        .chain(["sphere:2", "terrain:12", "soup:60", "city:2"])
         .collect()
 }
 
