@@ -11,6 +11,7 @@ mod build;
 mod dot;
 mod heuristic;
 mod moving;
+pub mod optimal;
 mod pilot;
 mod select;
 mod stats;

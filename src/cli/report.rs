@@ -4,6 +4,7 @@ use std::time::Instant;
 
 use clap::{Args, ValueEnum};
 
+use bspaint::lab::optimal::{GapRow, gap_rows};
 use bspaint::lab::report::{TreeReport, best, of_scene, write_json, write_text};
 use bspaint::lab::table::write_csv;
 use bspaint::output::write_atomically;
@@ -45,6 +46,12 @@ pub struct ReportArgs {
     /// for byte.
     #[arg(long)]
     no_timing: bool,
+
+    /// Instead of the scenes given: each heuristic's gap to the fewest fragments any
+    /// auto-partition has (found by branch and bound), on the small hard cases and on
+    /// 20-triangle patches of the teapot and the bunny. Text or CSV.
+    #[arg(long, conflicts_with_all = ["scenes", "dot"])]
+    gaps: bool,
 }
 
 /// `--format`.
@@ -60,6 +67,9 @@ enum Format {
 
 /// Builds every requested tree, then prints the reports.
 pub fn run(args: &ReportArgs) -> Result<(), CliError> {
+    if args.gaps {
+        return gaps(args.format);
+    }
     let names = if args.scenes.is_empty() {
         vec!["teapot".to_owned()]
     } else {
@@ -108,6 +118,72 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
     }
     progress.finish_and_clear();
     print(args.format, &reports)
+}
+
+/// The gap table: per small scene, the optimum and each heuristic's fragments.
+fn gaps(format: Format) -> Result<(), CliError> {
+    let heuristics = Heuristic::catalogue();
+    let progress = bar(0, "trees");
+    let rows = gap_rows(&heuristics, |row| {
+        progress.set_message(format!("{} {}", row.scene, row.heuristic));
+        progress.inc(1);
+    })
+    .map_err(|e| CliError::Check(e.to_string()))?;
+    progress.finish_and_clear();
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    match format {
+        Format::Csv => write_csv(&rows, &mut out).map_err(CliError::Stdout),
+        Format::Json => Err(CliError::Usage(
+            "--gaps writes text or CSV (--format text or csv)".into(),
+        )),
+        Format::Text => write_gap_table(&rows, &heuristics, &mut out).map_err(CliError::Stdout),
+    }
+}
+
+/// One row per small scene: polygons, the optimum, and each heuristic's gap in percent.
+fn write_gap_table(
+    rows: &[GapRow],
+    heuristics: &[Heuristic],
+    out: &mut impl std::io::Write,
+) -> std::io::Result<()> {
+    write!(out, "{:<16} {:>8} {:>8}", "scene", "polygons", "optimal")?;
+    for h in heuristics {
+        write!(out, " {:>14}", h.to_string())?;
+    }
+    writeln!(out)?;
+    let mut scenes: Vec<&str> = rows.iter().map(|r| r.scene.as_str()).collect();
+    scenes.dedup();
+    for scene in scenes {
+        let mine: Vec<&GapRow> = rows.iter().filter(|r| r.scene == scene).collect();
+        write!(
+            out,
+            "{scene:<16} {:>8} {:>8}",
+            mine[0].polygons, mine[0].optimal
+        )?;
+        for h in heuristics {
+            match mine.iter().find(|r| r.heuristic == *h) {
+                Some(r) => write!(
+                    out,
+                    " {:>14}",
+                    format!("{} +{:.0}%", r.fragments, r.gap_percent)
+                )?,
+                None => write!(out, " {:>14}", "-")?,
+            }
+        }
+        writeln!(out)?;
+    }
+    let worst = |h: &Heuristic| {
+        rows.iter()
+            .filter(|r| r.heuristic == *h)
+            .map(|r| r.gap_percent)
+            .fold(0.0, f64::max)
+    };
+    write!(out, "{:<16} {:>8} {:>8}", "worst gap", "", "")?;
+    for h in heuristics {
+        write!(out, " {:>14}", format!("+{:.0}%", worst(h)))?;
+    }
+    writeln!(out)
 }
 
 fn print(format: Format, reports: &[TreeReport]) -> Result<(), CliError> {

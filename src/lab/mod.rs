@@ -9,6 +9,8 @@
 //! - [`report`], [`experiment`], [`stability`], and `chart` (cargo feature `charts`):
 //!   split counts and balance, speed against accuracy, the hard cases where methods fail,
 //!   and the pictures of them; [`table`] writes any of their rows as CSV.
+//! - [`optimal`]: each heuristic's gap to the fewest fragments any auto-partition has, on
+//!   small scenes.
 //!
 //! Nothing in the core (geometry, scenes, camera, tree, raster) imports from here.
 //!
@@ -20,6 +22,7 @@ pub mod chart;
 pub mod check;
 pub mod experiment;
 pub mod method;
+pub mod optimal;
 pub mod report;
 pub mod stability;
 pub mod table;
