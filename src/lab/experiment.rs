@@ -473,6 +473,8 @@ pub struct Measurements {
     pub translucent: Vec<MethodRun>,
     /// Per-frame updates of moving scenes against full rebuilds.
     pub moving: Vec<MovingRun>,
+    /// Each heuristic's gap to the optimum on the small scenes.
+    pub gaps: Vec<super::optimal::GapRow>,
 }
 
 /// What a long measurement is doing, for a progress bar.
@@ -541,6 +543,11 @@ pub fn measure(
     out.moving = moving_runs(counts, subdivisions, Plan::MOVING_FRAMES, |_| {
         progress(Progress::Step)
     })?;
+    progress(Progress::Stage("gaps to the optimum".into()));
+    out.gaps = super::optimal::gap_rows(&Plan::heuristics(), |_| {}).map_err(|e| match e {
+        super::optimal::GapError::Experiment(e) => e,
+        super::optimal::GapError::Optimal(e) => ExperimentError::Unfinished(e.to_string()),
+    })?;
     progress(Progress::Stage("tolerance sweep".into()));
     if let Some(first) = plan.scenes.first() {
         let scene = crate::scene::load(first, &SceneOptions::default())?;
@@ -567,6 +574,9 @@ pub enum ExperimentError {
     /// A scene that was to be animated is not.
     #[error("{0}: not an animated scene")]
     NotAnimated(String),
+    /// A search ran out of its budget.
+    #[error("{0}")]
+    Unfinished(String),
 }
 
 /// A duration in milliseconds, to the microsecond.

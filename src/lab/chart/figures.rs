@@ -8,6 +8,7 @@ use crate::lab::experiment::{
     pareto_front,
 };
 use crate::lab::method::Method;
+use crate::lab::optimal::GapRow;
 use crate::lab::table;
 use crate::output::write_atomically;
 
@@ -25,6 +26,7 @@ pub fn write_figures(
     written.extend(tolerance_charts(dir, &measured.tolerance)?);
     written.extend(translucent_charts(dir, plan, &measured.translucent)?);
     written.extend(moving_chart(dir, &measured.moving)?);
+    written.extend(gap_chart(dir, &measured.gaps)?);
     Ok(written)
 }
 
@@ -254,6 +256,42 @@ fn moving_chart(dir: &Path, runs: &[MovingRun]) -> Result<Vec<String>, ChartErro
     Ok(written)
 }
 
+/// Each heuristic's gap to the fewest fragments possible, scene by scene.
+fn gap_chart(dir: &Path, rows: &[GapRow]) -> Result<Vec<String>, ChartError> {
+    if rows.is_empty() {
+        return Ok(Vec::new());
+    }
+    let scenes = distinct(rows, |r| r.scene.clone());
+    let series = distinct(rows, |r| r.heuristic)
+        .into_iter()
+        .map(|heuristic| {
+            let points = rows
+                .iter()
+                .filter(|r| r.heuristic == heuristic)
+                .filter_map(|r| {
+                    let x = scenes.iter().position(|s| *s == r.scene)? as f64 + 1.0;
+                    Some(Point::new(x, r.gap_percent))
+                })
+                .collect();
+            Series::points(heuristic.to_string(), points)
+        })
+        .collect();
+    let notes = vec![
+        format!("scenes 1 to {}: {}", scenes.len(), scenes.join(", ")),
+        "optimum: the fewest fragments of any auto-partition, by branch and bound".into(),
+    ];
+    let chart = Chart::new(
+        "Each heuristic's fragments above the optimum",
+        Axis::linear("scene (see the notes)"),
+        Axis::linear("gap to the optimum (%)"),
+        series,
+    )
+    .with_notes(notes);
+    let mut written = write_chart(dir, "gap_to_optimal", &chart)?.to_vec();
+    written.push(write_table(dir, "gap_to_optimal", rows)?);
+    Ok(written)
+}
+
 /// The tolerance against splits and against mismatch.
 fn tolerance_charts(dir: &Path, runs: &[ToleranceRun]) -> Result<Vec<String>, ChartError> {
     let scene = runs.first().map(|r| r.scene.clone()).unwrap_or_default();
@@ -332,6 +370,22 @@ mod tests {
         let csv = std::fs::read_to_string(dir.join("moving_update.csv")).unwrap();
         assert_eq!(csv.lines().count(), 4, "{csv}");
         assert!(csv.starts_with("scene,objects,object_polygons"), "{csv}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn the_gap_chart_has_a_series_per_heuristic() {
+        use crate::bsp::Heuristic;
+        let heuristics = [Heuristic::FewestSplits, Heuristic::Balanced];
+        let rows = crate::lab::optimal::gap_rows(&heuristics, |_| {}).unwrap();
+        let dir = std::env::temp_dir().join(format!("bspaint-gap-chart-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let written = gap_chart(&dir, &rows).unwrap();
+        assert_eq!(written, ["gap_to_optimal.svg", "gap_to_optimal.png", "gap_to_optimal.csv"]);
+        let csv = std::fs::read_to_string(dir.join("gap_to_optimal.csv")).unwrap();
+        assert_eq!(csv.lines().count(), rows.len() + 1);
+        let svg = std::fs::read_to_string(dir.join("gap_to_optimal.svg")).unwrap();
+        assert!(svg.contains("fewest-splits") && svg.contains("balanced"));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
