@@ -381,7 +381,14 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("bspaint-gap-chart-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let written = gap_chart(&dir, &rows).unwrap();
-        assert_eq!(written, ["gap_to_optimal.svg", "gap_to_optimal.png", "gap_to_optimal.csv"]);
+        assert_eq!(
+            written,
+            [
+                "gap_to_optimal.svg",
+                "gap_to_optimal.png",
+                "gap_to_optimal.csv"
+            ]
+        );
         let csv = std::fs::read_to_string(dir.join("gap_to_optimal.csv")).unwrap();
         assert_eq!(csv.lines().count(), rows.len() + 1);
         let svg = std::fs::read_to_string(dir.join("gap_to_optimal.svg")).unwrap();
