@@ -197,3 +197,25 @@ fn moving_scenes_stop_at_the_fragment_limit_and_bad_swarms_say_why() {
         "{out}"
     );
 }
+
+#[test]
+fn the_aa_error_needs_an_opaque_scene_and_says_so() {
+    let dir = scratch("hostile", "supersample");
+    let o = bspaint(&["compare", "glass", "--supersample", "4"], &dir);
+    assert_clean_failure(&o, &["--supersample", "A-buffer"]);
+    let o = bspaint(&["compare", "cube", "--supersample", "40"], &dir);
+    assert_clean_failure(&o, &["40"]);
+    let o = run_ok(
+        &["compare", "cube", "--size", "120x90", "--supersample", "4"],
+        &dir,
+    );
+    let out = String::from_utf8_lossy(&o.stdout);
+    for key in [
+        "reference=zbuffer/ss4",
+        "edge_pixels=",
+        "aa_p99=",
+        "noaa_p99=",
+    ] {
+        assert!(out.contains(key), "{key}: {out}");
+    }
+}

@@ -6,10 +6,10 @@ use std::time::Duration;
 use clap::Args;
 
 use bspaint::camera::Projection;
-use bspaint::lab::check::{Reference, Timing, Truth, ViewCheck, check_views, evaluate};
+use bspaint::lab::check::{Reference, Timing, Truth, ViewCheck, aa_error, check_views, evaluate};
 use bspaint::output::write_png;
 use bspaint::scene::Opacity;
-use bspaint::{Camera, Method, PaintOptions};
+use bspaint::{Camera, Method, PaintOptions, Renderer};
 
 use super::CliError;
 use super::args::{BuildArgs, CameraArgs, DepthArg, SceneArgs, parse_opacity};
@@ -47,6 +47,14 @@ pub struct CompareArgs {
     /// of the camera flags, and report the worst.
     #[arg(long, value_name = "N")]
     views: Option<usize>,
+
+    /// Also judge the method's anti-aliasing: its flat anti-aliased picture of the (worst)
+    /// view against the z-buffer with S x S samples a pixel, box-filtered, on the edge
+    /// pixels (whose samples show more than one face): mean, 99th percentile and largest
+    /// channel error in 1/255 steps, beside the same for its picture without
+    /// anti-aliasing. Opaque scenes only.
+    #[arg(long, value_name = "S", value_parser = clap::value_parser!(u8).range(2..=16))]
+    supersample: Option<u8>,
 
     /// Exit with status 1 if the (worst) interior mismatch is above F.
     #[arg(long, value_name = "F")]
@@ -122,6 +130,9 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
         let picture = renderer.draw(&scene, &worst.camera, &shown);
         write_png(&worst.comparison.diff_image(&picture), path)?;
     }
+    if let Some(samples) = args.supersample {
+        print_aa_error(&mut renderer, &scene, &worst.camera, samples, args)?;
+    }
     let interior = worst.comparison.interior_mismatch();
     println!("interior_mismatch={interior}");
     match args.max_interior {
@@ -130,6 +141,43 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
         ))),
         _ => Ok(()),
     }
+}
+
+/// The anti-aliased and the aliased flat pictures against the supersampled z-buffer.
+fn print_aa_error(
+    renderer: &mut Renderer,
+    scene: &bspaint::Scene,
+    camera: &Camera,
+    samples: u8,
+    args: &CompareArgs,
+) -> Result<(), CliError> {
+    let flat = PaintOptions {
+        opacity: args.opacity,
+        ..PaintOptions::default()
+    };
+    if flat.is_translucent(scene) {
+        return Err(CliError::Usage(
+            "--supersample judges opaque pictures against a z-buffer; a translucent scene's \
+             reference is the A-buffer"
+                .into(),
+        ));
+    }
+    let method = Method::SupersampledZBuffer(samples);
+    let mut reference = Renderer::new(method, scene, &args.build.options(scene))?;
+    let truth = reference.draw(scene, camera, &flat);
+    let edges = reference.edge_pixels().unwrap_or_default();
+    let smooth = aa_error(&renderer.draw(scene, camera, &flat), &truth, edges);
+    let aliased = PaintOptions {
+        anti_alias: false,
+        ..flat
+    };
+    let hard = aa_error(&renderer.draw(scene, camera, &aliased), &truth, edges);
+    println!(
+        "reference={method} edge_pixels={} aa_mean={:.1} aa_p99={} aa_max={} noaa_mean={:.1} \
+         noaa_p99={} noaa_max={}",
+        smooth.edge_pixels, smooth.mean, smooth.p99, smooth.max, hard.mean, hard.p99, hard.max
+    );
+    Ok(())
 }
 
 fn print_table(labels: &[String], views: &[ViewCheck]) {

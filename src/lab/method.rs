@@ -19,8 +19,8 @@ use crate::bsp::{
 };
 use crate::camera::Camera;
 use crate::raster::{
-    ABuffer, Canvas, DepthPrecision, FrameDrawer, FrameSink, FrameTimes, IdImage, OrderSource,
-    PaintOptions, RasterSink, SceneOrder, ZBuffer,
+    ABuffer, Canvas, DepthPrecision, FrameDrawer, FrameSink, FrameTimes, IdImage, MAX_SUPERSAMPLE,
+    OrderSource, PaintOptions, RasterSink, SceneOrder, SupersampledZBuffer, ZBuffer,
 };
 use crate::scene::{AnimatedScene, Scene, SceneOptions};
 
@@ -35,6 +35,9 @@ pub enum Method {
     Newell,
     /// The z-buffer reference.
     ZBuffer(DepthPrecision),
+    /// The z-buffer with `S x S` samples per pixel (64-bit depth), box-filtered: the
+    /// reference for anti-aliased pictures.
+    SupersampledZBuffer(u8),
     /// The A-buffer: every fragment kept per pixel, sorted by depth and composited; the
     /// reference for translucent scenes.
     ABuffer,
@@ -69,7 +72,10 @@ impl Method {
     /// Whether the method is one of the painters (it draws polygons in an order).
     #[must_use]
     pub fn is_painter(&self) -> bool {
-        !matches!(self, Method::ZBuffer(_) | Method::ABuffer)
+        !matches!(
+            self,
+            Method::ZBuffer(_) | Method::ABuffer | Method::SupersampledZBuffer(_)
+        )
     }
 
     /// The methods the translucent rows of a comparison show: the BSP painter with its
@@ -99,6 +105,7 @@ impl fmt::Display for Method {
             Method::Newell => write!(f, "newell"),
             Method::ZBuffer(DepthPrecision::F32) => write!(f, "zbuffer/f32"),
             Method::ZBuffer(DepthPrecision::F64) => write!(f, "zbuffer/f64"),
+            Method::SupersampledZBuffer(s) => write!(f, "zbuffer/ss{s}"),
             Method::ABuffer => write!(f, "abuffer"),
             Method::Moving(h) => write!(f, "moving/{h}"),
             Method::CentrePlacement(h) => write!(f, "centre-placement/{h}"),
@@ -116,7 +123,7 @@ impl serde::Serialize for Method {
 /// A method name that [`Method::from_str`] does not know.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "unknown method {0:?}: expected bsp, bsp/HEURISTIC, centroid-sort, farthest-sort, newell, zbuffer, zbuffer/f32, zbuffer/f64, abuffer, moving, moving/HEURISTIC, centre-placement or centre-placement/HEURISTIC"
+    "unknown method {0:?}: expected bsp, bsp/HEURISTIC, centroid-sort, farthest-sort, newell, zbuffer, zbuffer/f32, zbuffer/f64, zbuffer/ssS (S x S samples a pixel, S up to 16), abuffer, moving, moving/HEURISTIC, centre-placement or centre-placement/HEURISTIC"
 )]
 pub struct ParseMethodError(String);
 
@@ -147,6 +154,12 @@ impl FromStr for Method {
             }
             Some(("zbuffer", "f32")) => Ok(Method::ZBuffer(DepthPrecision::F32)),
             Some(("zbuffer", "f64")) => Ok(Method::ZBuffer(DepthPrecision::F64)),
+            Some(("zbuffer", samples)) => samples
+                .strip_prefix("ss")
+                .and_then(|n| n.parse::<u8>().ok())
+                .filter(|&n| (1..=MAX_SUPERSAMPLE as u8).contains(&n))
+                .map(Method::SupersampledZBuffer)
+                .ok_or_else(bad),
             _ => Err(bad()),
         }
     }
@@ -170,6 +183,7 @@ enum Sink {
     Canvas(Canvas),
     ZBuffer(ZBuffer),
     ABuffer(ABuffer),
+    Supersampled(SupersampledZBuffer),
 }
 
 impl Sink {
@@ -178,6 +192,7 @@ impl Sink {
             Sink::Canvas(canvas) => canvas,
             Sink::ZBuffer(zbuffer) => zbuffer,
             Sink::ABuffer(abuffer) => abuffer,
+            Sink::Supersampled(zbuffer) => zbuffer,
         }
     }
 
@@ -186,6 +201,7 @@ impl Sink {
             Sink::Canvas(canvas) => canvas,
             Sink::ZBuffer(zbuffer) => zbuffer,
             Sink::ABuffer(abuffer) => abuffer,
+            Sink::Supersampled(zbuffer) => zbuffer,
         }
     }
 }
@@ -223,6 +239,10 @@ impl Renderer {
             Method::Newell => (Arc::new(Baseline::Newell), Sink::Canvas(Canvas::blank())),
             Method::ZBuffer(precision) => return Ok(Self::zbuffer(precision)),
             Method::ABuffer => return Ok(Self::abuffer()),
+            Method::SupersampledZBuffer(samples) => (
+                Arc::new(SceneOrder),
+                Sink::Supersampled(SupersampledZBuffer::new(u32::from(samples))),
+            ),
         };
         Ok(Self {
             method,
@@ -279,6 +299,16 @@ impl Renderer {
             source,
             drawer: FrameDrawer::new(),
             sink: Sink::Canvas(Canvas::blank()),
+        }
+    }
+
+    /// For the supersampled z-buffer: per pixel of the last picture, whether its samples
+    /// show more than one face (the edge pixels, where anti-aliasing is judged).
+    #[must_use]
+    pub fn edge_pixels(&self) -> Option<&[bool]> {
+        match &self.sink {
+            Sink::Supersampled(zbuffer) => Some(zbuffer.edge_pixels()),
+            _ => None,
         }
     }
 
@@ -414,6 +444,7 @@ mod tests {
     fn names_round_trip() {
         let moving = [
             Method::ABuffer,
+            Method::SupersampledZBuffer(8),
             Method::Moving(Heuristic::Sampled { k: 8 }),
             Method::CentrePlacement(Heuristic::FewestSplits),
         ];

@@ -100,7 +100,7 @@ fn method_charts(dir: &Path, plan: &Plan, runs: &[MethodRun]) -> Result<Vec<Stri
     let family = |m: &Method| match m {
         Method::Bsp(_) | Method::Moving(_) => FAMILIES[0],
         Method::DepthSort(_) | Method::Newell | Method::CentrePlacement(_) => FAMILIES[1],
-        Method::ZBuffer(_) | Method::ABuffer => FAMILIES[2],
+        Method::ZBuffer(_) | Method::ABuffer | Method::SupersampledZBuffer(_) => FAMILIES[2],
     };
     let mut written = Vec::new();
     for scene in distinct(runs, |r| r.scene.clone()) {

@@ -11,13 +11,17 @@
 //! once ([`Truth`]), then [`evaluate`] draws a method's face-id image of each view and
 //! compares ([`Evaluation`], per view and worst). The views themselves come from
 //! [`check_views`]; [`audit`] runs a whole scene through every invariant for the fuzzer.
+//! Anti-aliased pictures are judged apart, by colour on edge pixels against a supersampled
+//! z-buffer ([`aa_error`]).
 
+mod aa;
 mod audit;
 mod comparison;
 mod evaluate;
 mod reference;
 mod views;
 
+pub use aa::{AaError, aa_error};
 pub use audit::{AuditFailure, Audited, audit};
 pub use comparison::{COLOUR_TOLERANCE, Comparison};
 pub use evaluate::{Evaluation, Timing, ViewCheck, evaluate};
