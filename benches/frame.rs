@@ -49,6 +49,13 @@ fn frames(c: &mut Criterion) {
             group.bench_function(format!("{method}/aa"), |b| {
                 b.iter(|| renderer.time_frame(&scene, &camera, &PaintOptions::default()))
             });
+            let masks = PaintOptions {
+                sample_masks: true,
+                ..PaintOptions::default()
+            };
+            group.bench_function(format!("{method}/aa_masks"), |b| {
+                b.iter(|| renderer.time_frame(&scene, &camera, &masks))
+            });
         }
     }
     group.finish();

@@ -51,6 +51,18 @@ fn seam_pixels(pixmap: &Pixmap, camera: &Camera, expected: [u8; 3]) -> usize {
     bad
 }
 
+/// Both ways of anti-aliasing opaque pictures: saturating exact-area coverage, and
+/// 16-sample masks.
+fn anti_aliasings() -> [PaintOptions; 2] {
+    [
+        PaintOptions::default(),
+        PaintOptions {
+            sample_masks: true,
+            ..PaintOptions::default()
+        },
+    ]
+}
+
 #[test]
 fn a_triangulated_square_has_no_seams_on_white() {
     let scene = triangulated_square(8);
@@ -59,8 +71,10 @@ fn a_triangulated_square_has_no_seams_on_white() {
     tree.assert_well_formed();
     let face = bspaint::raster::Shader::new(&scene, &camera, &PaintOptions::DEFAULT)
         .colour(&scene.polygons()[0]);
-    let ours = common::paint(&tree, &scene, &camera, &PaintOptions::default());
-    assert_eq!(seam_pixels(&ours, &camera, face), 0);
+    for options in anti_aliasings() {
+        let ours = common::paint(&tree, &scene, &camera, &options);
+        assert_eq!(seam_pixels(&ours, &camera, face), 0, "{options:?}");
+    }
     // The naive painter leaks white through the 200-odd shared edges.
     let naive = naive_paint(&tree, &scene, &camera, &PaintOptions::DEFAULT);
     assert!(
@@ -121,14 +135,16 @@ fn a_closed_mesh_shows_neither_background_nor_hidden_surfaces_through_its_edges(
     let camera = common::camera([0.4, 0.3, 3.5], [0.0; 3], 45.0, (400, 300), (0.5, 20.0));
     let tree = BspTree::build_scene(&scene, &BuildOptions::for_scene(&scene)).unwrap();
     tree.assert_well_formed();
-    let aa = common::paint(&tree, &scene, &camera, &PaintOptions::default());
     let hard_options = PaintOptions {
         anti_alias: false,
         ..PaintOptions::default()
     };
     let hard = common::paint(&tree, &scene, &camera, &hard_options);
     let ids = common::paint(&tree, &scene, &camera, &PaintOptions::face_ids());
-    assert_eq!(leaks(&aa, &hard, &ids, wall_id), 0);
+    for options in anti_aliasings() {
+        let aa = common::paint(&tree, &scene, &camera, &options);
+        assert_eq!(leaks(&aa, &hard, &ids, wall_id), 0, "{options:?}");
+    }
     let naive = naive_paint(&tree, &scene, &camera, &PaintOptions::DEFAULT);
     assert!(
         leaks(&naive, &hard, &ids, wall_id) > 100,

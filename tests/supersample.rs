@@ -82,3 +82,58 @@ fn method_names_parse() {
     assert!("zbuffer/ss0".parse::<Method>().is_err());
     assert!("zbuffer/ss17".parse::<Method>().is_err());
 }
+
+#[test]
+fn sample_masks_remove_the_error_saturation_makes_at_occluding_edges() {
+    for name in ["teapot", "bunny"] {
+        let scene = common::scene(name);
+        let camera = CameraSettings {
+            size: Some((320, 240)),
+            ..CameraSettings::default()
+        }
+        .resolve(scene.bounds())
+        .unwrap();
+        let options = BuildOptions::for_scene(&scene);
+        let mut truth = Renderer::new(Method::SupersampledZBuffer(8), &scene, &options).unwrap();
+        let reference = truth.draw(&scene, &camera, &PaintOptions::default());
+        let edges = truth.edge_pixels().unwrap().to_vec();
+        let mut bsp =
+            Renderer::new(Method::Bsp(bspaint::Heuristic::default()), &scene, &options).unwrap();
+        let mut error = |options: PaintOptions| {
+            aa_error(&bsp.draw(&scene, &camera, &options), &reference, &edges)
+        };
+        let saturated = error(PaintOptions::default());
+        let masked = error(PaintOptions {
+            sample_masks: true,
+            ..PaintOptions::default()
+        });
+        let hard = error(PaintOptions::HARD_EDGES);
+        // Saturation is worse than none at its worst edge pixels; masks are far better
+        // than both, at the worst and on average.
+        assert!(saturated.p99 > hard.p99, "{name}: {saturated:?} {hard:?}");
+        assert!(masked.p99 * 4 < hard.p99, "{name}: {masked:?} {hard:?}");
+        assert!(
+            masked.mean * 2.0 < saturated.mean,
+            "{name}: {masked:?} {saturated:?}"
+        );
+    }
+}
+
+#[test]
+fn translucent_frames_composite_alike_with_or_without_masks() {
+    let scene = common::scene("glass");
+    let camera = camera(&scene);
+    let options = BuildOptions::for_scene(&scene);
+    let mut bsp =
+        Renderer::new(Method::Bsp(bspaint::Heuristic::default()), &scene, &options).unwrap();
+    let plain = bsp.draw(&scene, &camera, &PaintOptions::default());
+    let masked = bsp.draw(
+        &scene,
+        &camera,
+        &PaintOptions {
+            sample_masks: true,
+            ..PaintOptions::default()
+        },
+    );
+    assert_eq!(plain.data(), masked.data());
+}

@@ -202,6 +202,13 @@ pub struct StyleArgs {
     #[arg(long)]
     pub cull_back_faces: bool,
 
+    /// Anti-alias opaque pictures by 16-sample coverage masks per pixel: each fragment,
+    /// front to back, takes only the samples no nearer one took, so no hidden surface shows
+    /// along an occluding edge (the default, saturating exact-area coverage, lets it take
+    /// the pixel's free share there).
+    #[arg(long, conflicts_with = "no_aa")]
+    pub sample_masks: bool,
+
     /// Every material's opacity replaced by A, from 0 (invisible) to 1 (opaque) [default:
     /// each material's MTL `d`, or 1 - `Tr`].
     #[arg(long, value_name = "A", value_parser = parse_opacity, allow_hyphen_values = true)]
@@ -245,6 +252,7 @@ impl StyleArgs {
         PaintOptions {
             shading: self.shade.into(),
             anti_alias: !self.no_aa,
+            sample_masks: self.sample_masks,
             background: self.background,
             cull_back_faces: self.cull_back_faces,
             opacity: self.opacity,

@@ -51,8 +51,8 @@ pub struct CompareArgs {
     /// Also judge the method's anti-aliasing: its flat anti-aliased picture of the (worst)
     /// view against the z-buffer with S x S samples a pixel, box-filtered, on the edge
     /// pixels (whose samples show more than one face): mean, 99th percentile and largest
-    /// channel error in 1/255 steps, beside the same for its picture without
-    /// anti-aliasing. Opaque scenes only.
+    /// channel error in 1/255 steps, beside the same for its picture anti-aliased by
+    /// 16-sample masks (--sample-masks) and without anti-aliasing. Opaque scenes only.
     #[arg(long, value_name = "S", value_parser = clap::value_parser!(u8).range(2..=16))]
     supersample: Option<u8>,
 
@@ -172,10 +172,24 @@ fn print_aa_error(
         ..flat
     };
     let hard = aa_error(&renderer.draw(scene, camera, &aliased), &truth, edges);
+    let masked = PaintOptions {
+        sample_masks: true,
+        ..flat
+    };
+    let masks = aa_error(&renderer.draw(scene, camera, &masked), &truth, edges);
     println!(
-        "reference={method} edge_pixels={} aa_mean={:.1} aa_p99={} aa_max={} noaa_mean={:.1} \
-         noaa_p99={} noaa_max={}",
-        smooth.edge_pixels, smooth.mean, smooth.p99, smooth.max, hard.mean, hard.p99, hard.max
+        "reference={method} edge_pixels={} aa_mean={:.1} aa_p99={} aa_max={} \
+         masks_mean={:.1} masks_p99={} masks_max={} noaa_mean={:.1} noaa_p99={} noaa_max={}",
+        smooth.edge_pixels,
+        smooth.mean,
+        smooth.p99,
+        smooth.max,
+        masks.mean,
+        masks.p99,
+        masks.max,
+        hard.mean,
+        hard.p99,
+        hard.max
     );
     Ok(())
 }

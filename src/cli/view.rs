@@ -150,6 +150,7 @@ pub fn run(args: &ViewArgs) -> Result<(), CliError> {
         settings: DrawSettings {
             mode: args.mode.into(),
             anti_alias: !args.no_aa,
+            sample_masks: false,
             shading: args.shade.into(),
             cull_back_faces: args.cull_back_faces,
             step: args.step,

@@ -34,7 +34,7 @@ use rayon::prelude::*;
 use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, PixmapMut, Shader, Transform};
 
 use super::PaintOptions;
-use super::composite::{BandPixels, Compositor, div_255};
+use super::composite::{BandPixels, Compositor, div_255, resolve_masks};
 use super::coverage::Coverage;
 use super::edges::{EdgeStyle, with_outline_quads};
 use super::frame::{FrameSink, RasterSink};
@@ -60,8 +60,11 @@ pub struct Canvas {
     mode: Mode,
     /// Coverage used so far per pixel (0 to 255), for [`Mode::Saturate`].
     coverage: Vec<u8>,
-    /// Per pixel, the sum of coverage times colour (at most 255 * 255, so `u16` holds it).
+    /// Per pixel, the sum of coverage times colour (at most 255 * 255, so `u16` holds it);
+    /// for [`Mode::Masks`], of the taken samples' colours (at most 16 * 255).
     colour: Vec<[u16; 3]>,
+    /// The samples taken per pixel, a bit each, for [`Mode::Masks`].
+    masks: Vec<u16>,
     bands: Vec<Band>,
     /// The outline style of the picture being drawn, if edges are drawn.
     edges: Option<EdgeStyle>,
@@ -75,6 +78,8 @@ enum Mode {
     Over,
     /// Front to back, coverage accumulated and saturated.
     Saturate,
+    /// Front to back, 16-sample coverage masks (see `composite.rs`).
+    Masks,
     /// Back to front, translucent, composited sample by sample (see `composite.rs`).
     Composite {
         /// Sixteen samples per pixel, or one at its centre.
@@ -102,6 +107,12 @@ enum Target<'a> {
     Saturate {
         coverage: &'a mut [u8],
         colour: &'a mut [[u16; 3]],
+    },
+    /// The band's sample masks and colour sums, its first row, and one past its last.
+    Masks {
+        masks: &'a mut [u16],
+        colour: &'a mut [[u16; 3]],
+        rows: (u32, u32),
     },
     /// The band's rows, and whether with sixteen samples per pixel.
     Composite(BandPixels<'a>, bool),
@@ -136,6 +147,7 @@ impl Canvas {
             mode: Mode::Over,
             coverage: vec![0; pixels],
             colour: vec![[0; 3]; pixels],
+            masks: vec![0; pixels],
             bands,
             edges: None,
             outlined: ProjectedFrame::new(),
@@ -163,17 +175,25 @@ impl Canvas {
     /// Starts a picture. Without anti-aliasing, [`fill`](Self::fill) then takes polygons
     /// back to front (painter's order); with it, front to back (see the module docs).
     pub fn start(&mut self, anti_alias: bool, background: [u8; 3]) {
+        self.begin_picture(anti_alias, false, background);
+    }
+
+    /// [`start`](Self::start), anti-aliasing by 16-sample masks if `sample_masks`.
+    fn begin_picture(&mut self, anti_alias: bool, sample_masks: bool, background: [u8; 3]) {
         self.background = background;
         match self.mode {
             // A picture begun and never finished: its accumulation is still there.
-            Mode::Saturate => {
+            Mode::Saturate | Mode::Masks => {
                 self.coverage.fill(0);
                 self.colour.fill([0; 3]);
+                self.masks.fill(0);
             }
             Mode::Composite { .. } => self.resolve_composite(),
             Mode::Over => {}
         }
-        self.mode = if anti_alias {
+        self.mode = if anti_alias && sample_masks {
+            Mode::Masks
+        } else if anti_alias {
             // The accumulation is all zero (see `resolve`), and `finish` writes every
             // pixel, so there is nothing to clear.
             Mode::Saturate
@@ -187,7 +207,7 @@ impl Canvas {
     /// Whether the current picture wants polygons front to back.
     #[must_use]
     pub fn wants_front_to_back(&self) -> bool {
-        self.mode == Mode::Saturate
+        matches!(self.mode, Mode::Saturate | Mode::Masks)
     }
 
     /// Fills one polygon with an opaque colour: over what is drawn (no anti-aliasing,
@@ -233,7 +253,7 @@ impl Canvas {
     /// background (the saturating accumulation, still empty, is left alone).
     fn enter_composite(&mut self) {
         self.mode = match self.mode {
-            Mode::Saturate => {
+            Mode::Saturate | Mode::Masks => {
                 let [r, g, b] = self.background;
                 self.pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
                 Mode::Composite { anti_alias: true }
@@ -287,6 +307,20 @@ impl Canvas {
                     }
                 }
             }
+            Mode::Masks => {
+                let (mut masks, mut colour) = (&mut self.masks[..], &mut self.colour[..]);
+                for band in &self.bands {
+                    let n = (band.y1 - band.y0) as usize * width;
+                    let (m, rest_m) = masks.split_at_mut(n);
+                    let (s, rest_s) = colour.split_at_mut(n);
+                    (masks, colour) = (rest_m, rest_s);
+                    targets.push(Target::Masks {
+                        masks: m,
+                        colour: s,
+                        rows: (band.y0, band.y1),
+                    });
+                }
+            }
             Mode::Saturate => {
                 let (mut coverage, mut colour) = (&mut self.coverage[..], &mut self.colour[..]);
                 for band in &self.bands {
@@ -328,6 +362,7 @@ impl Canvas {
     pub fn finish(&mut self) -> &Pixmap {
         match self.mode {
             Mode::Saturate => self.resolve(),
+            Mode::Masks => self.resolve_masks(),
             Mode::Composite { .. } => self.resolve_composite(),
             Mode::Over => {}
         }
@@ -374,6 +409,29 @@ impl Canvas {
     }
 }
 
+impl Canvas {
+    /// Writes each pixel's sample masks resolved over the background and zeroes them for
+    /// the next picture, in parallel by rows.
+    fn resolve_masks(&mut self) {
+        let background = self.background;
+        let width = self.pixmap.width() as usize;
+        const ROWS: usize = 16;
+        self.pixmap
+            .data_mut()
+            .par_chunks_mut(width * 4 * ROWS)
+            .zip(self.masks.par_chunks_mut(width * ROWS))
+            .zip(self.colour.par_chunks_mut(width * ROWS))
+            .for_each(|((bytes, masks), colour)| {
+                for ((pixel, mask), sum) in bytes.chunks_exact_mut(4).zip(masks).zip(colour) {
+                    pixel[..3].copy_from_slice(&resolve_masks(*mask, *sum, background));
+                    pixel[3] = 255;
+                    *mask = 0;
+                    *sum = [0; 3];
+                }
+            });
+    }
+}
+
 /// The painter's sink: opaque fills back to front, or exact-area coverage front to back.
 impl FrameSink for Canvas {
     /// Starts a picture, on a new canvas if the size changed. A size tiny-skia refuses
@@ -384,7 +442,7 @@ impl FrameSink for Canvas {
         {
             *self = canvas;
         }
-        self.start(options.anti_alias, options.background);
+        self.begin_picture(options.anti_alias, options.sample_masks, options.background);
         self.edges = options.edges;
     }
 
@@ -459,6 +517,15 @@ impl Band {
                 colour: sums,
             } => {
                 self.fill_saturate(coverage, sums, width, vertices, colour);
+            }
+            Target::Masks {
+                masks,
+                colour: sums,
+                rows: (y0, y1),
+            } => {
+                let band = (width, *y0, *y1);
+                self.compositor
+                    .accumulate((masks, sums), band, vertices, colour);
             }
             Target::Composite(pixels, anti_alias) => {
                 self.compositor

@@ -64,6 +64,15 @@ impl SampleSet {
         self.0.iter().fold(0, |any, &lane| any | lane) == 0
     }
 
+    /// The set as a bit per sample.
+    #[inline(always)]
+    fn bits(self) -> u16 {
+        self.0
+            .iter()
+            .enumerate()
+            .fold(0, |bits, (i, &lane)| bits | (u16::from(lane != 0) << i))
+    }
+
     #[cfg(test)]
     fn contains(self, i: usize) -> bool {
         self.0[i] != 0
@@ -305,7 +314,12 @@ impl Compositor {
         alpha: u8,
         anti_alias: bool,
     ) {
-        let Some((x0, x1, y0, y1)) = self.set_up(vertices, pixels) else {
+        let rows = BandRows {
+            width: pixels.width,
+            y0: pixels.y0,
+            y1: pixels.y1,
+        };
+        let Some((x0, x1, y0, y1)) = self.set_up(vertices, &rows) else {
             return;
         };
         if anti_alias {
@@ -324,7 +338,7 @@ impl Compositor {
     fn set_up(
         &mut self,
         vertices: &[ScreenVertex],
-        pixels: &BandPixels<'_>,
+        pixels: &BandRows,
     ) -> Option<(u32, u32, u32, u32)> {
         let n = vertices.len();
         if n < 3 {
@@ -395,82 +409,92 @@ impl Compositor {
 
     /// Sixteen samples per pixel: whole pixels blended at once, partly covered ones by
     /// their samples.
-    ///
-    /// For each pixel and edge the edge's value `E` at the pixel's top-left corner is
-    /// computed afresh; over the pixel's square it lies within `E + low` and `E + high`
-    /// (`low = min(0, a) + min(0, b)`, `high` likewise), which says whether the edge misses
-    /// the pixel, holds all of it, or crosses it. A neighbour across a shared edge computes
-    /// exactly the negated values, so the two always decide the same samples oppositely.
     fn fill_masked(
         &mut self,
         pixels: &mut BandPixels<'_>,
-        (x0, x1, y0, y1): (u32, u32, u32, u32),
+        bounds: (u32, u32, u32, u32),
         colour: [u8; 3],
         alpha: u8,
     ) {
-        let width = pixels.width as usize;
-        let quads = self.edges.len().div_ceil(4);
-        let mut row_terms = [[EMPTY_LANE_TERM; 4]; EDGE_QUADS];
-        let mut corners = [[0.0f32; 4]; EDGE_QUADS];
-        for y in y0..y1 {
-            for (k, edge) in self.edges.iter().enumerate() {
-                row_terms[k / 4][k % 4] = (edge.b * f64::from(y) + edge.c) as f32;
-            }
-            let row = (y - pixels.y0) as usize * width;
-            // The pixels no edge leaves wholly outside form one run along the row (each
-            // edge's form one, the polygon being convex): the row ends with that run.
-            let mut entered = false;
-            for x in x0..x1 {
-                let mut crossing = 0u32;
-                let mut outside = 0u32;
-                for q in 0..quads {
-                    let (corner, out, cross) = self.quads[q].test(x as f32, &row_terms[q]);
-                    corners[q] = corner;
-                    outside |= out;
-                    crossing |= cross << (4 * q);
-                }
-                if outside != 0 {
-                    if entered {
-                        break;
-                    }
-                    continue;
-                }
-                entered = true;
-                let mut mask = SampleSet::ALL;
-                while crossing != 0 && !mask.is_empty() {
-                    let k = crossing.trailing_zeros() as usize;
-                    crossing &= crossing - 1;
-                    mask = mask.and(self.edges[k].sample_mask(corners[k / 4][k % 4]));
-                }
-                if !mask.is_empty() {
-                    self.apply(pixels, row + x as usize, mask, colour, alpha);
-                }
-            }
-        }
+        let (width, band_y0) = (pixels.width as usize, pixels.y0);
+        let Self {
+            slots,
+            samples,
+            sampled,
+            edges,
+            quads,
+        } = self;
+        scan(
+            edges,
+            quads,
+            (width, band_y0),
+            bounds,
+            |_| false,
+            |pixel, mask| {
+                apply(
+                    slots,
+                    samples,
+                    sampled,
+                    pixels,
+                    pixel,
+                    mask,
+                    (colour, alpha),
+                );
+            },
+        );
     }
 
-    /// Composites the colour over the masked samples of one pixel.
-    fn apply(
-        &mut self,
-        pixels: &mut BandPixels<'_>,
-        pixel: usize,
-        mask: SampleSet,
+    /// Accumulates an opaque polygon front to back into per-pixel sample masks: it takes
+    /// the samples of its own no nearer polygon took (`covered`), adding its colour once
+    /// per sample to `sums`; a pixel whose samples are all taken is skipped. Resolved by
+    /// [`resolve_masks`]. The polygon must have been [`set_up`](Self::set_up) against the
+    /// band (see [`accumulate`](Self::accumulate)).
+    fn accumulate_masks(
+        &self,
+        (covered, sums): (&mut [u16], &mut [[u16; 3]]),
+        (width, band_y0): (usize, u32),
+        bounds: (u32, u32, u32, u32),
         colour: [u8; 3],
-        alpha: u8,
     ) {
-        let mut slot = self.slots[pixel];
-        if slot == NO_SLOT {
-            let under = pixels.colour(pixel);
-            if mask == SampleSet::ALL {
-                pixels.set(pixel, over(under, colour, alpha));
-                return;
+        // Read by the skip test and written by the visit, pixel by pixel.
+        let covered = std::cell::Cell::from_mut(covered).as_slice_of_cells();
+        let full = |pixel: usize| covered[pixel].get() == u16::MAX;
+        scan(
+            &self.edges,
+            &self.quads,
+            (width, band_y0),
+            bounds,
+            full,
+            |pixel, mask| {
+                let new = mask.bits() & !covered[pixel].get();
+                if new != 0 {
+                    covered[pixel].set(covered[pixel].get() | new);
+                    let n = new.count_ones() as u16;
+                    for (sum, &c) in sums[pixel].iter_mut().zip(&colour) {
+                        *sum += u16::from(c) * n;
+                    }
+                }
+            },
+        );
+    }
+
+    /// Accumulates one opaque polygon into sample masks (see `accumulate_masks`), as a
+    /// fan of pieces if it has more than [`MAX_EDGES`] edges.
+    pub(super) fn accumulate(
+        &mut self,
+        target: (&mut [u16], &mut [[u16; 3]]),
+        band: (u32, u32, u32),
+        vertices: &[ScreenVertex],
+        colour: [u8; 3],
+    ) {
+        let (width, y0, y1) = band;
+        let (covered, sums) = target;
+        for_each_fan_piece(vertices, MAX_EDGES, |piece| {
+            let rows = BandRows { width, y0, y1 };
+            if let Some(bounds) = self.set_up(piece, &rows) {
+                self.accumulate_masks((covered, sums), (width as usize, y0), bounds, colour);
             }
-            slot = self.samples.len() as u32;
-            self.samples.push(Samples::uniform(under));
-            self.slots[pixel] = slot;
-            self.sampled.push(pixel as u32);
-        }
-        self.samples[slot as usize].blend(mask, colour, alpha);
+        });
     }
 
     /// Writes the mean of each sampled pixel's samples back to the pixel, and forgets the
@@ -484,6 +508,117 @@ impl Compositor {
         self.sampled.clear();
         self.samples.clear();
     }
+}
+
+/// The rows a polygon is clipped to: the band's, in a canvas `width` wide.
+pub(super) struct BandRows {
+    /// The canvas width.
+    pub width: u32,
+    /// The band's first row.
+    pub y0: u32,
+    /// One past its last row.
+    pub y1: u32,
+}
+
+/// Visits the pixels of a set-up polygon's bounding box (`x0..x1`, `y0..y1`) that it
+/// covers at least a sample of, with the samples it covers, skipping those `skip` names.
+///
+/// For each pixel and edge the edge's value `E` at the pixel's top-left corner is computed
+/// afresh; over the pixel's square it lies within `E + low` and `E + high` (`low = min(0,
+/// a) + min(0, b)`, `high` likewise), which says whether the edge misses the pixel, holds
+/// all of it, or crosses it. A neighbour across a shared edge computes exactly the negated
+/// values, so the two always decide the same samples oppositely.
+#[inline(always)]
+fn scan(
+    edges: &[Edge],
+    quads: &[EdgeQuad; EDGE_QUADS],
+    (width, band_y0): (usize, u32),
+    (x0, x1, y0, y1): (u32, u32, u32, u32),
+    skip: impl Fn(usize) -> bool,
+    mut visit: impl FnMut(usize, SampleSet),
+) {
+    let count = edges.len().div_ceil(4);
+    let mut row_terms = [[EMPTY_LANE_TERM; 4]; EDGE_QUADS];
+    let mut corners = [[0.0f32; 4]; EDGE_QUADS];
+    for y in y0..y1 {
+        for (k, edge) in edges.iter().enumerate() {
+            row_terms[k / 4][k % 4] = (edge.b * f64::from(y) + edge.c) as f32;
+        }
+        let row = (y - band_y0) as usize * width;
+        // The pixels no edge leaves wholly outside form one run along the row (each edge's
+        // form one, the polygon being convex): the row ends with that run.
+        let mut entered = false;
+        for x in x0..x1 {
+            let mut crossing = 0u32;
+            let mut outside = 0u32;
+            for q in 0..count {
+                let (corner, out, cross) = quads[q].test(x as f32, &row_terms[q]);
+                corners[q] = corner;
+                outside |= out;
+                crossing |= cross << (4 * q);
+            }
+            if outside != 0 {
+                if entered {
+                    break;
+                }
+                continue;
+            }
+            entered = true;
+            let pixel = row + x as usize;
+            if skip(pixel) {
+                continue;
+            }
+            let mut mask = SampleSet::ALL;
+            while crossing != 0 && !mask.is_empty() {
+                let k = crossing.trailing_zeros() as usize;
+                crossing &= crossing - 1;
+                mask = mask.and(edges[k].sample_mask(corners[k / 4][k % 4]));
+            }
+            if !mask.is_empty() {
+                visit(pixel, mask);
+            }
+        }
+    }
+}
+
+/// Composites the colour over the masked samples of one pixel: over the pixel itself
+/// while it has no samples and the mask is whole, else over its samples (made from its
+/// colour the first time).
+#[inline(always)]
+fn apply(
+    slots: &mut [u32],
+    samples: &mut Vec<Samples>,
+    sampled: &mut Vec<u32>,
+    pixels: &mut BandPixels<'_>,
+    pixel: usize,
+    mask: SampleSet,
+    (colour, alpha): ([u8; 3], u8),
+) {
+    let mut slot = slots[pixel];
+    if slot == NO_SLOT {
+        let under = pixels.colour(pixel);
+        if mask == SampleSet::ALL {
+            pixels.set(pixel, over(under, colour, alpha));
+            return;
+        }
+        slot = samples.len() as u32;
+        samples.push(Samples::uniform(under));
+        slots[pixel] = slot;
+        sampled.push(pixel as u32);
+    }
+    samples[slot as usize].blend(mask, colour, alpha);
+}
+
+/// The colour of a pixel accumulated by sample masks: the sums of its taken samples'
+/// colours, and the background on the samples left free, averaged and rounded.
+#[inline]
+#[must_use]
+pub(super) fn resolve_masks(covered: u16, sums: [u16; 3], background: [u8; 3]) -> [u8; 3] {
+    let free = SAMPLES as u32 - covered.count_ones();
+    std::array::from_fn(|c| {
+        let total = u32::from(sums[c]) + free * u32::from(background[c]);
+        ((total + SAMPLES as u32 / 2) / SAMPLES as u32) as u8
+    })
 }
 
 #[cfg(test)]

@@ -50,6 +50,10 @@ pub struct PaintOptions {
     pub shading: Shading,
     /// Anti-aliased edges. Ignored for [`Shading::FaceId`], whose colours must stay exact.
     pub anti_alias: bool,
+    /// With anti-aliasing of opaque frames: 16-sample coverage masks per pixel instead of
+    /// saturating exact-area coverage. A fragment takes only the samples no nearer one
+    /// took, so a hidden surface cannot show where a nearer edge crosses the pixel.
+    pub sample_masks: bool,
     /// The background colour. Face-id images always use black.
     pub background: [u8; 3],
     /// Skip fragments whose front faces away from the eye. Off wherever a translucent
@@ -73,6 +77,7 @@ impl PaintOptions {
     pub const DEFAULT: PaintOptions = PaintOptions {
         shading: Shading::Flat,
         anti_alias: true,
+        sample_masks: false,
         background: [255, 255, 255],
         cull_back_faces: false,
         opacity: None,
@@ -92,6 +97,7 @@ impl PaintOptions {
         Self {
             shading: Shading::FaceId,
             anti_alias: false,
+            sample_masks: false,
             background: [0, 0, 0],
             cull_back_faces: false,
             opacity: None,

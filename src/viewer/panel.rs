@@ -316,6 +316,13 @@ fn view_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) 
         }
     });
     ui.checkbox(&mut settings.anti_alias, "Anti-aliasing");
+    if settings.anti_alias {
+        ui.checkbox(&mut settings.sample_masks, "  by 16-sample masks")
+            .on_hover_text(
+                "each fragment takes only the samples of a pixel no nearer one took: no \
+                 hidden surface shows along an occluding edge",
+            );
+    }
     ui.horizontal(|ui| {
         ui.label("Shading:");
         ui.selectable_value(&mut settings.shading, Shading::Flat, "Flat");

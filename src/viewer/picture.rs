@@ -70,6 +70,8 @@ pub struct DrawSettings {
     pub mode: Mode,
     /// Anti-aliased edges (painter only; the z-buffer samples pixel centres).
     pub anti_alias: bool,
+    /// Anti-aliasing by 16-sample masks instead of saturating coverage (opaque frames).
+    pub sample_masks: bool,
     /// Flat shading or face-id colours.
     pub shading: Shading,
     /// Skip fragments facing away from the eye (painter only; the diff ignores it, since
@@ -89,6 +91,7 @@ impl Default for DrawSettings {
         Self {
             mode: Mode::Painter,
             anti_alias: true,
+            sample_masks: false,
             shading: Shading::Flat,
             cull_back_faces: false,
             step: None,
@@ -105,6 +108,7 @@ impl DrawSettings {
         PaintOptions {
             shading: self.shading,
             anti_alias: self.anti_alias,
+            sample_masks: self.sample_masks,
             background,
             cull_back_faces: self.cull_back_faces,
             opacity: self.opacity,
