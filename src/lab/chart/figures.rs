@@ -51,6 +51,19 @@ fn write_chart(dir: &Path, stem: &str, chart: &Chart) -> Result<[String; 2], Cha
     Ok([format!("{stem}.svg"), format!("{stem}.png")])
 }
 
+/// Writes a chart of one kind of rows with its data beside it, all as `<stem>.svg`,
+/// `<stem>.png` and `<stem>.csv`; returns their names.
+fn write_chart_and_table<T: serde::Serialize>(
+    dir: &Path,
+    stem: &str,
+    chart: &Chart,
+    rows: &[T],
+) -> Result<Vec<String>, ChartError> {
+    let mut written = write_chart(dir, stem, chart)?.to_vec();
+    written.push(write_table(dir, stem, rows)?);
+    Ok(written)
+}
+
 /// The distinct values of `key` over the rows, in the order they first appear.
 fn distinct<T, K: PartialEq>(rows: &[T], key: impl Fn(&T) -> K) -> Vec<K> {
     let mut out: Vec<K> = Vec::new();
@@ -89,9 +102,7 @@ fn build_chart(dir: &Path, runs: &[BuildRun]) -> Result<Vec<String>, ChartError>
     let chart = Chart::new(title, x, Axis::log("fragments (log)"), series).with_notes(vec![
         "lower left is better; the black line joins the heuristics no other beats on both".into(),
     ]);
-    let mut written = write_chart(dir, "build_vs_fragments", &chart)?.to_vec();
-    written.push(write_table(dir, "build_vs_fragments", runs)?);
-    Ok(written)
+    write_chart_and_table(dir, "build_vs_fragments", &chart, runs)
 }
 
 /// Frame time against interior mismatch per method, one chart per scene.
@@ -251,9 +262,7 @@ fn moving_chart(dir: &Path, runs: &[MovingRun]) -> Result<Vec<String>, ChartErro
         series,
     )
     .with_notes(notes);
-    let mut written = write_chart(dir, "moving_update", &chart)?.to_vec();
-    written.push(write_table(dir, "moving_update", runs)?);
-    Ok(written)
+    write_chart_and_table(dir, "moving_update", &chart, runs)
 }
 
 /// Each heuristic's gap to the fewest fragments possible, scene by scene.
@@ -287,9 +296,7 @@ fn gap_chart(dir: &Path, rows: &[GapRow]) -> Result<Vec<String>, ChartError> {
         series,
     )
     .with_notes(notes);
-    let mut written = write_chart(dir, "gap_to_optimal", &chart)?.to_vec();
-    written.push(write_table(dir, "gap_to_optimal", rows)?);
-    Ok(written)
+    write_chart_and_table(dir, "gap_to_optimal", &chart, rows)
 }
 
 /// The tolerance against splits and against mismatch.
