@@ -137,3 +137,12 @@ fn translucent_frames_composite_alike_with_or_without_masks() {
     );
     assert_eq!(plain.data(), masked.data());
 }
+
+#[test]
+fn a_picture_too_big_for_its_samples_gets_fewer() {
+    let sixteen = bspaint::raster::SupersampledZBuffer::new(16);
+    assert_eq!(sixteen.factor_for((320, 240)), 16);
+    // 4000 x 3000 pixels: 2 x 2 samples fit in 64 Mi, 3 x 3 do not.
+    assert_eq!(sixteen.factor_for((4000, 3000)), 2);
+    assert_eq!(sixteen.factor_for((20_000, 20_000)), 1);
+}

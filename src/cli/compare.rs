@@ -162,6 +162,16 @@ fn print_aa_error(
                 .into(),
         ));
     }
+    let pixels = u64::from(camera.width()) * u64::from(camera.height());
+    if pixels * u64::from(samples).pow(2) > bspaint::raster::MAX_SAMPLES {
+        return Err(CliError::Usage(format!(
+            "--supersample {samples} at {}x{} would take more than {} samples; use a smaller \
+             --size or fewer samples",
+            camera.width(),
+            camera.height(),
+            bspaint::raster::MAX_SAMPLES
+        )));
+    }
     let method = Method::SupersampledZBuffer(samples);
     let mut reference = Renderer::new(method, scene, &args.build.options(scene))?;
     let truth = reference.draw(scene, camera, &flat);

@@ -38,7 +38,7 @@ pub use order::{FirstOf, GivenOrder, OrderSource, SceneOrder, SceneView};
 pub use painter::Painter;
 pub use project::{GUARD_BAND, ProjectedFrame, ProjectedPolygon, Projector, ScreenVertex};
 pub use shade::{Shader, Shading, face_at, face_colour};
-pub use supersample::{MAX_SUPERSAMPLE, SupersampledZBuffer};
+pub use supersample::{MAX_SAMPLES, MAX_SUPERSAMPLE, SupersampledZBuffer};
 pub use zbuffer::{DepthPrecision, ZBuffer};
 
 use crate::scene::{Opacity, Scene};

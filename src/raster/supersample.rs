@@ -19,11 +19,17 @@ use super::{PaintOptions, Shading};
 /// The most samples per side.
 pub const MAX_SUPERSAMPLE: u32 = 16;
 
+/// The most samples in one picture (64 Mi, about a gigabyte of buffers): a larger picture
+/// gets fewer samples per side (see [`SupersampledZBuffer::factor_for`]).
+pub const MAX_SAMPLES: u64 = 1 << 26;
+
 /// A z-buffer of `S x S` samples per pixel, resolved by a box filter.
 #[derive(Clone, Debug)]
 pub struct SupersampledZBuffer {
     samples: ZBuffer,
     factor: u32,
+    /// The samples per side of the picture being drawn.
+    active: u32,
     size: (u32, u32),
     picture: Option<Pixmap>,
     edges: Vec<bool>,
@@ -41,6 +47,7 @@ impl SupersampledZBuffer {
         Self {
             samples: ZBuffer::new(1, 1, DepthPrecision::F64),
             factor: factor.clamp(1, MAX_SUPERSAMPLE),
+            active: 1,
             size: (1, 1),
             picture: None,
             edges: Vec::new(),
@@ -51,10 +58,21 @@ impl SupersampledZBuffer {
         }
     }
 
-    /// Samples per side of a pixel.
+    /// Samples per side of a pixel, as asked for.
     #[must_use]
     pub fn factor(&self) -> u32 {
         self.factor
+    }
+
+    /// The samples per side a picture of `size` gets: the factor asked for, or the largest
+    /// that keeps it within [`MAX_SAMPLES`].
+    #[must_use]
+    pub fn factor_for(&self, (width, height): (u32, u32)) -> u32 {
+        let pixels = u64::from(width.max(1)) * u64::from(height.max(1));
+        (1..=self.factor)
+            .rev()
+            .find(|&f| pixels * u64::from(f * f) <= MAX_SAMPLES)
+            .unwrap_or(1)
     }
 
     /// Per pixel, row by row: whether its samples show more than one face (or a face and
@@ -68,7 +86,7 @@ impl SupersampledZBuffer {
     /// at each pixel's middle sample.
     fn resolve(&mut self) {
         let (w, h) = self.size;
-        let f = self.factor as usize;
+        let f = self.active as usize;
         let big_width = w as usize * f;
         let colours = self.samples.colour_pixmap(self.background);
         let data = colours.data();
@@ -104,17 +122,19 @@ impl SupersampledZBuffer {
 }
 
 impl FrameSink for SupersampledZBuffer {
+    /// Starts a picture; its samples per side are [`factor_for`](Self::factor_for) its size.
     fn begin(&mut self, size: (u32, u32), options: &PaintOptions) {
         self.size = size;
+        self.active = self.factor_for(size);
         self.shading = options.shading;
         self.background = options.background;
-        let big = (size.0 * self.factor, size.1 * self.factor);
+        let big = (size.0 * self.active, size.1 * self.active);
         self.samples.begin(big, options);
     }
 
     /// Each polygon with its screen coordinates scaled by the factor.
     fn draw(&mut self, frame: &ProjectedFrame) {
-        let scale = f64::from(self.factor);
+        let scale = f64::from(self.active);
         for polygon in frame.polygons() {
             self.scaled.clear();
             self.scaled
