@@ -545,7 +545,8 @@ pub fn measure(
     })?;
     progress(Progress::Stage("gaps to the optimum".into()));
     out.gaps = super::optimal::gap_rows(&Plan::heuristics(), |_| {}).map_err(|e| match e {
-        super::optimal::GapError::Experiment(e) => e,
+        super::optimal::GapError::Load(e) => ExperimentError::Load(e),
+        super::optimal::GapError::Build(e) => ExperimentError::Build(e),
         super::optimal::GapError::Optimal(e) => ExperimentError::Unfinished(e.to_string()),
     })?;
     progress(Progress::Stage("tolerance sweep".into()));

@@ -4,12 +4,11 @@
 
 use serde::Serialize;
 
-use super::experiment::ExperimentError;
 use crate::bsp::optimal::{OptimalError, fewest_fragments};
-use crate::bsp::{BspTree, BuildOptions, Heuristic};
+use crate::bsp::{BspTree, BuildError, BuildOptions, Heuristic};
 use crate::geom::Polygon;
 use crate::rng::SplitMix64;
-use crate::scene::{Scene, SceneOptions};
+use crate::scene::{LoadError, Scene, SceneOptions};
 
 /// Regions the search may visit per scene before it gives up.
 pub const BUDGET: u64 = 20_000_000;
@@ -50,7 +49,7 @@ pub fn patch(scene: &Scene, n: usize, seed: u64) -> Vec<Polygon> {
 
 /// The small scenes of the gap table: the hard cases, and patches of 20 triangles of the
 /// teapot and the bunny, by name and polygons.
-pub fn small_scenes() -> Result<Vec<(String, Vec<Polygon>, Scene)>, ExperimentError> {
+pub fn small_scenes() -> Result<Vec<(String, Vec<Polygon>, Scene)>, LoadError> {
     let mut out = Vec::new();
     for name in [
         "seed",
@@ -84,8 +83,7 @@ pub fn gap_rows(
         let options = BuildOptions::for_scene(&scene);
         let mut built = Vec::with_capacity(heuristics.len());
         for &heuristic in heuristics {
-            let tree = BspTree::build(polygons.clone(), &options.with_heuristic(heuristic))
-                .map_err(ExperimentError::from)?;
+            let tree = BspTree::build(polygons.clone(), &options.with_heuristic(heuristic))?;
             built.push((heuristic, tree.fragments().len()));
         }
         // The best heuristic's tree bounds the search from the start.
@@ -110,9 +108,12 @@ pub fn gap_rows(
 /// Why the gap table could not be made.
 #[derive(Debug, thiserror::Error)]
 pub enum GapError {
-    /// A scene or a tree failed.
+    /// A scene did not load.
     #[error(transparent)]
-    Experiment(#[from] ExperimentError),
+    Load(#[from] LoadError),
+    /// A tree could not be built.
+    #[error(transparent)]
+    Build(#[from] BuildError),
     /// A search did not finish within its budget.
     #[error(transparent)]
     Optimal(#[from] OptimalError),
