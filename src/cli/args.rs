@@ -9,7 +9,7 @@ use bspaint::bsp::BuildOptions;
 use bspaint::camera::{CameraError, DEFAULT_FOV_Y};
 use bspaint::output::{FormatError, ImageFormat};
 use bspaint::raster::{DepthPrecision, EdgeStyle};
-use bspaint::scene::Opacity;
+use bspaint::scene::{AnimatedScene, Opacity};
 use bspaint::{
     Camera, CameraSettings, Heuristic, PaintOptions, Scene, SceneOptions, Shading, Tolerance,
 };
@@ -41,6 +41,29 @@ impl SceneArgs {
     pub fn load(&self) -> Result<Scene, CliError> {
         load_scene_at(&self.scene, self.tolerance, self.time)
     }
+
+    /// Loads the scene posed at `--time`, with its parts and motions if it is animated
+    /// (read once, for the methods that merge moving objects per frame).
+    pub fn load_with_animation(&self) -> Result<(Scene, Option<AnimatedScene>), CliError> {
+        let options = SceneOptions {
+            tolerance: self.tolerance.and_then(Tolerance::new),
+            time: self.time,
+        };
+        let Some(animated) = bspaint::scene::load_animated(&self.scene, &options) else {
+            return Ok((self.load()?, None));
+        };
+        let animated = animated?;
+        let scene = animated.pose(self.time, &options)?;
+        print_warnings(&scene);
+        Ok((scene, Some(animated)))
+    }
+}
+
+/// A scene's loading warnings, on stderr.
+fn print_warnings(scene: &Scene) {
+    for warning in scene.warnings() {
+        eprintln!("warning: {warning}");
+    }
 }
 
 /// Loads a scene by name or path with an optional absolute tolerance; warnings to stderr.
@@ -55,9 +78,7 @@ pub fn load_scene_at(scene: &str, tolerance: Option<f64>, time: f64) -> Result<S
         time,
     };
     let scene = bspaint::scene::load(scene, &options)?;
-    for warning in scene.warnings() {
-        eprintln!("warning: {warning}");
-    }
+    print_warnings(&scene);
     Ok(scene)
 }
 

@@ -70,8 +70,13 @@ pub struct CompareArgs {
 
 /// Runs the comparison(s), prints the figures, and fails above `--max-interior`.
 pub fn run(args: &CompareArgs) -> Result<(), CliError> {
-    let scene = args.scene.load()?;
-    let (mut renderer, _) = prepare_method(&scene, &args.scene, &args.method, &args.build)?;
+    let (scene, animated) = args.scene.load_with_animation()?;
+    let (mut renderer, _) = prepare_method(
+        (&scene, animated.as_ref()),
+        args.scene.time,
+        &args.method,
+        &args.build,
+    )?;
     let (labels, cameras): (Vec<String>, Vec<Camera>) = match args.views {
         None => (vec!["camera".into()], vec![args.camera.camera(&scene)?]),
         Some(n) => {

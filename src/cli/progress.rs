@@ -6,10 +6,10 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use bspaint::bsp::{BuildError, BuildOptions, MovingSceneError};
 use bspaint::scene::AnimatedScene;
-use bspaint::{BspTree, Method, Renderer, Scene, SceneOptions};
+use bspaint::{BspTree, Method, Renderer, Scene};
 
 use super::CliError;
-use super::args::{BuildArgs, SceneArgs};
+use super::args::BuildArgs;
 
 /// A bar counting up to `len` items of `what`, drawn on stderr only if it is a terminal.
 pub fn bar(len: u64, what: &str) -> ProgressBar {
@@ -25,11 +25,12 @@ pub fn bar(len: u64, what: &str) -> ProgressBar {
 const EXHAUSTIVE_WARNING: usize = 50_000;
 
 /// The method `--method` names (`bsp`, `moving` and `centre-placement` with
-/// `--heuristic`'s trees), ready to draw `scene` (as `scene_args` loaded it), and how long
-/// its trees took to build and merge (zero for methods without one).
+/// `--heuristic`'s trees), ready to draw `scene` (posed at `time`, with its parts and
+/// motions if it is animated), and how long its trees took to build and merge (zero for
+/// methods without one).
 pub fn prepare_method(
-    scene: &Scene,
-    scene_args: &SceneArgs,
+    (scene, animated): (&Scene, Option<&AnimatedScene>),
+    time: f64,
     method: &str,
     build: &BuildArgs,
 ) -> Result<(Renderer, Duration), CliError> {
@@ -40,25 +41,13 @@ pub fn prepare_method(
         other => other.parse()?,
     };
     let options = build.options(scene);
-    Ok(match method {
-        Method::Bsp(heuristic) => {
+    Ok(match (method, animated) {
+        (Method::Bsp(heuristic), _) => {
             let (tree, time) = build_tree(scene, &options.with_heuristic(heuristic))?;
             (Renderer::bsp(tree), time)
         }
-        Method::Moving(_) | Method::CentrePlacement(_) => {
-            let options = SceneOptions {
-                tolerance: Some(options.tolerance),
-                time: scene_args.time,
-            };
-            match bspaint::scene::load_animated(&scene_args.scene, &options) {
-                Some(animated) => {
-                    prepare_moving(&animated?, method, scene_args.time, build, scene)?
-                }
-                None => (
-                    Renderer::new(method, scene, &build.options(scene))?,
-                    Duration::ZERO,
-                ),
-            }
+        (Method::Moving(_) | Method::CentrePlacement(_), Some(animated)) => {
+            prepare_moving(animated, method, time, &options, scene.name())?
         }
         _ => (Renderer::new(method, scene, &options)?, Duration::ZERO),
     })
@@ -70,17 +59,14 @@ fn prepare_moving(
     animated: &AnimatedScene,
     method: Method,
     time: f64,
-    build: &BuildArgs,
-    scene: &Scene,
+    options: &BuildOptions,
+    name: &str,
 ) -> Result<(Renderer, Duration), CliError> {
     let spinner = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr_with_hz(8));
-    spinner.set_message(format!(
-        "building the static and object trees of {}",
-        scene.name()
-    ));
+    spinner.set_message(format!("building the static and object trees of {name}"));
     spinner.enable_steady_tick(Duration::from_millis(125));
     let start = Instant::now();
-    let renderer = Renderer::for_animated(method, animated, time, &build.options(scene));
+    let renderer = Renderer::for_animated(method, animated, time, options);
     spinner.finish_and_clear();
     let renderer = renderer.map_err(|e| match e {
         MovingSceneError::Load(e) => CliError::Load(e),

@@ -53,10 +53,14 @@ pub struct RenderArgs {
 /// Loads, builds, draws, writes, and prints the summary line (then the timing line).
 pub fn run(args: &RenderArgs) -> Result<(), CliError> {
     let format = args.output.format()?.vector();
-    let scene = args.scene.load()?;
+    let (scene, animated) = args.scene.load_with_animation()?;
     let camera = args.camera.camera(&scene)?;
-    let (mut renderer, build_time) =
-        prepare_method(&scene, &args.scene, &args.method, &args.build)?;
+    let (mut renderer, build_time) = prepare_method(
+        (&scene, animated.as_ref()),
+        args.scene.time,
+        &args.method,
+        &args.build,
+    )?;
     let options = args.style.options();
     let needs_order = format.is_some() || options.edges.is_some();
     if needs_order && !renderer.method().is_painter() {
