@@ -279,12 +279,8 @@ impl Renderer {
         let mut frame = MovingFrame::new(Arc::new(moving), placement);
         let update = frame.update(time)?;
         Ok(Self {
-            method,
-            tree: None,
             update: Some(update),
-            source: Arc::new(frame),
-            drawer: FrameDrawer::new(),
-            sink: Sink::Canvas(Canvas::blank()),
+            ..Self::painter(method, Arc::new(frame))
         })
     }
 

@@ -177,6 +177,14 @@ impl MovingScene {
         self.objects.iter().map(|o| &o.tree)
     }
 
+    /// The static tree's root as a frame's starting point (empty without static parts).
+    fn static_root(&self) -> Link {
+        self.static_tree
+            .as_deref()
+            .and_then(BspTree::root)
+            .map_or(Link::Empty, Link::Static)
+    }
+
     /// Fragments before any frame splits them: the static tree's and the objects' trees'.
     #[must_use]
     pub fn base_fragments(&self) -> usize {
@@ -294,11 +302,7 @@ impl MovingFrame {
     pub fn new(moving: Arc<MovingScene>, placement: Placement) -> Self {
         let posed = moving.objects.iter().map(|o| o.tree.clone()).collect();
         let spheres = moving.objects.iter().map(|o| o.spheres.clone()).collect();
-        let root = moving
-            .static_tree
-            .as_deref()
-            .and_then(BspTree::root)
-            .map_or(Link::Empty, Link::Static);
+        let root = moving.static_root();
         Self {
             moving,
             placement,
@@ -327,12 +331,7 @@ impl MovingFrame {
             fragments: self.moving.base_fragments(),
             ..UpdateStats::default()
         };
-        let mut root = self
-            .moving
-            .static_tree
-            .as_deref()
-            .and_then(BspTree::root)
-            .map_or(Link::Empty, Link::Static);
+        let mut root = self.moving.static_root();
         self.groups.clear();
         for object in 0..self.posed.len() {
             if let Some(object_root) = self.posed[object].root() {
