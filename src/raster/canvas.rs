@@ -387,49 +387,54 @@ impl Canvas {
     /// picture, in one pass over the pixels, in parallel by rows.
     fn resolve(&mut self) {
         let background = self.background.map(u32::from);
-        let width = self.pixmap.width() as usize;
-        const ROWS: usize = 16;
-        // The pixmap is opaque RGBA8, so premultiplied bytes are plain colour bytes.
-        self.pixmap
-            .data_mut()
-            .par_chunks_mut(width * 4 * ROWS)
-            .zip(self.coverage.par_chunks_mut(width * ROWS))
-            .zip(self.colour.par_chunks_mut(width * ROWS))
-            .for_each(|((bytes, coverage), colour)| {
-                for ((pixel, used), sum) in bytes.chunks_exact_mut(4).zip(coverage).zip(colour) {
-                    let free = 255 - u32::from(*used);
-                    for c in 0..3 {
-                        pixel[c] = div_255(u32::from(sum[c]) + free * background[c]);
-                    }
-                    pixel[3] = 255;
-                    *used = 0;
-                    *sum = [0; 3];
-                }
-            });
+        resolve_rows(
+            &mut self.pixmap,
+            &mut self.coverage,
+            &mut self.colour,
+            |used, sum| {
+                let free = 255 - u32::from(used);
+                std::array::from_fn(|c| div_255(u32::from(sum[c]) + free * background[c]))
+            },
+        );
     }
-}
 
-impl Canvas {
     /// Writes each pixel's sample masks resolved over the background and zeroes them for
     /// the next picture, in parallel by rows.
     fn resolve_masks(&mut self) {
         let background = self.background;
-        let width = self.pixmap.width() as usize;
-        const ROWS: usize = 16;
-        self.pixmap
-            .data_mut()
-            .par_chunks_mut(width * 4 * ROWS)
-            .zip(self.masks.par_chunks_mut(width * ROWS))
-            .zip(self.colour.par_chunks_mut(width * ROWS))
-            .for_each(|((bytes, masks), colour)| {
-                for ((pixel, mask), sum) in bytes.chunks_exact_mut(4).zip(masks).zip(colour) {
-                    pixel[..3].copy_from_slice(&resolve_masks(*mask, *sum, background));
-                    pixel[3] = 255;
-                    *mask = 0;
-                    *sum = [0; 3];
-                }
-            });
+        resolve_rows(
+            &mut self.pixmap,
+            &mut self.masks,
+            &mut self.colour,
+            |mask, sum| resolve_masks(mask, sum, background),
+        );
     }
+}
+
+/// Writes `colour_of(accumulation, colour sum)` to every pixel and zeroes both, in
+/// parallel by blocks of rows. The pixmap is opaque RGBA8, so premultiplied bytes are plain
+/// colour bytes.
+fn resolve_rows<T: Copy + Default + Send>(
+    pixmap: &mut Pixmap,
+    accumulation: &mut [T],
+    colour: &mut [[u16; 3]],
+    colour_of: impl Fn(T, [u16; 3]) -> [u8; 3] + Sync,
+) {
+    const ROWS: usize = 16;
+    let width = pixmap.width() as usize;
+    pixmap
+        .data_mut()
+        .par_chunks_mut(width * 4 * ROWS)
+        .zip(accumulation.par_chunks_mut(width * ROWS))
+        .zip(colour.par_chunks_mut(width * ROWS))
+        .for_each(|((bytes, accumulated), sums)| {
+            for ((pixel, taken), sum) in bytes.chunks_exact_mut(4).zip(accumulated).zip(sums) {
+                pixel[..3].copy_from_slice(&colour_of(*taken, *sum));
+                pixel[3] = 255;
+                *taken = T::default();
+                *sum = [0; 3];
+            }
+        });
 }
 
 /// The painter's sink: opaque fills back to front, or exact-area coverage front to back.
