@@ -166,6 +166,7 @@ impl BspTree {
             tolerance: options.tolerance,
             heuristic: options.heuristic,
             input_polygons,
+            subtree_bounds: std::sync::OnceLock::new(),
         };
         while let Some(task) = builder.tasks.pop() {
             let id = NodeId(tree.nodes.len() as u32);

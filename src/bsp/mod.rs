@@ -27,7 +27,7 @@ pub use validate::ValidationError;
 
 use std::ops::Range;
 
-use crate::geom::{Plane, Polygon, Tolerance};
+use crate::geom::{Aabb, Plane, Polygon, Tolerance};
 
 /// The index of a node in its tree.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -103,6 +103,9 @@ pub struct BspTree {
     tolerance: Tolerance,
     heuristic: Heuristic,
     input_polygons: usize,
+    /// Per node, the bounding box of its subtree's fragments: worked out on first use (by
+    /// a front-to-back walk that skips hidden subtrees), not by every build.
+    subtree_bounds: std::sync::OnceLock<Vec<Aabb>>,
 }
 
 impl BspTree {
@@ -138,6 +141,35 @@ impl BspTree {
     #[must_use]
     pub fn fragments(&self) -> &[Polygon] {
         &self.fragments
+    }
+
+    /// Per node (indexed by [`NodeId`]), the bounding box of every fragment in its subtree.
+    /// Worked out once, on first use, bottom-up in one pass over the nodes.
+    #[must_use]
+    pub fn subtree_bounds(&self) -> &[Aabb] {
+        self.subtree_bounds.get_or_init(|| {
+            let mut bounds: Vec<Option<Aabb>> = self
+                .nodes
+                .iter()
+                .map(|node| {
+                    let fragments = &self.fragments[node.start as usize..node.end as usize];
+                    Aabb::from_points(fragments.iter().flat_map(|f| f.vertices().iter().copied()))
+                })
+                .collect();
+            // Children come after their parents in the node list: a reverse pass sees
+            // every child's subtree before its parent's.
+            for index in (0..self.nodes.len()).rev() {
+                let node = &self.nodes[index];
+                for child in [node.front, node.back].into_iter().flatten() {
+                    bounds[index] = Aabb::union(bounds[index], bounds[child.index()]);
+                }
+            }
+            let everywhere = Aabb::everywhere();
+            bounds
+                .into_iter()
+                .map(|b| b.unwrap_or(everywhere))
+                .collect()
+        })
     }
 
     /// The tolerance the tree was built with.

@@ -136,10 +136,14 @@ impl Traversal<'_> {
     }
 }
 
-impl<'a> Iterator for Traversal<'a> {
-    type Item = (NodeId, &'a Polygon);
-
-    fn next(&mut self) -> Option<Self::Item> {
+impl<'a> Traversal<'a> {
+    /// The next fragment, skipping every subtree whose root `enter` turns down (it is asked
+    /// once for each node, before the walk goes into it): a front-to-back walk that leaves
+    /// out what is already hidden.
+    pub fn next_entering(
+        &mut self,
+        enter: &mut impl FnMut(NodeId) -> bool,
+    ) -> Option<(NodeId, &'a Polygon)> {
         loop {
             if let Some((id, range, then)) = &mut self.current {
                 let id = *id;
@@ -157,12 +161,24 @@ impl<'a> Iterator for Traversal<'a> {
                 continue;
             }
             match self.stack.pop()? {
-                Step::Visit(id) => self.expand(id),
+                Step::Visit(id) => {
+                    if enter(id) {
+                        self.expand(id);
+                    }
+                }
                 Step::Emit(id) => {
                     let (first, then) = self.node_ranges(id);
                     self.current = Some((id, first, then));
                 }
             }
         }
+    }
+}
+
+impl<'a> Iterator for Traversal<'a> {
+    type Item = (NodeId, &'a Polygon);
+
+    fn next(&mut self) -> Option<Self::Item> {
+        self.next_entering(&mut |_| true)
     }
 }

@@ -230,6 +230,14 @@ pub struct StyleArgs {
     #[arg(long, conflicts_with = "no_aa")]
     pub sample_masks: bool,
 
+    /// The painter's drawing order. `back-to-front` fills every fragment, farthest first,
+    /// with tiny-skia (the reference). `front-to-back` walks the tree nearest first and
+    /// skips every fragment and subtree whose pixels are already covered, writing each
+    /// pixel once; without anti-aliasing it samples pixel centres as the z-buffer does.
+    /// Translucent pictures and --edges are always drawn back to front.
+    #[arg(long, value_enum, default_value = "back-to-front")]
+    pub order: OrderArg,
+
     /// Every material's opacity replaced by A, from 0 (invisible) to 1 (opaque) [default:
     /// each material's MTL `d`, or 1 - `Tr`].
     #[arg(long, value_name = "A", value_parser = parse_opacity, allow_hyphen_values = true)]
@@ -274,12 +282,22 @@ impl StyleArgs {
             shading: self.shade.into(),
             anti_alias: !self.no_aa,
             sample_masks: self.sample_masks,
+            front_to_back: self.order == OrderArg::FrontToBack,
             background: self.background,
             cull_back_faces: self.cull_back_faces,
             opacity: self.opacity,
             edges: self.edges.style(),
         }
     }
+}
+
+/// `--order`: the painter's drawing order.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OrderArg {
+    /// Farthest first, every fragment filled (tiny-skia): the reference.
+    BackToFront,
+    /// Nearest first, hidden fragments and subtrees skipped, each pixel written once.
+    FrontToBack,
 }
 
 /// `--depth`: the z-buffer's depth precision.

@@ -94,9 +94,20 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
             u.separators
         )
     });
+    // What a front-to-back frame left out: fragments drawn, skipped, subtrees skipped,
+    // and pixel writes per covered pixel.
+    let culling = renderer.culling().map_or_else(String::new, |c| {
+        let overdraw = c
+            .overdraw()
+            .map_or_else(String::new, |o| format!(" overdraw={o:.3}"));
+        format!(
+            " drawn={} skipped={} subtrees_skipped={} pixel_writes={}{overdraw}",
+            c.drawn, c.skipped, c.subtrees_skipped, c.pixel_writes
+        )
+    });
     println!(
         "scene={} method={} polygons={} dropped={} fragments={fragments} splits={splits} \
-         nodes={nodes} max_depth={depth} build_ms={:.1}{update} draw_ms={:.1}{written} output={}",
+         nodes={nodes} max_depth={depth} build_ms={:.1}{update}{culling} draw_ms={:.1}{written} output={}",
         scene.name(),
         renderer.method(),
         scene.polygons().len(),

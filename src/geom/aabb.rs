@@ -61,4 +61,38 @@ impl Aabb {
     pub fn contains(&self, p: DVec3) -> bool {
         p.cmpge(self.min).all() && p.cmple(self.max).all()
     }
+
+    /// The smallest box holding both (either may be absent).
+    #[must_use]
+    pub fn union(a: Option<Self>, b: Option<Self>) -> Option<Self> {
+        match (a, b) {
+            (Some(a), Some(b)) => Some(Self {
+                min: a.min.min(b.min),
+                max: a.max.max(b.max),
+            }),
+            (a, None) => a,
+            (None, b) => b,
+        }
+    }
+
+    /// A box holding every finite point: a bound that rules nothing out.
+    #[must_use]
+    pub fn everywhere() -> Self {
+        Self {
+            min: DVec3::splat(f64::MIN),
+            max: DVec3::splat(f64::MAX),
+        }
+    }
+
+    /// The box's eight corners.
+    #[must_use]
+    pub fn corners(&self) -> [DVec3; 8] {
+        std::array::from_fn(|i| {
+            DVec3::new(
+                if i & 1 == 0 { self.min.x } else { self.max.x },
+                if i & 2 == 0 { self.min.y } else { self.max.y },
+                if i & 4 == 0 { self.min.z } else { self.max.z },
+            )
+        })
+    }
 }

@@ -19,8 +19,9 @@ use crate::bsp::{
 };
 use crate::camera::Camera;
 use crate::raster::{
-    ABuffer, Canvas, DepthPrecision, FrameDrawer, FrameSink, FrameTimes, IdImage, MAX_SUPERSAMPLE,
-    OrderSource, PaintOptions, RasterSink, SceneOrder, SupersampledZBuffer, ZBuffer,
+    ABuffer, Canvas, CullingStats, DepthPrecision, FrameDrawer, FrameSink, FrameTimes, IdImage,
+    MAX_SUPERSAMPLE, OrderSource, PaintOptions, RasterSink, SceneOrder, SupersampledZBuffer,
+    ZBuffer,
 };
 use crate::scene::{AnimatedScene, Scene, SceneOptions};
 
@@ -429,6 +430,12 @@ impl Renderer {
     #[must_use]
     pub fn times(&self) -> FrameTimes {
         self.drawer.times()
+    }
+
+    /// What the last frame left out and wrote, if it was drawn front to back with culling.
+    #[must_use]
+    pub fn culling(&self) -> Option<CullingStats> {
+        self.drawer.culling()
     }
 }
 

@@ -40,6 +40,7 @@ use super::edges::{EdgeStyle, with_outline_quads};
 use super::frame::{FrameSink, RasterSink};
 use super::ids::IdImage;
 use super::project::{ProjectedFrame, ScreenVertex};
+use super::rasterise::for_each_piece;
 use crate::geom::clip_convex;
 
 /// From this many pixels on, [`Canvas::fill_frame`] fills [`PARALLEL_BANDS`] horizontal
@@ -51,6 +52,14 @@ const PARALLEL_MIN_PIXELS: usize = 200_000;
 /// The number of bands: fixed, not the machine's core count, so that every machine draws
 /// the same picture.
 const PARALLEL_BANDS: u32 = 4;
+
+/// The side of the tiles [`Canvas::covered`] remembers as finished, in pixels.
+const TILE: u32 = 8;
+
+/// How many tiles cover `pixels` pixels.
+fn tiles(pixels: u32) -> usize {
+    pixels.div_ceil(TILE) as usize
+}
 
 /// A tiny-skia pixmap that polygons are filled onto.
 #[derive(Clone, Debug)]
@@ -66,6 +75,9 @@ pub struct Canvas {
     /// The samples taken per pixel, a bit each, for [`Mode::Masks`].
     masks: Vec<u16>,
     bands: Vec<Band>,
+    /// Per tile of [`TILE`] x [`TILE`] pixels, whether [`covered`](Canvas::covered) found
+    /// every pixel of it finished: nothing can change there for the rest of the picture.
+    finished_tiles: Vec<bool>,
     /// The outline style of the picture being drawn, if edges are drawn.
     edges: Option<EdgeStyle>,
     /// The frame with outline quads after each polygon (scratch, kept between frames).
@@ -76,6 +88,9 @@ pub struct Canvas {
 enum Mode {
     /// Back to front, opaque, no anti-aliasing.
     Over,
+    /// Front to back, opaque, no anti-aliasing: each pixel written once, by the first
+    /// polygon whose interior holds its centre (see [`Canvas::covered`]).
+    Once,
     /// Front to back, coverage accumulated and saturated.
     Saturate,
     /// Front to back, 16-sample coverage masks (see `composite.rs`).
@@ -99,6 +114,8 @@ struct Band {
     local: Vec<(f32, f32)>,
     coverage: Coverage,
     compositor: Compositor,
+    /// Pixels written (or given coverage) since the picture began.
+    writes: u64,
 }
 
 /// The pixels one band draws into: its rows of the pixmap, or of the accumulation.
@@ -107,6 +124,13 @@ enum Target<'a> {
     Saturate {
         coverage: &'a mut [u8],
         colour: &'a mut [[u16; 3]],
+    },
+    /// The band's rows of the pixmap and of the coverage (255 where written), its first
+    /// row and one past its last.
+    Once {
+        bytes: &'a mut [u8],
+        coverage: &'a mut [u8],
+        rows: (u32, u32),
     },
     /// The band's sample masks and colour sums, its first row, and one past its last.
     Masks {
@@ -149,6 +173,7 @@ impl Canvas {
             colour: vec![[0; 3]; pixels],
             masks: vec![0; pixels],
             bands,
+            finished_tiles: vec![false; tiles(width) * tiles(height)],
             edges: None,
             outlined: ProjectedFrame::new(),
         })
@@ -180,10 +205,26 @@ impl Canvas {
 
     /// [`start`](Self::start), anti-aliasing by 16-sample masks if `sample_masks`.
     fn begin_picture(&mut self, anti_alias: bool, sample_masks: bool, background: [u8; 3]) {
+        self.begin_with(anti_alias, sample_masks, false, background);
+    }
+
+    /// Starts a picture; without anti-aliasing and with `once`, front to back writing each
+    /// pixel once ([`Mode::Once`]).
+    fn begin_with(
+        &mut self,
+        anti_alias: bool,
+        sample_masks: bool,
+        once: bool,
+        background: [u8; 3],
+    ) {
         self.background = background;
+        self.finished_tiles.fill(false);
+        for band in &mut self.bands {
+            band.writes = 0;
+        }
         match self.mode {
             // A picture begun and never finished: its accumulation is still there.
-            Mode::Saturate | Mode::Masks => {
+            Mode::Saturate | Mode::Masks | Mode::Once => {
                 self.coverage.fill(0);
                 self.colour.fill([0; 3]);
                 self.masks.fill(0);
@@ -197,6 +238,9 @@ impl Canvas {
             // The accumulation is all zero (see `resolve`), and `finish` writes every
             // pixel, so there is nothing to clear.
             Mode::Saturate
+        } else if once {
+            // Likewise: `finish` writes the background where no polygon wrote.
+            Mode::Once
         } else {
             let [r, g, b] = background;
             self.pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
@@ -207,7 +251,67 @@ impl Canvas {
     /// Whether the current picture wants polygons front to back.
     #[must_use]
     pub fn wants_front_to_back(&self) -> bool {
-        matches!(self.mode, Mode::Saturate | Mode::Masks)
+        matches!(self.mode, Mode::Saturate | Mode::Masks | Mode::Once)
+    }
+
+    /// Whether every pixel whose centre lies in the rectangle `x0..x1` x `y0..y1` (pixel
+    /// coordinates, clamped to the canvas) is finished in a front-to-back picture: fully
+    /// covered by what is drawn, so that nothing drawn later can show there. Always false
+    /// when back to front. Tiles found finished are remembered for the rest of the
+    /// picture, so that asking about large rectangles stays cheap.
+    pub fn covered(&mut self, (x0, y0, x1, y1): (f64, f64, f64, f64)) -> bool {
+        if !self.wants_front_to_back() {
+            return false;
+        }
+        let (width, height) = (self.width(), self.height());
+        let clamp = |v: f64, max: u32| v.clamp(0.0, f64::from(max)) as u32;
+        let (x0, x1) = (clamp(x0.floor(), width), clamp(x1.ceil(), width));
+        let (y0, y1) = (clamp(y0.floor(), height), clamp(y1.ceil(), height));
+        let columns = tiles(width);
+        for ty in y0 / TILE..y1.div_ceil(TILE) {
+            for tx in x0 / TILE..x1.div_ceil(TILE) {
+                let tile = ty as usize * columns + tx as usize;
+                if self.finished_tiles[tile] {
+                    continue;
+                }
+                // The tile's part of the canvas, and of it the part the rectangle holds.
+                let tile_area = (
+                    tx * TILE,
+                    ty * TILE,
+                    ((tx + 1) * TILE).min(width),
+                    ((ty + 1) * TILE).min(height),
+                );
+                let (ax, ay) = (tile_area.0.max(x0), tile_area.1.max(y0));
+                let (bx, by) = (tile_area.2.min(x1), tile_area.3.min(y1));
+                if !self.finished(ax, ay, bx, by) {
+                    return false;
+                }
+                if (ax, ay, bx, by) == tile_area {
+                    // All of the tile was looked at: remember it finished.
+                    self.finished_tiles[tile] = true;
+                }
+            }
+        }
+        true
+    }
+
+    /// Whether every pixel of columns `x0..x1`, rows `y0..y1` is fully covered.
+    fn finished(&self, x0: u32, y0: u32, x1: u32, y1: u32) -> bool {
+        let width = self.width() as usize;
+        (y0..y1).all(|y| {
+            let row = y as usize * width;
+            let (from, to) = (row + x0 as usize, row + x1 as usize);
+            match self.mode {
+                Mode::Masks => self.masks[from..to].iter().all(|&m| m == u16::MAX),
+                _ => self.coverage[from..to].iter().all(|&c| c == 255),
+            }
+        })
+    }
+
+    /// How many times a pixel was written (or took coverage) since the picture began.
+    #[must_use]
+    pub fn pixel_writes(&self) -> u64 {
+        self.bands.iter().map(|band| band.writes).sum()
     }
 
     /// Fills one polygon with an opaque colour: over what is drawn (no anti-aliasing,
@@ -228,8 +332,22 @@ impl Canvas {
         if !frame.is_opaque() {
             self.enter_composite();
         }
+        let reversed = self.wants_front_to_back();
+        self.fill_polygons(frame, reversed);
+    }
+
+    /// Fills the polygons of an opaque frame that come nearest first, in their order, into
+    /// a front-to-back picture: one batch of a walk that asks [`covered`](Self::covered)
+    /// between batches.
+    pub fn fill_nearest_first(&mut self, frame: &ProjectedFrame) {
+        debug_assert!(self.wants_front_to_back() && frame.is_opaque());
+        self.fill_polygons(frame, false);
+    }
+
+    /// Fills every polygon of the frame, in its order or reversed, bands in parallel.
+    fn fill_polygons(&mut self, frame: &ProjectedFrame, reversed: bool) {
         let width = self.width();
-        let front_to_back = self.wants_front_to_back();
+        let front_to_back = reversed;
         let (bands, targets) = self.bands_and_targets();
         let fill_band = |(band, mut target): (&mut Band, Target<'_>)| {
             let polygons = frame.polygons();
@@ -257,6 +375,13 @@ impl Canvas {
                 let [r, g, b] = self.background;
                 self.pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
                 Mode::Composite { anti_alias: true }
+            }
+            Mode::Once => {
+                // What was written is dropped: a translucent frame is one whole call.
+                self.coverage.fill(0);
+                let [r, g, b] = self.background;
+                self.pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
+                Mode::Composite { anti_alias: false }
             }
             Mode::Over => Mode::Composite { anti_alias: false },
             composite @ Mode::Composite { .. } => composite,
@@ -305,6 +430,20 @@ impl Canvas {
                     if let Some(pixmap) = PixmapMut::from_bytes(mine, width as u32, rows as u32) {
                         targets.push(Target::Over(pixmap));
                     }
+                }
+            }
+            Mode::Once => {
+                let (mut bytes, mut coverage) = (self.pixmap.data_mut(), &mut self.coverage[..]);
+                for band in &self.bands {
+                    let n = (band.y1 - band.y0) as usize * width;
+                    let (b, rest_b) = bytes.split_at_mut(n * 4);
+                    let (c, rest_c) = coverage.split_at_mut(n);
+                    (bytes, coverage) = (rest_b, rest_c);
+                    targets.push(Target::Once {
+                        bytes: b,
+                        coverage: c,
+                        rows: (band.y0, band.y1),
+                    });
                 }
             }
             Mode::Masks => {
@@ -360,14 +499,23 @@ impl Canvas {
     /// Finishes the picture: with anti-aliasing, composites the accumulated coverage over
     /// the background. Returns the pixmap.
     pub fn finish(&mut self) -> &Pixmap {
+        self.finish_counting();
+        &self.pixmap
+    }
+
+    /// [`finish`](Self::finish), returning how many pixels a polygon wrote when the
+    /// picture wrote each pixel once (0 for any other kind of picture).
+    pub fn finish_counting(&mut self) -> u64 {
+        let mut covered = 0;
         match self.mode {
             Mode::Saturate => self.resolve(),
             Mode::Masks => self.resolve_masks(),
+            Mode::Once => covered = self.resolve_background(),
             Mode::Composite { .. } => self.resolve_composite(),
             Mode::Over => {}
         }
         self.mode = Mode::Over;
-        &self.pixmap
+        covered
     }
 
     /// The pixmap as drawn so far.
@@ -396,6 +544,31 @@ impl Canvas {
                 std::array::from_fn(|c| div_255(u32::from(sum[c]) + free * background[c]))
             },
         );
+    }
+
+    /// Writes the background on every pixel no polygon wrote, and clears the coverage for
+    /// the next picture, in parallel by rows. Returns how many pixels a polygon wrote.
+    fn resolve_background(&mut self) -> u64 {
+        let [r, g, b] = self.background;
+        let width = self.pixmap.width() as usize;
+        const ROWS: usize = 16;
+        self.pixmap
+            .data_mut()
+            .par_chunks_mut(width * 4 * ROWS)
+            .zip(self.coverage.par_chunks_mut(width * ROWS))
+            .map(|(bytes, coverage)| {
+                let mut written_pixels = 0;
+                for (pixel, written) in bytes.chunks_exact_mut(4).zip(coverage) {
+                    if *written == 0 {
+                        pixel.copy_from_slice(&[r, g, b, 255]);
+                    } else {
+                        written_pixels += 1;
+                    }
+                    *written = 0;
+                }
+                written_pixels
+            })
+            .sum()
     }
 
     /// Writes each pixel's sample masks resolved over the background and zeroes them for
@@ -447,7 +620,12 @@ impl FrameSink for Canvas {
         {
             *self = canvas;
         }
-        self.begin_picture(options.anti_alias, options.sample_masks, options.background);
+        self.begin_with(
+            options.anti_alias,
+            options.sample_masks,
+            options.front_to_back,
+            options.background,
+        );
         self.edges = options.edges;
     }
 
@@ -466,6 +644,10 @@ impl FrameSink for Canvas {
 
     fn end(&mut self) {
         self.finish();
+    }
+
+    fn culling(&mut self) -> Option<&mut Canvas> {
+        self.wants_front_to_back().then_some(self)
     }
 }
 
@@ -490,6 +672,7 @@ impl Band {
             local: Vec::new(),
             coverage: Coverage::default(),
             compositor: Compositor::default(),
+            writes: 0,
         }
     }
 
@@ -529,8 +712,32 @@ impl Band {
                 rows: (y0, y1),
             } => {
                 let band = (width, *y0, *y1);
-                self.compositor
+                self.writes += self
+                    .compositor
                     .accumulate((masks, sums), band, vertices, colour);
+            }
+            Target::Once {
+                bytes,
+                coverage,
+                rows,
+            } => {
+                let height = self.y1; // rows past the band's are not ours
+                let mut writes = 0;
+                for_each_piece(vertices, width, height, |setup| {
+                    setup.for_each_span(*rows, |y, x0, x1| {
+                        let row = (y - rows.0) as usize * width as usize;
+                        let span = row + x0 as usize..row + x1 as usize;
+                        for (i, written) in span.clone().zip(&mut coverage[span]) {
+                            if *written == 0 {
+                                *written = 255;
+                                bytes[i * 4..i * 4 + 4]
+                                    .copy_from_slice(&[colour[0], colour[1], colour[2], 255]);
+                                writes += 1;
+                            }
+                        }
+                    });
+                });
+                self.writes += writes;
             }
             Target::Composite(pixels, anti_alias) => {
                 self.compositor
@@ -601,6 +808,7 @@ impl Band {
         );
         let colour = colour.map(u16::from);
         let first_row = (region.y0 - self.y0) as usize;
+        let writes = &mut self.writes;
         self.coverage.fill(
             &self.local,
             region.width(),
@@ -612,6 +820,7 @@ impl Band {
                 for ((&share, used), sum) in shares.iter().zip(used).zip(sums) {
                     let share = share.min(255 - *used);
                     if share > 0 {
+                        *writes += 1;
                         *used += share;
                         let share = u16::from(share);
                         for c in 0..3 {

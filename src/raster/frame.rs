@@ -7,13 +7,14 @@ use std::time::{Duration, Instant};
 use tiny_skia::Pixmap;
 
 use super::PaintOptions;
+use super::canvas::Canvas;
 use super::edges::classify_edges;
 use super::ids::IdImage;
-use super::order::{OrderSource, SceneView};
+use super::order::{Occlusion, OrderSource, SceneView};
 use super::project::{ProjectedFrame, Projector};
 use super::shade::Shader;
 use crate::camera::Camera;
-use crate::geom::Polygon;
+use crate::geom::{Aabb, Polygon};
 use crate::scene::Scene;
 
 /// Where a frame's projected polygons go: a canvas, a depth buffer, a vector file.
@@ -29,6 +30,12 @@ pub trait FrameSink {
     fn draw(&mut self, frame: &ProjectedFrame);
     /// Ends the picture.
     fn end(&mut self);
+    /// The canvas, when the sink is one drawing a front-to-back picture
+    /// ([`PaintOptions::front_to_back`]): then the frame is drawn by a walk that asks it
+    /// what is already hidden. `None` (the default) for every other sink.
+    fn culling(&mut self) -> Option<&mut Canvas> {
+        None
+    }
     /// Whether the sink needs to know what each edge is ([`EdgeFlags`](super::EdgeFlags)) even without
     /// `--edges`: a vector picture does, to hide seams.
     fn wants_edge_flags(&self) -> bool {
@@ -63,6 +70,140 @@ impl FrameTimes {
     pub fn total(&self) -> Duration {
         self.order + self.project + self.fill
     }
+}
+
+/// What a front-to-back frame left out and wrote.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CullingStats {
+    /// Fragments projected and filled.
+    pub drawn: usize,
+    /// Fragments projected but not filled: every pixel they could touch was finished.
+    pub skipped: usize,
+    /// Subtrees the walk did not go into: hidden, or outside the picture.
+    pub subtrees_skipped: usize,
+    /// Pixel writes (with anti-aliasing: pixels given coverage).
+    pub pixel_writes: u64,
+    /// Pixels any fragment wrote (without anti-aliasing; 0 with it).
+    pub covered_pixels: u64,
+}
+
+impl CullingStats {
+    /// Pixel writes per covered pixel: 1.00 when each pixel is written once. `None`
+    /// without a count of covered pixels.
+    #[must_use]
+    pub fn overdraw(&self) -> Option<f64> {
+        (self.covered_pixels > 0).then(|| self.pixel_writes as f64 / self.covered_pixels as f64)
+    }
+}
+
+/// Fragments projected between two fills of a front-to-back frame: the walk's view of
+/// what is hidden lags by at most this many, and each fill runs the bands in parallel.
+const BATCH: usize = 256;
+
+/// The front-to-back walk's side: projects and shades each polygon it is given, drops it
+/// if its screen box is finished, fills the rest in batches, and says which boxes are
+/// hidden.
+struct CullingWalk<'c> {
+    camera: Camera,
+    view_projection: glam::DMat4,
+    shader: Shader<'c>,
+    projector: Projector,
+    canvas: &'c mut Canvas,
+    batch: &'c mut ProjectedFrame,
+    stats: CullingStats,
+    fill: Duration,
+}
+
+impl CullingWalk<'_> {
+    fn flush(&mut self) {
+        if !self.batch.polygons().is_empty() {
+            let start = Instant::now();
+            self.canvas.fill_nearest_first(self.batch);
+            self.fill += start.elapsed();
+            self.batch.clear();
+        }
+    }
+}
+
+impl<'a> Occlusion<'a> for CullingWalk<'_> {
+    fn hidden(&mut self, bounds: &Aabb) -> bool {
+        let hidden = match screen_box(&self.camera, &self.view_projection, bounds) {
+            ScreenBox::Nowhere => true,
+            ScreenBox::Unknown => false,
+            ScreenBox::Within(rect) => self.canvas.covered(rect),
+        };
+        self.stats.subtrees_skipped += usize::from(hidden);
+        hidden
+    }
+
+    fn polygon(&mut self, polygon: &'a Polygon) {
+        let before = self.batch.polygons().len();
+        let (colour, alpha) = (self.shader.colour(polygon), self.shader.alpha(polygon));
+        if !self.projector.project(polygon, colour, alpha, self.batch) {
+            return;
+        }
+        let projected = self.batch.polygons()[before];
+        let (lo, hi) = self.batch.vertices(&projected).iter().fold(
+            (
+                (f64::INFINITY, f64::INFINITY),
+                (f64::NEG_INFINITY, f64::NEG_INFINITY),
+            ),
+            |(lo, hi), v| {
+                (
+                    (lo.0.min(v.x), lo.1.min(v.y)),
+                    (hi.0.max(v.x), hi.1.max(v.y)),
+                )
+            },
+        );
+        if self.canvas.covered((lo.0, lo.1, hi.0, hi.1)) {
+            self.batch.truncate(before);
+            self.stats.skipped += 1;
+            return;
+        }
+        self.stats.drawn += 1;
+        if self.batch.polygons().len() >= BATCH {
+            self.flush();
+        }
+    }
+}
+
+/// Where a world box lands on the screen.
+enum ScreenBox {
+    /// Wholly outside the picture (beside it, behind the near plane or beyond the far one).
+    Nowhere,
+    /// It reaches behind the near plane: no screen bound is cheap.
+    Unknown,
+    /// Within this pixel rectangle `(x0, y0, x1, y1)`.
+    Within((f64, f64, f64, f64)),
+}
+
+/// The screen rectangle holding a world box's projection: the bounds of its eight
+/// corners' projections, which hold all of it when the whole box lies beyond the near
+/// plane (a convex set in front of the eye projects into the hull of its corners).
+fn screen_box(camera: &Camera, view_projection: &glam::DMat4, bounds: &Aabb) -> ScreenBox {
+    let view = camera.view();
+    let depths = bounds.corners().map(|p| -view.transform_point3(p).z);
+    let (near, far) = (camera.near(), camera.far());
+    if depths.iter().all(|&d| d < near) || depths.iter().all(|&d| d > far) {
+        return ScreenBox::Nowhere;
+    }
+    if depths.iter().any(|&d| d < near) {
+        return ScreenBox::Unknown;
+    }
+    let (mut lo, mut hi) = (glam::DVec2::INFINITY, glam::DVec2::NEG_INFINITY);
+    for p in bounds.corners() {
+        let clip = *view_projection * p.extend(1.0);
+        let pixel = camera.ndc_to_pixel(glam::DVec2::new(clip.x, clip.y) / clip.w);
+        (lo, hi) = (lo.min(pixel), hi.max(pixel));
+    }
+    if !(lo.is_finite() && hi.is_finite()) {
+        return ScreenBox::Unknown;
+    }
+    let (width, height) = (f64::from(camera.width()), f64::from(camera.height()));
+    if hi.x < 0.0 || hi.y < 0.0 || lo.x > width || lo.y > height {
+        return ScreenBox::Nowhere;
+    }
+    ScreenBox::Within((lo.x, lo.y, hi.x, hi.y))
 }
 
 /// Clips, projects and shades polygons in the given order, appending to `frame`; with
@@ -115,6 +256,7 @@ pub struct FrameDrawer {
     frame: ProjectedFrame,
     times: FrameTimes,
     ordered: usize,
+    culling: Option<CullingStats>,
 }
 
 impl FrameDrawer {
@@ -142,6 +284,20 @@ impl FrameDrawer {
             camera: *camera,
             cull_back_faces: options.cull_back_faces && !options.is_translucent(scene),
         };
+        let size = (camera.width(), camera.height());
+        // Outlines go after their faces, so a walk that fills nearest first cannot take
+        // them; translucent faces must be composited back to front.
+        let stream =
+            options.front_to_back && options.edges.is_none() && !options.is_translucent(scene);
+        self.culling = None;
+        if stream {
+            sink.begin(size, &options);
+            if let Some(canvas) = sink.culling() {
+                self.stream(source, &view, &options, canvas, start);
+                sink.end();
+                return self.times;
+            }
+        }
         source.order(&view, &mut order);
         self.ordered = order.len();
         let ordered = Instant::now();
@@ -149,7 +305,9 @@ impl FrameDrawer {
         let classify = options.edges.is_some() || sink.wants_edge_flags();
         project_classified(order, scene, camera, &options, classify, &mut self.frame);
         let projected = Instant::now();
-        sink.begin((camera.width(), camera.height()), &options);
+        if !stream {
+            sink.begin(size, &options);
+        }
         sink.draw(&self.frame);
         sink.end();
         self.times = FrameTimes {
@@ -158,6 +316,52 @@ impl FrameDrawer {
             fill: projected.elapsed(),
         };
         self.times
+    }
+
+    /// Draws a front-to-back frame onto `canvas`: `source` walks near to far, asking the
+    /// canvas what is hidden, and the polygons it hands over are projected and filled in
+    /// batches. The walk and the projection go together, so their time is all counted as
+    /// projection (`order` is zero); the last frame then holds the last batch only.
+    fn stream(
+        &mut self,
+        source: &dyn OrderSource,
+        view: &SceneView<'_>,
+        options: &PaintOptions,
+        canvas: &mut Canvas,
+        start: Instant,
+    ) {
+        self.frame.clear();
+        let camera = view.camera;
+        let mut walk = CullingWalk {
+            camera,
+            view_projection: camera.view_projection(),
+            shader: Shader::new(view.scene, &camera, options),
+            projector: Projector::new(&camera),
+            canvas,
+            batch: &mut self.frame,
+            stats: CullingStats::default(),
+            fill: Duration::ZERO,
+        };
+        source.front_to_back(view, &mut walk);
+        walk.flush();
+        let (fill, mut stats) = (walk.fill, walk.stats);
+        let resolve = Instant::now();
+        stats.covered_pixels = canvas.finish_counting();
+        stats.pixel_writes = canvas.pixel_writes();
+        self.ordered = stats.drawn + stats.skipped;
+        self.culling = Some(stats);
+        let fill = fill + resolve.elapsed();
+        self.times = FrameTimes {
+            order: Duration::ZERO,
+            project: start.elapsed().saturating_sub(fill),
+            fill,
+        };
+    }
+
+    /// What the last frame left out and wrote, if it was drawn front to back with culling.
+    #[must_use]
+    pub fn culling(&self) -> Option<CullingStats> {
+        self.culling
     }
 
     /// The projected polygons of the last frame, in drawing (back-to-front) order.

@@ -32,9 +32,9 @@ pub use abuffer::ABuffer;
 pub use canvas::Canvas;
 pub use edge_flags::EdgeFlags;
 pub use edges::{EdgeStyle, classify_edges, with_outline_quads};
-pub use frame::{FrameDrawer, FrameSink, FrameTimes, RasterSink, project_fragments};
+pub use frame::{CullingStats, FrameDrawer, FrameSink, FrameTimes, RasterSink, project_fragments};
 pub use ids::IdImage;
-pub use order::{FirstOf, GivenOrder, OrderSource, SceneOrder, SceneView};
+pub use order::{FirstOf, GivenOrder, Occlusion, OrderSource, SceneOrder, SceneView};
 pub use painter::Painter;
 pub use project::{GUARD_BAND, ProjectedFrame, ProjectedPolygon, Projector, ScreenVertex};
 pub use shade::{Shader, Shading, face_at, face_colour};
@@ -54,6 +54,13 @@ pub struct PaintOptions {
     /// saturating exact-area coverage. A fragment takes only the samples no nearer one
     /// took, so a hidden surface cannot show where a nearer edge crosses the pixel.
     pub sample_masks: bool,
+    /// Opaque frames drawn nearest first by a walk that skips what is already hidden,
+    /// each pixel written once (`--order front-to-back`; see `frame.rs`). Without
+    /// anti-aliasing, pixels are sampled at their centres with the top-left rule, as the
+    /// z-buffer samples them; with it, the canvas's front-to-back accumulation is the same
+    /// as without culling. Translucent frames and frames with edges are drawn back to
+    /// front regardless.
+    pub front_to_back: bool,
     /// The background colour. Face-id images always use black.
     pub background: [u8; 3],
     /// Skip fragments whose front faces away from the eye. Off wherever a translucent
@@ -78,6 +85,7 @@ impl PaintOptions {
         shading: Shading::Flat,
         anti_alias: true,
         sample_masks: false,
+        front_to_back: false,
         background: [255, 255, 255],
         cull_back_faces: false,
         opacity: None,
@@ -98,6 +106,7 @@ impl PaintOptions {
             shading: Shading::FaceId,
             anti_alias: false,
             sample_masks: false,
+            front_to_back: false,
             background: [0, 0, 0],
             cull_back_faces: false,
             opacity: None,
@@ -119,6 +128,7 @@ impl PaintOptions {
         match self.shading {
             Shading::FaceId => Self {
                 cull_back_faces: self.cull_back_faces,
+                front_to_back: self.front_to_back,
                 ..Self::face_ids()
             },
             Shading::Flat | Shading::Unlit => self,

@@ -5,9 +5,9 @@
 //! depth itself); the lab's depth sorts and Newell's method are others. [`FirstOf`] cuts
 //! any of them short, for the viewer's step-through.
 
-use crate::bsp::{BspTree, MovingFrame, Order};
+use crate::bsp::{BspTree, MovingFrame, NodeId, Order};
 use crate::camera::Camera;
-use crate::geom::Polygon;
+use crate::geom::{Aabb, Polygon};
 use crate::scene::Scene;
 
 /// What an order is asked for: a scene seen from a camera.
@@ -26,6 +26,28 @@ pub trait OrderSource {
     /// Appends the polygons to draw for `view` to `out`, back to front: a polygon comes
     /// after every polygon it may hide.
     fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<&'a Polygon>);
+
+    /// Hands the same polygons to `occlusion` front to back (the exact reverse of
+    /// [`order`](Self::order)), leaving out any group of them `occlusion` says is hidden.
+    /// By default nothing is left out: the order, reversed. The BSP tree asks about each
+    /// subtree's bounding box before walking into it.
+    fn front_to_back<'a>(&'a self, view: &SceneView<'a>, occlusion: &mut dyn Occlusion<'a>) {
+        let mut order = Vec::new();
+        self.order(view, &mut order);
+        for polygon in order.into_iter().rev() {
+            occlusion.polygon(polygon);
+        }
+    }
+}
+
+/// What a front-to-back walk asks as it goes, and hands what it does not skip to.
+pub trait Occlusion<'a> {
+    /// Whether everything inside `bounds` (a box in world space) would be hidden by what
+    /// is drawn so far, or fall outside the picture: then the walk skips it. Must never
+    /// say so wrongly; may always answer `false`.
+    fn hidden(&mut self, bounds: &Aabb) -> bool;
+    /// Takes the next polygon, nearest first.
+    fn polygon(&mut self, polygon: &'a Polygon);
 }
 
 /// The BSP painter's order: the tree's view-dependent in-order walk.
@@ -36,6 +58,21 @@ impl OrderSource for BspTree {
                 .cull_back_faces(view.cull_back_faces)
                 .map(|(_, polygon)| polygon),
         );
+    }
+
+    /// The walk near to far, skipping every subtree whose bounding box is hidden.
+    fn front_to_back<'a>(&'a self, view: &SceneView<'a>, occlusion: &mut dyn Occlusion<'a>) {
+        let bounds = self.subtree_bounds();
+        let mut walk = self
+            .traverse(view.camera.viewpoint(), Order::FrontToBack)
+            .cull_back_faces(view.cull_back_faces);
+        loop {
+            let mut enter = |node: NodeId| !occlusion.hidden(&bounds[node.0 as usize]);
+            let Some((_, polygon)) = walk.next_entering(&mut enter) else {
+                break;
+            };
+            occlusion.polygon(polygon);
+        }
     }
 }
 

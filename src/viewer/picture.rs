@@ -109,6 +109,9 @@ impl DrawSettings {
             shading: self.shading,
             anti_alias: self.anti_alias,
             sample_masks: self.sample_masks,
+            // The viewer shows the back-to-front painter, whose order its step-through
+            // follows.
+            front_to_back: false,
             background,
             cull_back_faces: self.cull_back_faces,
             opacity: self.opacity,

@@ -1,0 +1,185 @@
+//! The front-to-back painter with occlusion culling (`--order front-to-back`), checked
+//! against the z-buffer and against the back-to-front painter it is measured against.
+
+mod common;
+
+use bspaint::lab::check::{Comparison, check_views};
+use bspaint::raster::Canvas;
+use bspaint::raster::{CullingStats, DepthPrecision, FrameDrawer, IdImage};
+use bspaint::{BspTree, Camera, Heuristic, PaintOptions, Scene};
+use common::{checked_tree, ids_of, reference_ids, scene, test_scenes};
+
+const SIZE: (u32, u32) = (240, 180);
+
+/// One frame of `tree` drawn with `options` onto a fresh canvas: its picture and what the
+/// walk left out (if it was drawn front to back).
+fn draw(
+    tree: &BspTree,
+    scene: &Scene,
+    camera: &Camera,
+    options: &PaintOptions,
+) -> (tiny_skia::Pixmap, Option<CullingStats>) {
+    let mut drawer = FrameDrawer::new();
+    let mut canvas = Canvas::blank();
+    drawer.draw(tree, scene, camera, options, &mut canvas);
+    (canvas.pixmap().clone(), drawer.culling())
+}
+
+fn front_to_back(options: PaintOptions) -> PaintOptions {
+    PaintOptions {
+        front_to_back: true,
+        ..options
+    }
+}
+
+/// The front-to-back face-id image, and what the walk left out.
+fn culled_ids(tree: &BspTree, scene: &Scene, camera: &Camera) -> (IdImage, CullingStats) {
+    let (pixmap, stats) = draw(
+        tree,
+        scene,
+        camera,
+        &front_to_back(PaintOptions::face_ids()),
+    );
+    let stats = stats.expect("a face-id frame is drawn front to back when asked");
+    (IdImage::from_pixmap(&pixmap), stats)
+}
+
+#[test]
+fn front_to_back_matches_the_zbuffer_and_the_painter_on_every_test_scene() {
+    for name in test_scenes() {
+        let scene = scene(name);
+        let tree = checked_tree(&scene, Heuristic::FewestSplits);
+        let planes: Vec<_> = tree.nodes().iter().map(|n| *n.plane()).collect();
+        let views = check_views(&scene, &planes, 20, SIZE);
+        assert!(views.len() >= 20, "{name}: only {} views", views.len());
+        // Summed over the views: pixels differing from the z-buffer anywhere, edges
+        // included, for this painter and for the back-to-front one.
+        let (mut differing, mut differing_back_to_front) = (0usize, 0usize);
+        for (i, view) in views.iter().enumerate() {
+            let (ids, stats) = culled_ids(&tree, &scene, &view.camera);
+            let zbuffer = Comparison::new(
+                &ids,
+                &reference_ids(&scene, &view.camera, DepthPrecision::F64),
+            );
+            assert_eq!(
+                zbuffer.interior_differing, 0,
+                "{name}, view {i} ({:?}): {} interior pixels differ from the z-buffer",
+                view.kind, zbuffer.interior_differing
+            );
+            let back_to_front = ids_of(&tree, &scene, &view.camera);
+            let painter = Comparison::new(&ids, &back_to_front);
+            assert_eq!(
+                painter.interior_differing, 0,
+                "{name}, view {i} ({:?}): {} interior pixels differ from the back-to-front \
+                 painter",
+                view.kind, painter.interior_differing
+            );
+            assert_eq!(
+                Some(1.0),
+                stats.overdraw().or(Some(1.0)),
+                "{name}, view {i}: each pixel written once ({stats:?})"
+            );
+            differing += zbuffer.differing;
+            differing_back_to_front += Comparison::new(
+                &back_to_front,
+                &reference_ids(&scene, &view.camera, DepthPrecision::F64),
+            )
+            .differing;
+        }
+        // Sampling pixel centres as the z-buffer does, it differs from it only where
+        // splitting moved an edge by the snapping of a split vertex, or where depth ties:
+        // never more often than tiny-skia's rasterisation does.
+        println!("{name}: {differing} pixels differ ({differing_back_to_front} back to front)");
+        assert!(
+            differing <= differing_back_to_front,
+            "{name}: {differing} pixels differ from the z-buffer, back to front \
+             {differing_back_to_front}"
+        );
+    }
+}
+
+#[test]
+fn culling_leaves_anti_aliased_pictures_exactly_as_they_were() {
+    // With anti-aliasing the canvas takes fragments front to back in any case; skipping
+    // what is hidden must change no pixel, with either kind of coverage.
+    for name in ["bunny", "teapot", "city:2"] {
+        let scene = scene(name);
+        let tree = checked_tree(&scene, Heuristic::FewestSplits);
+        for view in check_views(&scene, &[], 6, SIZE) {
+            for sample_masks in [false, true] {
+                let options = PaintOptions {
+                    sample_masks,
+                    ..PaintOptions::DEFAULT
+                };
+                let (whole, none) = draw(&tree, &scene, &view.camera, &options);
+                assert!(none.is_none(), "drawn back to front when not asked");
+                let (culled, stats) = draw(&tree, &scene, &view.camera, &front_to_back(options));
+                let stats = stats.expect("culled");
+                assert!(
+                    whole.data() == culled.data(),
+                    "{name} ({:?}), masks {sample_masks}: culling changed the picture",
+                    view.kind
+                );
+                assert_eq!(stats.covered_pixels, 0, "no pixel count with AA");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_street_hides_most_of_the_city_and_each_pixel_is_written_once() {
+    let scene = scene("city:6");
+    let tree = checked_tree(&scene, Heuristic::Sampled { k: 8 });
+    let (eye, target) = scene.default_view().expect("the city has a street camera");
+    let camera = bspaint::CameraSettings {
+        eye: Some(eye),
+        target: Some(target),
+        size: Some((320, 240)),
+        ..Default::default()
+    }
+    .resolve(scene.bounds())
+    .expect("camera");
+    let (ids, stats) = culled_ids(&tree, &scene, &camera);
+    let fragments = tree.fragments().len();
+    assert!(
+        stats.drawn * 4 < fragments,
+        "drew {} of {fragments} fragments from the street",
+        stats.drawn
+    );
+    assert!(stats.subtrees_skipped > 0 && stats.skipped > 0, "{stats:?}");
+    assert_eq!(stats.pixel_writes, stats.covered_pixels, "{stats:?}");
+    let zbuffer = Comparison::new(&ids, &reference_ids(&scene, &camera, DepthPrecision::F64));
+    assert_eq!(zbuffer.interior_differing, 0);
+}
+
+#[test]
+fn translucent_frames_and_edges_stay_back_to_front() {
+    let scene = scene("glass");
+    let tree = checked_tree(&scene, Heuristic::FewestSplits);
+    let camera = check_views(&scene, &[], 1, SIZE)[0].camera;
+    let (_, stats) = draw(
+        &tree,
+        &scene,
+        &camera,
+        &front_to_back(PaintOptions::DEFAULT),
+    );
+    assert!(
+        stats.is_none(),
+        "a translucent scene is composited back to front"
+    );
+    let bunny = common::scene("bunny");
+    let bunny_tree = checked_tree(&bunny, Heuristic::FewestSplits);
+    let edges = PaintOptions {
+        edges: Some(bspaint::raster::EdgeStyle {
+            colour: [0, 0, 0],
+            width: 1.0,
+        }),
+        ..front_to_back(PaintOptions::HARD_EDGES)
+    };
+    let camera = check_views(&bunny, &[], 1, SIZE)[0].camera;
+    let (_, stats) = draw(&bunny_tree, &bunny, &camera, &edges);
+    assert!(
+        stats.is_none(),
+        "outlines come after their faces: back to front"
+    );
+}
