@@ -96,15 +96,18 @@ impl CullingStats {
     }
 }
 
-/// Fragments projected between two fills of a front-to-back frame: the walk's view of
-/// what is hidden lags by at most this many, and each fill runs the bands in parallel.
-const BATCH: usize = 256;
+/// A front-to-back frame's polygons are filled in batches, each once its polygons' screen
+/// boxes add up to this share of the picture: the walk's view of what is hidden lags by
+/// one batch, and each fill runs the bands in parallel (a batch of the walk's nearby
+/// polygons often lies in one band, so small batches would fill on one core).
+const BATCH_SHARE: f64 = 0.125;
 
 /// The front-to-back walk's side: projects and shades each polygon it is given, drops it
 /// if its screen box is finished, fills the rest in batches, and says which boxes are
 /// hidden.
 struct CullingWalk<'c> {
     camera: Camera,
+    view: glam::DMat4,
     view_projection: glam::DMat4,
     shader: Shader<'c>,
     projector: Projector,
@@ -112,6 +115,8 @@ struct CullingWalk<'c> {
     batch: &'c mut ProjectedFrame,
     stats: CullingStats,
     fill: Duration,
+    /// The summed screen boxes of the batch's polygons, in pixels.
+    batch_area: f64,
 }
 
 impl CullingWalk<'_> {
@@ -121,13 +126,15 @@ impl CullingWalk<'_> {
             self.canvas.fill_nearest_first(self.batch);
             self.fill += start.elapsed();
             self.batch.clear();
+            self.batch_area = 0.0;
         }
     }
 }
 
 impl<'a> Occlusion<'a> for CullingWalk<'_> {
     fn hidden(&mut self, bounds: &Aabb) -> bool {
-        let hidden = match screen_box(&self.camera, &self.view_projection, bounds) {
+        let matrices = (&self.view, &self.view_projection);
+        let hidden = match screen_box(&self.camera, matrices, bounds) {
             ScreenBox::Nowhere => true,
             ScreenBox::Unknown => false,
             ScreenBox::Within(rect) => self.canvas.covered(rect),
@@ -161,7 +168,13 @@ impl<'a> Occlusion<'a> for CullingWalk<'_> {
             return;
         }
         self.stats.drawn += 1;
-        if self.batch.polygons().len() >= BATCH {
+        let (width, height) = (
+            f64::from(self.camera.width()),
+            f64::from(self.camera.height()),
+        );
+        let extent = |lo: f64, hi: f64, side: f64| (hi.min(side) - lo.max(0.0)).max(0.0) + 1.0;
+        self.batch_area += extent(lo.0, hi.0, width) * extent(lo.1, hi.1, height);
+        if self.batch_area >= BATCH_SHARE * width * height {
             self.flush();
         }
     }
@@ -180,8 +193,11 @@ enum ScreenBox {
 /// The screen rectangle holding a world box's projection: the bounds of its eight
 /// corners' projections, which hold all of it when the whole box lies beyond the near
 /// plane (a convex set in front of the eye projects into the hull of its corners).
-fn screen_box(camera: &Camera, view_projection: &glam::DMat4, bounds: &Aabb) -> ScreenBox {
-    let view = camera.view();
+fn screen_box(
+    camera: &Camera,
+    (view, view_projection): (&glam::DMat4, &glam::DMat4),
+    bounds: &Aabb,
+) -> ScreenBox {
     let depths = bounds.corners().map(|p| -view.transform_point3(p).z);
     let (near, far) = (camera.near(), camera.far());
     if depths.iter().all(|&d| d < near) || depths.iter().all(|&d| d > far) {
@@ -334,6 +350,7 @@ impl FrameDrawer {
         let camera = view.camera;
         let mut walk = CullingWalk {
             camera,
+            view: camera.view(),
             view_projection: camera.view_projection(),
             shader: Shader::new(view.scene, &camera, options),
             projector: Projector::new(&camera),
@@ -341,6 +358,7 @@ impl FrameDrawer {
             batch: &mut self.frame,
             stats: CullingStats::default(),
             fill: Duration::ZERO,
+            batch_area: 0.0,
         };
         source.front_to_back(view, &mut walk);
         walk.flush();

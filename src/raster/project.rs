@@ -222,14 +222,19 @@ impl Projector {
         self.view_space.extend(
             (0..vertices.len()).map(|i| (self.view.transform_point3(vertices[i]), flag(i))),
         );
-        // Near plane in view space: inside where -z - near >= 0.
+        // Near plane in view space: inside where -z - near >= 0. Clipping a polygon wholly
+        // inside a plane would copy it unchanged, so only polygons crossing it are clipped.
         let near = self.near;
-        clip_convex_by(
-            &self.view_space,
-            &mut self.clipped,
-            |(p, _)| -p.z - near,
-            cut,
-        );
+        if self.view_space.iter().all(|(p, _)| -p.z - near >= 0.0) {
+            std::mem::swap(&mut self.view_space, &mut self.clipped);
+        } else {
+            clip_convex_by(
+                &self.view_space,
+                &mut self.clipped,
+                |(p, _)| -p.z - near,
+                cut,
+            );
+        }
         if self.clipped.len() < 3 {
             return false;
         }
@@ -246,7 +251,9 @@ impl Projector {
             |c| GUARD_BAND * c.w - c.y,
             |c| GUARD_BAND * c.w + c.y,
         ];
-        for inside in planes {
+        let within = |c: DVec4| planes.iter().all(|inside| inside(c) >= 0.0);
+        let crossing = !self.clip_space.iter().all(|&(c, _)| within(c));
+        for inside in planes.into_iter().filter(|_| crossing) {
             clip_convex_by(
                 &self.clip_space,
                 &mut self.clip_scratch,

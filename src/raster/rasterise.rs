@@ -82,7 +82,12 @@ impl Setup {
             return None;
         }
         let snap = |v: f64| (v * SUBPIXEL).round() as i64;
-        let points: Vec<(i64, i64)> = vertices.iter().map(|v| (snap(v.x), snap(v.y))).collect();
+        // On the stack: a set-up is made for every polygon of every frame.
+        let mut points = [(0i64, 0i64); MAX_EDGES];
+        for (point, v) in points.iter_mut().zip(vertices) {
+            *point = (snap(v.x), snap(v.y));
+        }
+        let points = &points[..n];
         let doubled_area: i64 = (0..n)
             .map(|i| {
                 let (a, b) = (points[i], points[(i + 1) % n]);
