@@ -494,3 +494,33 @@ fn vector_output_refuses_what_it_cannot_write_and_leaves_nothing() {
         0
     );
 }
+
+#[test]
+fn render_front_to_back_says_what_it_skipped_and_writes_each_pixel_once() {
+    let dir = scratch("cli", "front-to-back");
+    let o = run_ok(
+        &[
+            "render", "bunny", "--size", "160x120", "--no-aa", "--order", "front-to-back", "-o",
+            "f.png",
+        ],
+        &dir,
+    );
+    let s = summary(&o);
+    let count = |key: &str| -> usize { s[key].parse().expect(key) };
+    let fragments = count("fragments");
+    assert!(count("drawn") > 0 && count("drawn") + count("skipped") <= fragments);
+    assert!(count("subtrees_skipped") > 0, "{s:?}");
+    assert_eq!(s["overdraw"], "1.000");
+    image::open(dir.join("f.png")).expect("a valid PNG");
+    // A translucent picture is composited back to front: nothing is skipped.
+    let o = run_ok(
+        &[
+            "render", "bunny", "--size", "160x120", "--order", "front-to-back", "--opacity",
+            "0.5", "-o", "t.png",
+        ],
+        &dir,
+    );
+    assert!(!summary(&o).contains_key("drawn"));
+    let o = bspaint(&["render", "--order", "sideways"], &dir);
+    assert_clean_failure(&o, &["sideways"]);
+}
