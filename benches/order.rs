@@ -7,6 +7,7 @@
 
 use std::time::Duration;
 
+use bspaint::raster::PaintOrder;
 use bspaint::{BuildOptions, CameraSettings, Heuristic, Method, PaintOptions, Renderer, Scene};
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::DVec3;
@@ -18,12 +19,12 @@ fn both_orders(
     (scene, camera): (&Scene, &bspaint::Camera),
     (name, options): (&str, PaintOptions),
 ) {
-    for (order, front_to_back) in [("back_to_front", false), ("front_to_back", true)] {
-        let options = PaintOptions {
-            front_to_back,
-            ..options
-        };
-        group.bench_function(format!("{name}/{order}"), |b| {
+    for (name_of_order, order) in [
+        ("back_to_front", PaintOrder::BackToFront),
+        ("front_to_back", PaintOrder::FrontToBack),
+    ] {
+        let options = PaintOptions { order, ..options };
+        group.bench_function(format!("{name}/{name_of_order}"), |b| {
             b.iter(|| renderer.time_frame(scene, camera, &options))
         });
     }

@@ -500,7 +500,14 @@ fn render_front_to_back_says_what_it_skipped_and_writes_each_pixel_once() {
     let dir = scratch("cli", "front-to-back");
     let o = run_ok(
         &[
-            "render", "bunny", "--size", "160x120", "--no-aa", "--order", "front-to-back", "-o",
+            "render",
+            "bunny",
+            "--size",
+            "160x120",
+            "--no-aa",
+            "--order",
+            "front-to-back",
+            "-o",
             "f.png",
         ],
         &dir,
@@ -515,8 +522,16 @@ fn render_front_to_back_says_what_it_skipped_and_writes_each_pixel_once() {
     // A translucent picture is composited back to front: nothing is skipped.
     let o = run_ok(
         &[
-            "render", "bunny", "--size", "160x120", "--order", "front-to-back", "--opacity",
-            "0.5", "-o", "t.png",
+            "render",
+            "bunny",
+            "--size",
+            "160x120",
+            "--order",
+            "front-to-back",
+            "--opacity",
+            "0.5",
+            "-o",
+            "t.png",
         ],
         &dir,
     );

@@ -5,9 +5,9 @@ mod common;
 
 use bspaint::lab::check::{Comparison, check_views};
 use bspaint::raster::Canvas;
-use bspaint::raster::{CullingStats, DepthPrecision, FrameDrawer, IdImage};
+use bspaint::raster::{CullingStats, DepthPrecision, FrameDrawer, IdImage, PaintOrder};
 use bspaint::{BspTree, Camera, Heuristic, PaintOptions, Scene};
-use common::{checked_tree, ids_of, reference_ids, scene, test_scenes};
+use common::{checked_tree, reference_ids, scene, test_scenes};
 
 const SIZE: (u32, u32) = (240, 180);
 
@@ -27,7 +27,14 @@ fn draw(
 
 fn front_to_back(options: PaintOptions) -> PaintOptions {
     PaintOptions {
-        front_to_back: true,
+        order: PaintOrder::FrontToBack,
+        ..options
+    }
+}
+
+fn back_to_front(options: PaintOptions) -> PaintOptions {
+    PaintOptions {
+        order: PaintOrder::BackToFront,
         ..options
     }
 }
@@ -45,18 +52,24 @@ fn culled_ids(tree: &BspTree, scene: &Scene, camera: &Camera) -> (IdImage, Culli
 }
 
 #[test]
-fn front_to_back_matches_the_zbuffer_and_the_painter_on_every_test_scene() {
+fn front_to_back_draws_the_back_to_front_pictures_on_every_test_scene() {
     for name in test_scenes() {
         let scene = scene(name);
         let tree = checked_tree(&scene, Heuristic::FewestSplits);
         let planes: Vec<_> = tree.nodes().iter().map(|n| *n.plane()).collect();
         let views = check_views(&scene, &planes, 20, SIZE);
         assert!(views.len() >= 20, "{name}: only {} views", views.len());
-        // Summed over the views: pixels differing from the z-buffer anywhere, edges
-        // included, for this painter and for the back-to-front one.
-        let (mut differing, mut differing_back_to_front) = (0usize, 0usize);
+        let (mut drawn, mut fragments) = (0, 0);
         for (i, view) in views.iter().enumerate() {
             let (ids, stats) = culled_ids(&tree, &scene, &view.camera);
+            let reference = back_to_front(PaintOptions::face_ids());
+            let (painted, none) = draw(&tree, &scene, &view.camera, &reference);
+            assert!(none.is_none(), "back to front culls nothing");
+            assert!(
+                ids == IdImage::from_pixmap(&painted),
+                "{name}, view {i} ({:?}): the face ids differ from the back-to-front painter's",
+                view.kind
+            );
             let zbuffer = Comparison::new(
                 &ids,
                 &reference_ids(&scene, &view.camera, DepthPrecision::F64),
@@ -66,35 +79,22 @@ fn front_to_back_matches_the_zbuffer_and_the_painter_on_every_test_scene() {
                 "{name}, view {i} ({:?}): {} interior pixels differ from the z-buffer",
                 view.kind, zbuffer.interior_differing
             );
-            let back_to_front = ids_of(&tree, &scene, &view.camera);
-            let painter = Comparison::new(&ids, &back_to_front);
             assert_eq!(
-                painter.interior_differing, 0,
-                "{name}, view {i} ({:?}): {} interior pixels differ from the back-to-front \
-                 painter",
-                view.kind, painter.interior_differing
+                stats.pixel_writes, stats.covered_pixels,
+                "{name}, view {i}: each pixel written once"
             );
-            assert_eq!(
-                Some(1.0),
-                stats.overdraw().or(Some(1.0)),
-                "{name}, view {i}: each pixel written once ({stats:?})"
+            // The colours too, without anti-aliasing, where each pixel is written once.
+            let flat = PaintOptions::HARD_EDGES;
+            let (culled, _) = draw(&tree, &scene, &view.camera, &front_to_back(flat));
+            let (whole, _) = draw(&tree, &scene, &view.camera, &back_to_front(flat));
+            assert!(
+                culled.data() == whole.data(),
+                "{name}, view {i}: colours differ"
             );
-            differing += zbuffer.differing;
-            differing_back_to_front += Comparison::new(
-                &back_to_front,
-                &reference_ids(&scene, &view.camera, DepthPrecision::F64),
-            )
-            .differing;
+            drawn += stats.drawn;
+            fragments += tree.fragments().len();
         }
-        // Sampling pixel centres as the z-buffer does, it differs from it only where
-        // splitting moved an edge by the snapping of a split vertex, or where depth ties:
-        // never more often than tiny-skia's rasterisation does.
-        println!("{name}: {differing} pixels differ ({differing_back_to_front} back to front)");
-        assert!(
-            differing <= differing_back_to_front,
-            "{name}: {differing} pixels differ from the z-buffer, back to front \
-             {differing_back_to_front}"
-        );
+        println!("{name}: drew {drawn} of {fragments} fragments over the views");
     }
 }
 

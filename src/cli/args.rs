@@ -8,7 +8,7 @@ use glam::DVec3;
 use bspaint::bsp::BuildOptions;
 use bspaint::camera::{CameraError, DEFAULT_FOV_Y};
 use bspaint::output::{FormatError, ImageFormat};
-use bspaint::raster::{DepthPrecision, EdgeStyle};
+use bspaint::raster::{DepthPrecision, EdgeStyle, PaintOrder};
 use bspaint::scene::{AnimatedScene, Opacity};
 use bspaint::{
     Camera, CameraSettings, Heuristic, PaintOptions, Scene, SceneOptions, Shading, Tolerance,
@@ -230,12 +230,13 @@ pub struct StyleArgs {
     #[arg(long, conflicts_with = "no_aa")]
     pub sample_masks: bool,
 
-    /// The painter's drawing order. `back-to-front` fills every fragment, farthest first,
-    /// with tiny-skia (the reference). `front-to-back` walks the tree nearest first and
-    /// skips every fragment and subtree whose pixels are already covered, writing each
-    /// pixel once; without anti-aliasing it samples pixel centres as the z-buffer does.
+    /// The painter's drawing order; the picture is the same either way. `front-to-back`
+    /// walks the tree nearest first and skips every subtree and fragment whose pixels are
+    /// already covered, writing each pixel once. `back-to-front` fills every fragment,
+    /// farthest first (the reference). `auto` is front to back without anti-aliasing and
+    /// back to front with it (where culling has not paid for itself on single meshes).
     /// Translucent pictures and --edges are always drawn back to front.
-    #[arg(long, value_enum, default_value = "back-to-front")]
+    #[arg(long, value_enum, default_value = "auto")]
     pub order: OrderArg,
 
     /// Every material's opacity replaced by A, from 0 (invisible) to 1 (opaque) [default:
@@ -282,7 +283,11 @@ impl StyleArgs {
             shading: self.shade.into(),
             anti_alias: !self.no_aa,
             sample_masks: self.sample_masks,
-            front_to_back: self.order == OrderArg::FrontToBack,
+            order: match self.order {
+                OrderArg::Auto => PaintOrder::Auto,
+                OrderArg::BackToFront => PaintOrder::BackToFront,
+                OrderArg::FrontToBack => PaintOrder::FrontToBack,
+            },
             background: self.background,
             cull_back_faces: self.cull_back_faces,
             opacity: self.opacity,
@@ -294,6 +299,8 @@ impl StyleArgs {
 /// `--order`: the painter's drawing order.
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum OrderArg {
+    /// Front to back without anti-aliasing, back to front with it.
+    Auto,
     /// Farthest first, every fragment filled (tiny-skia): the reference.
     BackToFront,
     /// Nearest first, hidden fragments and subtrees skipped, each pixel written once.

@@ -40,7 +40,6 @@ use super::edges::{EdgeStyle, with_outline_quads};
 use super::frame::{FrameSink, RasterSink};
 use super::ids::IdImage;
 use super::project::{ProjectedFrame, ScreenVertex};
-use super::rasterise::for_each_piece;
 use crate::geom::clip_convex;
 
 /// From this many pixels on, [`Canvas::fill_frame`] fills [`PARALLEL_BANDS`] horizontal
@@ -88,8 +87,8 @@ pub struct Canvas {
 enum Mode {
     /// Back to front, opaque, no anti-aliasing.
     Over,
-    /// Front to back, opaque, no anti-aliasing: each pixel written once, by the first
-    /// polygon whose interior holds its centre (see [`Canvas::covered`]).
+    /// Front to back, opaque, no anti-aliasing: each pixel written once, by the nearest
+    /// polygon that covers it as [`Mode::Over`] would (see `Band::fill_once`).
     Once,
     /// Front to back, coverage accumulated and saturated.
     Saturate,
@@ -116,6 +115,8 @@ struct Band {
     compositor: Compositor,
     /// Pixels written (or given coverage) since the picture began.
     writes: u64,
+    /// For [`Mode::Once`]: the band's pixels one polygon covers, cleared after each.
+    mask: Option<tiny_skia::Mask>,
 }
 
 /// The pixels one band draws into: its rows of the pixmap, or of the accumulation.
@@ -125,12 +126,10 @@ enum Target<'a> {
         coverage: &'a mut [u8],
         colour: &'a mut [[u16; 3]],
     },
-    /// The band's rows of the pixmap and of the coverage (255 where written), its first
-    /// row and one past its last.
+    /// The band's rows of the pixmap and of the coverage (255 where written).
     Once {
         bytes: &'a mut [u8],
         coverage: &'a mut [u8],
-        rows: (u32, u32),
     },
     /// The band's sample masks and colour sums, its first row, and one past its last.
     Masks {
@@ -442,7 +441,6 @@ impl Canvas {
                     targets.push(Target::Once {
                         bytes: b,
                         coverage: c,
-                        rows: (band.y0, band.y1),
                     });
                 }
             }
@@ -623,7 +621,7 @@ impl FrameSink for Canvas {
         self.begin_with(
             options.anti_alias,
             options.sample_masks,
-            options.front_to_back,
+            options.culls(),
             options.background,
         );
         self.edges = options.edges;
@@ -673,6 +671,7 @@ impl Band {
             coverage: Coverage::default(),
             compositor: Compositor::default(),
             writes: 0,
+            mask: None,
         }
     }
 
@@ -716,28 +715,8 @@ impl Band {
                     .compositor
                     .accumulate((masks, sums), band, vertices, colour);
             }
-            Target::Once {
-                bytes,
-                coverage,
-                rows,
-            } => {
-                let height = self.y1; // rows past the band's are not ours
-                let mut writes = 0;
-                for_each_piece(vertices, width, height, |setup| {
-                    setup.for_each_span(*rows, |y, x0, x1| {
-                        let row = (y - rows.0) as usize * width as usize;
-                        let span = row + x0 as usize..row + x1 as usize;
-                        for (i, written) in span.clone().zip(&mut coverage[span]) {
-                            if *written == 0 {
-                                *written = 255;
-                                bytes[i * 4..i * 4 + 4]
-                                    .copy_from_slice(&[colour[0], colour[1], colour[2], 255]);
-                                writes += 1;
-                            }
-                        }
-                    });
-                });
-                self.writes += writes;
+            Target::Once { bytes, coverage } => {
+                self.writes += self.fill_once(bytes, coverage, width, vertices, colour);
             }
             Target::Composite(pixels, anti_alias) => {
                 self.compositor
@@ -766,6 +745,72 @@ impl Band {
             );
             self.scratch = Some(path.clear());
         }
+    }
+
+    /// Fills one polygon front to back, writing only the pixels no nearer polygon wrote.
+    /// The pixels it covers are the ones [`fill_over`](Self::fill_over) fills: tiny-skia
+    /// fills the same path into a mask of the band's size (the same clip, so the same scan
+    /// conversion), and the mask is read and cleared over the path's bounds. Painting back
+    /// to front, the last polygon over a pixel shows; here the first does, and the walk
+    /// is the exact reverse, so the pictures are the same. Returns the pixels written.
+    fn fill_once(
+        &mut self,
+        bytes: &mut [u8],
+        coverage: &mut [u8],
+        width: u32,
+        vertices: &[ScreenVertex],
+        colour: [u8; 3],
+    ) -> u64 {
+        let rows = self.y1 - self.y0;
+        if self.mask.as_ref().map(|m| (m.width(), m.height())) != Some((width, rows)) {
+            self.mask = tiny_skia::Mask::new(width, rows);
+        }
+        let (Some(mut builder), Some(mask)) = (self.scratch.take(), self.mask.as_mut()) else {
+            return 0;
+        };
+        let origin = (0.0, f64::from(self.y0));
+        push_ring(&mut builder, vertices.iter().map(|v| (v.x, v.y)), origin);
+        let Some(path) = builder.finish() else {
+            self.scratch = Some(PathBuilder::new());
+            return 0;
+        };
+        mask.fill_path(&path, FillRule::Winding, false, Transform::identity());
+        // Everything the fill can have touched: tiny-skia rounds span ends and first and
+        // last rows to the nearest pixel edge, so a pixel's margin beyond the bounds holds
+        // them, and the mask is all clear again afterwards (tested).
+        let bounds = path.bounds();
+        let clamp = |v: f32, max: u32| (v.max(0.0) as u32).min(max);
+        let (x0, x1) = (
+            clamp(bounds.left() - 1.0, width),
+            clamp(bounds.right() + 2.0, width),
+        );
+        let (y0, y1) = (
+            clamp(bounds.top() - 1.0, rows),
+            clamp(bounds.bottom() + 2.0, rows),
+        );
+        let mut writes = 0;
+        let [r, g, b] = colour;
+        let data = mask.data_mut();
+        for y in y0..y1 {
+            let row = y as usize * width as usize;
+            let span = row + x0 as usize..row + x1 as usize;
+            for ((i, inside), written) in span
+                .clone()
+                .zip(&mut data[span.clone()])
+                .zip(&mut coverage[span])
+            {
+                if *inside != 0 {
+                    *inside = 0;
+                    if *written == 0 {
+                        *written = 255;
+                        bytes[i * 4..i * 4 + 4].copy_from_slice(&[r, g, b, 255]);
+                        writes += 1;
+                    }
+                }
+            }
+        }
+        self.scratch = Some(path.clear());
+        writes
     }
 
     fn fill_saturate(
@@ -929,6 +974,47 @@ fn push_ring(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn front_to_back_fills_leave_every_band_mask_clear() {
+        // Many small polygons at fractional positions, across band boundaries and the
+        // canvas's edges: after each, the mask it was filled into must be clear again.
+        let mut canvas = Canvas::with_bands(97, 61, 3).expect("canvas");
+        let options = PaintOptions {
+            order: super::super::PaintOrder::FrontToBack,
+            ..PaintOptions::HARD_EDGES
+        };
+        canvas.begin((97, 61), &options);
+        let vertex = |x: f64, y: f64| ScreenVertex {
+            x,
+            y,
+            z: 0.0,
+            inv_w: 1.0,
+        };
+        for i in 0..400u32 {
+            let (x, y) = (
+                f64::from(i % 23) * 4.37 - 3.1,
+                f64::from(i / 23) * 3.91 - 2.3,
+            );
+            let size = 0.3 + f64::from(i % 7) * 1.7;
+            let triangle = [
+                vertex(x, y),
+                vertex(x + size, y + 0.4),
+                vertex(x + 0.2, y + size),
+            ];
+            let mut one = ProjectedFrame::new();
+            one.push(&triangle, crate::geom::FaceId(i), [i as u8, 0, 0], 255);
+            canvas.fill_nearest_first(&one);
+            for band in &canvas.bands {
+                let clear = band
+                    .mask
+                    .as_ref()
+                    .is_none_or(|m| m.data().iter().all(|&v| v == 0));
+                assert!(clear, "triangle {i} left its mask set");
+            }
+        }
+        assert!(canvas.pixel_writes() > 0, "something was drawn");
+    }
 
     #[test]
     fn bands_paint_what_one_band_paints_but_at_their_boundaries() {

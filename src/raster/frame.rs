@@ -31,7 +31,7 @@ pub trait FrameSink {
     /// Ends the picture.
     fn end(&mut self);
     /// The canvas, when the sink is one drawing a front-to-back picture
-    /// ([`PaintOptions::front_to_back`]): then the frame is drawn by a walk that asks it
+    /// ([`PaintOptions::culls`]): then the frame is drawn by a walk that asks it
     /// what is already hidden. `None` (the default) for every other sink.
     fn culling(&mut self) -> Option<&mut Canvas> {
         None
@@ -303,8 +303,7 @@ impl FrameDrawer {
         let size = (camera.width(), camera.height());
         // Outlines go after their faces, so a walk that fills nearest first cannot take
         // them; translucent faces must be composited back to front.
-        let stream =
-            options.front_to_back && options.edges.is_none() && !options.is_translucent(scene);
+        let stream = options.culls() && options.edges.is_none() && !options.is_translucent(scene);
         self.culling = None;
         if stream {
             sink.begin(size, &options);

@@ -11,6 +11,13 @@
 //!    [`ABuffer`], or a vector picture ([`crate::vector`]).
 //!
 //! A [`Painter`] is that path with a canvas at its end.
+//!
+//! Drawn front to back ([`PaintOrder`]), an opaque frame onto a [`Canvas`] takes a second
+//! shape of the same path: the order source walks nearest first
+//! ([`OrderSource::front_to_back`]), asking the canvas through [`Occlusion`] whether each
+//! group of polygons (a BSP subtree's bounding box) is already hidden, and the drawer
+//! projects and fills what it is handed in batches, each pixel written once
+//! ([`CullingStats`] says what was left out).
 
 mod abuffer;
 mod canvas;
@@ -54,13 +61,8 @@ pub struct PaintOptions {
     /// saturating exact-area coverage. A fragment takes only the samples no nearer one
     /// took, so a hidden surface cannot show where a nearer edge crosses the pixel.
     pub sample_masks: bool,
-    /// Opaque frames drawn nearest first by a walk that skips what is already hidden,
-    /// each pixel written once (`--order front-to-back`; see `frame.rs`). Without
-    /// anti-aliasing, pixels are sampled at their centres with the top-left rule, as the
-    /// z-buffer samples them; with it, the canvas's front-to-back accumulation is the same
-    /// as without culling. Translucent frames and frames with edges are drawn back to
-    /// front regardless.
-    pub front_to_back: bool,
+    /// Which way the painter walks: see [`PaintOrder`].
+    pub order: PaintOrder,
     /// The background colour. Face-id images always use black.
     pub background: [u8; 3],
     /// Skip fragments whose front faces away from the eye. Off wherever a translucent
@@ -71,6 +73,40 @@ pub struct PaintOptions {
     /// Each face's own outline drawn after it, in this style (`--edges`): hidden lines
     /// removed by the painter's order. Painters only; never in face-id images.
     pub edges: Option<EdgeStyle>,
+}
+
+/// The painter's drawing order for an opaque frame.
+///
+/// Front to back, the tree is walked nearest first by a walk that skips every subtree and
+/// fragment whose pixels are already finished, each pixel written once (see `frame.rs`).
+/// The pictures are the back-to-front painter's, pixel for pixel: without anti-aliasing a
+/// polygon covers exactly the pixels tiny-skia would fill for it, and with anti-aliasing
+/// the canvas accumulates coverage front to back in either order. Translucent frames and
+/// frames with edges are always drawn back to front.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum PaintOrder {
+    /// Front to back without anti-aliasing, where it is as fast or faster; back to front
+    /// with it, where batching the walk's fills costs more than culling saves on a single
+    /// mesh (the canvas then takes the whole frame front to back, culling nothing).
+    #[default]
+    Auto,
+    /// Farthest first, every fragment filled: the reference the other order is tested
+    /// against, and what the viewer's step-through shows.
+    BackToFront,
+    /// Nearest first with occlusion culling, with or without anti-aliasing.
+    FrontToBack,
+}
+
+impl PaintOptions {
+    /// Whether an opaque frame with these options is drawn front to back with culling.
+    #[must_use]
+    pub fn culls(&self) -> bool {
+        match self.order {
+            PaintOrder::Auto => !self.anti_alias,
+            PaintOrder::BackToFront => false,
+            PaintOrder::FrontToBack => true,
+        }
+    }
 }
 
 impl Default for PaintOptions {
@@ -85,7 +121,7 @@ impl PaintOptions {
         shading: Shading::Flat,
         anti_alias: true,
         sample_masks: false,
-        front_to_back: false,
+        order: PaintOrder::Auto,
         background: [255, 255, 255],
         cull_back_faces: false,
         opacity: None,
@@ -106,7 +142,7 @@ impl PaintOptions {
             shading: Shading::FaceId,
             anti_alias: false,
             sample_masks: false,
-            front_to_back: false,
+            order: PaintOrder::Auto,
             background: [0, 0, 0],
             cull_back_faces: false,
             opacity: None,
@@ -128,7 +164,7 @@ impl PaintOptions {
         match self.shading {
             Shading::FaceId => Self {
                 cull_back_faces: self.cull_back_faces,
-                front_to_back: self.front_to_back,
+                order: self.order,
                 ..Self::face_ids()
             },
             Shading::Flat | Shading::Unlit => self,

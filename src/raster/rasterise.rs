@@ -205,36 +205,6 @@ impl Setup {
         }
     }
 
-    /// Calls `f(y, x_from, x_to)` for every row `y` of `rows` (a range of image rows)
-    /// with the run of pixels whose centres are inside the polygon: the pixels
-    /// [`for_each_pixel`](Self::for_each_pixel) visits, found per row by solving each edge
-    /// function for the row's first and last inside pixel in exact integer division instead
-    /// of testing every pixel.
-    pub(super) fn for_each_span(&self, rows: (u32, u32), mut f: impl FnMut(u32, u32, u32)) {
-        let (from_row, to_row) = (rows.0.max(self.y0), rows.1.min(self.y1));
-        let columns = i64::from(self.x1 - self.x0);
-        for y in from_row..to_row {
-            let dy = i64::from(y - self.y0);
-            let (mut first, mut end) = (0i64, columns);
-            for k in 0..self.count {
-                // Inside where e + step_x * dx > bias, dx = x - x0.
-                let e = self.edges_at_origin[k] + self.step_y[k] * dy;
-                let (step, room) = (self.step_x[k], e - self.bias[k]);
-                match step.signum() {
-                    // dx > -room / step: the first dx is floor(-room / step) + 1.
-                    1 => first = first.max((-room).div_euclid(step) + 1),
-                    // dx < room / -step: one past the last dx is ceil(room / -step).
-                    -1 => end = end.min(-((-room).div_euclid(-step))),
-                    _ if room <= 0 => end = 0,
-                    _ => {}
-                }
-            }
-            if first < end {
-                f(y, self.x0 + first as u32, self.x0 + end as u32);
-            }
-        }
-    }
-
     /// Window depth at the centre of pixel `(x, y)`.
     fn depth_at(&self, x: u32, y: u32) -> f64 {
         self.z0 + self.dz_dx * (f64::from(x) + 0.5) + self.dz_dy * (f64::from(y) + 0.5)
@@ -248,66 +218,4 @@ fn min_max(values: impl Iterator<Item = i64>) -> (i64, i64) {
 /// The pixel index containing a snapped coordinate.
 fn pixel_floor(v: i64) -> i64 {
     v.div_euclid(SUBPIXEL as i64)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn vertex(x: f64, y: f64) -> ScreenVertex {
-        ScreenVertex {
-            x,
-            y,
-            z: 0.0,
-            inv_w: 1.0,
-        }
-    }
-
-    /// The pixels `for_each_span` gives, against those `for_each_pixel` tests one by one,
-    /// on triangles and quads of every size and slope (some through pixel centres).
-    #[test]
-    fn spans_are_exactly_the_pixels_inside() {
-        let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = |scale: f64| {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1);
-            let unit = (state >> 11) as f64 / (1u64 << 53) as f64;
-            // Every fourth value on a half-pixel grid, where centres sit on edges.
-            if state.is_multiple_of(4) {
-                (unit * scale * 2.0).round() / 2.0
-            } else {
-                unit * scale
-            }
-        };
-        let (width, height) = (40, 30);
-        for case in 0..4000 {
-            let scale = [3.0, 12.0, 50.0][case % 3];
-            let n = 3 + case % 2;
-            let mut points: Vec<ScreenVertex> = (0..n)
-                .map(|_| vertex(next(scale) - 5.0, next(scale) - 5.0))
-                .collect();
-            if n == 4 {
-                // Keep quads convex: their corners sorted around the centre.
-                let (cx, cy) = points
-                    .iter()
-                    .fold((0.0, 0.0), |(x, y), p| (x + p.x, y + p.y));
-                let centre = (cx / 4.0, cy / 4.0);
-                points.sort_by(|a, b| {
-                    let angle = |p: &ScreenVertex| (p.y - centre.1).atan2(p.x - centre.0);
-                    angle(a).total_cmp(&angle(b))
-                });
-            }
-            let Some(setup) = Setup::new(&points, width, height) else {
-                continue;
-            };
-            let mut tested = Vec::new();
-            setup.for_each_pixel(width, |index, _| tested.push(index));
-            let mut spans = Vec::new();
-            setup.for_each_span((0, height), |y, from, to| {
-                spans.extend((from..to).map(|x| (y * width + x) as usize));
-            });
-            assert_eq!(spans, tested, "case {case}: {points:?}");
-        }
-    }
 }

@@ -111,7 +111,7 @@ impl DrawSettings {
             sample_masks: self.sample_masks,
             // The viewer shows the back-to-front painter, whose order its step-through
             // follows.
-            front_to_back: false,
+            order: crate::raster::PaintOrder::BackToFront,
             background,
             cull_back_faces: self.cull_back_faces,
             opacity: self.opacity,
