@@ -20,6 +20,10 @@
 //! ```
 //!
 //! No depth buffer is used anywhere on the painter's path: the order alone hides surfaces.
+//! Opaque frames without anti-aliasing are drawn the other way round by default
+//! ([`raster::PaintOrder`]): the walk goes nearest first, asks the canvas before each
+//! subtree whether its bounding box is already covered, skips it if so, and writes each
+//! pixel once; the picture is the back-to-front one, byte for byte.
 //!
 //! Changing scenes keep their tree: for an animated scene ([`scene::AnimatedScene`]),
 //! [`bsp::MovingScene`] builds the static parts' tree and each moving object's tree once,

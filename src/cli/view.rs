@@ -67,6 +67,11 @@ pub struct ViewArgs {
     #[arg(long)]
     cull_back_faces: bool,
 
+    /// Draw the whole picture front to back, skipping every subtree and fragment whose
+    /// pixels are already covered (the same picture; a step-through stays back to front).
+    #[arg(long)]
+    front_to_back: bool,
+
     /// Start with every material's opacity replaced by A (0 to 1).
     #[arg(long, value_name = "A", value_parser = parse_opacity, allow_hyphen_values = true)]
     opacity: Option<Opacity>,
@@ -151,6 +156,7 @@ pub fn run(args: &ViewArgs) -> Result<(), CliError> {
             mode: args.mode.into(),
             anti_alias: !args.no_aa,
             sample_masks: false,
+            front_to_back: args.front_to_back,
             shading: args.shade.into(),
             cull_back_faces: args.cull_back_faces,
             step: args.step,

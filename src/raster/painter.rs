@@ -70,6 +70,12 @@ impl Painter {
         self.drawer.times()
     }
 
+    /// What the last frame left out and wrote, if it was drawn front to back.
+    #[must_use]
+    pub fn culling(&self) -> Option<super::CullingStats> {
+        self.drawer.culling()
+    }
+
     /// How many polygons the order source gave for the last frame (before clipping).
     #[must_use]
     pub fn ordered(&self) -> usize {

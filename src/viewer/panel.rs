@@ -315,6 +315,14 @@ fn view_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) 
             ui.selectable_value(&mut settings.mode, mode, mode.label());
         }
     });
+    ui.checkbox(
+        &mut settings.front_to_back,
+        "Front to back, hidden parts skipped",
+    )
+    .on_hover_text(
+        "the tree walked nearest first, skipping every subtree and fragment whose pixels \
+             are already covered; the same picture (a step-through goes back to front)",
+    );
     ui.checkbox(&mut settings.anti_alias, "Anti-aliasing");
     if settings.anti_alias {
         ui.checkbox(&mut settings.sample_masks, "  by 16-sample masks")
@@ -634,10 +642,23 @@ fn frame_section(input: &PanelInput<'_>, ui: &mut Ui) {
             row("project", ms(p.project));
             row("fill", ms(p.fill));
             row("painter total", ms(p.total()));
-            row(
-                "fragments drawn",
-                format!("{} of {}", f.fragments_drawn, f.fragments_in_order),
-            );
+            match f.culling {
+                // Front to back: the walk never sees what it skips, so there is no total.
+                Some(c) => {
+                    row("fragments drawn", c.drawn.to_string());
+                    row(
+                        "skipped",
+                        format!("{} fragments, {} subtrees", c.skipped, c.subtrees_skipped),
+                    );
+                    if let Some(overdraw) = c.overdraw() {
+                        row("writes per pixel", format!("{overdraw:.3}"));
+                    }
+                }
+                None => row(
+                    "fragments drawn",
+                    format!("{} of {}", f.fragments_drawn, f.fragments_in_order),
+                ),
+            }
         }
         if let Some(z) = f.zbuffer {
             row("z-buffer", ms(z.total()));

@@ -72,6 +72,9 @@ pub struct DrawSettings {
     pub anti_alias: bool,
     /// Anti-aliasing by 16-sample masks instead of saturating coverage (opaque frames).
     pub sample_masks: bool,
+    /// The whole picture (not a step-through, which follows the back-to-front order)
+    /// drawn front to back, hidden subtrees and fragments skipped.
+    pub front_to_back: bool,
     /// Flat shading or face-id colours.
     pub shading: Shading,
     /// Skip fragments facing away from the eye (painter only; the diff ignores it, since
@@ -92,6 +95,7 @@ impl Default for DrawSettings {
             mode: Mode::Painter,
             anti_alias: true,
             sample_masks: false,
+            front_to_back: false,
             shading: Shading::Flat,
             cull_back_faces: false,
             step: None,
@@ -109,9 +113,12 @@ impl DrawSettings {
             shading: self.shading,
             anti_alias: self.anti_alias,
             sample_masks: self.sample_masks,
-            // The viewer shows the back-to-front painter, whose order its step-through
-            // follows.
-            order: crate::raster::PaintOrder::BackToFront,
+            // A step-through draws a prefix of the back-to-front order.
+            order: if self.front_to_back && self.step.is_none() {
+                crate::raster::PaintOrder::FrontToBack
+            } else {
+                crate::raster::PaintOrder::BackToFront
+            },
             background,
             cull_back_faces: self.cull_back_faces,
             opacity: self.opacity,
@@ -152,6 +159,8 @@ pub struct FrameFigures {
     pub fragments_in_order: usize,
     /// Fragments the painter drew (fewer when stepping through).
     pub fragments_drawn: usize,
+    /// Drawn front to back: what the walk skipped and the pixels it wrote.
+    pub culling: Option<crate::raster::CullingStats>,
     /// In the diff mode: interior pixels compared, and those that differ.
     pub interior: Option<(usize, usize)>,
     /// In the diff mode: all differing pixels, edges included.
@@ -345,6 +354,7 @@ impl PictureMaker {
                 .paint(shot.source.order(), scene, camera, &options);
             figures.painter = Some(self.painter.times());
             figures.fragments_in_order = self.painter.ordered();
+            figures.culling = self.painter.culling();
             figures.fragments_drawn = self.painter.ordered();
             return None;
         };
@@ -484,4 +494,40 @@ fn to_image(pixmaps: &[&Pixmap]) -> ColorImage {
         x0 += w;
     }
     ColorImage::from_rgba_premultiplied([width, height], &rgba)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn front_to_back_shows_the_same_picture_with_what_it_skipped() {
+        let scene = crate::scene::load("teapot", &Default::default()).expect("teapot");
+        let tree = Arc::new(
+            BspTree::build_scene(&scene, &crate::BuildOptions::for_scene(&scene)).expect("tree"),
+        );
+        let camera = crate::CameraSettings {
+            size: Some((160, 120)),
+            ..Default::default()
+        }
+        .resolve(scene.bounds())
+        .expect("camera");
+        let mut maker = PictureMaker::default();
+        let mut make = |front_to_back: bool, step: Option<usize>| {
+            let settings = DrawSettings {
+                anti_alias: false,
+                front_to_back,
+                step,
+                ..DrawSettings::default()
+            };
+            maker.make(Source::Tree(&tree), &scene, &camera, &settings)
+        };
+        let (back, front) = (make(false, None), make(true, None));
+        assert!(back.image.pixels == front.image.pixels, "the pictures differ");
+        assert!(back.figures.culling.is_none());
+        let culling = front.figures.culling.expect("drawn front to back");
+        assert!(culling.drawn > 0 && culling.pixel_writes == culling.covered_pixels);
+        // A step-through is a prefix of the back-to-front order.
+        assert!(make(true, Some(10)).figures.culling.is_none());
+    }
 }
