@@ -37,7 +37,7 @@ use super::PaintOptions;
 use super::composite::{BandPixels, Compositor, div_255, resolve_masks};
 use super::coverage::Coverage;
 use super::edges::{EdgeStyle, with_outline_quads};
-use super::frame::{FrameSink, RasterSink};
+use super::frame::{CullingSink, FrameSink, RasterSink};
 use super::ids::IdImage;
 use super::project::{ProjectedFrame, ScreenVertex};
 use crate::geom::clip_convex;
@@ -644,8 +644,31 @@ impl FrameSink for Canvas {
         self.finish();
     }
 
-    fn culling(&mut self) -> Option<&mut Canvas> {
-        self.wants_front_to_back().then_some(self)
+    fn culling(&mut self) -> Option<&mut dyn CullingSink> {
+        if self.wants_front_to_back() {
+            Some(self)
+        } else {
+            None
+        }
+    }
+}
+
+/// The canvas of a front-to-back picture: what [`Canvas::covered`] and the rest say.
+impl CullingSink for Canvas {
+    fn covered(&mut self, rect: (f64, f64, f64, f64)) -> bool {
+        Canvas::covered(self, rect)
+    }
+
+    fn fill_nearest_first(&mut self, batch: &ProjectedFrame) {
+        Canvas::fill_nearest_first(self, batch);
+    }
+
+    fn finish_counting(&mut self) -> u64 {
+        Canvas::finish_counting(self)
+    }
+
+    fn pixel_writes(&self) -> u64 {
+        Canvas::pixel_writes(self)
     }
 }
 

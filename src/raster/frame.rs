@@ -7,7 +7,6 @@ use std::time::{Duration, Instant};
 use tiny_skia::Pixmap;
 
 use super::PaintOptions;
-use super::canvas::Canvas;
 use super::edges::classify_edges;
 use super::ids::IdImage;
 use super::order::{Occlusion, OrderSource, SceneView};
@@ -30,10 +29,11 @@ pub trait FrameSink {
     fn draw(&mut self, frame: &ProjectedFrame);
     /// Ends the picture.
     fn end(&mut self);
-    /// The canvas, when the sink is one drawing a front-to-back picture
-    /// ([`PaintOptions::culls`]): then the frame is drawn by a walk that asks it
-    /// what is already hidden. `None` (the default) for every other sink.
-    fn culling(&mut self) -> Option<&mut Canvas> {
+    /// The sink as one that takes polygons nearest first and says what is already
+    /// hidden, when it is drawing such a picture (the canvas, with
+    /// [`PaintOptions::culls`]): then the frame is drawn by a walk that asks it. `None` (the
+    /// default) for every other sink.
+    fn culling(&mut self) -> Option<&mut dyn CullingSink> {
         None
     }
     /// Whether the sink needs to know what each edge is ([`EdgeFlags`](super::EdgeFlags)) even without
@@ -70,6 +70,20 @@ impl FrameTimes {
     pub fn total(&self) -> Duration {
         self.order + self.project + self.fill
     }
+}
+
+/// A sink drawing a front-to-back picture: it takes opaque polygons nearest first, in
+/// batches, and says where nothing drawn later could show.
+pub trait CullingSink {
+    /// Whether every pixel whose centre lies in the rectangle `(x0, y0, x1, y1)` (pixel
+    /// coordinates) is finished. Must never say so wrongly.
+    fn covered(&mut self, rect: (f64, f64, f64, f64)) -> bool;
+    /// Fills a batch of opaque polygons that come nearest first, in their order.
+    fn fill_nearest_first(&mut self, batch: &ProjectedFrame);
+    /// Finishes the picture; returns how many pixels a polygon wrote, where it counts them.
+    fn finish_counting(&mut self) -> u64;
+    /// Pixel writes since the picture began.
+    fn pixel_writes(&self) -> u64;
 }
 
 /// What a front-to-back frame left out and wrote.
@@ -111,7 +125,7 @@ struct CullingWalk<'c> {
     view_projection: glam::DMat4,
     shader: Shader<'c>,
     projector: Projector,
-    canvas: &'c mut Canvas,
+    canvas: &'c mut dyn CullingSink,
     batch: &'c mut ProjectedFrame,
     stats: CullingStats,
     fill: Duration,
@@ -342,7 +356,7 @@ impl FrameDrawer {
         source: &dyn OrderSource,
         view: &SceneView<'_>,
         options: &PaintOptions,
-        canvas: &mut Canvas,
+        canvas: &mut dyn CullingSink,
         start: Instant,
     ) {
         self.frame.clear();

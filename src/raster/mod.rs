@@ -39,7 +39,9 @@ pub use abuffer::ABuffer;
 pub use canvas::Canvas;
 pub use edge_flags::EdgeFlags;
 pub use edges::{EdgeStyle, classify_edges, with_outline_quads};
-pub use frame::{CullingStats, FrameDrawer, FrameSink, FrameTimes, RasterSink, project_fragments};
+pub use frame::{
+    CullingSink, CullingStats, FrameDrawer, FrameSink, FrameTimes, RasterSink, project_fragments,
+};
 pub use ids::IdImage;
 pub use order::{FirstOf, GivenOrder, Occlusion, OrderSource, SceneOrder, SceneView};
 pub use painter::Painter;

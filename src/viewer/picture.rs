@@ -523,7 +523,10 @@ mod tests {
             maker.make(Source::Tree(&tree), &scene, &camera, &settings)
         };
         let (back, front) = (make(false, None), make(true, None));
-        assert!(back.image.pixels == front.image.pixels, "the pictures differ");
+        assert!(
+            back.image.pixels == front.image.pixels,
+            "the pictures differ"
+        );
         assert!(back.figures.culling.is_none());
         let culling = front.figures.culling.expect("drawn front to back");
         assert!(culling.drawn > 0 && culling.pixel_writes == culling.covered_pixels);
