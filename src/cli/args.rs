@@ -232,11 +232,11 @@ pub struct StyleArgs {
 
     /// The painter's drawing order; the picture is the same either way. `front-to-back`
     /// walks the tree nearest first and skips every subtree and fragment whose pixels are
-    /// already covered, writing each pixel once. `back-to-front` fills every fragment,
-    /// farthest first (the reference). `auto` is front to back without anti-aliasing and
-    /// back to front with it (where culling has not paid for itself on single meshes).
-    /// Translucent pictures and --edges are always drawn back to front.
-    #[arg(long, value_enum, default_value = "auto")]
+    /// already covered, writing each pixel once: much faster where much is hidden (a
+    /// city's streets), slower on a single mesh. `back-to-front` fills every fragment,
+    /// farthest first (the reference). Translucent pictures and --edges are always drawn
+    /// back to front.
+    #[arg(long, value_enum, default_value = "back-to-front")]
     pub order: OrderArg,
 
     /// Every material's opacity replaced by A, from 0 (invisible) to 1 (opaque) [default:
@@ -284,7 +284,6 @@ impl StyleArgs {
             anti_alias: !self.no_aa,
             sample_masks: self.sample_masks,
             order: match self.order {
-                OrderArg::Auto => PaintOrder::Auto,
                 OrderArg::BackToFront => PaintOrder::BackToFront,
                 OrderArg::FrontToBack => PaintOrder::FrontToBack,
             },
@@ -299,8 +298,6 @@ impl StyleArgs {
 /// `--order`: the painter's drawing order.
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum OrderArg {
-    /// Front to back without anti-aliasing, back to front with it.
-    Auto,
     /// Farthest first, every fragment filled (tiny-skia): the reference.
     BackToFront,
     /// Nearest first, hidden fragments and subtrees skipped, each pixel written once.

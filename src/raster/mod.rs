@@ -85,15 +85,16 @@ pub struct PaintOptions {
 /// polygon covers exactly the pixels tiny-skia would fill for it, and with anti-aliasing
 /// the canvas accumulates coverage front to back in either order. Translucent frames and
 /// frames with edges are always drawn back to front.
+///
+/// Back to front is the default: where little is hidden (a single mesh) front to back is
+/// slower, since a batch of neighbouring fragments often lies in one band of rows and
+/// fewer bands fill at once than when the whole frame is filled.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum PaintOrder {
-    /// Front to back without anti-aliasing, where it is as fast or faster; back to front
-    /// with it, where batching the walk's fills costs more than culling saves on a single
-    /// mesh (the canvas then takes the whole frame front to back, culling nothing).
-    #[default]
-    Auto,
     /// Farthest first, every fragment filled: the reference the other order is tested
-    /// against, and what the viewer's step-through shows.
+    /// against, and what the viewer's step-through shows. (With anti-aliasing the canvas
+    /// takes the whole frame front to back, culling nothing.)
+    #[default]
     BackToFront,
     /// Nearest first with occlusion culling, with or without anti-aliasing.
     FrontToBack,
@@ -103,11 +104,7 @@ impl PaintOptions {
     /// Whether an opaque frame with these options is drawn front to back with culling.
     #[must_use]
     pub fn culls(&self) -> bool {
-        match self.order {
-            PaintOrder::Auto => !self.anti_alias,
-            PaintOrder::BackToFront => false,
-            PaintOrder::FrontToBack => true,
-        }
+        self.order == PaintOrder::FrontToBack
     }
 }
 
@@ -123,7 +120,7 @@ impl PaintOptions {
         shading: Shading::Flat,
         anti_alias: true,
         sample_masks: false,
-        order: PaintOrder::Auto,
+        order: PaintOrder::BackToFront,
         background: [255, 255, 255],
         cull_back_faces: false,
         opacity: None,
@@ -144,7 +141,7 @@ impl PaintOptions {
             shading: Shading::FaceId,
             anti_alias: false,
             sample_masks: false,
-            order: PaintOrder::Auto,
+            order: PaintOrder::BackToFront,
             background: [0, 0, 0],
             cull_back_faces: false,
             opacity: None,
