@@ -113,7 +113,7 @@ struct Band {
     local: Vec<(f32, f32)>,
     coverage: Coverage,
     compositor: Compositor,
-    /// Pixels written (or given coverage) since the picture began.
+    /// Pixels written since the picture began, in [`Mode::Once`].
     writes: u64,
     /// For [`Mode::Once`]: the band's pixels one polygon covers, cleared after each.
     mask: Option<tiny_skia::Mask>,
@@ -307,7 +307,8 @@ impl Canvas {
         })
     }
 
-    /// How many times a pixel was written (or took coverage) since the picture began.
+    /// How many times a pixel was written since the picture began, when each pixel is
+    /// written once (no anti-aliasing, front to back); 0 otherwise.
     #[must_use]
     pub fn pixel_writes(&self) -> u64 {
         self.bands.iter().map(|band| band.writes).sum()
@@ -346,14 +347,13 @@ impl Canvas {
     /// Fills every polygon of the frame, in its order or reversed, bands in parallel.
     fn fill_polygons(&mut self, frame: &ProjectedFrame, reversed: bool) {
         let width = self.width();
-        let front_to_back = reversed;
         let (bands, targets) = self.bands_and_targets();
         let fill_band = |(band, mut target): (&mut Band, Target<'_>)| {
             let polygons = frame.polygons();
             let mut fill = |p: &super::ProjectedPolygon| {
                 band.fill(&mut target, width, frame.vertices(p), (p.colour, p.alpha));
             };
-            if front_to_back {
+            if reversed {
                 polygons.iter().rev().for_each(&mut fill);
             } else {
                 polygons.iter().for_each(&mut fill);
@@ -734,8 +734,7 @@ impl Band {
                 rows: (y0, y1),
             } => {
                 let band = (width, *y0, *y1);
-                self.writes += self
-                    .compositor
+                self.compositor
                     .accumulate((masks, sums), band, vertices, colour);
             }
             Target::Once { bytes, coverage } => {
@@ -788,9 +787,10 @@ impl Band {
         if self.mask.as_ref().map(|m| (m.width(), m.height())) != Some((width, rows)) {
             self.mask = tiny_skia::Mask::new(width, rows);
         }
-        let (Some(mut builder), Some(mask)) = (self.scratch.take(), self.mask.as_mut()) else {
+        let Some(mask) = self.mask.as_mut() else {
             return 0;
         };
+        let mut builder = self.scratch.take().unwrap_or_default();
         let origin = (0.0, f64::from(self.y0));
         push_ring(&mut builder, vertices.iter().map(|v| (v.x, v.y)), origin);
         let Some(path) = builder.finish() else {
@@ -876,7 +876,6 @@ impl Band {
         );
         let colour = colour.map(u16::from);
         let first_row = (region.y0 - self.y0) as usize;
-        let writes = &mut self.writes;
         self.coverage.fill(
             &self.local,
             region.width(),
@@ -888,7 +887,6 @@ impl Band {
                 for ((&share, used), sum) in shares.iter().zip(used).zip(sums) {
                     let share = share.min(255 - *used);
                     if share > 0 {
-                        *writes += 1;
                         *used += share;
                         let share = u16::from(share);
                         for c in 0..3 {

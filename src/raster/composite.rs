@@ -455,8 +455,7 @@ impl Compositor {
         (width, band_y0): (usize, u32),
         bounds: (u32, u32, u32, u32),
         colour: [u8; 3],
-    ) -> u64 {
-        let mut writes = 0;
+    ) {
         // Read by the skip test and written by the visit, pixel by pixel.
         let covered = std::cell::Cell::from_mut(covered).as_slice_of_cells();
         let full = |pixel: usize| covered[pixel].get() == u16::MAX;
@@ -469,7 +468,6 @@ impl Compositor {
             |pixel, mask| {
                 let new = mask.bits() & !covered[pixel].get();
                 if new != 0 {
-                    writes += 1;
                     covered[pixel].set(covered[pixel].get() | new);
                     let n = new.count_ones() as u16;
                     for (sum, &c) in sums[pixel].iter_mut().zip(&colour) {
@@ -478,7 +476,6 @@ impl Compositor {
                 }
             },
         );
-        writes
     }
 
     /// Accumulates one opaque polygon into sample masks (see `accumulate_masks`), as a
@@ -489,18 +486,15 @@ impl Compositor {
         band: (u32, u32, u32),
         vertices: &[ScreenVertex],
         colour: [u8; 3],
-    ) -> u64 {
+    ) {
         let (width, y0, y1) = band;
         let (covered, sums) = target;
-        let mut writes = 0;
         for_each_fan_piece(vertices, MAX_EDGES, |piece| {
             let rows = BandRows { width, y0, y1 };
             if let Some(bounds) = self.set_up(piece, &rows) {
-                writes +=
-                    self.accumulate_masks((covered, sums), (width as usize, y0), bounds, colour);
+                self.accumulate_masks((covered, sums), (width as usize, y0), bounds, colour);
             }
         });
-        writes
     }
 
     /// Writes the mean of each sampled pixel's samples back to the pixel, and forgets the

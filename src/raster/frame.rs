@@ -95,7 +95,7 @@ pub struct CullingStats {
     pub skipped: usize,
     /// Subtrees the walk did not go into: hidden, or outside the picture.
     pub subtrees_skipped: usize,
-    /// Pixel writes (with anti-aliasing: pixels given coverage).
+    /// Pixel writes (counted without anti-aliasing; 0 with it).
     pub pixel_writes: u64,
     /// Pixels any fragment wrote (without anti-aliasing; 0 with it).
     pub covered_pixels: u64,
