@@ -30,7 +30,7 @@
 //! it, and the resolve writes their mean back. Without anti-aliasing there is one sample,
 //! at the pixel centre.
 
-use super::project::ScreenVertex;
+use super::project::{ScreenVertex, screen_bounds};
 use super::rasterise::for_each_fan_piece;
 
 /// Samples per pixel with anti-aliasing.
@@ -369,14 +369,7 @@ impl Compositor {
             quad.low[k % 4] = edge.low as f32;
             quad.high[k % 4] = edge.high as f32;
         }
-        let (mut lo, mut hi) = (
-            (f64::INFINITY, f64::INFINITY),
-            (f64::NEG_INFINITY, f64::NEG_INFINITY),
-        );
-        for v in vertices {
-            lo = (lo.0.min(v.x), lo.1.min(v.y));
-            hi = (hi.0.max(v.x), hi.1.max(v.y));
-        }
+        let (lo, hi) = screen_bounds(vertices);
         let clamp = |v: f64, min: u32, max: u32| v.clamp(f64::from(min), f64::from(max)) as u32;
         let x0 = clamp(lo.0.floor(), 0, pixels.width);
         let x1 = clamp(hi.0.ceil(), 0, pixels.width);

@@ -10,7 +10,7 @@ use super::PaintOptions;
 use super::edges::classify_edges;
 use super::ids::IdImage;
 use super::order::{Occlusion, OrderSource, SceneView};
-use super::project::{ProjectedFrame, Projector};
+use super::project::{ProjectedFrame, Projector, screen_bounds};
 use super::shade::Shader;
 use crate::camera::Camera;
 use crate::geom::{Aabb, Polygon};
@@ -122,7 +122,7 @@ const BATCH_SHARE: f64 = 0.125;
 struct CullingWalk<'c> {
     camera: Camera,
     view: glam::DMat4,
-    view_projection: glam::DMat4,
+    projection: glam::DMat4,
     shader: Shader<'c>,
     projector: Projector,
     canvas: &'c mut dyn CullingSink,
@@ -147,7 +147,7 @@ impl CullingWalk<'_> {
 
 impl<'a> Occlusion<'a> for CullingWalk<'_> {
     fn hidden(&mut self, bounds: &Aabb) -> bool {
-        let matrices = (&self.view, &self.view_projection);
+        let matrices = (&self.view, &self.projection);
         let hidden = match screen_box(&self.camera, matrices, bounds) {
             ScreenBox::Nowhere => true,
             ScreenBox::Unknown => false,
@@ -164,18 +164,7 @@ impl<'a> Occlusion<'a> for CullingWalk<'_> {
             return;
         }
         let projected = self.batch.polygons()[before];
-        let (lo, hi) = self.batch.vertices(&projected).iter().fold(
-            (
-                (f64::INFINITY, f64::INFINITY),
-                (f64::NEG_INFINITY, f64::NEG_INFINITY),
-            ),
-            |(lo, hi), v| {
-                (
-                    (lo.0.min(v.x), lo.1.min(v.y)),
-                    (hi.0.max(v.x), hi.1.max(v.y)),
-                )
-            },
-        );
+        let (lo, hi) = screen_bounds(self.batch.vertices(&projected));
         if self.canvas.covered((lo.0, lo.1, hi.0, hi.1)) {
             self.batch.truncate(before);
             self.stats.skipped += 1;
@@ -209,11 +198,13 @@ enum ScreenBox {
 /// plane (a convex set in front of the eye projects into the hull of its corners).
 fn screen_box(
     camera: &Camera,
-    (view, view_projection): (&glam::DMat4, &glam::DMat4),
+    (view, projection): (&glam::DMat4, &glam::DMat4),
     bounds: &Aabb,
 ) -> ScreenBox {
-    let depths = bounds.corners().map(|p| -view.transform_point3(p).z);
+    // Each corner in view space once: its depth, then its projection.
+    let corners = bounds.corners().map(|p| view.transform_point3(p));
     let (near, far) = (camera.near(), camera.far());
+    let depths = corners.map(|p| -p.z);
     if depths.iter().all(|&d| d < near) || depths.iter().all(|&d| d > far) {
         return ScreenBox::Nowhere;
     }
@@ -221,8 +212,8 @@ fn screen_box(
         return ScreenBox::Unknown;
     }
     let (mut lo, mut hi) = (glam::DVec2::INFINITY, glam::DVec2::NEG_INFINITY);
-    for p in bounds.corners() {
-        let clip = *view_projection * p.extend(1.0);
+    for p in corners {
+        let clip = *projection * p.extend(1.0);
         let pixel = camera.ndc_to_pixel(glam::DVec2::new(clip.x, clip.y) / clip.w);
         (lo, hi) = (lo.min(pixel), hi.max(pixel));
     }
@@ -364,7 +355,7 @@ impl FrameDrawer {
         let mut walk = CullingWalk {
             camera,
             view: camera.view(),
-            view_projection: camera.view_projection(),
+            projection: camera.projection(),
             shader: Shader::new(view.scene, &camera, options),
             projector: Projector::new(&camera),
             canvas,

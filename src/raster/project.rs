@@ -30,6 +30,23 @@ pub struct ScreenVertex {
     pub inv_w: f64,
 }
 
+/// The least and the greatest `(x, y)` of screen vertices: a polygon's screen box.
+#[must_use]
+pub(super) fn screen_bounds(vertices: &[ScreenVertex]) -> ((f64, f64), (f64, f64)) {
+    vertices.iter().fold(
+        (
+            (f64::INFINITY, f64::INFINITY),
+            (f64::NEG_INFINITY, f64::NEG_INFINITY),
+        ),
+        |(lo, hi), v| {
+            (
+                (lo.0.min(v.x), lo.1.min(v.y)),
+                (hi.0.max(v.x), hi.1.max(v.y)),
+            )
+        },
+    )
+}
+
 /// One projected polygon: a run of vertices in a [`ProjectedFrame`], its face and colour.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ProjectedPolygon {
