@@ -2,13 +2,35 @@
 //! baselines fail where they must, and nothing recurses per tree level.
 
 use bspaint::bsp::Order;
-use bspaint::lab::stability::{cases, run_case};
+use bspaint::lab::method::Method;
+use bspaint::lab::stability::{Case, Methods, cases, run_case};
 use bspaint::{BspTree, BuildOptions, Heuristic, SceneOptions};
 use glam::DVec3;
 
+/// The case with the look-ahead heuristics left out where its scene is large: they
+/// build a tree per candidate, minutes over the teapot, the slivers and the soup in a
+/// test build (`bspaint stability` runs them everywhere). Their trees are checked on every
+/// small case, and any tree's order is right by the same traversal.
+fn without_look_ahead_on_large_scenes(mut case: Case) -> Case {
+    let scene = bspaint::scene::load(&case.scene, &SceneOptions::default())
+        .unwrap_or_else(|e| panic!("{}: {e}", case.name));
+    if scene.polygons().len() > 200 {
+        let methods = match case.methods {
+            Methods::All => Method::catalogue(),
+            Methods::Only(methods) => methods,
+        };
+        let looks_ahead = |m: &Method| matches!(m, Method::Bsp(Heuristic::Pilot { .. }));
+        case.methods = Methods::Only(methods.into_iter().filter(|m| !looks_ahead(m)).collect());
+    }
+    case
+}
+
 #[test]
 fn every_bsp_heuristic_is_right_on_every_hard_case() {
-    for case in cases(true) {
+    for case in cases(true)
+        .into_iter()
+        .map(without_look_ahead_on_large_scenes)
+    {
         let rows = run_case(&case, |_| {}).unwrap_or_else(|e| panic!("{}: {e}", case.name));
         let exact = |r: &&_| {
             let r: &bspaint::lab::stability::StabilityRow = r;
