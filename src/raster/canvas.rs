@@ -51,6 +51,13 @@ const PARALLEL_MIN_PIXELS: usize = 200_000;
 /// The number of bands: fixed, not the machine's core count, so that every machine draws
 /// the same picture.
 const PARALLEL_BANDS: u32 = 4;
+/// The number of strips of rows a translucent frame is composited in, from
+/// [`PARALLEL_MIN_PIXELS`] on: finer than the bands, because compositing fills every
+/// fragment, and with four bands the two threads of this machine wait on the band that
+/// holds most of the scene. Unlike tiny-skia's fills, the compositor's pictures do not
+/// depend on where a strip begins (its edge functions are in picture coordinates, see
+/// `composite.rs`), so the strips cost no pixel.
+const COMPOSITE_STRIPS: u32 = 16;
 
 /// The side of the tiles [`Canvas::covered`] remembers as finished, in pixels.
 const TILE: u32 = 8;
@@ -74,6 +81,8 @@ pub struct Canvas {
     /// The samples taken per pixel, a bit each, for [`Mode::Masks`].
     masks: Vec<u16>,
     bands: Vec<Band>,
+    /// The rows in which a translucent frame is composited, each on its own.
+    strips: Vec<Strip>,
     /// Per tile of [`TILE`] x [`TILE`] pixels, whether [`covered`](Canvas::covered) found
     /// every pixel of it finished: nothing can change there for the rest of the picture.
     finished_tiles: Vec<bool>,
@@ -112,11 +121,24 @@ struct Band {
     /// The clipped polygon relative to its region, for [`Coverage`].
     local: Vec<(f32, f32)>,
     coverage: Coverage,
+    /// For [`Mode::Masks`]: the sample-mask accumulation.
     compositor: Compositor,
     /// Pixels written since the picture began, in [`Mode::Once`].
     writes: u64,
     /// For [`Mode::Once`]: the band's pixels one polygon covers, cleared after each.
     mask: Option<tiny_skia::Mask>,
+}
+
+/// A run of whole rows `y0..y1` that translucent frames composite on their own, with its
+/// samples (see `composite.rs`).
+#[derive(Clone, Debug, Default)]
+struct Strip {
+    y0: u32,
+    y1: u32,
+    compositor: Compositor,
+    /// The indices of the frame's polygons that reach the strip's rows, in frame order
+    /// (sorted out once per frame, not by every strip for every polygon).
+    polygons: Vec<u32>,
 }
 
 /// The pixels one band draws into: its rows of the pixmap, or of the accumulation.
@@ -137,8 +159,6 @@ enum Target<'a> {
         colour: &'a mut [[u16; 3]],
         rows: (u32, u32),
     },
-    /// The band's rows, and whether with sixteen samples per pixel.
-    Composite(BandPixels<'a>, bool),
 }
 
 impl Canvas {
@@ -146,22 +166,28 @@ impl Canvas {
     #[must_use]
     pub fn new(width: u32, height: u32) -> Option<Self> {
         let pixels = width as usize * height as usize;
-        let count = if pixels >= PARALLEL_MIN_PIXELS {
-            PARALLEL_BANDS
+        let (bands, strips) = if pixels >= PARALLEL_MIN_PIXELS {
+            (PARALLEL_BANDS, COMPOSITE_STRIPS)
         } else {
-            1
+            (1, 1)
         };
-        Self::with_bands(width, height, count)
+        Self::with_bands(width, height, bands, strips)
     }
 
-    /// A canvas filled in `count` bands of rows (at least one, at most one per row).
-    fn with_bands(width: u32, height: u32, count: u32) -> Option<Self> {
+    /// A canvas filled in `bands` bands of rows and composited in `strips` strips (each at
+    /// least one, at most one per row).
+    fn with_bands(width: u32, height: u32, bands: u32, strips: u32) -> Option<Self> {
         let pixels = width as usize * height as usize;
-        let count = count.clamp(1, height.max(1));
-        let bands = (0..count)
-            .map(|i| {
-                let (y0, y1) = (height * i / count, height * (i + 1) / count);
-                Band::new(y0, y1)
+        let rows = |count: u32| {
+            let count = count.clamp(1, height.max(1));
+            (0..count).map(move |i| (height * i / count, height * (i + 1) / count))
+        };
+        let bands = rows(bands).map(|(y0, y1)| Band::new(y0, y1)).collect();
+        let strips = rows(strips)
+            .map(|(y0, y1)| Strip {
+                y0,
+                y1,
+                ..Strip::default()
             })
             .collect();
         Some(Self {
@@ -172,6 +198,7 @@ impl Canvas {
             colour: vec![[0; 3]; pixels],
             masks: vec![0; pixels],
             bands,
+            strips,
             finished_tiles: vec![false; tiles(width) * tiles(height)],
             edges: None,
             outlined: ProjectedFrame::new(),
@@ -317,10 +344,16 @@ impl Canvas {
     /// Fills one polygon with an opaque colour: over what is drawn (no anti-aliasing,
     /// back to front) or into the free coverage (anti-aliasing, front to back).
     pub fn fill(&mut self, vertices: &[ScreenVertex], colour: [u8; 3]) {
+        if let Mode::Composite { anti_alias } = self.mode {
+            self.for_each_strip(|strip, pixels| {
+                strip.composite(pixels, vertices, (colour, 255), anti_alias);
+            });
+            return;
+        }
         let width = self.width();
         let (bands, targets) = self.bands_and_targets();
         for (band, mut target) in bands.iter_mut().zip(targets) {
-            band.fill(&mut target, width, vertices, (colour, 255));
+            band.fill(&mut target, width, vertices, colour);
         }
     }
 
@@ -346,12 +379,29 @@ impl Canvas {
 
     /// Fills every polygon of the frame, in its order or reversed, bands in parallel.
     fn fill_polygons(&mut self, frame: &ProjectedFrame, reversed: bool) {
+        if let Mode::Composite { anti_alias } = self.mode {
+            debug_assert!(!reversed, "compositing is back to front");
+            self.sort_into_strips(frame);
+            self.for_each_strip(|strip, pixels| {
+                for &i in &strip.polygons {
+                    let p = &frame.polygons()[i as usize];
+                    let vertices = frame.vertices(p);
+                    strip
+                        .compositor
+                        .fill(pixels, vertices, p.colour, p.alpha, anti_alias);
+                }
+                // The frame is whole (see `fill_frame`): the strip's samples are resolved
+                // while they are still in this core's cache.
+                strip.compositor.resolve(pixels);
+            });
+            return;
+        }
         let width = self.width();
         let (bands, targets) = self.bands_and_targets();
         let fill_band = |(band, mut target): (&mut Band, Target<'_>)| {
             let polygons = frame.polygons();
             let mut fill = |p: &super::ProjectedPolygon| {
-                band.fill(&mut target, width, frame.vertices(p), (p.colour, p.alpha));
+                band.fill(&mut target, width, frame.vertices(p), p.colour);
             };
             if reversed {
                 polygons.iter().rev().for_each(&mut fill);
@@ -387,17 +437,57 @@ impl Canvas {
         };
     }
 
-    /// Writes every band's sampled pixels back and forgets their samples.
+    /// Lists for every strip the frame's polygons that reach its rows.
+    fn sort_into_strips(&mut self, frame: &ProjectedFrame) {
+        for strip in &mut self.strips {
+            strip.polygons.clear();
+        }
+        for (i, p) in frame.polygons().iter().enumerate() {
+            let vertices = frame.vertices(p);
+            if vertices.len() < 3 {
+                continue;
+            }
+            let (lo, hi) = row_range(vertices);
+            let reached = self
+                .strips
+                .iter_mut()
+                .skip_while(|strip| f64::from(strip.y1) < lo)
+                .take_while(|strip| f64::from(strip.y0) <= hi);
+            for strip in reached {
+                strip.polygons.push(i as u32);
+            }
+        }
+    }
+
+    /// Writes every strip's sampled pixels back and forgets their samples.
     fn resolve_composite(&mut self) {
-        let (bands, targets) = self.bands_and_targets();
-        bands
-            .par_iter_mut()
-            .zip(targets)
-            .for_each(|(band, target)| {
-                if let Target::Composite(mut pixels, _) = target {
-                    band.compositor.resolve(&mut pixels);
-                }
-            });
+        self.for_each_strip(|strip, pixels| strip.compositor.resolve(pixels));
+    }
+
+    /// Runs `work` on every compositing strip with its rows of the pixmap, strips in
+    /// parallel.
+    fn for_each_strip(&mut self, work: impl Fn(&mut Strip, &mut BandPixels<'_>) + Sync) {
+        let width = self.pixmap.width();
+        let mut rest = self.pixmap.data_mut();
+        let mut jobs = Vec::with_capacity(self.strips.len());
+        for strip in &mut self.strips {
+            let rows = (strip.y1 - strip.y0) as usize;
+            let (mine, others) = rest.split_at_mut(rows * width as usize * 4);
+            rest = others;
+            let pixels = BandPixels {
+                bytes: mine,
+                width,
+                y0: strip.y0,
+                y1: strip.y1,
+            };
+            jobs.push((strip, pixels));
+        }
+        let run = |(strip, mut pixels): (&mut Strip, BandPixels<'_>)| work(strip, &mut pixels);
+        if jobs.len() > 1 {
+            jobs.into_par_iter().for_each(run);
+        } else {
+            jobs.into_iter().for_each(run);
+        }
     }
 
     /// The bands, each with the rows it draws into.
@@ -405,21 +495,8 @@ impl Canvas {
         let width = self.pixmap.width() as usize;
         let mut targets = Vec::with_capacity(self.bands.len());
         match self.mode {
-            Mode::Composite { anti_alias } => {
-                let mut rest = self.pixmap.data_mut();
-                for band in &self.bands {
-                    let rows = (band.y1 - band.y0) as usize;
-                    let (mine, others) = rest.split_at_mut(rows * width * 4);
-                    rest = others;
-                    let pixels = BandPixels {
-                        bytes: mine,
-                        width: width as u32,
-                        y0: band.y0,
-                        y1: band.y1,
-                    };
-                    targets.push(Target::Composite(pixels, anti_alias));
-                }
-            }
+            // Composited by strips instead (see `for_each_strip`).
+            Mode::Composite { .. } => {}
             Mode::Over => {
                 let mut rest = self.pixmap.data_mut();
                 for band in &self.bands {
@@ -700,22 +777,16 @@ impl Band {
 
     /// Whether the polygon's rows miss this band altogether.
     fn misses(&self, vertices: &[ScreenVertex]) -> bool {
-        let (lo, hi) = vertices
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-                (lo.min(v.y), hi.max(v.y))
-            });
-        hi < f64::from(self.y0) || lo > f64::from(self.y1)
+        misses_rows(vertices, self.y0, self.y1)
     }
 
-    /// Fills one polygon with its colour and alpha (only a compositing target takes an
-    /// alpha below 255: every other frame is opaque).
+    /// Fills one opaque polygon (translucent frames are composited by strips instead).
     fn fill(
         &mut self,
         target: &mut Target<'_>,
         width: u32,
         vertices: &[ScreenVertex],
-        (colour, alpha): ([u8; 3], u8),
+        colour: [u8; 3],
     ) {
         if vertices.len() < 3 || self.misses(vertices) {
             return;
@@ -739,10 +810,6 @@ impl Band {
             }
             Target::Once { bytes, coverage } => {
                 self.writes += self.fill_once(bytes, coverage, width, vertices, colour);
-            }
-            Target::Composite(pixels, anti_alias) => {
-                self.compositor
-                    .fill(pixels, vertices, colour, alpha, *anti_alias);
             }
         }
     }
@@ -942,6 +1009,37 @@ impl Region {
 }
 
 /// Clips a convex screen polygon to the rectangle `[x0, x1] x [y0, y1]`.
+/// The least and the greatest `y` of a polygon's vertices.
+fn row_range(vertices: &[ScreenVertex]) -> (f64, f64) {
+    vertices
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v.y), hi.max(v.y))
+        })
+}
+
+/// Whether a polygon lies wholly above row `y0` or below row `y1`.
+fn misses_rows(vertices: &[ScreenVertex], y0: u32, y1: u32) -> bool {
+    let (lo, hi) = row_range(vertices);
+    hi < f64::from(y0) || lo > f64::from(y1)
+}
+
+impl Strip {
+    /// Composites one polygon (colour and alpha) over the strip's rows.
+    fn composite(
+        &mut self,
+        pixels: &mut BandPixels<'_>,
+        vertices: &[ScreenVertex],
+        (colour, alpha): ([u8; 3], u8),
+        anti_alias: bool,
+    ) {
+        if vertices.len() >= 3 && !misses_rows(vertices, self.y0, self.y1) {
+            self.compositor
+                .fill(pixels, vertices, colour, alpha, anti_alias);
+        }
+    }
+}
+
 fn clip_to_rect(
     vertices: &[ScreenVertex],
     (x0, y0, x1, y1): (f64, f64, f64, f64),
@@ -1000,7 +1098,7 @@ mod tests {
     fn front_to_back_fills_leave_every_band_mask_clear() {
         // Many small polygons at fractional positions, across band boundaries and the
         // canvas's edges: after each, the mask it was filled into must be clear again.
-        let mut canvas = Canvas::with_bands(97, 61, 3).expect("canvas");
+        let mut canvas = Canvas::with_bands(97, 61, 3, 3).expect("canvas");
         let options = PaintOptions {
             order: super::super::PaintOrder::FrontToBack,
             ..PaintOptions::HARD_EDGES
@@ -1038,6 +1136,53 @@ mod tests {
     }
 
     #[test]
+    fn translucent_frames_are_the_same_whatever_the_strips() {
+        // The compositor's edge functions are in picture coordinates, so where the strips
+        // begin changes no pixel (unlike the bands of tiny-skia's fills).
+        let scene = crate::scene::builtin("bunny", &crate::SceneOptions::default())
+            .expect("built in")
+            .expect("loads");
+        let tree = crate::BspTree::build_scene(&scene, &crate::BuildOptions::for_scene(&scene))
+            .expect("builds");
+        let camera = crate::CameraSettings {
+            size: Some((301, 203)),
+            ..Default::default()
+        }
+        .resolve(scene.bounds())
+        .expect("camera");
+        let options = PaintOptions {
+            opacity: crate::scene::Opacity::new(0.5),
+            ..PaintOptions::DEFAULT
+        };
+        let mut frame = ProjectedFrame::new();
+        super::super::project_fragments(
+            tree.back_to_front(camera.viewpoint()),
+            &scene,
+            &camera,
+            &options,
+            &mut frame,
+        );
+        assert!(!frame.is_opaque());
+        for anti_alias in [false, true] {
+            let paint = |strips: u32| {
+                let mut canvas = Canvas::with_bands(301, 203, 1, strips).expect("canvas");
+                canvas.start(anti_alias, [255, 255, 255]);
+                canvas.fill_frame(&frame);
+                canvas.into_pixmap()
+            };
+            let one = paint(1);
+            let background = one.pixels().iter().filter(|p| p.red() == 255).count();
+            assert!(
+                background < one.pixels().len() * 9 / 10,
+                "the bunny is drawn"
+            );
+            for strips in [2, 7, 16, 203] {
+                assert!(paint(strips) == one, "{strips} strips, aa {anti_alias}");
+            }
+        }
+    }
+
+    #[test]
     fn bands_paint_what_one_band_paints_but_at_their_boundaries() {
         let scene = crate::scene::builtin("bunny", &crate::SceneOptions::default())
             .expect("built in")
@@ -1060,7 +1205,7 @@ mod tests {
         );
         for anti_alias in [false, true] {
             let paint = |bands: u32| {
-                let mut canvas = Canvas::with_bands(301, 203, bands).expect("canvas");
+                let mut canvas = Canvas::with_bands(301, 203, bands, bands).expect("canvas");
                 canvas.start(anti_alias, [255, 255, 255]);
                 canvas.fill_frame(&frame);
                 canvas.into_pixmap()

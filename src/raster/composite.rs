@@ -36,46 +36,46 @@ use super::rasterise::for_each_fan_piece;
 /// Samples per pixel with anti-aliasing.
 pub(super) const SAMPLES: usize = 16;
 
-/// A set of one pixel's samples, as a 16-bit lane per sample: all ones for a sample in
-/// the set, zero for one not in it. The comparisons that make a set produce such lanes,
-/// and blending masks its alphas with them, both as vector instructions.
+/// A set of one pixel's samples, a bit per sample. (As bits it stays in one register
+/// between the edges that narrow it; a blend widens it to a lane per sample.)
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-struct SampleSet([u16; SAMPLES]);
+struct SampleSet(u16);
 
 impl SampleSet {
     /// Every sample of a pixel.
-    const ALL: Self = Self([u16::MAX; SAMPLES]);
+    const ALL: Self = Self(u16::MAX);
 
     /// The set of the samples for which `inside(i)` holds.
-    #[inline]
+    #[inline(always)]
     fn from_fn(inside: impl Fn(usize) -> bool) -> Self {
-        // Lanes of -1 or 0, narrowed with saturation (a vector pack).
-        let wide: [i32; SAMPLES] = std::array::from_fn(|i| -i32::from(inside(i)));
-        Self(wide.map(|v| v.clamp(i32::from(i16::MIN), i32::from(i16::MAX)) as i16 as u16))
+        Self((0..SAMPLES).fold(0, |bits, i| bits | (u16::from(inside(i)) << i)))
     }
 
-    #[inline]
+    #[inline(always)]
     fn and(self, other: Self) -> Self {
-        Self(std::array::from_fn(|i| self.0[i] & other.0[i]))
+        Self(self.0 & other.0)
     }
 
-    #[inline]
+    #[inline(always)]
     fn is_empty(self) -> bool {
-        self.0.iter().fold(0, |any, &lane| any | lane) == 0
+        self.0 == 0
     }
 
     /// The set as a bit per sample.
     #[inline(always)]
     fn bits(self) -> u16 {
         self.0
-            .iter()
-            .enumerate()
-            .fold(0, |bits, (i, &lane)| bits | (u16::from(lane != 0) << i))
+    }
+
+    /// A lane per sample: `value` for a sample in the set, 0 for one not in it.
+    #[inline(always)]
+    fn lanes(self, value: u16) -> [u16; SAMPLES] {
+        std::array::from_fn(|i| if self.0 & (1 << i) != 0 { value } else { 0 })
     }
 
     #[cfg(test)]
     fn contains(self, i: usize) -> bool {
-        self.0[i] != 0
+        self.0 & (1 << i) != 0
     }
 }
 
@@ -100,8 +100,13 @@ const fn sample_positions(step: usize) -> [f64; SAMPLES] {
 /// ones go as fans of pieces.
 const MAX_EDGES: usize = 16;
 
-/// A pixel without samples of its own.
-const NO_SLOT: u32 = u32::MAX;
+/// The alpha byte of a compositing pixel without samples of its own. The pixmap being
+/// composited is opaque, so its alpha bytes are free to say which pixels have samples:
+/// a fragment over a whole pixel then reads only the pixel, not its slot as well.
+const UNSAMPLED: u8 = 255;
+/// The alpha byte of a pixel with samples (until [`Compositor::resolve`] makes it opaque
+/// again).
+const SAMPLED: u8 = 0;
 
 /// `out = c * a + out * (1 - a)` per channel on 8-bit values, rounded to the nearest: the
 /// one source-over step of the painter and of the A-buffer reference alike.
@@ -157,7 +162,7 @@ impl Edge {
     /// The samples of a pixel inside this edge, given the edge's value at the pixel's
     /// top-left corner: those whose `corner + offset` is positive (or zero, for an
     /// inclusive edge).
-    #[inline]
+    #[inline(always)]
     fn sample_mask(&self, corner: f32) -> SampleSet {
         if self.inclusive {
             SampleSet::from_fn(|i| corner + self.offsets[i] >= 0.0)
@@ -198,7 +203,7 @@ impl EdgeQuad {
     /// The four edges' values at a pixel's top-left corner `x`, given their row terms
     /// `b y + c`; with the lanes that leave the pixel wholly outside and those that cross
     /// it, as bits.
-    #[inline]
+    #[inline(always)]
     fn test(&self, x: f32, terms: &[f32; 4]) -> ([f32; 4], u32, u32) {
         let corner: [f32; 4] = std::array::from_fn(|i| self.a[i] * x + terms[i]);
         let (mut outside, mut crossing) = (0u32, 0u32);
@@ -227,10 +232,10 @@ impl Samples {
     /// Composites the colour over the samples in `mask`: `over` on every lane, with the
     /// alpha 0 outside the mask (which leaves a value exactly as it is), so that the 16
     /// lanes run as vectors without a select.
-    #[inline]
+    #[inline(always)]
     fn blend(&mut self, mask: SampleSet, colour: [u8; 3], alpha: u8) {
         let alpha = u16::from(alpha);
-        let alphas: [u16; SAMPLES] = std::array::from_fn(|i| mask.0[i] & alpha);
+        let alphas = mask.lanes(alpha);
         for (channel, &c) in self.channels.iter_mut().zip(&colour) {
             let c = u16::from(c);
             for (v, &a) in channel.iter_mut().zip(&alphas) {
@@ -254,7 +259,8 @@ impl Samples {
 /// scratch space.
 #[derive(Clone, Debug, Default)]
 pub(super) struct Compositor {
-    /// Per pixel of the band: [`NO_SLOT`], or its samples' index in `samples`.
+    /// Per pixel of the band with samples (its alpha byte [`SAMPLED`]), their index in
+    /// `samples`; the other pixels' entries mean nothing.
     slots: Vec<u32>,
     /// The samples of the pixels that have them.
     samples: Vec<Samples>,
@@ -265,7 +271,9 @@ pub(super) struct Compositor {
     quads: [EdgeQuad; EDGE_QUADS],
 }
 
-/// The pixels one band composites into: its rows of the canvas, RGBA8.
+/// The pixels one band composites into: its rows of the canvas, RGBA8, opaque (alpha 255)
+/// when compositing begins; a pixel's alpha byte then marks whether it has samples, until
+/// the resolve.
 pub(super) struct BandPixels<'a> {
     /// The bytes of rows `y0..y1`.
     pub bytes: &'a mut [u8],
@@ -286,6 +294,17 @@ impl BandPixels<'_> {
     fn set(&mut self, pixel: usize, colour: [u8; 3]) {
         self.bytes[pixel * 4..pixel * 4 + 3].copy_from_slice(&colour);
     }
+
+    /// The pixel's colour and alpha byte ([`UNSAMPLED`] or [`SAMPLED`]).
+    #[inline(always)]
+    fn colour_and_flag(&self, pixel: usize) -> ([u8; 3], u8) {
+        let p = &self.bytes[pixel * 4..pixel * 4 + 4];
+        ([p[0], p[1], p[2]], p[3])
+    }
+
+    fn set_flag(&mut self, pixel: usize, flag: u8) {
+        self.bytes[pixel * 4 + 3] = flag;
+    }
 }
 
 impl Compositor {
@@ -293,6 +312,10 @@ impl Compositor {
     /// at pixel centres. A polygon of more than [`MAX_EDGES`] edges goes as a fan of
     /// pieces around its first vertex, which share their edges exactly and so composite
     /// as the whole would.
+    ///
+    /// The sixteen lanes of a sample test and of a blend are two AVX2 vectors or four SSE2
+    /// ones: where the processor has AVX2, the same code is compiled for it (integer lanes,
+    /// and IEEE arithmetic without fused operations, so the same picture).
     pub(super) fn fill(
         &mut self,
         pixels: &mut BandPixels<'_>,
@@ -301,11 +324,48 @@ impl Compositor {
         alpha: u8,
         anti_alias: bool,
     ) {
-        for_each_fan_piece(vertices, MAX_EDGES, |piece| {
-            self.fill_convex(pixels, piece, colour, alpha, anti_alias);
-        });
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2, checked just above.
+            unsafe { self.fill_avx2(pixels, vertices, (colour, alpha), anti_alias) };
+            return;
+        }
+        self.fill_portable(pixels, vertices, (colour, alpha), anti_alias);
     }
 
+    /// [`fill_portable`](Self::fill_portable) compiled for AVX2: to be called only where
+    /// the processor has it (which is why calling it takes `unsafe`).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn fill_avx2(
+        &mut self,
+        pixels: &mut BandPixels<'_>,
+        vertices: &[ScreenVertex],
+        paint: ([u8; 3], u8),
+        anti_alias: bool,
+    ) {
+        self.fill_portable(pixels, vertices, paint, anti_alias);
+    }
+
+    #[inline(always)]
+    fn fill_portable(
+        &mut self,
+        pixels: &mut BandPixels<'_>,
+        vertices: &[ScreenVertex],
+        (colour, alpha): ([u8; 3], u8),
+        anti_alias: bool,
+    ) {
+        if vertices.len() <= MAX_EDGES {
+            // The common case, called directly so that it is compiled into the caller.
+            self.fill_convex(pixels, vertices, colour, alpha, anti_alias);
+        } else {
+            for_each_fan_piece(vertices, MAX_EDGES, |piece| {
+                self.fill_convex(pixels, piece, colour, alpha, anti_alias);
+            });
+        }
+    }
+
+    #[inline(always)]
     fn fill_convex(
         &mut self,
         pixels: &mut BandPixels<'_>,
@@ -325,7 +385,7 @@ impl Compositor {
         if anti_alias {
             let band_pixels = pixels.width as usize * (pixels.y1 - pixels.y0) as usize;
             if self.slots.len() != band_pixels {
-                self.slots = vec![NO_SLOT; band_pixels];
+                self.slots = vec![0; band_pixels];
             }
             self.fill_masked(pixels, (x0, x1, y0, y1), colour, alpha);
         } else {
@@ -335,6 +395,7 @@ impl Compositor {
 
     /// The polygon's edges, and the pixels of the band its bounding box touches (columns
     /// `x0..x1`, rows `y0..y1`); `None` if it has no area or misses the band.
+    #[inline(always)]
     fn set_up(
         &mut self,
         vertices: &[ScreenVertex],
@@ -402,6 +463,7 @@ impl Compositor {
 
     /// Sixteen samples per pixel: whole pixels blended at once, partly covered ones by
     /// their samples.
+    #[inline(always)]
     fn fill_masked(
         &mut self,
         pixels: &mut BandPixels<'_>,
@@ -417,24 +479,14 @@ impl Compositor {
             edges,
             quads,
         } = self;
-        scan(
-            edges,
-            quads,
-            (width, band_y0),
-            bounds,
-            |_| false,
-            |pixel, mask| {
-                apply(
-                    slots,
-                    samples,
-                    sampled,
-                    pixels,
-                    pixel,
-                    mask,
-                    (colour, alpha),
-                );
-            },
-        );
+        let mut blend = Blend {
+            slots,
+            samples,
+            sampled,
+            pixels,
+            paint: (colour, alpha),
+        };
+        scan(edges, quads, (width, band_y0), bounds, &mut blend);
     }
 
     /// Accumulates an opaque polygon front to back into per-pixel sample masks: it takes
@@ -449,25 +501,17 @@ impl Compositor {
         bounds: (u32, u32, u32, u32),
         colour: [u8; 3],
     ) {
-        // Read by the skip test and written by the visit, pixel by pixel.
-        let covered = std::cell::Cell::from_mut(covered).as_slice_of_cells();
-        let full = |pixel: usize| covered[pixel].get() == u16::MAX;
+        let mut accumulate = Accumulate {
+            covered,
+            sums,
+            colour,
+        };
         scan(
             &self.edges,
             &self.quads,
             (width, band_y0),
             bounds,
-            full,
-            |pixel, mask| {
-                let new = mask.bits() & !covered[pixel].get();
-                if new != 0 {
-                    covered[pixel].set(covered[pixel].get() | new);
-                    let n = new.count_ones() as u16;
-                    for (sum, &c) in sums[pixel].iter_mut().zip(&colour) {
-                        *sum += u16::from(c) * n;
-                    }
-                }
-            },
+            &mut accumulate,
         );
     }
 
@@ -496,7 +540,7 @@ impl Compositor {
         for &pixel in &self.sampled {
             let slot = self.slots[pixel as usize] as usize;
             pixels.set(pixel as usize, self.samples[slot].mean());
-            self.slots[pixel as usize] = NO_SLOT;
+            pixels.set_flag(pixel as usize, UNSAMPLED);
         }
         self.sampled.clear();
         self.samples.clear();
@@ -527,8 +571,7 @@ fn scan(
     quads: &[EdgeQuad; EDGE_QUADS],
     (width, band_y0): (usize, u32),
     (x0, x1, y0, y1): (u32, u32, u32, u32),
-    skip: impl Fn(usize) -> bool,
-    mut visit: impl FnMut(usize, SampleSet),
+    visitor: &mut impl PixelVisitor,
 ) {
     let count = edges.len().div_ceil(4);
     let mut row_terms = [[EMPTY_LANE_TERM; 4]; EDGE_QUADS];
@@ -558,7 +601,7 @@ fn scan(
             }
             entered = true;
             let pixel = row + x as usize;
-            if skip(pixel) {
+            if visitor.skip(pixel) {
                 continue;
             }
             let mut mask = SampleSet::ALL;
@@ -568,7 +611,74 @@ fn scan(
                 mask = mask.and(edges[k].sample_mask(corners[k / 4][k % 4]));
             }
             if !mask.is_empty() {
-                visit(pixel, mask);
+                visitor.visit(pixel, mask);
+            }
+        }
+    }
+}
+
+/// What [`scan`] does with the pixels a polygon covers. (A trait rather than closures, so
+/// that the visit is inlined into the scan, also where that is compiled for AVX2.)
+trait PixelVisitor {
+    /// Whether to pass over the pixel (its samples all taken already).
+    fn skip(&self, pixel: usize) -> bool;
+    /// A pixel, with the samples the polygon covers (not none).
+    fn visit(&mut self, pixel: usize, mask: SampleSet);
+}
+
+/// Compositing a translucent polygon's colour over a band (see [`apply`]).
+struct Blend<'c, 'p, 'b> {
+    slots: &'c mut [u32],
+    samples: &'c mut Vec<Samples>,
+    sampled: &'c mut Vec<u32>,
+    pixels: &'p mut BandPixels<'b>,
+    /// The colour and its alpha.
+    paint: ([u8; 3], u8),
+}
+
+impl PixelVisitor for Blend<'_, '_, '_> {
+    #[inline(always)]
+    fn skip(&self, _: usize) -> bool {
+        false
+    }
+
+    #[inline(always)]
+    fn visit(&mut self, pixel: usize, mask: SampleSet) {
+        apply(
+            self.slots,
+            self.samples,
+            self.sampled,
+            self.pixels,
+            pixel,
+            mask,
+            self.paint,
+        );
+    }
+}
+
+/// Accumulating an opaque polygon front to back into sample masks: it takes the samples
+/// of its own no nearer polygon took (`covered`), adding its colour once per sample to
+/// `sums`.
+struct Accumulate<'a> {
+    covered: &'a mut [u16],
+    sums: &'a mut [[u16; 3]],
+    colour: [u8; 3],
+}
+
+impl PixelVisitor for Accumulate<'_> {
+    #[inline(always)]
+    fn skip(&self, pixel: usize) -> bool {
+        self.covered[pixel] == u16::MAX
+    }
+
+    #[inline(always)]
+    fn visit(&mut self, pixel: usize, mask: SampleSet) {
+        let new = mask.bits() & !self.covered[pixel];
+        if new != 0 {
+            self.covered[pixel] |= new;
+            let n = new.count_ones() as u16;
+            for (sum, &c) in self.sums[pixel].iter_mut().zip(&self.colour) {
+                *sum += u16::from(c) * n;
             }
         }
     }
@@ -587,18 +697,21 @@ fn apply(
     mask: SampleSet,
     (colour, alpha): ([u8; 3], u8),
 ) {
-    let mut slot = slots[pixel];
-    if slot == NO_SLOT {
-        let under = pixels.colour(pixel);
+    let (under, flag) = pixels.colour_and_flag(pixel);
+    let slot = if flag == UNSAMPLED {
         if mask == SampleSet::ALL {
             pixels.set(pixel, over(under, colour, alpha));
             return;
         }
-        slot = samples.len() as u32;
+        let slot = samples.len() as u32;
         samples.push(Samples::uniform(under));
         slots[pixel] = slot;
         sampled.push(pixel as u32);
-    }
+        pixels.set_flag(pixel, SAMPLED);
+        slot
+    } else {
+        slots[pixel]
+    };
     samples[slot as usize].blend(mask, colour, alpha);
 }
 
