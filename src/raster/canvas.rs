@@ -1135,10 +1135,9 @@ mod tests {
         assert!(canvas.pixel_writes() > 0, "something was drawn");
     }
 
-    #[test]
-    fn translucent_frames_are_the_same_whatever_the_strips() {
-        // The compositor's edge functions are in picture coordinates, so where the strips
-        // begin changes no pixel (unlike the bands of tiny-skia's fills).
+    /// The bunny's default tree, back to front from its default camera, projected at
+    /// 301 x 203 (an odd size, so that bands and strips differ in height).
+    fn bunny_frame(options: &PaintOptions) -> ProjectedFrame {
         let scene = crate::scene::builtin("bunny", &crate::SceneOptions::default())
             .expect("built in")
             .expect("loads");
@@ -1150,18 +1149,25 @@ mod tests {
         }
         .resolve(scene.bounds())
         .expect("camera");
-        let options = PaintOptions {
-            opacity: crate::scene::Opacity::new(0.5),
-            ..PaintOptions::DEFAULT
-        };
         let mut frame = ProjectedFrame::new();
         super::super::project_fragments(
             tree.back_to_front(camera.viewpoint()),
             &scene,
             &camera,
-            &options,
+            options,
             &mut frame,
         );
+        frame
+    }
+
+    #[test]
+    fn translucent_frames_are_the_same_whatever_the_strips() {
+        // The compositor's edge functions are in picture coordinates, so where the strips
+        // begin changes no pixel (unlike the bands of tiny-skia's fills).
+        let frame = bunny_frame(&PaintOptions {
+            opacity: crate::scene::Opacity::new(0.5),
+            ..PaintOptions::DEFAULT
+        });
         assert!(!frame.is_opaque());
         for anti_alias in [false, true] {
             let paint = |strips: u32| {
@@ -1184,25 +1190,7 @@ mod tests {
 
     #[test]
     fn bands_paint_what_one_band_paints_but_at_their_boundaries() {
-        let scene = crate::scene::builtin("bunny", &crate::SceneOptions::default())
-            .expect("built in")
-            .expect("loads");
-        let tree = crate::BspTree::build_scene(&scene, &crate::BuildOptions::for_scene(&scene))
-            .expect("builds");
-        let camera = crate::CameraSettings {
-            size: Some((301, 203)),
-            ..Default::default()
-        }
-        .resolve(scene.bounds())
-        .expect("camera");
-        let mut frame = ProjectedFrame::new();
-        super::super::project_fragments(
-            tree.back_to_front(camera.viewpoint()),
-            &scene,
-            &camera,
-            &PaintOptions::DEFAULT,
-            &mut frame,
-        );
+        let frame = bunny_frame(&PaintOptions::DEFAULT);
         for anti_alias in [false, true] {
             let paint = |bands: u32| {
                 let mut canvas = Canvas::with_bands(301, 203, bands, bands).expect("canvas");
