@@ -39,7 +39,7 @@ use super::coverage::Coverage;
 use super::edges::{EdgeStyle, with_outline_quads};
 use super::frame::{CullingSink, FrameSink, RasterSink};
 use super::ids::IdImage;
-use super::project::{ProjectedFrame, ScreenVertex};
+use super::project::{ProjectedFrame, ScreenVertex, screen_bounds};
 use crate::geom::clip_convex;
 
 /// From this many pixels on, [`Canvas::fill_frame`] fills [`PARALLEL_BANDS`] horizontal
@@ -1011,11 +1011,8 @@ impl Region {
 /// Clips a convex screen polygon to the rectangle `[x0, x1] x [y0, y1]`.
 /// The least and the greatest `y` of a polygon's vertices.
 fn row_range(vertices: &[ScreenVertex]) -> (f64, f64) {
-    vertices
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-            (lo.min(v.y), hi.max(v.y))
-        })
+    let ((_, lo), (_, hi)) = screen_bounds(vertices);
+    (lo, hi)
 }
 
 /// Whether a polygon lies wholly above row `y0` or below row `y1`.
@@ -1160,6 +1157,21 @@ mod tests {
         frame
     }
 
+    /// The frame painted on white at 301 x 203 in `(bands, strips)`, checked to show the
+    /// bunny (most pixels not white).
+    fn paint_on_white(frame: &ProjectedFrame, anti_alias: bool, rows: (u32, u32)) -> Pixmap {
+        let mut canvas = Canvas::with_bands(301, 203, rows.0, rows.1).expect("canvas");
+        canvas.start(anti_alias, [255, 255, 255]);
+        canvas.fill_frame(frame);
+        let picture = canvas.into_pixmap();
+        let background = picture.pixels().iter().filter(|p| p.red() == 255).count();
+        assert!(
+            background < picture.pixels().len() * 9 / 10,
+            "the bunny is drawn"
+        );
+        picture
+    }
+
     #[test]
     fn translucent_frames_are_the_same_whatever_the_strips() {
         // The compositor's edge functions are in picture coordinates, so where the strips
@@ -1170,18 +1182,8 @@ mod tests {
         });
         assert!(!frame.is_opaque());
         for anti_alias in [false, true] {
-            let paint = |strips: u32| {
-                let mut canvas = Canvas::with_bands(301, 203, 1, strips).expect("canvas");
-                canvas.start(anti_alias, [255, 255, 255]);
-                canvas.fill_frame(&frame);
-                canvas.into_pixmap()
-            };
+            let paint = |strips: u32| paint_on_white(&frame, anti_alias, (1, strips));
             let one = paint(1);
-            let background = one.pixels().iter().filter(|p| p.red() == 255).count();
-            assert!(
-                background < one.pixels().len() * 9 / 10,
-                "the bunny is drawn"
-            );
             for strips in [2, 7, 16, 203] {
                 assert!(paint(strips) == one, "{strips} strips, aa {anti_alias}");
             }
@@ -1192,18 +1194,8 @@ mod tests {
     fn bands_paint_what_one_band_paints_but_at_their_boundaries() {
         let frame = bunny_frame(&PaintOptions::DEFAULT);
         for anti_alias in [false, true] {
-            let paint = |bands: u32| {
-                let mut canvas = Canvas::with_bands(301, 203, bands, bands).expect("canvas");
-                canvas.start(anti_alias, [255, 255, 255]);
-                canvas.fill_frame(&frame);
-                canvas.into_pixmap()
-            };
+            let paint = |bands: u32| paint_on_white(&frame, anti_alias, (bands, bands));
             let one = paint(1);
-            let background = one.pixels().iter().filter(|p| p.red() == 255).count();
-            assert!(
-                background < one.pixels().len() * 9 / 10,
-                "the bunny is drawn"
-            );
             for bands in [2, 3, 7] {
                 let other = paint(bands);
                 // Where a polygon crosses a band boundary, tiny-skia clips its edges to
