@@ -113,11 +113,12 @@ fn the_fast_build_chooses_the_planes_a_plain_count_does() {
     ] {
         let scene = scene(name);
         for heuristic in heuristics {
-            let fast = BspTree::build_scene(
-                &scene,
-                &BuildOptions::for_scene(&scene).with_heuristic(heuristic),
-            )
-            .unwrap();
+            // The plain count is an auto-partition: no free planes.
+            let options = BuildOptions {
+                separate: false,
+                ..BuildOptions::for_scene(&scene).with_heuristic(heuristic)
+            };
+            let fast = BspTree::build_scene(&scene, &options).unwrap();
             let (planes, fragments) = naive_build(&scene, heuristic);
             let fast_planes: Vec<Plane> = fast.nodes().iter().map(|n| *n.plane()).collect();
             assert_eq!(fast.fragments().len(), fragments, "{name} {heuristic}");
@@ -132,7 +133,11 @@ fn scoring_on_both_cores_chooses_the_same_planes() {
     // top nodes to be scored in parallel.
     let scene = scene("soup:1500:5");
     let heuristic = Heuristic::FewestSplits;
-    let fast = BspTree::build_scene(&scene, &BuildOptions::for_scene(&scene)).unwrap();
+    let options = BuildOptions {
+        separate: false,
+        ..BuildOptions::for_scene(&scene)
+    };
+    let fast = BspTree::build_scene(&scene, &options).unwrap();
     let (planes, fragments) = naive_build(&scene, heuristic);
     let fast_planes: Vec<Plane> = fast.nodes().iter().map(|n| *n.plane()).collect();
     assert_eq!(fast.fragments().len(), fragments);

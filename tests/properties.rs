@@ -157,7 +157,11 @@ proptest! {
             Heuristic::First,
         ][which];
         if let Some(scene) = soup(&triangles, -6.0) {
-            let options = BuildOptions::for_scene(&scene).with_heuristic(heuristic);
+            // Every node a polygon's plane: no free planes.
+            let options = BuildOptions {
+                separate: false,
+                ..BuildOptions::for_scene(&scene).with_heuristic(heuristic)
+            };
             let tree = BspTree::build_scene(&scene, &options).unwrap();
             prop_assert_eq!(splits_below_the_root_built_afresh(&scene, &tree, &options), tree.splits(), "{}", heuristic);
         }

@@ -180,9 +180,13 @@ fn pilot_trees_improve_on_weighted_ones_and_do_not_depend_on_threads() {
     // never larger than the weighted tree; on a small terrain (128 triangles, which the
     // weighted rule cuts needlessly near the root) looking ahead pays. Rollouts cost a
     // build per candidate: the teapot and the bunny are left to the benches.
+    // Without free planes: with them, a terrain is never split at all.
     let terrain = scene("terrain:8");
     let build = |heuristic| {
-        let options = BuildOptions::for_scene(&terrain).with_heuristic(heuristic);
+        let options = BuildOptions {
+            separate: false,
+            ..BuildOptions::for_scene(&terrain).with_heuristic(heuristic)
+        };
         BspTree::build_scene(&terrain, &options).unwrap()
     };
     let pilot = build(Heuristic::Pilot { weight: 8.0 });
@@ -279,6 +283,7 @@ fn report(args: &[&str], threads: Option<&str>) -> String {
 
 #[test]
 fn json_is_byte_identical_run_to_run_and_has_the_stable_keys() {
+    // Without free planes, so that the terrain's heuristics differ.
     let args = [
         "terrain:8",
         "seed",
@@ -286,6 +291,7 @@ fn json_is_byte_identical_run_to_run_and_has_the_stable_keys() {
         "--format",
         "json",
         "--no-timing",
+        "--no-separation",
     ];
     let first = report(&args, None);
     assert_eq!(first, report(&args, None));
@@ -308,9 +314,15 @@ fn json_is_byte_identical_run_to_run_and_has_the_stable_keys() {
         "tolerance",
         "leaves",
         "memory_bytes",
+        "free_planes",
+        "peak_bytes",
     ] {
         assert!(rows[0].get(key).is_some(), "missing {key}");
     }
+    assert!(
+        rows.iter()
+            .all(|r| r["free_planes"] == 0 && r["peak_bytes"].is_null())
+    );
     // Sorted by fragments within each scene (the terrain's heuristics differ).
     let terrain: Vec<u64> = rows
         .iter()
@@ -337,7 +349,11 @@ fn text_and_csv_reports_and_dot() {
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("report-dot");
     std::fs::create_dir_all(&dir).unwrap();
     let dot = dir.join("seed.dot");
-    report(&["seed", "--dot", dot.to_str().unwrap()], None);
+    // The textbook tree: every plane a polygon's own.
+    report(
+        &["seed", "--dot", dot.to_str().unwrap(), "--no-separation"],
+        None,
+    );
     let dot = std::fs::read_to_string(dot).unwrap();
     assert!(dot.starts_with("digraph bsp {"));
     assert_eq!(

@@ -89,7 +89,11 @@ fn on_a_small_stack<T: Send + 'static>(work: impl FnOnce() -> T + Send + 'static
 fn staircase(steps: usize) -> (bspaint::Scene, BspTree) {
     let name = format!("staircase:{steps}");
     let scene = bspaint::scene::load(&name, &SceneOptions::default()).unwrap();
-    let options = BuildOptions::for_scene(&scene).with_heuristic(Heuristic::First);
+    // Without free planes, which would divide the steps evenly.
+    let options = BuildOptions {
+        separate: false,
+        ..BuildOptions::for_scene(&scene).with_heuristic(Heuristic::First)
+    };
     let tree = BspTree::build_scene(&scene, &options).unwrap();
     (scene, tree)
 }

@@ -47,7 +47,11 @@ fn on_small_stack(name: &str, heuristic: Heuristic, expected_depth: u32) {
     let handle = std::thread::Builder::new()
         .stack_size(256 * 1024)
         .spawn(move || {
-            let options = BuildOptions::for_scene(&scene).with_heuristic(heuristic);
+            // Without free planes, which would divide the steps evenly.
+            let options = BuildOptions {
+                separate: false,
+                ..BuildOptions::for_scene(&scene).with_heuristic(heuristic)
+            };
             let tree = BspTree::build_scene(&scene, &options).expect("build");
             tree.assert_well_formed();
             let stats = tree.stats();
@@ -71,7 +75,13 @@ fn a_staircase_thousands_of_levels_deep_needs_no_deep_stack() {
 #[test]
 fn fewest_splits_balances_the_staircase() {
     let scene = scene("staircase:200");
-    let tree = checked_tree(&scene, Heuristic::FewestSplits);
+    // The heuristic's own balance, without free planes.
+    let options = BuildOptions {
+        separate: false,
+        ..BuildOptions::for_scene(&scene)
+    };
+    let tree = BspTree::build_scene(&scene, &options).expect("build");
+    tree.assert_well_formed();
     let stats = tree.stats();
     assert_eq!(stats.splits, 0);
     // 400 quads: a balanced tree is about log2(400) = 8.6 levels deep, a list 399.

@@ -8,6 +8,7 @@ use glam::DVec3;
 use super::select::{
     Geometry, NodeView, ScoreMemory, choose_splitter, ranked_candidates, unscored_choice,
 };
+use super::separate::Separation;
 use super::{BspTree, Heuristic, Node, NodeId};
 use crate::geom::{Facing, Plane, Polygon, Split, Tolerance};
 use crate::scene::Scene;
@@ -27,13 +28,19 @@ pub struct BuildOptions {
     /// Stop with [`BuildError::TooManyFragments`] once splitting would make more
     /// fragments than this, instead of exhausting memory.
     pub max_fragments: usize,
+    /// Divide the scene first by free planes (normal to the axes) through gaps between
+    /// its polygons' bounding boxes, and build each part on its own, in parallel. The
+    /// planes cut nothing, so parts apart are never split by each other's planes. Off,
+    /// every splitting plane is a polygon's own (an auto-partition).
+    pub separate: bool,
 }
 
 impl BuildOptions {
     /// The default fragment limit: ten million fragments, a few gigabytes of tree.
     pub const DEFAULT_MAX_FRAGMENTS: usize = 10_000_000;
 
-    /// Default options with the given tolerance: fewest splits, seed 0.
+    /// Default options with the given tolerance: fewest splits, seed 0, free planes
+    /// between separate parts.
     #[must_use]
     pub fn new(tolerance: Tolerance) -> Self {
         Self {
@@ -42,6 +49,7 @@ impl BuildOptions {
             seed: 0,
             root_splitter: None,
             max_fragments: Self::DEFAULT_MAX_FRAGMENTS,
+            separate: true,
         }
     }
 
@@ -147,12 +155,32 @@ impl BspTree {
     /// Builds a tree, calling `control` after each node; when it breaks, the build stops
     /// with [`BuildError::Cancelled`]. The viewer cancels a build that a newer one has
     /// replaced this way.
+    ///
+    /// With [`BuildOptions::separate`] (the default), the scene is first divided by free
+    /// planes through gaps between its polygons' bounding boxes, and the parts are built
+    /// in parallel, `control` then being called between batches of parts (see `separate`).
     pub fn build_with_control(
         polygons: Vec<Polygon>,
         options: &BuildOptions,
         mut control: impl FnMut(BuildProgress) -> ControlFlow<()>,
     ) -> Result<BspTree, BuildError> {
         BUILDS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        if !options.separate || options.root_splitter.is_some() {
+            return Self::build_unseparated(polygons, options, &mut control);
+        }
+        let separation = Separation::of(polygons, options.tolerance);
+        if separation.planes() == 0 {
+            return Self::build_unseparated(separation.into_polygons(), options, &mut control);
+        }
+        separation.build(options, &mut control)
+    }
+
+    /// Builds a tree by the heuristic alone, from the root down, one node at a time.
+    pub(super) fn build_unseparated(
+        polygons: Vec<Polygon>,
+        options: &BuildOptions,
+        control: &mut dyn FnMut(BuildProgress) -> ControlFlow<()>,
+    ) -> Result<BspTree, BuildError> {
         let input_polygons = polygons.len();
         if input_polygons > options.max_fragments {
             return Err(BuildError::TooManyFragments {

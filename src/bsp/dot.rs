@@ -27,7 +27,9 @@ impl BspTree {
                 .iter()
                 .map(|f| f.face().0.to_string())
                 .collect();
-            let faces = if faces.len() <= 6 {
+            let faces = if faces.is_empty() {
+                "free plane".to_owned()
+            } else if faces.len() <= 6 {
                 format!("faces {}", faces.join(", "))
             } else {
                 format!("{} fragments", faces.len())

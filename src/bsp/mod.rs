@@ -14,6 +14,7 @@ mod moving;
 pub mod optimal;
 mod pilot;
 mod select;
+mod separate;
 mod stats;
 mod traverse;
 mod validate;
@@ -53,7 +54,8 @@ pub struct Node {
 }
 
 impl Node {
-    /// The splitting plane (the plane of the polygon chosen as splitter).
+    /// The splitting plane: the plane of the polygon chosen as splitter, or a free plane
+    /// between parts of the scene (see [`BuildOptions::separate`]), which holds no fragment.
     #[must_use]
     pub fn plane(&self) -> &Plane {
         &self.plane

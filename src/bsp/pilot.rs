@@ -79,9 +79,12 @@ pub(crate) fn best_by_rollout(
     options: &BuildOptions,
     known: Option<usize>,
 ) -> Pick {
+    // A rollout finishes the node's subtree as the build itself would: inside one
+    // cluster, by the heuristic alone (no free planes).
     let rollout_options = BuildOptions {
         heuristic: Heuristic::Weighted { weight },
         root_splitter: None,
+        separate: false,
         ..*options
     };
     if cfg!(debug_assertions)

@@ -33,6 +33,9 @@ pub struct TreeStats {
     pub max_coplanar: usize,
     /// The mean number of fragments per node.
     pub mean_coplanar: f64,
+    /// Nodes on free planes, which hold no fragment (see
+    /// [`BuildOptions::separate`](super::BuildOptions::separate)).
+    pub free_planes: usize,
 }
 
 impl TreeStats {
@@ -104,6 +107,11 @@ impl BspTree {
             } else {
                 0.0
             },
+            free_planes: self
+                .nodes
+                .iter()
+                .filter(|n| n.fragment_count() == 0)
+                .count(),
         }
     }
 

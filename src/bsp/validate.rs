@@ -119,7 +119,7 @@ impl BspTree {
     }
 
     /// Checks only the tree's shape: every node reached exactly once from the root,
-    /// depths counting from 0, fragment runs tiling the fragment array, no empty node.
+    /// depths counting from 0, fragment runs tiling the fragment array, no empty leaf.
     /// Linear in the nodes, for trees too deep for [`validate`](Self::validate).
     pub fn validate_structure(&self) -> Result<(), ValidationError> {
         let structure = |id: u32, what: String| Err(ValidationError::Structure(id, what));
@@ -151,8 +151,9 @@ impl BspTree {
             if node.depth != depth {
                 return structure(id.0, format!("depth {} but reached at {depth}", node.depth));
             }
-            if node.start == node.end {
-                return structure(id.0, "holds no fragment".into());
+            // Only a free plane holds no fragment, and it divides something.
+            if node.start == node.end && node.front.is_none() && node.back.is_none() {
+                return structure(id.0, "a leaf that holds no fragment".into());
             }
             stack.extend(node.front.iter().chain(&node.back).map(|&c| (c, depth + 1)));
         }

@@ -97,6 +97,13 @@ pub struct BuildArgs {
     /// Stop with an error rather than make more fragments than this.
     #[arg(long, value_name = "N", default_value_t = BuildOptions::DEFAULT_MAX_FRAGMENTS)]
     pub max_fragments: usize,
+
+    /// Use the heuristic's planes only (an auto-partition). By default the scene is first
+    /// divided by free axis-aligned planes through gaps between its polygons' bounding
+    /// boxes, which cut nothing, and the parts are built in parallel: a height field is
+    /// then never split, and parts apart never split each other.
+    #[arg(long)]
+    pub no_separation: bool,
 }
 
 impl BuildArgs {
@@ -106,6 +113,7 @@ impl BuildArgs {
             heuristic: self.heuristic,
             seed: self.seed,
             max_fragments: self.max_fragments,
+            separate: !self.no_separation,
             ..BuildOptions::for_scene(scene)
         }
     }

@@ -4,6 +4,7 @@ use std::time::Instant;
 
 use clap::{Args, ValueEnum};
 
+use bspaint::lab::memory;
 use bspaint::lab::optimal::{GapRow, gap_rows};
 use bspaint::lab::report::{TreeReport, best, of_scene, write_json, write_text};
 use bspaint::lab::table::write_csv;
@@ -87,6 +88,7 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
         let mut rows = Vec::new();
         for heuristic in &heuristics {
             let options = args.build.options(&scene).with_heuristic(*heuristic);
+            let measure_peak = !args.no_timing && memory::reset_peak();
             let start = Instant::now();
             let tree = BspTree::build_with_progress(scene.polygons().to_vec(), &options, |p| {
                 progress.set_message(format!(
@@ -110,7 +112,10 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
                 })?;
                 write_atomically(path, &dot)?;
             }
-            rows.push(TreeReport::new(&scene, &tree, options.seed, elapsed));
+            rows.push(TreeReport {
+                peak_bytes: measure_peak.then(memory::peak_resident_bytes).flatten(),
+                ..TreeReport::new(&scene, &tree, options.seed, elapsed)
+            });
         }
         // Stable: equal fragment counts keep the catalogue's order.
         rows.sort_by_key(|r| r.tree.fragments);

@@ -5,6 +5,7 @@
 
 mod aabb;
 mod clip;
+mod gap;
 mod outline;
 mod plane;
 mod polygon;
@@ -15,6 +16,7 @@ mod viewpoint;
 
 pub use aabb::Aabb;
 pub use clip::{Cut, clip_convex, clip_convex_by};
+pub use gap::balanced_gap;
 pub use outline::{FaceOutlines, OutlineSegment};
 pub use plane::{Plane, PointSide, side_of_distance};
 pub use polygon::{

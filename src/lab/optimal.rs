@@ -80,7 +80,11 @@ pub fn gap_rows(
 ) -> Result<Vec<GapRow>, GapError> {
     let mut rows = Vec::new();
     for (name, polygons, scene) in small_scenes()? {
-        let options = BuildOptions::for_scene(&scene);
+        // The optimum is over auto-partitions, so the heuristics are held to those too.
+        let options = BuildOptions {
+            separate: false,
+            ..BuildOptions::for_scene(&scene)
+        };
         let mut built = Vec::with_capacity(heuristics.len());
         for &heuristic in heuristics {
             let tree = BspTree::build(polygons.clone(), &options.with_heuristic(heuristic))?;

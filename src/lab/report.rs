@@ -36,6 +36,9 @@ pub struct TreeReport {
     pub build_ms: Option<f64>,
     /// Bytes the tree holds.
     pub memory_bytes: usize,
+    /// The process's peak resident memory during the build (the scene included), in
+    /// bytes; `null` where the system does not tell, or when timing is left out.
+    pub peak_bytes: Option<usize>,
 }
 
 impl TreeReport {
@@ -53,6 +56,7 @@ impl TreeReport {
             tree: tree.stats().rounded(4),
             build_ms: build_time.map(|t| round(t.as_secs_f64() * 1e3, 3)),
             memory_bytes: tree.memory_bytes(),
+            peak_bytes: None,
         }
     }
 
@@ -135,38 +139,46 @@ pub fn write_text(reports: &[TreeReport], out: &mut impl Write) -> io::Result<()
         )?;
         writeln!(
             out,
-            "{:<15} {:>9} {:>7} {:>8} {:>7} {:>6} {:>7} {:>7} {:>6} {:>9} {:>9} {:>10}",
+            "{:<15} {:>9} {:>7} {:>8} {:>7} {:>6} {:>6} {:>7} {:>7} {:>6} {:>9} {:>9} {:>8} {:>8}",
             "heuristic",
             "fragments",
             "growth",
             "splits",
             "nodes",
             "leaves",
+            "free",
             "depth",
             "mean",
             "bal",
             "coplanar",
             "build_ms",
-            "memory_kib"
+            "tree_mib",
+            "peak_mib"
         )?;
         for r in &rows {
             let build = r.build_ms.map_or("-".to_owned(), |b| format!("{b:.1}"));
+            let mib = |bytes: usize| bytes as f64 / f64::from(1 << 20);
+            let peak = r
+                .peak_bytes
+                .map_or("-".to_owned(), |b| format!("{:.1}", mib(b)));
             writeln!(
                 out,
-                "{:<15} {:>9} {:>7.3} {:>8} {:>7} {:>6} {:>7} {:>7.1} {:>6.3} {:>4}/{:<4.2} {:>9} {:>10.1}",
+                "{:<15} {:>9} {:>7.3} {:>8} {:>7} {:>6} {:>6} {:>7} {:>7.1} {:>6.3} {:>4}/{:<4.2} {:>9} {:>8.1} {:>8}",
                 r.heuristic,
                 r.tree.fragments,
                 r.growth(),
                 r.tree.splits,
                 r.tree.nodes,
                 r.tree.leaves,
+                r.tree.free_planes,
                 r.tree.max_depth,
                 r.tree.mean_depth,
                 r.tree.balance,
                 r.tree.max_coplanar,
                 r.tree.mean_coplanar,
                 build,
-                r.memory_bytes as f64 / 1024.0
+                mib(r.memory_bytes),
+                peak
             )?;
         }
         if rows.len() > 1

@@ -3,11 +3,11 @@
 
 use std::ops::Range;
 
-use glam::DVec3;
-
 use super::{MovingFrame, Placement};
 use crate::bsp::{BspTree, BuildError, Node, NodeId, Order};
-use crate::geom::{Classification, Facing, Plane, Polygon, Sphere, SphereSide, Split, Viewpoint};
+use crate::geom::{
+    Classification, Facing, Plane, Polygon, Sphere, SphereSide, Split, Viewpoint, balanced_gap,
+};
 
 /// A subtree of the frame's tree.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -181,28 +181,10 @@ impl MovingFrame {
     /// the pieces (sorted along that axis in place) lie in front of it.
     fn gap(&self, pieces: &mut [(Link, Sphere)]) -> Option<(Plane, usize)> {
         let margin = 4.0 * self.moving.tolerance.get();
-        let n = pieces.len();
-        let mut best: Option<(usize, DVec3, f64, usize)> = None;
-        for axis in [DVec3::X, DVec3::Y, DVec3::Z] {
-            pieces.sort_by(|a, b| axis.dot(a.1.centre).total_cmp(&axis.dot(b.1.centre)));
-            let mut reach = f64::NEG_INFINITY;
-            let mut starts = vec![f64::INFINITY; n + 1];
-            for i in (0..n).rev() {
-                let s = pieces[i].1;
-                starts[i] = starts[i + 1].min(axis.dot(s.centre) - s.radius);
-            }
-            for i in 1..n {
-                let s = pieces[i - 1].1;
-                reach = reach.max(axis.dot(s.centre) + s.radius);
-                let unevenness = i.abs_diff(n - i);
-                if starts[i] - reach > margin && best.is_none_or(|b| unevenness < b.0) {
-                    best = Some((unevenness, axis, (reach + starts[i]) / 2.0, i));
-                }
-            }
-        }
-        let (_, axis, at, index) = best?;
-        pieces.sort_by(|a, b| axis.dot(a.1.centre).total_cmp(&axis.dot(b.1.centre)));
-        Some((Plane::new(axis, -at)?, index))
+        let extent = |(_, s): &(Link, Sphere), axis: usize| {
+            (s.centre[axis] - s.radius, s.centre[axis] + s.radius)
+        };
+        balanced_gap(pieces, extent, margin)
     }
 
     /// `piece` cut by `plane` (exactly, or whole by its centre for [`Placement::ByCentre`]).
