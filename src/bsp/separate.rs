@@ -76,66 +76,95 @@ impl Separation {
             clusters: Vec::new(),
             cluster_depths: Vec::new(),
         };
-        let mut groups = Vec::new();
+        let mut frontier = Vec::new();
         if !slots.is_empty() {
-            groups.push(Group {
+            frontier.push(Group {
                 items: (0..slots.len() as u32).collect(),
                 parent: None,
                 depth: 0,
             });
         }
-        // An explicit stack: a chain of uneven gaps may be as long as the scene.
-        while let Some(mut group) = groups.pop() {
-            let part = match divide(&mut group.items, &boxes, &slots, tolerance) {
-                Some(division) => {
-                    let id = separation.separators.len();
-                    let mut take = |items: &[u32]| -> Vec<Polygon> {
-                        items
-                            .iter()
-                            .filter_map(|&i| slots[i as usize].take())
-                            .collect()
-                    };
-                    separation.separators.push(Separator {
-                        plane: division.plane,
-                        same: take(&division.same),
-                        opposite: take(&division.opposite),
-                        front: None,
-                        back: None,
-                        depth: group.depth,
-                    });
-                    for (items, in_front) in [(division.back, false), (division.front, true)] {
-                        if !items.is_empty() {
-                            groups.push(Group {
-                                items,
-                                parent: Some((id, in_front)),
-                                depth: group.depth + 1,
-                            });
-                        }
+        // Level by level, each level's groups divided in parallel, then placed in order (so
+        // the result does not depend on the threads). A loop, not recursion: a chain of
+        // uneven gaps may be as long as the scene.
+        while !frontier.is_empty() {
+            let divisions: Vec<Option<Division>> = frontier
+                .par_iter_mut()
+                .map(|group| divide(&mut group.items, &boxes, &slots, tolerance))
+                .collect();
+            let mut next = Vec::new();
+            for (group, division) in frontier.into_iter().zip(divisions) {
+                let part = match division {
+                    Some(division) => {
+                        separation.add_separator(division, &group, &mut slots, &mut next)
                     }
-                    Part::Separator(id)
+                    None => separation.add_cluster(group.items, group.depth, &mut slots),
+                };
+                if let Some((parent, in_front)) = group.parent {
+                    let parent = &mut separation.separators[parent];
+                    *(if in_front {
+                        &mut parent.front
+                    } else {
+                        &mut parent.back
+                    }) = Some(part);
                 }
-                None => {
-                    group.items.sort_unstable();
-                    let polygons = group
-                        .items
-                        .iter()
-                        .filter_map(|&i| slots[i as usize].take())
-                        .collect();
-                    separation.clusters.push(polygons);
-                    separation.cluster_depths.push(group.depth);
-                    Part::Cluster(separation.clusters.len() - 1)
-                }
-            };
-            if let Some((parent, in_front)) = group.parent {
-                let parent = &mut separation.separators[parent];
-                *(if in_front {
-                    &mut parent.front
-                } else {
-                    &mut parent.back
-                }) = Some(part);
             }
+            frontier = next;
         }
         separation
+    }
+
+    /// A free plane through `group`, with the polygons lying in it; its sides become
+    /// groups of the next level.
+    fn add_separator(
+        &mut self,
+        division: Division,
+        group: &Group,
+        slots: &mut [Option<Polygon>],
+        next: &mut Vec<Group>,
+    ) -> Part {
+        let id = self.separators.len();
+        let mut take = |items: &[u32]| -> Vec<Polygon> {
+            items
+                .iter()
+                .filter_map(|&i| slots[i as usize].take())
+                .collect()
+        };
+        self.separators.push(Separator {
+            plane: division.plane,
+            same: take(&division.same),
+            opposite: take(&division.opposite),
+            front: None,
+            back: None,
+            depth: group.depth,
+        });
+        for (items, in_front) in [(division.back, false), (division.front, true)] {
+            if !items.is_empty() {
+                next.push(Group {
+                    items,
+                    parent: Some((id, in_front)),
+                    depth: group.depth + 1,
+                });
+            }
+        }
+        Part::Separator(id)
+    }
+
+    /// A group no gap divides, as a cluster: its polygons in input order.
+    fn add_cluster(
+        &mut self,
+        mut items: Vec<u32>,
+        depth: u32,
+        slots: &mut [Option<Polygon>],
+    ) -> Part {
+        items.sort_unstable();
+        let polygons = items
+            .iter()
+            .filter_map(|&i| slots[i as usize].take())
+            .collect();
+        self.clusters.push(polygons);
+        self.cluster_depths.push(depth);
+        Part::Cluster(self.clusters.len() - 1)
     }
 
     /// How many free planes divide the scene.
@@ -230,14 +259,10 @@ fn divide(
             Classification::Spanning => return None,
         }
     }
-    for list in [
-        &mut division.front,
-        &mut division.back,
-        &mut division.same,
-        &mut division.opposite,
-    ] {
-        list.sort_unstable();
-    }
+    // The sides need no order (each cluster is put back in input order when it is made),
+    // but polygons kept in a node are.
+    division.same.sort_unstable();
+    division.opposite.sort_unstable();
     Some(division)
 }
 

@@ -25,45 +25,61 @@ pub fn balanced_gap<T: Copy>(
     clearance: f64,
 ) -> Option<(Plane, usize)> {
     let n = items.len();
-    // (unevenness, axis, plane offset, index), the most even gap so far.
+    // (unevenness, axis, plane offset, index) of the most even gap so far, and the items'
+    // order along its axis.
     let mut best: Option<(usize, usize, f64, usize)> = None;
-    let mut order: Vec<(f64, f64, f64, u32)> = Vec::with_capacity(n);
+    let mut best_order = Vec::new();
+    let (mut order, mut lows, mut highs) = (Vec::new(), Vec::new(), Vec::new());
     let mut starts = vec![f64::INFINITY; n + 1];
     for axis in 0..3 {
-        sort_along(items, &extent, axis, &mut order);
-        for i in (0..n).rev() {
-            starts[i] = starts[i + 1].min(order[i].1);
+        lows.clear();
+        highs.clear();
+        for item in items.iter() {
+            let (lo, hi) = extent(item, axis);
+            lows.push(lo);
+            highs.push(hi);
+        }
+        order.clear();
+        order.extend((0..n).map(|i| sort_key(0.5 * (lows[i] + highs[i]), i)));
+        order.sort_unstable();
+        for k in (0..n).rev() {
+            starts[k] = starts[k + 1].min(lows[position(order[k])]);
         }
         let mut reach = f64::NEG_INFINITY;
-        for i in 1..n {
-            reach = reach.max(order[i - 1].2);
-            let unevenness = i.abs_diff(n - i);
-            if starts[i] - reach >= clearance && best.is_none_or(|b| unevenness < b.0) {
-                best = Some((unevenness, axis, (reach + starts[i]) / 2.0, i));
+        let mut improved = false;
+        for k in 1..n {
+            reach = reach.max(highs[position(order[k - 1])]);
+            let unevenness = k.abs_diff(n - k);
+            if starts[k] - reach >= clearance && best.is_none_or(|b| unevenness < b.0) {
+                best = Some((unevenness, axis, (reach + starts[k]) / 2.0, k));
+                improved = true;
             }
+        }
+        if improved {
+            std::mem::swap(&mut best_order, &mut order);
         }
     }
     let (_, axis, at, index) = best?;
-    sort_along(items, &extent, axis, &mut order);
-    let sorted: Vec<T> = order.iter().map(|&(.., i)| items[i as usize]).collect();
+    let sorted: Vec<T> = best_order.iter().map(|&key| items[position(key)]).collect();
     items.copy_from_slice(&sorted);
     Some((Plane::new(DVec3::AXES[axis], -at)?, index))
 }
 
-/// The items' (middle, lowest, highest, position) along one axis, ordered by the middle
-/// and then by position.
-fn sort_along<T>(
-    items: &[T],
-    extent: &impl Fn(&T, usize) -> (f64, f64),
-    axis: usize,
-    order: &mut Vec<(f64, f64, f64, u32)>,
-) {
-    order.clear();
-    order.extend(items.iter().enumerate().map(|(i, item)| {
-        let (lo, hi) = extent(item, axis);
-        (0.5 * (lo + hi), lo, hi, i as u32)
-    }));
-    order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.3.cmp(&b.3)));
+/// A sort key ordering by `value`, then by position `i`: the value's bits made to sort
+/// as unsigned integers in the order of [`f64::total_cmp`], above the position.
+fn sort_key(value: f64, i: usize) -> u128 {
+    let bits = value.to_bits();
+    let ordered = if bits >> 63 == 1 {
+        !bits
+    } else {
+        bits | 1 << 63
+    };
+    u128::from(ordered) << 32 | i as u128
+}
+
+/// The position a [`sort_key`] was made for.
+fn position(key: u128) -> usize {
+    (key & u128::from(u32::MAX)) as usize
 }
 
 #[cfg(test)]
@@ -100,5 +116,17 @@ mod tests {
     fn nested_items_have_no_gap() {
         let mut items = [(0.0, 10.0), (2.0, 3.0), (5.0, 6.0)];
         assert!(balanced_gap(&mut items, along_x, 0.0).is_none());
+    }
+
+    #[test]
+    fn sort_keys_order_as_total_cmp_then_position() {
+        let values = [-3.5, -0.0, 0.0, 1e-300, 2.0, -1e-300, f64::INFINITY, -7.0];
+        let mut by_key: Vec<usize> = (0..values.len()).collect();
+        by_key.sort_by_key(|&i| sort_key(values[i], i));
+        let mut by_value: Vec<usize> = (0..values.len()).collect();
+        by_value.sort_by(|&a, &b| values[a].total_cmp(&values[b]).then(a.cmp(&b)));
+        assert_eq!(by_key, by_value);
+        assert!(sort_key(1.0, 3) < sort_key(1.0, 4));
+        assert_eq!(position(sort_key(-2.0, 77)), 77);
     }
 }
