@@ -1,11 +1,13 @@
-//! Tree builds per heuristic on the teapot, the bunny and generated terrains from about a
-//! thousand to a million triangles. Compare ratios within one run (the machine is shared
-//! and noisy); the targets: fewest-splits builds the bunny in under a second, and
-//! sampled:32 at least ten times faster.
+//! Tree builds per heuristic on the teapot, the bunny, generated terrains from about a
+//! thousand to a million triangles, and cities (a mesh scene) to a million polygons.
+//! Compare ratios within one run (the machine is shared and noisy); the targets:
+//! fewest-splits builds the bunny in under a second, sampled:32 at least ten times faster,
+//! and `terrain:707` and `city:52` build with sampled:8 in at most 10 s.
 //!
-//! Exhaustive heuristics cost about the square of the polygons per node, so each
-//! heuristic runs up to the size where a build takes seconds: fewest-splits to 1k,
-//! sampled:32 and first to 100k, random to 1M.
+//! With free planes (the default), terrains and cities fall apart into small parts, so
+//! every heuristic builds them in about n log n. Without them (the `auto_partition`
+//! groups, the baseline), exhaustive heuristics cost about the square of the polygons per
+//! node, so each runs up to the size where a build takes seconds.
 
 use std::hint::black_box;
 use std::time::Duration;
@@ -18,7 +20,7 @@ fn bench_scene(
     group_name: &str,
     scene_name: &str,
     heuristics: &[Heuristic],
-    seconds: u64,
+    (separate, seconds): (bool, u64),
 ) {
     let scene = bspaint::scene::load(scene_name, &SceneOptions::default()).expect("scene");
     let mut group = c.benchmark_group(group_name);
@@ -26,7 +28,10 @@ fn bench_scene(
         .sample_size(10)
         .measurement_time(Duration::from_secs(seconds));
     for &heuristic in heuristics {
-        let options = BuildOptions::for_scene(&scene).with_heuristic(heuristic);
+        let options = BuildOptions {
+            separate,
+            ..BuildOptions::for_scene(&scene).with_heuristic(heuristic)
+        };
         let id = BenchmarkId::new(heuristic.to_string(), scene.polygons().len());
         group.bench_function(id, |b| {
             b.iter(|| {
@@ -50,35 +55,49 @@ fn meshes(c: &mut Criterion) {
         Heuristic::First,
         Heuristic::Random,
     ];
-    bench_scene(c, "build_teapot", "teapot", &heuristics, 8);
-    bench_scene(c, "build_bunny", "bunny", &heuristics, 8);
+    bench_scene(c, "build_teapot", "teapot", &heuristics, (true, 8));
+    bench_scene(c, "build_bunny", "bunny", &heuristics, (true, 8));
 }
 
 fn generated(c: &mut Criterion) {
     use Heuristic::{FewestSplits, First, Random, Sampled};
-    // terrain:N has 2 N^2 triangles.
+    // terrain:N has 2 N^2 triangles; city:N about 380 N^2 polygons.
     bench_scene(
         c,
-        "build_terrain",
+        "build_terrain_auto_partition",
         "terrain:23",
         &[FewestSplits, Sampled { k: 32 }, First, Random],
-        5,
+        (false, 5),
     );
     bench_scene(
         c,
-        "build_terrain",
-        "terrain:71",
-        &[Sampled { k: 32 }, First, Random],
-        5,
+        "build_terrain_auto_partition",
+        "terrain:224",
+        &[Sampled { k: 32 }, Random],
+        (false, 20),
     );
     bench_scene(
         c,
         "build_terrain",
         "terrain:224",
-        &[Sampled { k: 32 }, First, Random],
-        20,
+        &[FewestSplits, Sampled { k: 32 }, Random],
+        (true, 10),
     );
-    bench_scene(c, "build_terrain", "terrain:707", &[Random], 60);
+    bench_scene(
+        c,
+        "build_terrain",
+        "terrain:707",
+        &[Sampled { k: 8 }],
+        (true, 60),
+    );
+    bench_scene(
+        c,
+        "build_city",
+        "city:16",
+        &[FewestSplits, Sampled { k: 8 }],
+        (true, 10),
+    );
+    bench_scene(c, "build_city", "city:52", &[Sampled { k: 8 }], (true, 60));
 }
 
 criterion_group! {

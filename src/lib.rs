@@ -5,7 +5,9 @@
 //!        │  scene::load            faces → convex polygons (triangulate, drop degenerate)
 //!        ▼
 //!  Scene (polygons, materials)
-//!        │  BspTree::build         choose splitters (Heuristic), split spanning polygons
+//!        │  BspTree::build         free planes between parts that lie apart, then per
+//!        │                         part (in parallel) choose splitters (Heuristic),
+//!        │                         split spanning polygons
 //!        ▼
 //!  BspTree (nodes, fragments)
 //!        │  BspTree::traverse(eye) far subtree, node, near subtree

@@ -34,8 +34,8 @@ pub struct ChartArgs {
     #[arg(long, default_value_t = 3, value_name = "N")]
     frames: usize,
 
-    /// Larger scaling runs (spheres to 20k triangles, soups to 6,400, terrains): minutes,
-    /// not seconds.
+    /// Larger scaling runs (spheres to 20k triangles, soups to 6,400, terrains and cities
+    /// to a million polygons): minutes, not seconds.
     #[arg(long)]
     full: bool,
 }

@@ -56,9 +56,9 @@ enum Command {
     ///
     /// Build time against fragments per heuristic (Pareto front marked); frame time
     /// against interior mismatch per method (BSP painter per heuristic, depth sorts,
-    /// z-buffer at 32- and 64-bit depth); build time and fragments against polygon count
-    /// for generated families, log-log with fitted slopes; and a tolerance sweep. The
-    /// default run takes well under a minute.
+    /// z-buffer at 32- and 64-bit depth); build time, fragments, tree memory and peak
+    /// memory against polygon count for generated families, log-log with fitted slopes;
+    /// and a tolerance sweep. The default run takes about a minute.
     Chart(chart::ChartArgs),
 
     /// Where each method breaks: hard cases (cyclic overlap, piercing, coplanar overlaps,

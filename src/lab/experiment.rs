@@ -33,6 +33,12 @@ pub struct BuildRun {
     pub fragments: usize,
     /// The fastest of the repeated builds, milliseconds.
     pub build_ms: f64,
+    /// Bytes the tree holds.
+    pub tree_bytes: usize,
+    /// What the builds needed at their peak beyond the memory resident before them (the
+    /// scene's own polygons not counted), where the system tells (see
+    /// [`memory`](super::memory)).
+    pub build_peak_bytes: Option<usize>,
 }
 
 /// A build this long is timed once, not `repeats` times.
@@ -52,6 +58,7 @@ pub fn build_runs(
         let options = BuildOptions::for_scene(scene).with_heuristic(heuristic);
         let mut best = Duration::MAX;
         let mut tree = None;
+        let meter = super::memory::PeakMeter::start();
         for _ in 0..repeats.max(1) {
             let start = Instant::now();
             let built = BspTree::build_scene(scene, &options)?;
@@ -69,6 +76,8 @@ pub fn build_runs(
             polygons: scene.polygons().len(),
             fragments: tree.fragments().len(),
             build_ms: ms(best),
+            tree_bytes: tree.memory_bytes(),
+            build_peak_bytes: meter.and_then(|m| m.growth_bytes()),
         };
         progress(&run);
         out.push((run, tree));
@@ -184,6 +193,10 @@ pub struct ScalingRun {
     pub fragments: usize,
     /// Build time, milliseconds.
     pub build_ms: f64,
+    /// Bytes the tree holds.
+    pub tree_bytes: usize,
+    /// What the build needed at its peak beyond the memory resident before it.
+    pub build_peak_bytes: Option<usize>,
 }
 
 /// Builds `family:parameter` for each parameter with each heuristic.
@@ -205,6 +218,8 @@ pub fn scaling_runs(
                 polygons: run.polygons,
                 fragments: run.fragments,
                 build_ms: run.build_ms,
+                tree_bytes: run.tree_bytes,
+                build_peak_bytes: run.build_peak_bytes,
             };
             progress(&run);
             out.push(run);
@@ -425,19 +440,23 @@ impl Plan {
     /// The relative tolerances of the sweep.
     pub const TOLERANCES: [f64; 8] = [1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2];
 
-    /// The scaling sizes: a small set that runs in seconds, or (`full`) larger spheres,
-    /// terrains and soups that take minutes.
+    /// The scaling sizes: a small set that runs in seconds, or (`full`) larger ones that
+    /// take minutes, up to a million polygons (`terrain:707`, and `city:52`, a mesh scene
+    /// of 1,022,581 polygons).
     #[must_use]
     pub fn scaling_sizes(full: bool) -> Vec<(&'static str, Vec<u32>)> {
         if full {
             vec![
                 ("sphere", vec![1, 2, 3, 4, 5]),
-                ("terrain", vec![8, 16, 32, 64]),
+                ("terrain", vec![8, 16, 32, 64, 128, 256, 707]),
+                ("city", vec![1, 2, 4, 8, 16, 32, 52]),
                 ("soup", vec![100, 200, 400, 800, 1600, 3200, 6400]),
             ]
         } else {
             vec![
                 ("sphere", vec![1, 2, 3, 4]),
+                ("terrain", vec![8, 16, 32, 64]),
+                ("city", vec![1, 2, 4, 8]),
                 ("soup", vec![100, 200, 400, 800, 1600]),
             ]
         }
@@ -606,6 +625,8 @@ mod tests {
             polygons: 1,
             fragments,
             build_ms: ms,
+            tree_bytes: 0,
+            build_peak_bytes: None,
         };
         let runs = [
             run(1.0, 100),

@@ -187,14 +187,17 @@ fn translucent_charts(
     Ok(written)
 }
 
-/// Build time and fragments against polygon count, log-log, with fitted slopes.
+/// Build time, fragments and memory against polygon count, log-log, with fitted slopes.
 fn scaling_charts(dir: &Path, runs: &[ScalingRun]) -> Result<Vec<String>, ChartError> {
     let keys = distinct(runs, |r| (r.family.clone(), r.heuristic));
     let mut written = Vec::new();
     type Pick = fn(&ScalingRun) -> f64;
-    let figures: [(&str, &str, Pick); 2] = [
+    let figures: [(&str, &str, Pick); 3] = [
         ("scaling_build", "build time (ms)", |r| r.build_ms),
         ("scaling_fragments", "fragments", |r| r.fragments as f64),
+        ("scaling_tree_memory", "tree memory (bytes)", |r| {
+            r.tree_bytes as f64
+        }),
     ];
     for (stem, what, pick) in figures {
         let mut series = Vec::new();
@@ -204,6 +207,7 @@ fn scaling_charts(dir: &Path, runs: &[ScalingRun]) -> Result<Vec<String>, ChartE
                 .iter()
                 .filter(|r| r.family == *family && r.heuristic == *heuristic)
                 .map(|r| (r.polygons as f64, pick(r)))
+                .filter(|&(_, y)| y > 0.0)
                 .collect();
             let name = format!("{family}, {heuristic}");
             if let Some(slope) = log_log_slope(&points) {
