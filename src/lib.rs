@@ -22,8 +22,8 @@
 //! ```
 //!
 //! No depth buffer is used anywhere on the painter's path: the order alone hides surfaces.
-//! Opaque frames without anti-aliasing are drawn the other way round by default
-//! ([`raster::PaintOrder`]): the walk goes nearest first, asks the canvas before each
+//! Opaque frames can also be drawn the other way round ([`raster::PaintOrder`],
+//! `--order front-to-back`): the walk goes nearest first, asks the canvas before each
 //! subtree whether its bounding box is already covered, skips it if so, and writes each
 //! pixel once; the picture is the back-to-front one, byte for byte.
 //!

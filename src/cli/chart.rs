@@ -52,6 +52,7 @@ pub fn run(args: &ChartArgs) -> Result<(), CliError> {
         size: args.size,
         frames: args.frames,
         scaling: Plan::scaling_sizes(args.full),
+        depth: Plan::depth_scenes(args.full),
         translucent: Plan::translucent_scenes(),
         moving: Plan::moving_runs(),
     };

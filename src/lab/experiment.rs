@@ -401,6 +401,9 @@ pub struct Plan {
     pub translucent: Vec<String>,
     /// The moving-scene runs: counts of objects, and the subdivisions of their spheres.
     pub moving: (Vec<usize>, Vec<u32>),
+    /// Scenes drawn from their default cameras in both orders, for frame time against
+    /// depth complexity.
+    pub depth: Vec<String>,
 }
 
 impl Plan {
@@ -422,6 +425,18 @@ impl Plan {
         ["glass", "glass-cyclic", "teapot-in-glass"]
             .map(str::to_owned)
             .to_vec()
+    }
+
+    /// The depth-complexity scenes: cities seen down a street, more blocks behind each
+    /// pixel as they grow (`full`: up to `city:24`, 213,501 polygons).
+    #[must_use]
+    pub fn depth_scenes(full: bool) -> Vec<String> {
+        let sizes: &[u32] = if full {
+            &[1, 2, 4, 8, 12, 16, 24]
+        } else {
+            &[1, 2, 4, 8]
+        };
+        sizes.iter().map(|n| format!("city:{n}")).collect()
     }
 
     /// The moving-scene runs: 1 to 64 spheres of 80, 320 and 1,280 triangles.
@@ -473,7 +488,13 @@ impl Plan {
             .sum();
         let translucent = self.translucent.len() * Method::translucent_catalogue().len();
         let moving = self.moving.0.len() * self.moving.1.len();
-        self.scenes.len() * per_scene + scaling + Self::TOLERANCES.len() + translucent + moving
+        let depth = self.depth.len() * 2;
+        self.scenes.len() * per_scene
+            + scaling
+            + Self::TOLERANCES.len()
+            + translucent
+            + moving
+            + depth
     }
 }
 
@@ -494,6 +515,8 @@ pub struct Measurements {
     pub moving: Vec<MovingRun>,
     /// Each heuristic's gap to the optimum on the small scenes.
     pub gaps: Vec<super::optimal::GapRow>,
+    /// Frame time against depth complexity, per scene and drawing order.
+    pub depth: Vec<super::depth::DepthRun>,
 }
 
 /// What a long measurement is doing, for a progress bar.
@@ -557,6 +580,10 @@ pub fn measure(
             |_| progress(Progress::Step),
         )?);
     }
+    progress(Progress::Stage("depth complexity".into()));
+    out.depth = super::depth::depth_runs(&plan.depth, plan.size, plan.frames, |_| {
+        progress(Progress::Step)
+    })?;
     progress(Progress::Stage("moving objects".into()));
     let (counts, subdivisions) = &plan.moving;
     out.moving = moving_runs(counts, subdivisions, Plan::MOVING_FRAMES, |_| {
@@ -597,6 +624,9 @@ pub enum ExperimentError {
     /// A search ran out of its budget.
     #[error("{0}")]
     Unfinished(String),
+    /// A scene's camera could not be set up.
+    #[error(transparent)]
+    Camera(#[from] crate::camera::CameraError),
 }
 
 /// A duration in milliseconds, to the microsecond.

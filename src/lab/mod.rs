@@ -9,6 +9,7 @@
 //! - [`report`], [`experiment`], [`stability`], and `chart` (cargo feature `charts`):
 //!   split counts and balance, speed against accuracy, the hard cases where methods fail,
 //!   and the pictures of them; [`table`] writes any of their rows as CSV.
+//! - [`depth`]: frame time against depth complexity, for both drawing orders.
 //! - [`memory`]: the process's peak memory, reset before each build it measures.
 //! - [`optimal`]: each heuristic's gap to the fewest fragments any auto-partition has, on
 //!   small scenes.
@@ -21,6 +22,7 @@ pub mod baselines;
 #[cfg(feature = "charts")]
 pub mod chart;
 pub mod check;
+pub mod depth;
 pub mod experiment;
 pub mod memory;
 pub mod method;

@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use super::{Axis, Chart, ChartError, Point, Series};
+use crate::lab::depth::DepthRun;
 use crate::lab::experiment::{
     BuildRun, Measurements, MethodRun, MovingRun, Plan, ScalingRun, ToleranceRun, log_log_slope,
     pareto_front,
@@ -25,6 +26,7 @@ pub fn write_figures(
     written.extend(scaling_charts(dir, &measured.scaling)?);
     written.extend(tolerance_charts(dir, &measured.tolerance)?);
     written.extend(translucent_charts(dir, plan, &measured.translucent)?);
+    written.extend(depth_chart(dir, &measured.depth)?);
     written.extend(moving_chart(dir, &measured.moving)?);
     written.extend(gap_chart(dir, &measured.gaps)?);
     Ok(written)
@@ -224,6 +226,44 @@ fn scaling_charts(dir: &Path, runs: &[ScalingRun]) -> Result<Vec<String>, ChartE
         written.extend(write_chart(dir, stem, &chart)?);
     }
     written.push(write_table(dir, "scaling", runs)?);
+    Ok(written)
+}
+
+/// Frame time against depth complexity, one line per drawing order, log-log with fitted
+/// slopes.
+fn depth_chart(dir: &Path, runs: &[DepthRun]) -> Result<Vec<String>, ChartError> {
+    if runs.is_empty() {
+        return Ok(Vec::new());
+    }
+    let mut series = Vec::new();
+    let mut notes = Vec::new();
+    for order in distinct(runs, |r| r.order.clone()) {
+        let points: Vec<(f64, f64)> = runs
+            .iter()
+            .filter(|r| r.order == order)
+            .map(|r| (r.depth_complexity, r.frame_ms))
+            .collect();
+        if let Some(slope) = log_log_slope(&points) {
+            notes.push(format!("{order}: slope {slope:.2}"));
+        }
+        series.push(Series::line(
+            order,
+            points.iter().map(|&(x, y)| Point::new(x, y)).collect(),
+        ));
+    }
+    let scenes = distinct(runs, |r| r.scene.clone()).join(", ");
+    notes.push(format!(
+        "{scenes}, each from its default camera, no anti-aliasing"
+    ));
+    let chart = Chart::new(
+        "Frame time against depth complexity (log-log)",
+        Axis::log("depth complexity (surfaces per covered pixel)"),
+        Axis::log("frame time (ms)"),
+        series,
+    )
+    .with_notes(notes);
+    let mut written = write_chart(dir, "depth_complexity", &chart)?.to_vec();
+    written.push(write_table(dir, "depth_complexity", runs)?);
     Ok(written)
 }
 
