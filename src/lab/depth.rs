@@ -11,12 +11,25 @@ use std::time::Duration;
 
 use serde::Serialize;
 
-use super::experiment::ExperimentError;
 use super::method::Renderer;
-use crate::bsp::{BspTree, BuildOptions};
-use crate::camera::{Camera, CameraSettings};
+use crate::bsp::{BspTree, BuildError, BuildOptions};
+use crate::camera::{Camera, CameraError, CameraSettings};
 use crate::raster::{ABuffer, FrameDrawer, PaintOptions, PaintOrder, RasterSink, SceneOrder};
-use crate::scene::{Scene, SceneOptions};
+use crate::scene::{LoadError, Scene, SceneOptions};
+
+/// Why a depth-complexity run could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum DepthError {
+    /// A scene did not load.
+    #[error(transparent)]
+    Load(#[from] LoadError),
+    /// A tree could not be built.
+    #[error(transparent)]
+    Build(#[from] BuildError),
+    /// A scene's camera could not be set up.
+    #[error(transparent)]
+    Camera(#[from] CameraError),
+}
 
 /// One scene drawn from its default camera in one order.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -49,7 +62,7 @@ pub fn depth_runs(
     size: (u32, u32),
     frames: usize,
     mut progress: impl FnMut(&DepthRun),
-) -> Result<Vec<DepthRun>, ExperimentError> {
+) -> Result<Vec<DepthRun>, DepthError> {
     let mut out = Vec::with_capacity(scenes.len() * ORDERS.len());
     for name in scenes {
         let scene = crate::scene::load(name, &SceneOptions::default())?;
@@ -86,7 +99,7 @@ pub fn depth_runs(
 }
 
 /// The scene's own camera (where it has one) or the framing default, at `size`.
-fn default_camera(scene: &Scene, size: (u32, u32)) -> Result<Camera, ExperimentError> {
+fn default_camera(scene: &Scene, size: (u32, u32)) -> Result<Camera, CameraError> {
     let (eye, target) = scene.default_view().unzip();
     let settings = CameraSettings {
         eye,
@@ -94,7 +107,7 @@ fn default_camera(scene: &Scene, size: (u32, u32)) -> Result<Camera, ExperimentE
         size: Some(size),
         ..CameraSettings::default()
     };
-    Ok(settings.resolve(scene.bounds())?)
+    settings.resolve(scene.bounds())
 }
 
 /// Surfaces per covered pixel: the A-buffer keeps every fragment of every pixel.

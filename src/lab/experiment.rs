@@ -624,9 +624,9 @@ pub enum ExperimentError {
     /// A search ran out of its budget.
     #[error("{0}")]
     Unfinished(String),
-    /// A scene's camera could not be set up.
+    /// A depth-complexity run could not be made.
     #[error(transparent)]
-    Camera(#[from] crate::camera::CameraError),
+    Depth(#[from] super::depth::DepthError),
 }
 
 /// A duration in milliseconds, to the microsecond.

@@ -66,6 +66,17 @@ fn write_chart_and_table<T: serde::Serialize>(
     Ok(written)
 }
 
+/// A line through the points, its fitted log-log slope noted as `name: slope S`.
+fn sloped_line(name: String, points: &[(f64, f64)], notes: &mut Vec<String>) -> Series {
+    if let Some(slope) = log_log_slope(points) {
+        notes.push(format!("{name}: slope {slope:.2}"));
+    }
+    Series::line(
+        name,
+        points.iter().map(|&(x, y)| Point::new(x, y)).collect(),
+    )
+}
+
 /// The distinct values of `key` over the rows, in the order they first appear.
 fn distinct<T, K: PartialEq>(rows: &[T], key: impl Fn(&T) -> K) -> Vec<K> {
     let mut out: Vec<K> = Vec::new();
@@ -212,13 +223,7 @@ fn scaling_charts(dir: &Path, runs: &[ScalingRun]) -> Result<Vec<String>, ChartE
                 .filter(|&(_, y)| y > 0.0)
                 .collect();
             let name = format!("{family}, {heuristic}");
-            if let Some(slope) = log_log_slope(&points) {
-                notes.push(format!("{name}: slope {slope:.2}"));
-            }
-            series.push(Series::line(
-                name,
-                points.iter().map(|&(x, y)| Point::new(x, y)).collect(),
-            ));
+            series.push(sloped_line(name, &points, &mut notes));
         }
         let title = format!("Scaling: {what} against polygons (log-log)");
         let chart = Chart::new(title, Axis::log("input polygons"), Axis::log(what), series)
@@ -243,13 +248,7 @@ fn depth_chart(dir: &Path, runs: &[DepthRun]) -> Result<Vec<String>, ChartError>
             .filter(|r| r.order == order)
             .map(|r| (r.depth_complexity, r.frame_ms))
             .collect();
-        if let Some(slope) = log_log_slope(&points) {
-            notes.push(format!("{order}: slope {slope:.2}"));
-        }
-        series.push(Series::line(
-            order,
-            points.iter().map(|&(x, y)| Point::new(x, y)).collect(),
-        ));
+        series.push(sloped_line(order, &points, &mut notes));
     }
     let scenes = distinct(runs, |r| r.scene.clone()).join(", ");
     notes.push(format!(
@@ -262,9 +261,7 @@ fn depth_chart(dir: &Path, runs: &[DepthRun]) -> Result<Vec<String>, ChartError>
         series,
     )
     .with_notes(notes);
-    let mut written = write_chart(dir, "depth_complexity", &chart)?.to_vec();
-    written.push(write_table(dir, "depth_complexity", runs)?);
-    Ok(written)
+    write_chart_and_table(dir, "depth_complexity", &chart, runs)
 }
 
 /// A moving scene's update time against the number of objects, per object size, with the
