@@ -49,12 +49,12 @@ fn frames(c: &mut Criterion) {
             group.bench_function(format!("{method}/aa"), |b| {
                 b.iter(|| renderer.time_frame(&scene, &camera, &PaintOptions::default()))
             });
-            let masks = PaintOptions {
-                sample_masks: true,
+            let saturating = PaintOptions {
+                sample_masks: false,
                 ..PaintOptions::default()
             };
-            group.bench_function(format!("{method}/aa_masks"), |b| {
-                b.iter(|| renderer.time_frame(&scene, &camera, &masks))
+            group.bench_function(format!("{method}/aa_saturate"), |b| {
+                b.iter(|| renderer.time_frame(&scene, &camera, &saturating))
             });
         }
     }

@@ -56,14 +56,14 @@ fn orders(c: &mut Criterion) {
     );
     let mut group = c.benchmark_group("order_bunny_1280x720");
     group.measurement_time(Duration::from_secs(4));
-    let masks = PaintOptions {
-        sample_masks: true,
+    let saturating = PaintOptions {
+        sample_masks: false,
         ..PaintOptions::DEFAULT
     };
     for options in [
         ("no_aa", PaintOptions::HARD_EDGES),
         ("aa", PaintOptions::DEFAULT),
-        ("aa_masks", masks),
+        ("aa_saturate", saturating),
     ] {
         both_orders(&mut group, &mut renderer, (&bunny, &view), options);
     }

@@ -51,13 +51,13 @@ fn seam_pixels(pixmap: &Pixmap, camera: &Camera, expected: [u8; 3]) -> usize {
     bad
 }
 
-/// Both ways of anti-aliasing opaque pictures: saturating exact-area coverage, and
-/// 16-sample masks.
+/// Both ways of anti-aliasing opaque pictures: 16-sample masks (the default), and
+/// saturating exact-area coverage.
 fn anti_aliasings() -> [PaintOptions; 2] {
     [
         PaintOptions::default(),
         PaintOptions {
-            sample_masks: true,
+            sample_masks: false,
             ..PaintOptions::default()
         },
     ]

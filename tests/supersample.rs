@@ -102,9 +102,10 @@ fn sample_masks_remove_the_error_saturation_makes_at_occluding_edges() {
         let mut error = |options: PaintOptions| {
             aa_error(&bsp.draw(&scene, &camera, &options), &reference, &edges)
         };
-        let saturated = error(PaintOptions::default());
-        let masked = error(PaintOptions {
-            sample_masks: true,
+        // Masks are the default; saturating coverage is the other anti-aliasing.
+        let masked = error(PaintOptions::default());
+        let saturated = error(PaintOptions {
+            sample_masks: false,
             ..PaintOptions::default()
         });
         let hard = error(PaintOptions::HARD_EDGES);
@@ -126,16 +127,16 @@ fn translucent_frames_composite_alike_with_or_without_masks() {
     let options = BuildOptions::for_scene(&scene);
     let mut bsp =
         Renderer::new(Method::Bsp(bspaint::Heuristic::default()), &scene, &options).unwrap();
-    let plain = bsp.draw(&scene, &camera, &PaintOptions::default());
-    let masked = bsp.draw(
+    let masked = bsp.draw(&scene, &camera, &PaintOptions::default());
+    let saturating = bsp.draw(
         &scene,
         &camera,
         &PaintOptions {
-            sample_masks: true,
+            sample_masks: false,
             ..PaintOptions::default()
         },
     );
-    assert_eq!(plain.data(), masked.data());
+    assert_eq!(saturating.data(), masked.data());
 }
 
 #[test]

@@ -231,12 +231,12 @@ pub struct StyleArgs {
     #[arg(long)]
     pub cull_back_faces: bool,
 
-    /// Anti-alias opaque pictures by 16-sample coverage masks per pixel: each fragment,
-    /// front to back, takes only the samples no nearer one took, so no hidden surface shows
-    /// along an occluding edge (the default, saturating exact-area coverage, lets it take
-    /// the pixel's free share there).
+    /// Anti-alias opaque pictures by saturating exact-area coverage instead of the default
+    /// 16-sample masks: a little faster, but a hidden surface then takes the free share
+    /// of a pixel where a nearer edge crosses it (a halo of the far side along occluding
+    /// edges). With masks, each fragment takes only the samples no nearer one took.
     #[arg(long, conflicts_with = "no_aa")]
-    pub sample_masks: bool,
+    pub saturate: bool,
 
     /// The painter's drawing order; the picture is the same either way. `front-to-back`
     /// walks the tree nearest first and skips every subtree and fragment whose pixels are
@@ -290,7 +290,7 @@ impl StyleArgs {
         PaintOptions {
             shading: self.shade.into(),
             anti_alias: !self.no_aa,
-            sample_masks: self.sample_masks,
+            sample_masks: !self.saturate,
             order: match self.order {
                 OrderArg::BackToFront => PaintOrder::BackToFront,
                 OrderArg::FrontToBack => PaintOrder::FrontToBack,

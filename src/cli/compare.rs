@@ -49,10 +49,11 @@ pub struct CompareArgs {
     views: Option<usize>,
 
     /// Also judge the method's anti-aliasing: its flat anti-aliased picture of the (worst)
-    /// view against the z-buffer with S x S samples a pixel, box-filtered, on the edge
-    /// pixels (whose samples show more than one face): mean, 99th percentile and largest
-    /// channel error in 1/255 steps, beside the same for its picture anti-aliased by
-    /// 16-sample masks (--sample-masks) and without anti-aliasing. Opaque scenes only.
+    /// view (by the default 16-sample masks) against the z-buffer with S x S samples a
+    /// pixel, box-filtered, on the edge pixels (whose samples show more than one face):
+    /// mean, 99th percentile and largest channel error in 1/255 steps, beside the same for
+    /// its picture anti-aliased by saturating coverage (--saturate) and without
+    /// anti-aliasing. Opaque scenes only.
     #[arg(long, value_name = "S", value_parser = clap::value_parser!(u8).range(2..=16))]
     supersample: Option<u8>,
 
@@ -187,21 +188,22 @@ fn print_aa_error(
         ..flat
     };
     let hard = aa_error(&renderer.draw(scene, camera, &aliased), &truth, edges);
-    let masked = PaintOptions {
-        sample_masks: true,
+    let saturating = PaintOptions {
+        sample_masks: false,
         ..flat
     };
-    let masks = aa_error(&renderer.draw(scene, camera, &masked), &truth, edges);
+    let saturated = aa_error(&renderer.draw(scene, camera, &saturating), &truth, edges);
     println!(
         "reference={method} edge_pixels={} aa_mean={:.1} aa_p99={} aa_max={} \
-         masks_mean={:.1} masks_p99={} masks_max={} noaa_mean={:.1} noaa_p99={} noaa_max={}",
+         saturate_mean={:.1} saturate_p99={} saturate_max={} noaa_mean={:.1} noaa_p99={} \
+         noaa_max={}",
         smooth.edge_pixels,
         smooth.mean,
         smooth.p99,
         smooth.max,
-        masks.mean,
-        masks.p99,
-        masks.max,
+        saturated.mean,
+        saturated.p99,
+        saturated.max,
         hard.mean,
         hard.p99,
         hard.max

@@ -155,7 +155,7 @@ pub fn run(args: &ViewArgs) -> Result<(), CliError> {
         settings: DrawSettings {
             mode: args.mode.into(),
             anti_alias: !args.no_aa,
-            sample_masks: false,
+            sample_masks: true,
             front_to_back: args.front_to_back,
             shading: args.shade.into(),
             cull_back_faces: args.cull_back_faces,

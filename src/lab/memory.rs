@@ -62,33 +62,27 @@ impl PeakMeter {
 mod tests {
     use super::*;
 
+    /// One test, not several: the mark is the process's, and tests run side by side, so
+    /// a second test's reset would cut this one's peak short. Other tests' allocations can
+    /// only raise a peak, so the bounds below allow for them.
     #[test]
-    fn the_peak_grows_with_a_large_allocation_and_resets() {
-        if !reset_peak() {
+    fn a_meter_sees_a_large_allocation_and_a_reset_lowers_the_mark() {
+        let Some(meter) = PeakMeter::start() else {
             return; // Not Linux, or no /proc: nothing to measure.
-        }
-        let before = peak_resident_bytes().expect("VmHWM beside clear_refs");
+        };
         let block = vec![1u8; 64 << 20];
         std::hint::black_box(&block);
-        let during = peak_resident_bytes().expect("VmHWM");
-        assert!(during >= before + (60 << 20), "{before} then {during}");
-        drop(block);
-        assert!(reset_peak());
-        let after = peak_resident_bytes().expect("VmHWM");
-        assert!(after < during, "reset left {after} (was {during})");
-    }
-
-    #[test]
-    fn a_meter_sees_what_the_work_needed_beyond_what_was_there() {
-        let Some(meter) = PeakMeter::start() else {
-            return; // Not Linux, or no /proc.
-        };
-        let block = vec![1u8; 48 << 20];
-        std::hint::black_box(&block);
+        let during = peak_resident_bytes().expect("VmHWM beside clear_refs");
         drop(block);
         let growth = meter.growth_bytes().expect("VmHWM");
-        assert!(growth >= 44 << 20, "{growth}");
-        // Tests run on other threads at the same time: allow for their memory too.
-        assert!(growth < 400 << 20, "{growth}");
+        assert!(growth >= 60 << 20, "grew by {growth}");
+        assert!(reset_peak());
+        let after = peak_resident_bytes().expect("VmHWM");
+        let resident = resident_bytes().expect("VmRSS");
+        assert!(after < during, "reset left {after} (was {during})");
+        assert!(
+            after <= resident + (16 << 20),
+            "{after} against {resident} resident"
+        );
     }
 }

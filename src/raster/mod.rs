@@ -59,9 +59,11 @@ pub struct PaintOptions {
     pub shading: Shading,
     /// Anti-aliased edges. Ignored for [`Shading::FaceId`], whose colours must stay exact.
     pub anti_alias: bool,
-    /// With anti-aliasing of opaque frames: 16-sample coverage masks per pixel instead of
-    /// saturating exact-area coverage. A fragment takes only the samples no nearer one
-    /// took, so a hidden surface cannot show where a nearer edge crosses the pixel.
+    /// With anti-aliasing of opaque frames: 16-sample coverage masks per pixel (the
+    /// default) instead of saturating exact-area coverage. A fragment takes only the
+    /// samples no nearer one took, so a hidden surface cannot show where a nearer edge
+    /// crosses the pixel; saturating coverage, a little faster, lets it take the pixel's
+    /// free share there (a halo of the far side along an occluding edge).
     pub sample_masks: bool,
     /// Which way the painter walks: see [`PaintOrder`].
     pub order: PaintOrder,
@@ -115,11 +117,11 @@ impl Default for PaintOptions {
 }
 
 impl PaintOptions {
-    /// Flat shading, anti-aliased, on white, every face drawn.
+    /// Flat shading, anti-aliased by sample masks, on white, every face drawn.
     pub const DEFAULT: PaintOptions = PaintOptions {
         shading: Shading::Flat,
         anti_alias: true,
-        sample_masks: false,
+        sample_masks: true,
         order: PaintOrder::BackToFront,
         background: [255, 255, 255],
         cull_back_faces: false,

@@ -328,7 +328,8 @@ fn view_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) 
         ui.checkbox(&mut settings.sample_masks, "  by 16-sample masks")
             .on_hover_text(
                 "each fragment takes only the samples of a pixel no nearer one took: no \
-                 hidden surface shows along an occluding edge",
+                 hidden surface shows along an occluding edge (off: saturating coverage, a \
+                 little faster, with a halo of the far side there)",
             );
     }
     ui.horizontal(|ui| {

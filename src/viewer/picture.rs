@@ -94,7 +94,7 @@ impl Default for DrawSettings {
         Self {
             mode: Mode::Painter,
             anti_alias: true,
-            sample_masks: false,
+            sample_masks: true,
             front_to_back: false,
             shading: Shading::Flat,
             cull_back_faces: false,
