@@ -607,6 +607,8 @@ fn tree_figures(ui: &mut Ui, built: &Built) {
         );
         row("splits", s.splits.to_string());
         row("nodes / leaves", format!("{} / {}", s.nodes, s.leaves));
+        // Free planes divide parts that lie apart before the heuristic chooses any plane.
+        row("free planes", s.free_planes.to_string());
         row(
             "depth max / mean",
             format!("{} / {:.1}", s.max_depth, s.mean_depth),
