@@ -489,12 +489,15 @@ impl Plan {
         let translucent = self.translucent.len() * Method::translucent_catalogue().len();
         let moving = self.moving.0.len() * self.moving.1.len();
         let depth = self.depth.len() * 2;
+        // At most: translucent scenes have no anti-aliasing runs.
+        let antialias = self.scenes.len() * 3;
         self.scenes.len() * per_scene
             + scaling
             + Self::TOLERANCES.len()
             + translucent
             + moving
             + depth
+            + antialias
     }
 }
 
@@ -516,7 +519,9 @@ pub struct Measurements {
     /// Each heuristic's gap to the optimum on the small scenes.
     pub gaps: Vec<super::optimal::GapRow>,
     /// Frame time against depth complexity, per scene and drawing order.
-    pub depth: Vec<super::depth::DepthRun>,
+    pub depth: Vec<super::frames::DepthRun>,
+    /// Anti-aliasing error against frame time, per opaque scene and way of anti-aliasing.
+    pub antialias: Vec<super::frames::AaRun>,
 }
 
 /// What a long measurement is doing, for a progress bar.
@@ -580,8 +585,12 @@ pub fn measure(
             |_| progress(Progress::Step),
         )?);
     }
+    progress(Progress::Stage("anti-aliasing error".into()));
+    out.antialias = super::frames::aa_runs(&plan.scenes, plan.size, plan.frames, |_| {
+        progress(Progress::Step)
+    })?;
     progress(Progress::Stage("depth complexity".into()));
-    out.depth = super::depth::depth_runs(&plan.depth, plan.size, plan.frames, |_| {
+    out.depth = super::frames::depth_runs(&plan.depth, plan.size, plan.frames, |_| {
         progress(Progress::Step)
     })?;
     progress(Progress::Stage("moving objects".into()));
@@ -624,9 +633,9 @@ pub enum ExperimentError {
     /// A search ran out of its budget.
     #[error("{0}")]
     Unfinished(String),
-    /// A depth-complexity run could not be made.
+    /// A frame run (depth complexity, anti-aliasing) could not be made.
     #[error(transparent)]
-    Depth(#[from] super::depth::DepthError),
+    Frames(#[from] super::frames::FrameRunError),
 }
 
 /// A duration in milliseconds, to the microsecond.

@@ -9,7 +9,8 @@
 //! - [`report`], [`experiment`], [`stability`], and `chart` (cargo feature `charts`):
 //!   split counts and balance, speed against accuracy, the hard cases where methods fail,
 //!   and the pictures of them; [`table`] writes any of their rows as CSV.
-//! - [`depth`]: frame time against depth complexity, for both drawing orders.
+//! - [`frames`]: frame time against depth complexity (both drawing orders) and against
+//!   anti-aliasing error (each way of anti-aliasing).
 //! - [`memory`]: the process's peak memory, reset before each build it measures.
 //! - [`optimal`]: each heuristic's gap to the fewest fragments any auto-partition has, on
 //!   small scenes.
@@ -22,8 +23,8 @@ pub mod baselines;
 #[cfg(feature = "charts")]
 pub mod chart;
 pub mod check;
-pub mod depth;
 pub mod experiment;
+pub mod frames;
 pub mod memory;
 pub mod method;
 pub mod optimal;

@@ -3,11 +3,11 @@
 use std::path::Path;
 
 use super::{Axis, Chart, ChartError, Point, Series};
-use crate::lab::depth::DepthRun;
 use crate::lab::experiment::{
     BuildRun, Measurements, MethodRun, MovingRun, Plan, ScalingRun, ToleranceRun, log_log_slope,
     pareto_front,
 };
+use crate::lab::frames::{AaRun, DepthRun};
 use crate::lab::method::Method;
 use crate::lab::optimal::GapRow;
 use crate::lab::table;
@@ -27,6 +27,7 @@ pub fn write_figures(
     written.extend(tolerance_charts(dir, &measured.tolerance)?);
     written.extend(translucent_charts(dir, plan, &measured.translucent)?);
     written.extend(depth_chart(dir, &measured.depth)?);
+    written.extend(antialias_chart(dir, &measured.antialias)?);
     written.extend(moving_chart(dir, &measured.moving)?);
     written.extend(gap_chart(dir, &measured.gaps)?);
     Ok(written)
@@ -262,6 +263,38 @@ fn depth_chart(dir: &Path, runs: &[DepthRun]) -> Result<Vec<String>, ChartError>
     )
     .with_notes(notes);
     write_chart_and_table(dir, "depth_complexity", &chart, runs)
+}
+
+/// Anti-aliasing error (99th percentile on edge pixels) against frame time, a colour per
+/// scene, each point labelled with its way of anti-aliasing.
+fn antialias_chart(dir: &Path, runs: &[AaRun]) -> Result<Vec<String>, ChartError> {
+    if runs.is_empty() {
+        return Ok(Vec::new());
+    }
+    let series = distinct(runs, |r| r.scene.clone())
+        .into_iter()
+        .map(|scene| {
+            let points = runs
+                .iter()
+                .filter(|r| r.scene == scene)
+                .map(|r| Point::labelled(r.frame_ms, f64::from(r.p99), &r.anti_aliasing))
+                .collect();
+            Series::points(scene, points)
+        })
+        .collect();
+    let notes = vec![
+        "against the z-buffer with 8x8 samples a pixel, box-filtered, on edge pixels; \
+         default tree, back to front, each scene from its default camera"
+            .to_owned(),
+    ];
+    let chart = Chart::new(
+        "Anti-aliasing error against frame time",
+        Axis::log("frame time (ms, log)"),
+        Axis::linear("99th-percentile channel error on edge pixels (of 255)"),
+        series,
+    )
+    .with_notes(notes);
+    write_chart_and_table(dir, "antialias_error", &chart, runs)
 }
 
 /// A moving scene's update time against the number of objects, per object size, with the

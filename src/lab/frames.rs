@@ -1,25 +1,30 @@
-//! Frame time against depth complexity, for both drawing orders.
+//! Frame time against what a frame shows and how well: depth complexity for both drawing
+//! orders, and the error of each way of anti-aliasing.
 //!
 //! A scene's depth complexity from a camera is how many surfaces lie, on average, along
 //! the ray through a covered pixel: every fragment's pixels over the pixels covered, which
 //! is what the back-to-front painter writes per covered pixel (it fills every fragment).
 //! The front-to-back walk writes each pixel once and skips what is hidden, so its frame
 //! should grow far more slowly with depth complexity: these runs measure by how much.
+//!
+//! Anti-aliasing is judged as `compare --supersample 8` judges it: each picture against the
+//! z-buffer with 8x8 samples a pixel, box-filtered, on the edge pixels.
 
 use std::sync::Arc;
 use std::time::Duration;
 
 use serde::Serialize;
 
-use super::method::Renderer;
+use super::check::aa_error;
+use super::method::{Method, Renderer};
 use crate::bsp::{BspTree, BuildError, BuildOptions};
 use crate::camera::{Camera, CameraError, CameraSettings};
 use crate::raster::{ABuffer, FrameDrawer, PaintOptions, PaintOrder, RasterSink, SceneOrder};
 use crate::scene::{LoadError, Scene, SceneOptions};
 
-/// Why a depth-complexity run could not be made.
+/// Why a frame run could not be made.
 #[derive(Debug, thiserror::Error)]
-pub enum DepthError {
+pub enum FrameRunError {
     /// A scene did not load.
     #[error(transparent)]
     Load(#[from] LoadError),
@@ -62,7 +67,7 @@ pub fn depth_runs(
     size: (u32, u32),
     frames: usize,
     mut progress: impl FnMut(&DepthRun),
-) -> Result<Vec<DepthRun>, DepthError> {
+) -> Result<Vec<DepthRun>, FrameRunError> {
     let mut out = Vec::with_capacity(scenes.len() * ORDERS.len());
     for name in scenes {
         let scene = crate::scene::load(name, &SceneOptions::default())?;
@@ -78,17 +83,13 @@ pub fn depth_runs(
                 ..PaintOptions::HARD_EDGES
             };
             let mut renderer = Renderer::bsp(Arc::clone(&tree));
-            renderer.time_frame(&scene, &camera, &options); // warm the buffers
-            let mut times: Vec<Duration> = (0..frames.max(1))
-                .map(|_| renderer.time_frame(&scene, &camera, &options).total())
-                .collect();
-            times.sort_unstable();
+            let frame_ms = median_frame_ms(&mut renderer, (&scene, &camera), &options, frames);
             let run = DepthRun {
                 scene: name.clone(),
                 polygons: scene.polygons().len(),
                 depth_complexity,
                 order: order_name.to_owned(),
-                frame_ms: times[times.len() / 2].as_secs_f64() * 1e3,
+                frame_ms,
                 overdraw: renderer.culling().and_then(|c| c.overdraw()),
             };
             progress(&run);
@@ -129,6 +130,99 @@ fn depth_complexity(scene: &Scene, camera: &Camera) -> f64 {
     abuffer.fragment_count() as f64 / covered.max(1) as f64
 }
 
+/// One way of anti-aliasing on one scene: its error and its frame time.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct AaRun {
+    /// The scene's name.
+    pub scene: String,
+    /// `none`, `saturating coverage` or `16-sample masks`.
+    pub anti_aliasing: String,
+    /// The median frame time, milliseconds.
+    pub frame_ms: f64,
+    /// Edge pixels judged: those whose reference samples show more than one face.
+    pub edge_pixels: usize,
+    /// The mean channel error on edge pixels, in 1/255 steps.
+    pub mean: f64,
+    /// The 99th-percentile channel error on edge pixels.
+    pub p99: u8,
+    /// The largest channel error on an edge pixel.
+    pub max: u8,
+}
+
+/// The ways of anti-aliasing an opaque picture, with their names in the runs.
+fn anti_aliasings() -> [(PaintOptions, &'static str); 3] {
+    [
+        (PaintOptions::HARD_EDGES, "none"),
+        (
+            PaintOptions {
+                sample_masks: false,
+                ..PaintOptions::DEFAULT
+            },
+            "saturating coverage",
+        ),
+        (PaintOptions::DEFAULT, "16-sample masks"),
+    ]
+}
+
+/// Samples per pixel side of the anti-aliasing reference.
+const REFERENCE_SAMPLES: u8 = 8;
+
+/// Each opaque scene from its default camera at `size`: every way of anti-aliasing's error
+/// against the 8x8-supersampled z-buffer and its median frame time over `frames` frames
+/// (default tree, back to front). Translucent scenes are left out: their reference is the
+/// A-buffer. `progress` is called after each run.
+pub fn aa_runs(
+    scenes: &[String],
+    size: (u32, u32),
+    frames: usize,
+    mut progress: impl FnMut(&AaRun),
+) -> Result<Vec<AaRun>, FrameRunError> {
+    let mut out = Vec::new();
+    for name in scenes {
+        let scene = crate::scene::load(name, &SceneOptions::default())?;
+        if !scene.is_opaque() {
+            continue;
+        }
+        let camera = default_camera(&scene, size)?;
+        let options = BuildOptions::for_scene(&scene);
+        let method = Method::SupersampledZBuffer(REFERENCE_SAMPLES);
+        let mut reference = Renderer::new(method, &scene, &options)?;
+        let truth = reference.draw(&scene, &camera, &PaintOptions::DEFAULT);
+        let edges = reference.edge_pixels().unwrap_or_default().to_vec();
+        let mut bsp = Renderer::bsp(BspTree::build_scene(&scene, &options)?);
+        for (paint, anti_aliasing) in anti_aliasings() {
+            let error = aa_error(&bsp.draw(&scene, &camera, &paint), &truth, &edges);
+            let run = AaRun {
+                scene: name.clone(),
+                anti_aliasing: anti_aliasing.to_owned(),
+                frame_ms: median_frame_ms(&mut bsp, (&scene, &camera), &paint, frames),
+                edge_pixels: error.edge_pixels,
+                mean: error.mean,
+                p99: error.p99,
+                max: error.max,
+            };
+            progress(&run);
+            out.push(run);
+        }
+    }
+    Ok(out)
+}
+
+/// The median of `frames` frames (after one that warms the buffers), milliseconds.
+fn median_frame_ms(
+    renderer: &mut Renderer,
+    (scene, camera): (&Scene, &Camera),
+    options: &PaintOptions,
+    frames: usize,
+) -> f64 {
+    renderer.time_frame(scene, camera, options);
+    let mut times: Vec<Duration> = (0..frames.max(1))
+        .map(|_| renderer.time_frame(scene, camera, options).total())
+        .collect();
+    times.sort_unstable();
+    times[times.len() / 2].as_secs_f64() * 1e3
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -156,5 +250,25 @@ mod tests {
                 _ => assert_eq!(run.overdraw, None, "{run:?}"),
             }
         }
+    }
+
+    #[test]
+    fn sample_masks_beat_saturation_and_no_anti_aliasing_at_the_worst_edge_pixels() {
+        let scenes = ["teapot".to_owned(), "glass".to_owned()];
+        let runs = aa_runs(&scenes, (160, 120), 1, |_| {}).expect("runs");
+        // The translucent glass is left out; the teapot has a run per anti-aliasing.
+        assert_eq!(runs.len(), 3, "{runs:?}");
+        let p99 = |name: &str| {
+            runs.iter()
+                .find(|r| r.anti_aliasing == name)
+                .map(|r| r.p99)
+                .expect("run")
+        };
+        assert!(p99("16-sample masks") < p99("none"), "{runs:?}");
+        assert!(
+            p99("16-sample masks") < p99("saturating coverage"),
+            "{runs:?}"
+        );
+        assert!(runs.iter().all(|r| r.edge_pixels > 0 && r.frame_ms > 0.0));
     }
 }
