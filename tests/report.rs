@@ -365,3 +365,21 @@ fn text_and_csv_reports_and_dot() {
         dot.contains("label=\"front\"") && dot.contains("z -5.000 = 0") || dot.contains("z -5.000")
     );
 }
+
+#[test]
+fn the_peak_memory_of_a_build_covers_its_tree() {
+    // A process of its own, so no other test moves the high-water mark.
+    let json = report(&["terrain:64", "--format", "json"], None);
+    let rows: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let row = &rows.as_array().unwrap()[0];
+    let tree = row["memory_bytes"].as_u64().unwrap();
+    assert!(row["free_planes"].as_u64().unwrap() > 0, "{row}");
+    match row["peak_bytes"].as_u64() {
+        // The scene's polygons and the tree were both resident at the build's end.
+        Some(peak) => assert!(peak > 2 * tree, "peak {peak}, tree {tree}"),
+        None => assert!(
+            !std::path::Path::new("/proc/self/clear_refs").exists(),
+            "{row}"
+        ),
+    }
+}
