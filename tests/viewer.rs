@@ -290,6 +290,24 @@ fn rebuilding_with_another_heuristic_changes_the_tree_not_the_picture() {
 }
 
 #[test]
+fn turning_free_planes_off_rebuilds_the_terrain_as_an_auto_partition() {
+    let mut harness = viewer("terrain:8");
+    let before = harness.state().built().expect("built").stats;
+    assert_eq!(
+        before.splits, 0,
+        "a height field falls apart into its cells"
+    );
+    assert!(before.free_planes > 0);
+    harness.get_by_label("Free planes between parts").click();
+    harness.run();
+    click_and_settle(&mut harness, "Rebuild");
+    let built = harness.state().built().expect("built");
+    assert!(!built.options.separate);
+    assert_eq!(built.stats.free_planes, 0);
+    assert!(built.stats.splits > 0, "{:?}", built.stats);
+}
+
+#[test]
 fn keys_fly_and_r_resets() {
     let mut harness = viewer("cube");
     let start = harness.state().eye();

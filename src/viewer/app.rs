@@ -146,7 +146,7 @@ impl ViewerApp {
             task,
             scene,
             self.controls.choice.heuristic(),
-            self.controls.choice.seed,
+            (self.controls.choice.seed, self.controls.choice.free_planes),
             self.time,
             move || wake.request_repaint(),
         ));

@@ -113,13 +113,14 @@ pub enum JobProgress {
 
 impl Job {
     /// Starts `task`. `scene` is the scene to rebuild, with its animation if it has one
-    /// (ignored when loading); `wake` is called when the job is done, so that the UI looks
-    /// at it.
+    /// (ignored when loading); the tree is built by `heuristic` with `seed`, with free
+    /// planes or not (`separate`); `wake` is called when the job is done, so that the UI
+    /// looks at it.
     pub fn start(
         task: Task,
         scene: Option<(Arc<Scene>, Option<Arc<AnimatedScene>>)>,
         heuristic: Heuristic,
-        seed: u64,
+        (seed, separate): (u64, bool),
         time: f64,
         wake: impl Fn() + Send + 'static,
     ) -> Self {
@@ -133,7 +134,8 @@ impl Job {
         let thread = {
             let (progress, cancel) = (Arc::clone(&progress), Arc::clone(&cancel));
             std::thread::spawn(move || {
-                let outcome = run(&task, scene, (heuristic, seed), time, &progress, &cancel);
+                let build = (heuristic, seed, separate);
+                let outcome = run(&task, scene, build, time, &progress, &cancel);
                 // The receiver is gone when the job was replaced; nobody wants the result.
                 let _ = send.send(outcome);
                 wake();
@@ -199,7 +201,7 @@ impl Drop for Job {
 fn run(
     task: &Task,
     current: Option<(Arc<Scene>, Option<Arc<AnimatedScene>>)>,
-    (heuristic, seed): (Heuristic, u64),
+    (heuristic, seed, separate): (Heuristic, u64, bool),
     time: f64,
     progress: &Progress,
     cancel: &AtomicBool,
@@ -216,6 +218,7 @@ fn run(
     let options = BuildOptions {
         heuristic,
         seed,
+        separate,
         ..BuildOptions::for_scene(&scene)
     };
     progress

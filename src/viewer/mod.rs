@@ -91,6 +91,10 @@ pub struct HeuristicChoice {
     pub weight: f64,
     /// Seed for the randomised families.
     pub seed: u64,
+    /// Free planes between parts that lie apart before the heuristic chooses any plane
+    /// (see [`BuildOptions::separate`](crate::BuildOptions::separate)); off, an
+    /// auto-partition.
+    pub free_planes: bool,
 }
 
 impl HeuristicChoice {
@@ -123,6 +127,7 @@ impl From<Heuristic> for HeuristicChoice {
             k: 32,
             weight: 8.0,
             seed: 0,
+            free_planes: true,
         };
         match (heuristic.family().parameter, heuristic.parameter()) {
             (Some(Parameter::Candidates), Some(k)) => choice.k = k as u32,

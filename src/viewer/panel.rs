@@ -549,6 +549,12 @@ fn tree_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) 
                 .accessible_name("Seed");
         });
     }
+    ui.checkbox(&mut choice.free_planes, "Free planes between parts")
+        .on_hover_text(
+            "before the heuristic chooses any plane, divide the scene by axis-aligned planes \
+             through gaps between its polygons' boxes: parts apart never split each other \
+             (off: every plane a polygon's own)",
+        );
     if choice != input.controls.choice {
         actions.push(Action::SetChoice(choice));
     }
