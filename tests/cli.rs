@@ -539,3 +539,20 @@ fn render_front_to_back_says_what_it_skipped_and_writes_each_pixel_once() {
     let o = bspaint(&["render", "--order", "sideways"], &dir);
     assert_clean_failure(&o, &["sideways"]);
 }
+
+#[test]
+fn masks_are_the_default_anti_aliasing_and_the_old_flag_still_runs() {
+    let dir = scratch("cli", "masks");
+    let draw = |name: &str, flags: &[&str]| {
+        let out = format!("{name}.png");
+        let mut args = vec!["render", "--size", "160x120", "-o", out.as_str()];
+        args.extend_from_slice(flags);
+        run_ok(&args, &dir);
+        std::fs::read(dir.join(&out)).expect("written")
+    };
+    let default = draw("default", &[]);
+    assert_eq!(default, draw("masks", &["--sample-masks"]));
+    assert_ne!(default, draw("saturate", &["--saturate"]));
+    let o = bspaint(&["render", "--saturate", "--sample-masks"], &dir);
+    assert_clean_failure(&o, &["--saturate"]);
+}

@@ -238,6 +238,11 @@ pub struct StyleArgs {
     #[arg(long, conflicts_with = "no_aa")]
     pub saturate: bool,
 
+    /// Masks are the default now: the flag that asked for them is still accepted, so that
+    /// older command lines run.
+    #[arg(long, hide = true, conflicts_with_all = ["no_aa", "saturate"])]
+    pub sample_masks: bool,
+
     /// The painter's drawing order; the picture is the same either way. `front-to-back`
     /// walks the tree nearest first and skips every subtree and fragment whose pixels are
     /// already covered, writing each pixel once: much faster where much is hidden (a
