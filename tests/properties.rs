@@ -88,6 +88,40 @@ proptest! {
     }
 
     #[test]
+    fn trees_over_soups_in_parts_apart_have_free_planes_and_are_ordered_right(
+        parts in prop::collection::vec(triangles(6), 2..5),
+        offsets in prop::collection::vec((0usize..3, 0.5f64..3.0), 4),
+        heuristic in heuristic(),
+        seed in any::<u64>(),
+        eye in (-6.0f64..6.0, -6.0f64..6.0, -6.0f64..6.0).prop_map(|(x, y, z)| DVec3::new(x, y, z)),
+    ) {
+        // Each part a soup in a unit cube, moved along an axis past the last part's box by
+        // a gap: the parts lie apart, and so there are free planes between them, while
+        // each part's triangles may still pierce one another.
+        let mut triangles = Vec::new();
+        let mut shift = DVec3::ZERO;
+        for (part, &(axis, gap)) in parts.iter().zip(&offsets) {
+            for t in part {
+                triangles.push(t.map(|v| v + shift));
+            }
+            shift[axis] += 2.0 + gap;
+        }
+        if let Some(scene) = soup(&triangles, -9.0) {
+            check_order(&scene, heuristic, seed, eye)?;
+            let options = BuildOptions {
+                seed,
+                ..BuildOptions::for_scene(&scene).with_heuristic(heuristic)
+            };
+            let tree = BspTree::build_scene(&scene, &options).unwrap();
+            // The last part lies beyond all the others along its axis (unless a
+            // degenerate triangle was dropped and took a part with it).
+            if scene.polygons().len() == triangles.len() {
+                prop_assert!(tree.stats().free_planes >= 1, "{:?}", tree.stats());
+            }
+        }
+    }
+
+    #[test]
     fn splits_conserve_area_and_keep_sides(
         triangle in [point(), point(), point()],
         normal in point(),
