@@ -4,7 +4,7 @@ use std::time::Instant;
 
 use clap::{Args, ValueEnum};
 
-use bspaint::lab::memory;
+use bspaint::lab::memory::PeakMeter;
 use bspaint::lab::optimal::{GapRow, gap_rows};
 use bspaint::lab::report::{TreeReport, best, of_scene, write_json, write_text};
 use bspaint::lab::table::write_csv;
@@ -88,7 +88,7 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
         let mut rows = Vec::new();
         for heuristic in &heuristics {
             let options = args.build.options(&scene).with_heuristic(*heuristic);
-            let measure_peak = !args.no_timing && memory::reset_peak();
+            let meter = (!args.no_timing).then(PeakMeter::start).flatten();
             let start = Instant::now();
             let tree = BspTree::build_with_progress(scene.polygons().to_vec(), &options, |p| {
                 progress.set_message(format!(
@@ -113,7 +113,7 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
                 write_atomically(path, &dot)?;
             }
             rows.push(TreeReport {
-                peak_bytes: measure_peak.then(memory::peak_resident_bytes).flatten(),
+                peak_bytes: meter.and_then(|m| m.peak_bytes()),
                 ..TreeReport::new(&scene, &tree, options.seed, elapsed)
             });
         }

@@ -56,6 +56,12 @@ impl PeakMeter {
         })
     }
 
+    /// The process's peak since the start, in bytes.
+    #[must_use]
+    pub fn peak_bytes(&self) -> Option<usize> {
+        peak_resident_bytes()
+    }
+
     /// The peak since the start, beyond what was resident then, in bytes.
     #[must_use]
     pub fn growth_bytes(&self) -> Option<usize> {
