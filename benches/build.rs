@@ -2,7 +2,8 @@
 //! thousand to a million triangles, and cities (a mesh scene) to a million polygons.
 //! Compare ratios within one run (the machine is shared and noisy); the targets:
 //! fewest-splits builds the bunny in under a second, sampled:32 at least ten times faster,
-//! and `terrain:707` and `city:52` build with sampled:8 in at most 10 s.
+//! `terrain:707` and `city:52` build with sampled:8 in at most 10 s, and fast-pilot:11
+//! builds the bunny in at most 5x the time of weighted:11.
 //!
 //! With free planes (the default), terrains and cities fall apart into small parts, so
 //! every heuristic builds them in about n log n. Without them (the `auto_partition`
@@ -59,6 +60,22 @@ fn meshes(c: &mut Criterion) {
     bench_scene(c, "build_bunny", "bunny", &heuristics, (true, 8));
 }
 
+fn look_ahead(c: &mut Criterion) {
+    // The fast-pilot target: at most 5x the build time of weighted:11, measured here in
+    // the same run. pilot:11 takes about 30 s on the bunny, so only the teapot has it.
+    use Heuristic::{FastPilot, Pilot, Weighted};
+    let (weighted, fast) = (Weighted { weight: 11.0 }, FastPilot { weight: 11.0 });
+    bench_scene(
+        c,
+        "build_look_ahead",
+        "bunny",
+        &[weighted, fast],
+        (true, 20),
+    );
+    let teapot = [weighted, fast, Pilot { weight: 11.0 }];
+    bench_scene(c, "build_look_ahead", "teapot", &teapot, (true, 8));
+}
+
 fn generated(c: &mut Criterion) {
     use Heuristic::{FewestSplits, First, Random, Sampled};
     // terrain:N has 2 N^2 triangles; city:N about 380 N^2 polygons.
@@ -105,6 +122,6 @@ criterion_group! {
     // Criterion's own plots need a system font, which plotters (set up for bspaint's
     // embedded one) does not look for; the numbers are what matters here.
     config = Criterion::default().without_plots();
-    targets = meshes, generated
+    targets = meshes, look_ahead, generated
 }
 criterion_main!(benches);

@@ -84,6 +84,7 @@ fn no_heuristic_beats_the_optimum() {
         Heuristic::Sampled { k: 8 },
         Heuristic::Weighted { weight: 11.0 },
         Heuristic::Pilot { weight: 11.0 },
+        Heuristic::FastPilot { weight: 11.0 },
         Heuristic::Balanced,
         Heuristic::First,
     ];

@@ -202,22 +202,30 @@ proptest! {
     }
 
     #[test]
-    fn pilot_trees_are_valid_ordered_and_never_larger_than_weighted_ones(
+    fn look_ahead_trees_are_valid_ordered_and_never_larger_than_weighted_ones(
         triangles in prop::collection::vec([point(), point(), point()], 17..36),
         weight in 0.0f64..20.0,
+        fast in any::<bool>(),
         eye in (-3.0f64..3.0, -3.0f64..3.0, -3.0f64..3.0).prop_map(|(x, y, z)| DVec3::new(x, y, z)),
     ) {
+        // `fast-pilot:W` keeps the guarantee where the rollouts' ties (to input order)
+        // are the builder's: where no two polygons share a plane, as here.
+        let look_ahead = if fast {
+            Heuristic::FastPilot { weight }
+        } else {
+            Heuristic::Pilot { weight }
+        };
         if let Some(scene) = soup(&triangles, -6.0) {
-            check_order(&scene, Heuristic::Pilot { weight }, 0, eye)?;
+            check_order(&scene, look_ahead, 0, eye)?;
             let fragments = |heuristic| {
                 let options = BuildOptions::for_scene(&scene).with_heuristic(heuristic);
                 BspTree::build_scene(&scene, &options).unwrap().fragments().len()
             };
-            let (pilot, weighted) = (
-                fragments(Heuristic::Pilot { weight }),
+            let (looked_ahead, weighted) = (
+                fragments(look_ahead),
                 fragments(Heuristic::Weighted { weight }),
             );
-            prop_assert!(pilot <= weighted, "pilot:{} {} > weighted {}", weight, pilot, weighted);
+            prop_assert!(looked_ahead <= weighted, "{} {} > weighted {}", look_ahead, looked_ahead, weighted);
         }
     }
 }
@@ -363,7 +371,9 @@ fn regression_a_carried_rollout_count_matches_a_recount() {
         tree.assert_well_formed();
         tree.fragments().len()
     };
-    assert!(fragments(Heuristic::Pilot { weight }) <= fragments(Heuristic::Weighted { weight }));
+    let weighted = fragments(Heuristic::Weighted { weight });
+    assert!(fragments(Heuristic::Pilot { weight }) <= weighted);
+    assert!(fragments(Heuristic::FastPilot { weight }) <= weighted);
 }
 
 /// The cause of the regression above: with a weight like 0.85, `best / weight` rounded just

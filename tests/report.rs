@@ -175,7 +175,7 @@ fn same_inputs_give_the_same_tree_whatever_the_thread_count() {
 }
 
 #[test]
-fn pilot_trees_improve_on_weighted_ones_and_do_not_depend_on_threads() {
+fn look_ahead_trees_improve_on_weighted_ones_and_do_not_depend_on_threads() {
     // Rollouts judge the weighted rule's own choice among others, so a pilot tree is
     // never larger than the weighted tree; on a small terrain (128 triangles, which the
     // weighted rule cuts needlessly near the root) looking ahead pays. Rollouts cost a
@@ -189,21 +189,30 @@ fn pilot_trees_improve_on_weighted_ones_and_do_not_depend_on_threads() {
         };
         BspTree::build_scene(&terrain, &options).unwrap()
     };
-    let pilot = build(Heuristic::Pilot { weight: 8.0 });
     let weighted = build(Heuristic::Weighted { weight: 8.0 });
-    assert!(
-        pilot.fragments().len() < weighted.fragments().len(),
-        "{} >= {}",
-        pilot.fragments().len(),
-        weighted.fragments().len()
-    );
-    let one_thread = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap()
-        .install(|| build(Heuristic::Pilot { weight: 8.0 }));
-    assert_eq!(pilot.nodes(), one_thread.nodes());
-    assert_eq!(pilot.fragments(), one_thread.fragments());
+    for heuristic in [
+        Heuristic::Pilot { weight: 8.0 },
+        Heuristic::FastPilot { weight: 8.0 },
+    ] {
+        let looked_ahead = build(heuristic);
+        assert!(
+            looked_ahead.fragments().len() < weighted.fragments().len(),
+            "{heuristic}: {} >= {}",
+            looked_ahead.fragments().len(),
+            weighted.fragments().len()
+        );
+        let one_thread = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap()
+            .install(|| build(heuristic));
+        assert_eq!(looked_ahead.nodes(), one_thread.nodes(), "{heuristic}");
+        assert_eq!(
+            looked_ahead.fragments(),
+            one_thread.fragments(),
+            "{heuristic}"
+        );
+    }
 }
 
 #[test]
@@ -237,7 +246,6 @@ fn seeds_change_random_trees_and_only_them() {
 fn every_heuristic_is_valid_and_matches_the_reference_on_every_builtin_scene() {
     // The look-ahead heuristics build a tree per candidate: minutes on the real meshes in
     // a test build, so they are checked on the small scenes only.
-    let looks_ahead = |h: Heuristic| matches!(h, Heuristic::Pilot { .. });
     for name in [
         "teapot",
         "bunny",
@@ -250,7 +258,7 @@ fn every_heuristic_is_valid_and_matches_the_reference_on_every_builtin_scene() {
         let scene = scene(name);
         let small = scene.polygons().len() <= 200;
         for heuristic in Heuristic::catalogue() {
-            if looks_ahead(heuristic) && !small {
+            if heuristic.looks_ahead() && !small {
                 continue;
             }
             let tree = checked_tree(&scene, heuristic);

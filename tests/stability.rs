@@ -19,7 +19,7 @@ fn without_look_ahead_on_large_scenes(mut case: Case) -> Case {
             Methods::All => Method::catalogue(),
             Methods::Only(methods) => methods,
         };
-        let looks_ahead = |m: &Method| matches!(m, Method::Bsp(Heuristic::Pilot { .. }));
+        let looks_ahead = |m: &Method| matches!(m, Method::Bsp(h) if h.looks_ahead());
         case.methods = Methods::Only(methods.into_iter().filter(|m| !looks_ahead(m)).collect());
     }
     case

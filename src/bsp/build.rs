@@ -5,8 +5,9 @@ use std::ops::ControlFlow;
 
 use glam::DVec3;
 
+use super::pilot::Known;
 use super::select::{
-    Geometry, NodeView, ScoreMemory, choose_splitter, ranked_candidates, unscored_choice,
+    Geometry, NodeView, ScoreMemory, choose_splitter, ranked_candidates, splits_at, unscored_choice,
 };
 use super::separate::Separation;
 use super::{BspTree, Heuristic, Node, NodeId};
@@ -114,9 +115,9 @@ struct Task {
     depth: u32,
     /// When the parent split nothing and few of its polygons are not here: those.
     removed: Option<Vec<u32>>,
-    /// How many splits the weighted rule makes on these polygons, when a `pilot:W`
-    /// rollout in the parent has counted them.
-    weighted_splits: Option<usize>,
+    /// What the weighted rule makes of these polygons, when a rollout in the parent
+    /// (`pilot:W`, `fast-pilot:W`) has counted it.
+    known: Option<Known>,
 }
 
 /// The most polygons a child may lack against its parent for scores to be carried down
@@ -198,8 +199,8 @@ impl BspTree {
         };
         while let Some(task) = builder.tasks.pop() {
             let id = NodeId(tree.nodes.len() as u32);
-            let (plane, child_weighted_splits) = builder.choose_plane(&task, id);
-            let (same, opposite) = builder.partition(&task, &plane, id, child_weighted_splits)?;
+            let (plane, known_sides) = builder.choose_plane(&task, id);
+            let (same, opposite) = builder.partition(&task, &plane, id, known_sides)?;
             tree.add_node(id, plane, same, opposite, task.parent, task.depth);
             let progress = BuildProgress {
                 placed: tree.fragments.len(),
@@ -295,7 +296,7 @@ impl<'o> Builder<'o> {
                 parent: None,
                 depth: 0,
                 removed: None,
-                weighted_splits: None,
+                known: None,
             }]
         };
         Self {
@@ -317,7 +318,7 @@ impl<'o> Builder<'o> {
 
     /// The splitting plane for a task: the forced root, or the heuristic's choice; and,
     /// when a `pilot:W` rollout counted them, the weighted rule's splits on each side.
-    fn choose_plane(&mut self, task: &Task, id: NodeId) -> (Plane, Option<[usize; 2]>) {
+    fn choose_plane(&mut self, task: &Task, id: NodeId) -> (Plane, [Option<Known>; 2]) {
         self.indices.truncate(task.end);
         let o = self.options;
         let items = &self.indices[task.start..task.end];
@@ -325,10 +326,10 @@ impl<'o> Builder<'o> {
             (0, Some(forced)) => {
                 let wanted = forced.min(self.polygons.len() - 1) as u32;
                 let at = items.iter().position(|&i| self.order[i as usize] == wanted);
-                (items[at.unwrap_or(0)], None)
+                (items[at.unwrap_or(0)], [None, None])
             }
             _ => match unscored_choice(items, &self.order, o.heuristic, o.seed, id.0) {
-                Some(at) => (items[at], None),
+                Some(at) => (items[at], [None, None]),
                 None => self.scored_choice(task, id),
             },
         };
@@ -337,7 +338,7 @@ impl<'o> Builder<'o> {
 
     /// The choice of a heuristic that scores candidates (with the children's weighted
     /// splits, as [`Builder::choose_plane`] gives them).
-    fn scored_choice(&mut self, task: &Task, id: NodeId) -> (u32, Option<[usize; 2]>) {
+    fn scored_choice(&mut self, task: &Task, id: NodeId) -> (u32, [Option<Known>; 2]) {
         let o = self.options;
         let items = &self.indices[task.start..task.end];
         let derive = match (&task.parent, &task.removed) {
@@ -358,8 +359,13 @@ impl<'o> Builder<'o> {
             Heuristic::Pilot { weight } if items.len() > Heuristic::PILOT_MIN_POLYGONS => {
                 return self.pilot_choice(task, weight);
             }
+            Heuristic::FastPilot { weight } if items.len() > Heuristic::PILOT_MIN_POLYGONS => {
+                return self.fast_pilot_choice(task, weight);
+            }
             // Small pilot nodes take the weighted rule's choice.
-            Heuristic::Pilot { weight } => Heuristic::Weighted { weight },
+            Heuristic::Pilot { weight } | Heuristic::FastPilot { weight } => {
+                Heuristic::Weighted { weight }
+            }
             heuristic => heuristic,
         };
         let at = choose_splitter(
@@ -369,12 +375,12 @@ impl<'o> Builder<'o> {
             heuristic,
             o.tolerance,
         );
-        (items[at], None)
+        (items[at], [None, None])
     }
 
     /// The `pilot:W` choice for a node whose view is filled: the weighted cost's best few
     /// candidates, judged by rollouts (see `pilot`).
-    fn pilot_choice(&self, task: &Task, weight: f64) -> (u32, Option<[usize; 2]>) {
+    fn pilot_choice(&self, task: &Task, weight: f64) -> (u32, [Option<Known>; 2]) {
         let o = self.options;
         let items = &self.indices[task.start..task.end];
         let weighted = Heuristic::Weighted { weight };
@@ -397,12 +403,49 @@ impl<'o> Builder<'o> {
             .iter()
             .filter_map(|&i| self.polygons[i as usize].as_ref())
             .collect();
-        let pick =
-            super::pilot::best_by_rollout(&polygons, &planes, weight, o, task.weighted_splits);
-        (
-            items[ranked.get(pick.index).copied().unwrap_or(0)],
-            pick.sides,
-        )
+        let known = task.known.as_ref().map(|k| k.splits);
+        let pick = super::pilot::best_by_rollout(&polygons, &planes, weight, o, known);
+        let known = |splits| Known {
+            splits,
+            below: None,
+        };
+        let sides = match pick.sides {
+            Some([front, back]) => [Some(known(front)), Some(known(back))],
+            None => [None, None],
+        };
+        (items[ranked.get(pick.index).copied().unwrap_or(0)], sides)
+    }
+
+    /// The `fast-pilot:W` choice for a node whose view is filled: the weighted rule's own
+    /// choice when it splits nothing, else the best of rollouts on a side table (see
+    /// `side_table`).
+    fn fast_pilot_choice(&self, task: &Task, weight: f64) -> (u32, [Option<Known>; 2]) {
+        let items = &self.indices[task.start..task.end];
+        let tolerance = self.options.tolerance;
+        let weighted = Heuristic::Weighted { weight };
+        let at = choose_splitter(
+            &self.view,
+            &self.geometry,
+            &self.memory,
+            weighted,
+            tolerance,
+        );
+        if splits_at(&self.view, &self.geometry, at, tolerance) == 0 {
+            let plane = self.waiting_plane(items[at]);
+            let sides = task.known.as_ref().map_or([None, None], |k| k.sides(plane));
+            return (items[at], sides);
+        }
+        // In input order: a polygon's position in the table is its tie order.
+        let mut by_input: Vec<u32> = items.to_vec();
+        by_input.sort_by_key(|&i| self.order[i as usize]);
+        let polygons: Vec<&Polygon> = by_input
+            .iter()
+            .filter_map(|&i| self.polygons[i as usize].as_ref())
+            .collect();
+        let known = task.known.as_ref();
+        let (position, sides) =
+            super::pilot::best_by_table_rollout(&polygons, weight, tolerance, known);
+        (by_input[position], sides)
     }
 
     /// The plane of a waiting polygon.
@@ -422,7 +465,7 @@ impl<'o> Builder<'o> {
         task: &Task,
         plane: &Plane,
         id: NodeId,
-        child_weighted_splits: Option<[usize; 2]>,
+        known_sides: [Option<Known>; 2],
     ) -> Result<(Vec<Polygon>, Vec<Polygon>), BuildError> {
         let tolerance = self.options.tolerance;
         let mut items = std::mem::take(&mut self.scratch);
@@ -484,12 +527,9 @@ impl<'o> Builder<'o> {
                 .then(|| coplanar_items.iter().chain(other).copied().collect())
         };
         let (for_back, for_front) = (removed(&self.front), removed(&self.back));
-        let [front_splits, back_splits] = match child_weighted_splits {
-            Some([f, b]) => [Some(f), Some(b)],
-            None => [None, None],
-        };
-        self.push_child(Side::Back, id, task.depth, (for_back, back_splits));
-        self.push_child(Side::Front, id, task.depth, (for_front, front_splits));
+        let [front_known, back_known] = known_sides;
+        self.push_child(Side::Back, id, task.depth, (for_back, back_known));
+        self.push_child(Side::Front, id, task.depth, (for_front, front_known));
         Ok((in_input_order(same), in_input_order(opposite)))
     }
 
@@ -518,7 +558,7 @@ impl<'o> Builder<'o> {
         side: Side,
         parent: NodeId,
         depth: u32,
-        (removed, weighted_splits): (Option<Vec<u32>>, Option<usize>),
+        (removed, known): (Option<Vec<u32>>, Option<Known>),
     ) {
         let items = match side {
             Side::Front => &self.front,
@@ -535,7 +575,7 @@ impl<'o> Builder<'o> {
             parent: Some((parent, side)),
             depth: depth + 1,
             removed,
-            weighted_splits,
+            known,
         });
     }
 }

@@ -55,6 +55,25 @@ pub enum Heuristic {
         /// the rollouts.
         weight: f64,
     },
+    /// `pilot:W` made cheap, in two ways. A node whose weighted choice splits nothing
+    /// takes it without rollouts: the *free cuts* of Paterson and Yao's (1990) partitions,
+    /// which cost nothing now (on the bunny and the teapot, skipping their rollouts cost
+    /// no fragment).
+    /// The other nodes judge the weighted cost's
+    /// best [`Heuristic::FAST_PILOT_WIDTH`] planes by rollouts counted on a *side table*: each
+    /// of the node's polygons is classified against each of its distinct planes once,
+    /// into bitsets, and a rollout node scores a plane by population counts instead of by
+    /// geometry (only the pieces its splits make are classified again). The rollouts
+    /// follow the weighted rule with ties to input order, as the builder does, and keep
+    /// their subtrees' counts for the nodes below. On the bunny 390 of 5,483 nodes judge
+    /// rollouts, and `fast-pilot:11` makes 5,490 fragments (pilot:11 5,492) in about a
+    /// twentieth of its time (4.9 times the `weighted:11` build); on the teapot
+    /// it makes 1,117 (`pilot:8` 1,126).
+    FastPilot {
+        /// The cost of one split in units of imbalance, for ranking candidates and for
+        /// the rollouts.
+        weight: f64,
+    },
     /// Minimise `|front - back|`, ties to fewer splits: the most balanced tree.
     Balanced,
     /// The first polygon's plane, as csg.js does. No search at all.
@@ -113,13 +132,19 @@ impl Heuristic {
     /// How many of the weighted cost's best candidates `pilot:W` judges by rollouts.
     pub const PILOT_WIDTH: usize = 8;
 
+    /// How many of the weighted cost's best candidates `fast-pilot:W` judges by
+    /// rollouts: one fewer than `pilot:W`, which on the bunny and the teapot made as few
+    /// fragments (5,490 and 1,117, against 5,492 and 1,117 with eight; six made 5,501
+    /// and 1,123) for an eighth fewer rollouts.
+    pub const FAST_PILOT_WIDTH: usize = 7;
+
     /// The largest node `pilot:W` leaves to the weighted rule: rollouts cost more than
     /// they save in small nodes.
     pub const PILOT_MIN_POLYGONS: usize = 16;
 
     /// Every family, in the order menus list them: the one table the parser, the names,
     /// the command line's help and the viewer's picker are made from.
-    pub const FAMILIES: [HeuristicFamily; 7] = [
+    pub const FAMILIES: [HeuristicFamily; 8] = [
         HeuristicFamily {
             name: "fewest-splits",
             parameter: None,
@@ -143,6 +168,12 @@ impl Heuristic {
             parameter: Some(Parameter::Weight),
             seeded: false,
             about: "the weighted cost's best candidates judged by rollouts (fewest fragments, slow)",
+        },
+        HeuristicFamily {
+            name: "fast-pilot",
+            parameter: Some(Parameter::Weight),
+            seeded: false,
+            about: "pilot:W's rollouts only where every plane splits, counted on a side table",
         },
         HeuristicFamily {
             name: "balanced",
@@ -172,9 +203,10 @@ impl Heuristic {
             Heuristic::Sampled { .. } => 1,
             Heuristic::Weighted { .. } => 2,
             Heuristic::Pilot { .. } => 3,
-            Heuristic::Balanced => 4,
-            Heuristic::First => 5,
-            Heuristic::Random => 6,
+            Heuristic::FastPilot { .. } => 4,
+            Heuristic::Balanced => 5,
+            Heuristic::First => 6,
+            Heuristic::Random => 7,
         };
         &Self::FAMILIES[index]
     }
@@ -184,7 +216,9 @@ impl Heuristic {
     pub fn parameter(self) -> Option<f64> {
         match self {
             Heuristic::Sampled { k } => Some(f64::from(k)),
-            Heuristic::Weighted { weight } | Heuristic::Pilot { weight } => Some(weight),
+            Heuristic::Weighted { weight }
+            | Heuristic::Pilot { weight }
+            | Heuristic::FastPilot { weight } => Some(weight),
             _ => None,
         }
     }
@@ -205,6 +239,7 @@ impl Heuristic {
             "sampled" => Heuristic::Sampled { k: value as u32 },
             "weighted" => Heuristic::Weighted { weight: value },
             "pilot" => Heuristic::Pilot { weight: value },
+            "fast-pilot" => Heuristic::FastPilot { weight: value },
             "balanced" => Heuristic::Balanced,
             "first" => Heuristic::First,
             _ => Heuristic::Random,
@@ -230,10 +265,19 @@ impl Heuristic {
             Heuristic::FewestSplits
             | Heuristic::Weighted { .. }
             | Heuristic::Pilot { .. }
+            | Heuristic::FastPilot { .. }
             | Heuristic::Balanced => true,
             Heuristic::Sampled { k } => k as usize >= n,
             Heuristic::First | Heuristic::Random => false,
         }
+    }
+
+    /// Whether the heuristic builds trees to judge candidates (`pilot:W`,
+    /// `fast-pilot:W`): many times the cost of the rule it looks ahead with, so tests
+    /// leave such heuristics to small scenes.
+    #[must_use]
+    pub fn looks_ahead(self) -> bool {
+        matches!(self, Heuristic::Pilot { .. } | Heuristic::FastPilot { .. })
     }
 
     /// The heuristics with the parameters a comparison table shows, in a fixed order.
@@ -249,6 +293,7 @@ impl Heuristic {
             Heuristic::Weighted { weight: 17.0 },
             Heuristic::Pilot { weight: 8.0 },
             Heuristic::Pilot { weight: 11.0 },
+            Heuristic::FastPilot { weight: 11.0 },
             Heuristic::Balanced,
             Heuristic::First,
             Heuristic::Random,
@@ -261,9 +306,9 @@ impl Heuristic {
         let (splits, imbalance) = (score.splits as f64, score.imbalance() as f64);
         match self {
             Heuristic::Balanced => (imbalance, splits),
-            Heuristic::Weighted { weight } | Heuristic::Pilot { weight } => {
-                (weight * splits + imbalance, 0.0)
-            }
+            Heuristic::Weighted { weight }
+            | Heuristic::Pilot { weight }
+            | Heuristic::FastPilot { weight } => (weight * splits + imbalance, 0.0),
             _ => (splits, imbalance),
         }
     }
@@ -273,10 +318,16 @@ impl Heuristic {
     pub(crate) fn split_limit(self, best: (f64, f64)) -> usize {
         match self {
             Heuristic::Balanced => usize::MAX,
-            Heuristic::Weighted { weight } | Heuristic::Pilot { weight } if weight > 0.0 => {
+            Heuristic::Weighted { weight }
+            | Heuristic::Pilot { weight }
+            | Heuristic::FastPilot { weight }
+                if weight > 0.0 =>
+            {
                 weighted_split_limit(weight, best.0)
             }
-            Heuristic::Weighted { .. } | Heuristic::Pilot { .. } => usize::MAX,
+            Heuristic::Weighted { .. } | Heuristic::Pilot { .. } | Heuristic::FastPilot { .. } => {
+                usize::MAX
+            }
             _ => best.0 as usize,
         }
     }
@@ -286,7 +337,10 @@ impl Heuristic {
     /// leaves no exact score to carry down to the children, which made the bunny's
     /// `weighted:11` build half again slower.
     pub(crate) fn ends_candidates_on_cost(self) -> bool {
-        !matches!(self, Heuristic::Weighted { .. } | Heuristic::Pilot { .. })
+        !matches!(
+            self,
+            Heuristic::Weighted { .. } | Heuristic::Pilot { .. } | Heuristic::FastPilot { .. }
+        )
     }
 }
 
@@ -364,7 +418,7 @@ impl FromStr for Heuristic {
     type Err = ParseHeuristicError;
 
     /// Parses the names [`Display`](fmt::Display) writes: `fewest-splits`, `sampled:K`
-    /// (K a positive integer), `weighted:W` and `pilot:W` (W a finite non-negative
+    /// (K a positive integer), `weighted:W`, `pilot:W` and `fast-pilot:W` (W a finite non-negative
     /// number), `balanced`, `first`, `random`.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let (name, parameter) = match s.split_once(':') {

@@ -15,6 +15,7 @@ pub mod optimal;
 mod pilot;
 mod select;
 mod separate;
+mod side_table;
 mod stats;
 mod traverse;
 mod validate;

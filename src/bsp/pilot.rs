@@ -16,6 +16,9 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use rayon::prelude::*;
 
+use std::sync::Arc;
+
+use super::side_table::{RolloutTree, SideTable};
 use super::{BspTree, BuildOptions, Heuristic};
 use crate::geom::{Plane, Polygon, Split, Tolerance};
 
@@ -145,6 +148,119 @@ pub(crate) fn best_by_rollout(
                 sides: sides.map(|[_, front, back]| [front, back]),
             },
         )
+}
+
+/// What a finished rollout counted for a subtree of the tree being built.
+#[derive(Clone, Debug)]
+pub(crate) struct Known {
+    /// The subtree's splits, when built by the weighted rule.
+    pub splits: usize,
+    /// Where a `fast-pilot:W` rollout counted it: that rollout's tree and the subtree's
+    /// root in it, which also knows every subtree below.
+    pub below: Option<(Arc<RolloutTree>, u32)>,
+}
+
+impl Known {
+    /// What is known of the subtrees in front of and behind this subtree's root, if its
+    /// root is split by `plane`: nothing, unless the rollout split it by that plane too.
+    pub(crate) fn sides(&self, plane: &Plane) -> [Option<Known>; 2] {
+        if self.splits == 0 {
+            // No splits in the subtree: none in either side.
+            return [0, 1].map(|_| {
+                Some(Known {
+                    splits: 0,
+                    below: None,
+                })
+            });
+        }
+        match &self.below {
+            Some((tree, node)) if tree.plane(*node) == plane => {
+                [true, false].map(|in_front| Some(side_of(tree, *node, in_front)))
+            }
+            _ => [None, None],
+        }
+    }
+}
+
+/// What a rollout's tree knows of the subtree on one side of `node`.
+fn side_of(tree: &Arc<RolloutTree>, node: u32, in_front: bool) -> Known {
+    match tree.side(node, in_front) {
+        Some(child) => Known {
+            splits: tree.total(child),
+            below: Some((tree.clone(), child)),
+        },
+        // Left out of the rollout's tree: it makes no splits.
+        None => Known {
+            splits: 0,
+            below: None,
+        },
+    }
+}
+
+/// The `fast-pilot:W` pick among `polygons` (in input order): the weighted cost's best
+/// [`Heuristic::FAST_PILOT_WIDTH`] planes, judged by rollouts on a side table. The pick's index
+/// is a position in `polygons`, of the winning plane's first polygon; its sides are what
+/// the winning rollout counted in front and behind. Ties go to the plane the weighted
+/// cost ranks higher.
+///
+/// `known` is what the parent's rollout counted for this node, if it did: a rollout
+/// builds each node as this node's own rollouts would, so the weighted cost's first
+/// plane then needs no rollout of its own.
+pub(crate) fn best_by_table_rollout(
+    polygons: &[&Polygon],
+    weight: f64,
+    tolerance: Tolerance,
+    known: Option<&Known>,
+) -> (usize, [Option<Known>; 2]) {
+    let table = SideTable::new(polygons, weight, tolerance);
+    let ranked = table.ranked(Heuristic::FAST_PILOT_WIDTH);
+    let Some(&first) = ranked.first() else {
+        return (0, [None, None]);
+    };
+    // Only a count of the same plane's subtree is of use.
+    let known = known.filter(|k| {
+        k.below
+            .as_ref()
+            .is_some_and(|(tree, node)| tree.plane(*node) == table.plane(first))
+    });
+    if cfg!(debug_assertions)
+        && let Some(known) = known
+    {
+        let counted = table.rollout(first, &|| Some(usize::MAX));
+        debug_assert_eq!(
+            counted.map(|tree| tree.total(RolloutTree::ROOT)),
+            Some(known.splits),
+            "a stale rollout count"
+        );
+    }
+    // As in `best_by_rollout`: a rollout stops once it can only lose to one finished.
+    let best = Best::new(known.map(|k| k.splits));
+    let outcomes: Vec<Option<(usize, [Option<Known>; 2])>> = ranked
+        .par_iter()
+        .enumerate()
+        .map(|(i, &plane)| match known {
+            Some(known) if i == 0 => Some((known.splits, known.sides(table.plane(plane)))),
+            _ => {
+                let allowance = || best.allowance(i);
+                allowance()?;
+                let tree = Arc::new(table.rollout(plane, &allowance)?);
+                let total = tree.total(RolloutTree::ROOT);
+                best.offer(total, i);
+                let root = RolloutTree::ROOT;
+                let sides = [true, false].map(|in_front| Some(side_of(&tree, root, in_front)));
+                Some((total, sides))
+            }
+        })
+        .collect();
+    let winner = outcomes
+        .into_iter()
+        .enumerate()
+        .filter_map(|(i, outcome)| outcome.map(|(total, sides)| (total, i, sides)))
+        .min_by_key(|&(total, i, _)| (total, i));
+    match winner {
+        Some((_, i, sides)) => (table.first_polygon(ranked[i]), sides),
+        None => (0, [None, None]),
+    }
 }
 
 /// Splitting `polygons` by `plane` and building both sides with the rollout heuristic:

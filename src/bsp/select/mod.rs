@@ -286,3 +286,22 @@ fn best_candidate(
     };
     winner.map_or(0, |(_, _, position)| position)
 }
+
+/// How many of the node's polygons the plane of the polygon at `position` splits.
+pub(crate) fn splits_at(
+    view: &NodeView,
+    geometry: &Geometry,
+    position: usize,
+    tolerance: Tolerance,
+) -> usize {
+    let unlimited = Limit {
+        heuristic: Heuristic::FewestSplits,
+        splits: usize::MAX,
+        cost: None,
+    };
+    let plane = geometry.plane(view.items[position]);
+    match view.score(geometry, plane, tolerance, &unlimited) {
+        Ok(score) => score.splits,
+        Err(_) => unreachable!("an unlimited score is never abandoned"),
+    }
+}
