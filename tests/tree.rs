@@ -3,6 +3,7 @@
 
 mod common;
 
+use bspaint::bsp::BuildError;
 use bspaint::bsp::Order;
 use bspaint::{BspTree, BuildOptions, Heuristic, Polygon, Scene};
 use common::{checked_tree, first_order_violation, scene, test_scenes};
@@ -16,6 +17,58 @@ fn every_scene_builds_a_well_formed_tree_covering_each_face() {
         assert!(tree.fragments().len() >= scene.polygons().len(), "{name}");
         assert_eq!(tree.input_polygons(), scene.polygons().len());
     }
+}
+
+#[test]
+fn subtrees_built_on_other_threads_make_the_tree_one_thread_makes() {
+    // The bunny's weighted and balanced trees split the root about evenly, so the back
+    // side is handed to another thread. Inside a one-thread pool nothing forks: the trees
+    // must agree node for node and fragment for fragment.
+    let bunny = scene("bunny");
+    for heuristic in [Heuristic::Weighted { weight: 11.0 }, Heuristic::Balanced] {
+        let options = BuildOptions::for_scene(&bunny).with_heuristic(heuristic);
+        let forks_before = bspaint::bsp::forks_started();
+        let forked = BspTree::build_scene(&bunny, &options).unwrap();
+        assert!(
+            bspaint::bsp::forks_started() > forks_before,
+            "{heuristic}: nothing forked"
+        );
+        forked.assert_well_formed();
+        let one_thread = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap()
+            .install(|| BspTree::build_scene(&bunny, &options).unwrap());
+        assert_eq!(forked.nodes(), one_thread.nodes(), "{heuristic}");
+        assert_eq!(forked.fragments(), one_thread.fragments(), "{heuristic}");
+    }
+}
+
+#[test]
+fn a_forked_build_stops_when_cancelled_or_over_its_limit() {
+    let bunny = scene("bunny");
+    let options =
+        BuildOptions::for_scene(&bunny).with_heuristic(Heuristic::Weighted { weight: 11.0 });
+    // The root forks at once; the cancel comes while the fork is building.
+    let mut calls = 0;
+    let cancelled = BspTree::build_with_control(bunny.polygons().to_vec(), &options, |_| {
+        calls += 1;
+        if calls > 50 {
+            std::ops::ControlFlow::Break(())
+        } else {
+            std::ops::ControlFlow::Continue(())
+        }
+    });
+    assert_eq!(cancelled.err(), Some(BuildError::Cancelled));
+    // The weighted tree has 5,823 fragments.
+    let limited = BuildOptions {
+        max_fragments: 5_000,
+        ..options
+    };
+    assert_eq!(
+        BspTree::build_scene(&bunny, &limited).err(),
+        Some(BuildError::TooManyFragments { limit: 5_000 })
+    );
 }
 
 #[test]

@@ -5,6 +5,7 @@ use std::ops::ControlFlow;
 
 use glam::DVec3;
 
+use super::fork::{self, Fork};
 use super::pilot::Known;
 use super::select::{
     Geometry, NodeView, ScoreMemory, choose_splitter, ranked_candidates, splits_at, unscored_choice,
@@ -160,6 +161,10 @@ impl BspTree {
     /// With [`BuildOptions::separate`] (the default), the scene is first divided by free
     /// planes through gaps between its polygons' bounding boxes, and the parts are built
     /// in parallel, `control` then being called between batches of parts (see `separate`).
+    /// Within a part, a node whose sides both hold over a thousand polygons has its back
+    /// side built by another thread (for the heuristics that score every plane), into the
+    /// tree one thread would make; `control` is called meanwhile (see
+    /// [`forks_started`](super::forks_started)).
     pub fn build_with_control(
         polygons: Vec<Polygon>,
         options: &BuildOptions,
@@ -189,6 +194,29 @@ impl BspTree {
             });
         }
         let mut builder = Builder::new(polygons, options);
+        builder.forks = fork::allowed(options);
+        Self::run(builder, input_polygons, control)
+    }
+
+    /// Builds the subtree a fork handed over, as the builder that forked it would have.
+    pub(super) fn build_fork(
+        fork: Fork,
+        options: &BuildOptions,
+        control: &mut dyn FnMut(BuildProgress) -> ControlFlow<()>,
+    ) -> Result<BspTree, BuildError> {
+        let input_polygons = fork.polygons.len();
+        let builder = Builder::in_order(fork.polygons, fork.order, options, fork.known);
+        Self::run(builder, input_polygons, control)
+    }
+
+    /// The build loop: one node at a time from the builder's stack, while forked subtrees
+    /// build on other threads; those are grafted on at the end.
+    fn run(
+        mut builder: Builder<'_>,
+        input_polygons: usize,
+        control: &mut dyn FnMut(BuildProgress) -> ControlFlow<()>,
+    ) -> Result<BspTree, BuildError> {
+        let options = builder.options;
         let mut tree = BspTree {
             nodes: Vec::new(),
             fragments: Vec::with_capacity(input_polygons),
@@ -197,20 +225,43 @@ impl BspTree {
             input_polygons,
             subtree_bounds: std::sync::OnceLock::new(),
         };
+        let mut forks = fork::Forks::default();
         while let Some(task) = builder.tasks.pop() {
             let id = NodeId(tree.nodes.len() as u32);
             let (plane, known_sides) = builder.choose_plane(&task, id);
-            let (same, opposite) = builder.partition(&task, &plane, id, known_sides)?;
-            tree.add_node(id, plane, same, opposite, task.parent, task.depth);
-            let progress = BuildProgress {
-                placed: tree.fragments.len(),
-                total: builder.total,
+            let node = match builder.partition(&task, &plane, id, known_sides) {
+                Ok(node) => node,
+                Err(error) => return Err(forks.abandon(error)),
             };
+            tree.add_node(id, plane, node.same, node.opposite, task.parent, task.depth);
+            if let Some(fork) = node.fork {
+                let others = builder.total - fork.polygons.len();
+                forks.spawn(fork, options, others);
+            }
+            let progress = forks.progress(tree.fragments.len(), builder.total);
             if control(progress).is_break() {
-                return Err(BuildError::Cancelled);
+                return Err(forks.abandon(BuildError::Cancelled));
             }
         }
-        Ok(tree)
+        let placed = tree.fragments.len();
+        let subtrees = forks.finish(|progress| {
+            control(BuildProgress {
+                placed: placed + progress.placed,
+                total: builder.total + progress.total,
+            })
+        })?;
+        if subtrees.is_empty() {
+            return Ok(tree);
+        }
+        for (fork_parent, depth, subtree) in subtrees {
+            tree.graft_back(fork_parent, depth, subtree);
+        }
+        if tree.fragments.len() > options.max_fragments {
+            return Err(BuildError::TooManyFragments {
+                limit: options.max_fragments,
+            });
+        }
+        Ok(tree.in_preorder())
     }
 
     fn add_node(
@@ -268,23 +319,37 @@ struct Builder<'o> {
     scratch: Vec<u32>,
     front: Vec<u32>,
     back: Vec<u32>,
+    /// Whether large back subtrees are handed to other threads (see `fork`).
+    forks: bool,
 }
 
 impl<'o> Builder<'o> {
     fn new(polygons: Vec<Polygon>, options: &'o BuildOptions) -> Self {
-        let n = polygons.len();
         // Store the polygons in Morton order (remembering each one's input index), so that
         // every node's polygons, kept in that order, sit close together in memory too.
         let spheres: Vec<_> = polygons.iter().map(Polygon::bounding_sphere).collect();
         let permutation = morton_order(&spheres);
         let mut slots: Vec<Option<Polygon>> = polygons.into_iter().map(Some).collect();
-        let polygons: Vec<Option<Polygon>> = permutation
+        let polygons: Vec<Polygon> = permutation
             .iter()
-            .map(|&i| slots[i as usize].take())
+            .filter_map(|&i| slots[i as usize].take())
             .collect();
-        let spheres = permutation.iter().map(|&i| spheres[i as usize]).collect();
+        Self::in_order(polygons, permutation, options, None)
+    }
+
+    /// A builder over polygons already in the order the root's node keeps them, with
+    /// their input indices (`order`, for ties) and what a rollout knew of them.
+    fn in_order(
+        polygons: Vec<Polygon>,
+        order: Vec<u32>,
+        options: &'o BuildOptions,
+        known: Option<Known>,
+    ) -> Self {
+        let n = polygons.len();
+        let faces = order.iter().max().map_or(0, |&i| i as usize + 1);
+        let spheres = polygons.iter().map(Polygon::bounding_sphere).collect();
         let mut geometry = Geometry::default();
-        for p in polygons.iter().flatten() {
+        for p in &polygons {
             geometry.push(p);
         }
         let tasks = if n == 0 {
@@ -296,15 +361,15 @@ impl<'o> Builder<'o> {
                 parent: None,
                 depth: 0,
                 removed: None,
-                known: None,
+                known,
             }]
         };
         Self {
             options,
-            polygons,
+            polygons: polygons.into_iter().map(Some).collect(),
             spheres,
-            order: permutation,
-            memory: ScoreMemory::new(n, options.seed),
+            order,
+            memory: ScoreMemory::with_faces(n, faces, options.seed),
             geometry,
             view: NodeView::default(),
             indices: (0..n as u32).collect(),
@@ -313,6 +378,7 @@ impl<'o> Builder<'o> {
             scratch: Vec::new(),
             front: Vec::new(),
             back: Vec::new(),
+            forks: false,
         }
     }
 
@@ -466,7 +532,7 @@ impl<'o> Builder<'o> {
         plane: &Plane,
         id: NodeId,
         known_sides: [Option<Known>; 2],
-    ) -> Result<(Vec<Polygon>, Vec<Polygon>), BuildError> {
+    ) -> Result<Partitioned, BuildError> {
         let tolerance = self.options.tolerance;
         let mut items = std::mem::take(&mut self.scratch);
         items.clear();
@@ -528,9 +594,37 @@ impl<'o> Builder<'o> {
         };
         let (for_back, for_front) = (removed(&self.front), removed(&self.back));
         let [front_known, back_known] = known_sides;
-        self.push_child(Side::Back, id, task.depth, (for_back, back_known));
+        let fork = if self.forks && fork::worth_it(self.front.len(), self.back.len()) {
+            Some(self.fork_back(id, task.depth, back_known))
+        } else {
+            self.push_child(Side::Back, id, task.depth, (for_back, back_known));
+            None
+        };
         self.push_child(Side::Front, id, task.depth, (for_front, front_known));
-        Ok((in_input_order(same), in_input_order(opposite)))
+        Ok(Partitioned {
+            same: in_input_order(same),
+            opposite: in_input_order(opposite),
+            fork,
+        })
+    }
+
+    /// Takes the polygons gathered behind the plane out of the builder, in the order the
+    /// back child would keep them, to be built as a subtree of their own.
+    fn fork_back(&mut self, parent: NodeId, depth: u32, known: Option<Known>) -> Fork {
+        let items = std::mem::take(&mut self.back);
+        let polygons = items
+            .iter()
+            .filter_map(|&i| self.polygons[i as usize].take())
+            .collect();
+        let order = items.iter().map(|&i| self.order[i as usize]).collect();
+        self.back = items;
+        Fork {
+            parent,
+            depth: depth + 1,
+            polygons,
+            order,
+            known,
+        }
     }
 
     /// Puts an unsplit polygon back, on one side.
@@ -578,6 +672,14 @@ impl<'o> Builder<'o> {
             known,
         });
     }
+}
+
+/// A node's fragments (same facing, opposite facing) and, if its back subtree is to be
+/// built by another thread, that subtree's polygons.
+struct Partitioned {
+    same: Vec<Polygon>,
+    opposite: Vec<Polygon>,
+    fork: Option<Fork>,
 }
 
 fn in_input_order(mut polygons: Vec<(u32, Polygon)>) -> Vec<Polygon> {

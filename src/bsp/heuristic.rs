@@ -67,8 +67,8 @@ pub enum Heuristic {
     /// follow the weighted rule with ties to input order, as the builder does, and keep
     /// their subtrees' counts for the nodes below. On the bunny 390 of 5,483 nodes judge
     /// rollouts, and `fast-pilot:11` makes 5,490 fragments (pilot:11 5,492) in about a
-    /// twentieth of its time (4.9 times the `weighted:11` build); on the teapot
-    /// it makes 1,117 (`pilot:8` 1,126).
+    /// twentieth of its time: 4.9 times a one-thread `weighted:11` build, 7.6 times one
+    /// whose large subtrees fork. On the teapot it makes 1,117 (`pilot:8` 1,126).
     FastPilot {
         /// The cost of one split in units of imbalance, for ranking candidates and for
         /// the rollouts.

@@ -9,6 +9,7 @@
 
 mod build;
 mod dot;
+mod fork;
 mod heuristic;
 mod moving;
 pub mod optimal;
@@ -21,6 +22,7 @@ mod traverse;
 mod validate;
 
 pub use build::{BuildError, BuildOptions, BuildProgress, builds_started};
+pub use fork::forks_started;
 pub use heuristic::{Heuristic, HeuristicFamily, Parameter, ParseHeuristicError};
 pub use moving::{MovingFrame, MovingScene, MovingSceneError, Placement, UpdateStats};
 pub use stats::TreeStats;

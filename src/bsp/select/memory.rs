@@ -55,7 +55,15 @@ const NOT_A_NODE: u32 = u32::MAX - 1;
 
 impl ScoreMemory {
     /// Room for `n` polygons, none with a witness yet, with priorities drawn from `seed`.
+    #[cfg(test)]
     pub(crate) fn new(n: usize, seed: u64) -> Self {
+        Self::with_faces(n, n, seed)
+    }
+
+    /// Room for `n` polygons whose input indices run below `faces` (more than `n` when
+    /// they are part of a larger build's input, see `fork`), none with a witness yet,
+    /// with priorities drawn from `seed`.
+    pub(crate) fn with_faces(n: usize, faces: usize, seed: u64) -> Self {
         Self {
             priority: (0..n as u64).map(|i| draw_priority(seed, i)).collect(),
             seed,
@@ -64,7 +72,7 @@ impl ScoreMemory {
             position: vec![0; n],
             current: u32::MAX,
             current_node: u32::MAX,
-            face_seen: vec![u32::MAX; n],
+            face_seen: vec![u32::MAX; faces],
             planes_seen: FxHashSet::default(),
             split_bound: (0..n).map(|_| AtomicU32::new(u32::MAX)).collect(),
             exact_node: (0..n).map(|_| AtomicU32::new(NOT_A_NODE)).collect(),
