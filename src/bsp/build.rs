@@ -462,13 +462,7 @@ impl<'o> Builder<'o> {
             .iter()
             .map(|&at| *self.waiting_plane(items[at]))
             .collect();
-        // In input order, so that a rollout breaks ties as the tree's own nodes do.
-        let mut by_input: Vec<u32> = items.to_vec();
-        by_input.sort_by_key(|&i| self.order[i as usize]);
-        let polygons: Vec<&Polygon> = by_input
-            .iter()
-            .filter_map(|&i| self.polygons[i as usize].as_ref())
-            .collect();
+        let (_, polygons) = self.by_input_order(items);
         let known = task.known.as_ref().map(|k| k.splits);
         let pick = super::pilot::best_by_rollout(&polygons, &planes, weight, o, known);
         let known = |splits| Known {
@@ -501,17 +495,24 @@ impl<'o> Builder<'o> {
             let sides = task.known.as_ref().map_or([None, None], |k| k.sides(plane));
             return (items[at], sides);
         }
-        // In input order: a polygon's position in the table is its tie order.
-        let mut by_input: Vec<u32> = items.to_vec();
-        by_input.sort_by_key(|&i| self.order[i as usize]);
-        let polygons: Vec<&Polygon> = by_input
-            .iter()
-            .filter_map(|&i| self.polygons[i as usize].as_ref())
-            .collect();
+        // A polygon's position in the table is its tie order.
+        let (by_input, polygons) = self.by_input_order(items);
         let known = task.known.as_ref();
         let (position, sides) =
             super::pilot::best_by_table_rollout(&polygons, weight, tolerance, known);
         (by_input[position], sides)
+    }
+
+    /// A node's polygons (`items`) in input order, so that rollouts break ties as the
+    /// tree's own nodes do: their builder indices, and the polygons.
+    fn by_input_order(&self, items: &[u32]) -> (Vec<u32>, Vec<&Polygon>) {
+        let mut by_input: Vec<u32> = items.to_vec();
+        by_input.sort_by_key(|&i| self.order[i as usize]);
+        let polygons = by_input
+            .iter()
+            .filter_map(|&i| self.polygons[i as usize].as_ref())
+            .collect();
+        (by_input, polygons)
     }
 
     /// The plane of a waiting polygon.

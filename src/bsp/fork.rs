@@ -226,17 +226,12 @@ impl BspTree {
     pub(super) fn graft_back(&mut self, parent: NodeId, depth: u32, subtree: BspTree) {
         let node_base = self.nodes.len() as u32;
         let fragment_base = self.fragments.len() as u32;
-        let shift = |id: Option<NodeId>| id.map(|NodeId(i)| NodeId(i + node_base));
-        self.nodes
-            .extend(subtree.nodes.into_iter().map(|node| Node {
-                start: node.start + fragment_base,
-                same_end: node.same_end + fragment_base,
-                end: node.end + fragment_base,
-                front: shift(node.front),
-                back: shift(node.back),
-                depth: node.depth + depth,
-                ..node
-            }));
+        self.nodes.extend(
+            subtree
+                .nodes
+                .into_iter()
+                .map(|node| node.moved(node_base, fragment_base, depth)),
+        );
         self.fragments.extend(subtree.fragments);
         self.nodes[parent.index()].back = Some(NodeId(node_base));
     }

@@ -88,6 +88,21 @@ impl Node {
         (self.end - self.start) as usize
     }
 
+    /// The node as it sits in a larger tree: its node ids after `node_base` others, its
+    /// fragments after `fragment_base` others, its depth below a root at `depth`.
+    fn moved(self, node_base: u32, fragment_base: u32, depth: u32) -> Node {
+        let shift = |id: Option<NodeId>| id.map(|NodeId(i)| NodeId(i + node_base));
+        Node {
+            start: self.start + fragment_base,
+            same_end: self.same_end + fragment_base,
+            end: self.end + fragment_base,
+            front: shift(self.front),
+            back: shift(self.back),
+            depth: self.depth + depth,
+            plane: self.plane,
+        }
+    }
+
     fn same_facing(&self) -> Range<usize> {
         self.start as usize..self.same_end as usize
     }

@@ -385,16 +385,11 @@ fn join(
     }
     for ((tree, root), &depth) in trees.into_iter().zip(&roots).zip(cluster_depths) {
         let (node_base, fragment_base) = (root.0, fragments.len() as u32);
-        let shift = |id: Option<NodeId>| id.map(|NodeId(i)| NodeId(i + node_base));
-        nodes.extend(tree.nodes.into_iter().map(|node| Node {
-            start: node.start + fragment_base,
-            same_end: node.same_end + fragment_base,
-            end: node.end + fragment_base,
-            front: shift(node.front),
-            back: shift(node.back),
-            depth: node.depth + depth,
-            ..node
-        }));
+        nodes.extend(
+            tree.nodes
+                .into_iter()
+                .map(|node| node.moved(node_base, fragment_base, depth)),
+        );
         fragments.extend(tree.fragments);
     }
     BspTree {
