@@ -382,8 +382,8 @@ impl<'o> Builder<'o> {
         }
     }
 
-    /// The splitting plane for a task: the forced root, or the heuristic's choice; and,
-    /// when a `pilot:W` rollout counted them, the weighted rule's splits on each side.
+    /// The splitting plane for a task: the forced root, or the heuristic's choice; and
+    /// what a look-ahead's rollout counted on each side (front, back), if it did.
     fn choose_plane(&mut self, task: &Task, id: NodeId) -> (Plane, [Option<Known>; 2]) {
         self.indices.truncate(task.end);
         let o = self.options;
@@ -402,8 +402,8 @@ impl<'o> Builder<'o> {
         (*self.waiting_plane(item.0), item.1)
     }
 
-    /// The choice of a heuristic that scores candidates (with the children's weighted
-    /// splits, as [`Builder::choose_plane`] gives them).
+    /// The choice of a heuristic that scores candidates (with what a rollout counted on
+    /// each side, as [`Builder::choose_plane`] gives it).
     fn scored_choice(&mut self, task: &Task, id: NodeId) -> (u32, [Option<Known>; 2]) {
         let o = self.options;
         let items = &self.indices[task.start..task.end];
@@ -525,8 +525,9 @@ impl<'o> Builder<'o> {
 
     /// Sorts the task's polygons by the plane: coplanar ones are returned (same facing,
     /// opposite facing, each in input order), spanning ones split, and the front and back
-    /// subtrees pushed as new tasks, carrying the weighted rule's splits on each side when
-    /// a rollout counted them.
+    /// subtrees pushed as new tasks, carrying what a rollout counted on each side. Where
+    /// both sides are large and the builder forks, the back side is returned instead, to
+    /// be built by another thread.
     fn partition(
         &mut self,
         task: &Task,

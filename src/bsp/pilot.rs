@@ -11,12 +11,15 @@
 //! builds each subtree the same way wherever it starts, the finished tree never has more
 //! fragments than `weighted:W` alone would make (each node picks a subtree at most as
 //! large as the weighted rule's, and its children then do the same).
+//!
+//! `fast-pilot:W` judges the same way with rollouts that build no tree (see
+//! `side_table`), and hands down to the chosen plane's sides what its rollout counted
+//! there ([`Known`]).
 
+use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use rayon::prelude::*;
-
-use std::sync::Arc;
 
 use super::side_table::{RolloutTree, SideTable};
 use super::{BspTree, BuildOptions, Heuristic};
