@@ -58,7 +58,7 @@ pub enum Heuristic {
     /// `pilot:W` made cheap, in two ways. A node whose weighted choice splits nothing
     /// takes it without rollouts: the *free cuts* of Paterson and Yao's (1990) partitions,
     /// which cost nothing now (on the bunny and the teapot, skipping their rollouts cost
-    /// no fragment).
+    /// no fragment; on `cyclic` it does, 48 fragments against pilot's 36).
     /// The other nodes judge the weighted cost's
     /// best [`Heuristic::FAST_PILOT_WIDTH`] planes by rollouts counted on a *side table*: each
     /// of the node's polygons is classified against each of its distinct planes once,

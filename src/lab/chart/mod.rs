@@ -162,7 +162,9 @@ pub enum ChartError {
 
 const SIZE: (u32, u32) = (1000, 640);
 
-const COLOURS: [RGBColor; 10] = [
+/// Series colours: matplotlib's ten, then six darker ones, so that a chart of every
+/// heuristic (thirteen) repeats none.
+const COLOURS: [RGBColor; 16] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(44, 160, 44),
@@ -173,6 +175,12 @@ const COLOURS: [RGBColor; 10] = [
     RGBColor(127, 127, 127),
     RGBColor(188, 189, 34),
     RGBColor(23, 190, 207),
+    RGBColor(57, 59, 121),
+    RGBColor(99, 121, 57),
+    RGBColor(140, 109, 49),
+    RGBColor(132, 60, 57),
+    RGBColor(123, 65, 115),
+    RGBColor(0, 110, 110),
 ];
 
 impl Chart {
