@@ -98,7 +98,7 @@ fn frames(c: &mut Criterion) {
     // centroid depth sort, its cost not counted), projected and filled on the same canvas.
     // Of the tree's own fragments, the ratio is what the walk costs beyond the filling it
     // orders; of the input triangles, it adds what the splits cost.
-    let fragments: Vec<bspaint::Polygon> = tree.fragments().to_vec();
+    let fragments: Vec<bspaint::Polygon> = tree.fragments().map(|f| f.to_polygon()).collect();
     for (name, polygons) in [
         ("sorted_fragments", &fragments[..]),
         ("sorted_triangles", scene.polygons()),

@@ -116,7 +116,7 @@ pub mod viewer;
 
 pub use bsp::{BspTree, BuildOptions, Heuristic, Order};
 pub use camera::{Camera, CameraSettings};
-pub use geom::{FaceId, Plane, Polygon, Tolerance};
+pub use geom::{FaceId, Plane, Polygon, PolygonRef, Tolerance};
 pub use lab::method::{Method, Renderer};
 pub use raster::{OrderSource, PaintOptions, Painter, Shading};
 pub use scene::{Scene, SceneOptions};

@@ -120,7 +120,7 @@ fn the_fast_build_chooses_the_planes_a_plain_count_does() {
             };
             let fast = BspTree::build_scene(&scene, &options).unwrap();
             let (planes, fragments) = naive_build(&scene, heuristic);
-            let fast_planes: Vec<Plane> = fast.nodes().iter().map(|n| *n.plane()).collect();
+            let fast_planes: Vec<Plane> = fast.node_planes().copied().collect();
             assert_eq!(fast.fragments().len(), fragments, "{name} {heuristic}");
             assert_eq!(fast_planes, planes, "{name} {heuristic}");
         }
@@ -139,7 +139,7 @@ fn scoring_on_both_cores_chooses_the_same_planes() {
     };
     let fast = BspTree::build_scene(&scene, &options).unwrap();
     let (planes, fragments) = naive_build(&scene, heuristic);
-    let fast_planes: Vec<Plane> = fast.nodes().iter().map(|n| *n.plane()).collect();
+    let fast_planes: Vec<Plane> = fast.node_planes().copied().collect();
     assert_eq!(fast.fragments().len(), fragments);
     assert_eq!(fast_planes, planes);
 }

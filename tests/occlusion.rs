@@ -56,7 +56,7 @@ fn front_to_back_draws_the_back_to_front_pictures_on_every_test_scene() {
     for name in test_scenes() {
         let scene = scene(name);
         let tree = checked_tree(&scene, Heuristic::FewestSplits);
-        let planes: Vec<_> = tree.nodes().iter().map(|n| *n.plane()).collect();
+        let planes: Vec<_> = tree.node_planes().copied().collect();
         let views = check_views(&scene, &planes, 20, SIZE);
         assert!(views.len() >= 20, "{name}: only {} views", views.len());
         let (mut drawn, mut fragments) = (0, 0);

@@ -289,7 +289,7 @@ fn regression_a_split_vertex_within_tolerance_leaves_a_sliver_the_guarantee_excu
     let tree = BspTree::build_scene(&scene, &BuildOptions::for_scene(&scene)).unwrap();
     tree.assert_well_formed();
     let margin = 2.0 * scene.tolerance().get();
-    let order: Vec<&Polygon> = tree.back_to_front(DVec3::ZERO).collect();
+    let order: Vec<_> = tree.back_to_front(DVec3::ZERO).collect();
     assert!(common::first_order_violation(&order, DVec3::ZERO, margin).is_some());
     assert_eq!(first_violation_in_tree(&tree, DVec3::ZERO, margin), None);
 }
@@ -404,7 +404,7 @@ fn splits_below_the_root_built_afresh(
     let Some(root) = tree.root() else {
         return 0;
     };
-    let root = *tree.node(root).plane();
+    let root = *tree.node_plane(root);
     let (mut sides, mut splits) = ([Vec::new(), Vec::new()], 0);
     for polygon in scene.polygons() {
         match polygon.split(&root, scene.tolerance()) {

@@ -33,8 +33,10 @@ fn seed_needs_no_split_unless_the_third_wall_is_the_root() {
         let tree = build(&seed, options);
         assert_eq!(tree.splits(), splits, "root wall {root}");
         assert_eq!(
-            tree.node_fragments(tree.root().unwrap())[0].face().0,
-            root as u32
+            tree.node_fragments(tree.root().unwrap())
+                .get(0)
+                .map(|f| f.face().0),
+            Some(root as u32)
         );
     }
 }

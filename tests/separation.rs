@@ -7,7 +7,7 @@ mod common;
 use std::ops::ControlFlow;
 
 use bspaint::bsp::BuildError;
-use bspaint::{BspTree, BuildOptions, Heuristic, Polygon, Scene};
+use bspaint::{BspTree, BuildOptions, Heuristic, Scene};
 use common::{first_order_violation, scene};
 use glam::DVec3;
 
@@ -119,7 +119,7 @@ fn the_order_is_right_from_eyes_around_and_inside_separated_scenes() {
             c + DVec3::new(-0.2, 0.15, 0.3) * r,
         ];
         for eye in eyes {
-            let order: Vec<&Polygon> = tree.back_to_front(eye).collect();
+            let order: Vec<_> = tree.back_to_front(eye).collect();
             if let Some((a, b)) = first_order_violation(&order, eye, margin) {
                 panic!(
                     "{name}, eye {eye}: face {} drawn before face {} but can hide it",

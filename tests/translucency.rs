@@ -32,7 +32,7 @@ fn every_translucent_scene_matches_the_a_buffer_on_every_view() {
     for name in GLASS_SCENES {
         let scene = scene(name);
         let tree = checked_tree(&scene, bspaint::Heuristic::FewestSplits);
-        let planes: Vec<_> = tree.nodes().iter().map(|n| *n.plane()).collect();
+        let planes: Vec<_> = tree.node_planes().copied().collect();
         let views = check_views(&scene, &planes, 24, SIZE);
         assert!(views.len() >= 20, "{name}: {} views", views.len());
         let truth = Truth::new(Reference::ABuffer, &scene, views.iter().map(|v| v.camera));

@@ -5,7 +5,7 @@ mod common;
 
 use bspaint::bsp::BuildError;
 use bspaint::bsp::Order;
-use bspaint::{BspTree, BuildOptions, Heuristic, Polygon, Scene};
+use bspaint::{BspTree, BuildOptions, Heuristic, Scene};
 use common::{checked_tree, first_order_violation, scene, test_scenes};
 use glam::DVec3;
 
@@ -16,6 +16,32 @@ fn every_scene_builds_a_well_formed_tree_covering_each_face() {
         let tree = checked_tree(&scene, Heuristic::FewestSplits);
         assert!(tree.fragments().len() >= scene.polygons().len(), "{name}");
         assert_eq!(tree.input_polygons(), scene.polygons().len());
+    }
+}
+
+#[test]
+fn a_tree_holds_at_most_120_bytes_a_fragment() {
+    // Nodes of 28 bytes, fragments of 16 with 4-byte corners, every distinct vertex and
+    // plane once. A height field is the hardest case: about 1.5 nodes a fragment (its
+    // free planes) and a plane of its own for each triangle.
+    for (name, heuristic) in [
+        ("terrain:60", Heuristic::Sampled { k: 8 }),
+        ("city:4", Heuristic::Sampled { k: 8 }),
+        ("bunny", Heuristic::Weighted { weight: 11.0 }),
+        ("teapot", Heuristic::FewestSplits),
+    ] {
+        let scene = scene(name);
+        let options = BuildOptions::for_scene(&scene).with_heuristic(heuristic);
+        let tree = BspTree::build_scene(&scene, &options).expect("build");
+        let per_fragment = tree.memory_bytes() as f64 / tree.fragment_count() as f64;
+        assert!(
+            per_fragment <= 120.0,
+            "{name}: {per_fragment:.1} bytes a fragment"
+        );
+        assert!(
+            tree.vertex_pool().len() < tree.fragment_count() * 3,
+            "{name}"
+        );
     }
 }
 
@@ -142,7 +168,7 @@ fn fewest_splits_balances_the_staircase() {
 }
 
 fn violation(tree: &BspTree, eye: DVec3, margin: f64) -> Option<String> {
-    let order: Vec<&Polygon> = tree.back_to_front(eye).collect();
+    let order: Vec<_> = tree.back_to_front(eye).collect();
     first_order_violation(&order, eye, margin).map(|(a, b)| {
         format!(
             "face {} drawn before face {} but can hide it",
@@ -209,9 +235,8 @@ fn order_agrees_with_the_oracle_on_built_in_scenes_and_every_heuristic() {
 fn an_eye_on_a_splitting_plane_still_gets_a_right_order() {
     let scene = scene("crossing");
     let tree = checked_tree(&scene, Heuristic::FewestSplits);
-    let root = tree.node(tree.root().unwrap());
     // A point on the root plane, off the polygons, looking across the scene.
-    let plane = root.plane();
+    let plane = tree.node_plane(tree.root().unwrap());
     let eye = DVec3::new(3.0, 2.5, 2.0);
     let on_plane = eye - plane.normal() * plane.signed_distance(eye);
     assert!(plane.signed_distance(on_plane).abs() <= tree.tolerance().get());
@@ -225,7 +250,7 @@ fn the_oracle_catches_a_wrong_order() {
     let scene = scene("crossing");
     let tree = checked_tree(&scene, Heuristic::FewestSplits);
     let eye = DVec3::new(3.0, 2.5, 2.0);
-    let order: Vec<&Polygon> = tree.front_to_back(eye).collect();
+    let order: Vec<_> = tree.front_to_back(eye).collect();
     assert!(first_order_violation(&order, eye, 1e-9).is_some());
 }
 
@@ -242,7 +267,7 @@ fn front_to_back_is_the_exact_reverse_of_back_to_front() {
             forward
                 .iter()
                 .zip(&backward)
-                .all(|(a, b)| a.0 == b.0 && std::ptr::eq(a.1, b.1))
+                .all(|(a, b)| a.0 == b.0 && same_fragment(a.1, b.1))
         );
     }
 }
@@ -263,4 +288,11 @@ fn culling_skips_exactly_the_fragments_facing_away() {
         let facing = p.plane().signed_distance(eye) > 0.0;
         assert_eq!(kept.contains(&p.face()), facing);
     }
+}
+
+/// Whether two fragments of one tree are the same fragment (not merely equal ones): their
+/// corner lists are the same slice of the tree.
+fn same_fragment(a: bspaint::PolygonRef<'_>, b: bspaint::PolygonRef<'_>) -> bool {
+    let corners = |f: bspaint::PolygonRef<'_>| f.pooled_corners().map(|(_, c)| c.as_ptr());
+    corners(a) == corners(b)
 }

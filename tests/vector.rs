@@ -331,7 +331,7 @@ fn outline_edges_are_each_faces_own_outline_and_never_a_split() {
         let mut flags = Vec::new();
         for fragment in tree.fragments() {
             classify_edges(fragment, &scene, &viewpoint, &mut flags);
-            let vs = fragment.vertices();
+            let vs: Vec<_> = fragment.vertices().collect();
             for (i, f) in flags.iter().enumerate() {
                 if f.is_outline() {
                     outline[fragment.face().0 as usize] += vs[i].distance(vs[(i + 1) % vs.len()]);

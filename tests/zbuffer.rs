@@ -6,7 +6,7 @@ use bspaint::bsp::NodeId;
 use bspaint::lab::check::{Comparison, check_views};
 use bspaint::raster::{DepthPrecision, IdImage};
 use bspaint::scene::SceneBuilder;
-use bspaint::{BspTree, Camera, FaceId, Heuristic, Polygon, SceneOptions};
+use bspaint::{BspTree, Camera, FaceId, Heuristic, PolygonRef, SceneOptions};
 use common::{checked_tree, compare_bsp, ids_in_order, reference_ids, scene, test_scenes};
 use glam::{DVec2, DVec3};
 
@@ -17,7 +17,7 @@ const CHECK_SIZE: (u32, u32) = (480, 360);
 fn check_scene(name: &str, heuristic: Heuristic, views: usize) -> (f64, f64) {
     let scene = scene(name);
     let tree = checked_tree(&scene, heuristic);
-    let planes: Vec<_> = tree.nodes().iter().map(|n| *n.plane()).collect();
+    let planes: Vec<_> = tree.node_planes().copied().collect();
     let views = check_views(&scene, &planes, views, CHECK_SIZE);
     assert!(views.len() >= 20, "{name}: only {} views", views.len());
     let mut worst = (0.0f64, 0.0f64);
@@ -71,10 +71,10 @@ fn order_with_swaps<'a>(
     id: NodeId,
     eye: DVec3,
     wrong: &dyn Fn(u32) -> bool,
-    out: &mut Vec<&'a Polygon>,
+    out: &mut Vec<PolygonRef<'a>>,
 ) {
     let node = tree.node(id);
-    let eye_in_front = node.plane().signed_distance(eye) >= -tree.tolerance().get();
+    let eye_in_front = tree.node_plane(id).signed_distance(eye) >= -tree.tolerance().get();
     let (mut near, mut far) = if eye_in_front {
         (node.front(), node.back())
     } else {

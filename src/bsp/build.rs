@@ -5,13 +5,14 @@ use std::ops::ControlFlow;
 
 use glam::DVec3;
 
+use super::draft::{Draft, DraftNode};
 use super::fork::{self, Fork};
 use super::pilot::Known;
 use super::select::{
     Geometry, NodeView, ScoreMemory, choose_splitter, ranked_candidates, splits_at, unscored_choice,
 };
 use super::separate::Separation;
-use super::{BspTree, Heuristic, Node, NodeId};
+use super::{BspTree, Heuristic, NodeId};
 use crate::geom::{Facing, Plane, Polygon, Split, Tolerance};
 use crate::scene::Scene;
 
@@ -171,14 +172,25 @@ impl BspTree {
         mut control: impl FnMut(BuildProgress) -> ControlFlow<()>,
     ) -> Result<BspTree, BuildError> {
         BUILDS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        Draft::build(polygons, options, &mut control).map(BspTree::from_draft)
+    }
+}
+
+impl Draft {
+    /// Builds the draft of a tree (what [`BspTree::build_with_control`] packs).
+    pub(super) fn build(
+        polygons: Vec<Polygon>,
+        options: &BuildOptions,
+        control: &mut dyn FnMut(BuildProgress) -> ControlFlow<()>,
+    ) -> Result<Draft, BuildError> {
         if !options.separate || options.root_splitter.is_some() {
-            return Self::build_unseparated(polygons, options, &mut control);
+            return Self::build_unseparated(polygons, options, control);
         }
         let separation = Separation::of(polygons, options.tolerance);
         if separation.planes() == 0 {
-            return Self::build_unseparated(separation.into_polygons(), options, &mut control);
+            return Self::build_unseparated(separation.into_polygons(), options, control);
         }
-        separation.build(options, &mut control)
+        separation.build(options, control)
     }
 
     /// Builds a tree by the heuristic alone, from the root down, one node at a time.
@@ -186,7 +198,7 @@ impl BspTree {
         polygons: Vec<Polygon>,
         options: &BuildOptions,
         control: &mut dyn FnMut(BuildProgress) -> ControlFlow<()>,
-    ) -> Result<BspTree, BuildError> {
+    ) -> Result<Draft, BuildError> {
         let input_polygons = polygons.len();
         if input_polygons > options.max_fragments {
             return Err(BuildError::TooManyFragments {
@@ -203,7 +215,7 @@ impl BspTree {
         fork: Fork,
         options: &BuildOptions,
         control: &mut dyn FnMut(BuildProgress) -> ControlFlow<()>,
-    ) -> Result<BspTree, BuildError> {
+    ) -> Result<Draft, BuildError> {
         let input_polygons = fork.polygons.len();
         let builder = Builder::in_order(fork.polygons, fork.order, options, fork.known);
         Self::run(builder, input_polygons, control)
@@ -215,16 +227,9 @@ impl BspTree {
         mut builder: Builder<'_>,
         input_polygons: usize,
         control: &mut dyn FnMut(BuildProgress) -> ControlFlow<()>,
-    ) -> Result<BspTree, BuildError> {
+    ) -> Result<Draft, BuildError> {
         let options = builder.options;
-        let mut tree = BspTree {
-            nodes: Vec::new(),
-            fragments: Vec::with_capacity(input_polygons),
-            tolerance: options.tolerance,
-            heuristic: options.heuristic,
-            input_polygons,
-            subtree_bounds: std::sync::OnceLock::new(),
-        };
+        let mut tree = Draft::new(options.tolerance, options.heuristic, input_polygons);
         let mut forks = fork::Forks::default();
         while let Some(task) = builder.tasks.pop() {
             let id = NodeId(tree.nodes.len() as u32);
@@ -277,7 +282,7 @@ impl BspTree {
         self.fragments.extend(same);
         let same_end = self.fragments.len() as u32;
         self.fragments.extend(opposite);
-        self.nodes.push(Node {
+        self.nodes.push(DraftNode {
             plane,
             start,
             same_end,

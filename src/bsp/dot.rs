@@ -20,11 +20,11 @@ impl BspTree {
         writeln!(out, "  edge [fontname=\"Helvetica\", fontsize=9];")?;
         for (i, node) in self.nodes().iter().enumerate() {
             // `+ 0.0` turns -0.0 into 0.0, which reads better.
-            let n = node.plane().normal() + glam::DVec3::ZERO;
-            let d = node.plane().d() + 0.0;
+            let plane = self.node_plane(super::NodeId(i as u32));
+            let n = plane.normal() + glam::DVec3::ZERO;
+            let d = plane.d() + 0.0;
             let faces: Vec<String> = self
                 .node_fragments(super::NodeId(i as u32))
-                .iter()
                 .map(|f| f.face().0.to_string())
                 .collect();
             let faces = if faces.is_empty() {

@@ -22,8 +22,9 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::Duration;
 
+use super::draft::{Draft, DraftNode};
 use super::pilot::Known;
-use super::{BspTree, BuildError, BuildOptions, BuildProgress, Node, NodeId};
+use super::{BuildError, BuildOptions, BuildProgress, NodeId};
 use crate::geom::Polygon;
 
 /// Both sides of a node must hold at least this many polygons for its back side to be
@@ -84,7 +85,7 @@ pub(super) struct Forks {
     channel: Option<Channel>,
 }
 
-type Outcome = (usize, Result<BspTree, BuildError>);
+type Outcome = (usize, Result<Draft, BuildError>);
 
 struct Channel {
     sender: mpsc::Sender<Outcome>,
@@ -127,7 +128,7 @@ impl Forks {
                 }
             };
             // Over the fork's share of the limit is over the build's limit.
-            let result = BspTree::build_fork(fork, &options, &mut control).map_err(|e| match e {
+            let result = Draft::build_fork(fork, &options, &mut control).map_err(|e| match e {
                 BuildError::TooManyFragments { .. } => BuildError::TooManyFragments { limit },
                 e => e,
             });
@@ -174,7 +175,7 @@ impl Forks {
     pub(super) fn finish(
         mut self,
         mut report: impl FnMut(BuildProgress) -> ControlFlow<()>,
-    ) -> Result<Vec<(NodeId, u32, BspTree)>, BuildError> {
+    ) -> Result<Vec<(NodeId, u32, Draft)>, BuildError> {
         let outcomes = self.wait(&mut report);
         let mut subtrees = Vec::with_capacity(outcomes.len());
         for (fork, outcome) in self.running.iter().zip(outcomes) {
@@ -190,11 +191,11 @@ impl Forks {
     fn wait(
         &mut self,
         report: &mut dyn FnMut(BuildProgress) -> ControlFlow<()>,
-    ) -> Vec<Result<BspTree, BuildError>> {
+    ) -> Vec<Result<Draft, BuildError>> {
         let Some(channel) = &self.channel else {
             return Vec::new();
         };
-        let mut outcomes: Vec<Option<Result<BspTree, BuildError>>> =
+        let mut outcomes: Vec<Option<Result<Draft, BuildError>>> =
             self.running.iter().map(|_| None).collect();
         let mut waiting = outcomes.len();
         while waiting > 0 {
@@ -220,10 +221,10 @@ impl Forks {
     }
 }
 
-impl BspTree {
+impl Draft {
     /// Hangs `subtree` behind node `parent`, its root at `depth`: its nodes and fragments
     /// go after this tree's.
-    pub(super) fn graft_back(&mut self, parent: NodeId, depth: u32, subtree: BspTree) {
+    pub(super) fn graft_back(&mut self, parent: NodeId, depth: u32, subtree: Draft) {
         let node_base = self.nodes.len() as u32;
         let fragment_base = self.fragments.len() as u32;
         self.nodes.extend(
@@ -238,7 +239,7 @@ impl BspTree {
 
     /// The tree with its nodes (and their fragments) in the order one builder makes
     /// them: each node, then its front subtree, then its back subtree.
-    pub(super) fn in_preorder(self) -> BspTree {
+    pub(super) fn in_preorder(self) -> Draft {
         let mut order = Vec::with_capacity(self.nodes.len());
         let mut new_id = vec![0u32; self.nodes.len()];
         let mut stack: Vec<NodeId> = self.root().into_iter().collect();
@@ -261,7 +262,7 @@ impl BspTree {
                 fragments.extend(
                     (node.start..node.end).filter_map(|i| old_fragments[i as usize].take()),
                 );
-                Node {
+                DraftNode {
                     start,
                     same_end: start + (node.same_end - node.start),
                     end: fragments.len() as u32,
@@ -271,10 +272,9 @@ impl BspTree {
                 }
             })
             .collect();
-        BspTree {
+        Draft {
             nodes,
             fragments,
-            subtree_bounds: std::sync::OnceLock::new(),
             ..self
         }
     }
@@ -283,7 +283,7 @@ impl BspTree {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bsp::Heuristic;
+    use crate::bsp::{BspTree, Heuristic};
     use crate::scene::{SceneOptions, builtin};
 
     #[test]

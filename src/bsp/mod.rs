@@ -5,10 +5,13 @@
 //! building, walking nor dropping a tree thousands of levels deep touches the call stack
 //! more than once per operation. Each node's fragments are a contiguous run of one shared
 //! fragment array: first those facing the same way as the node's plane, then those facing
-//! the other way.
+//! the other way. A build works on a draft (`draft`), whose fragments own their vertices;
+//! the finished tree packs them (`store`): each distinct vertex and plane once, a fragment
+//! a few indices into them.
 
 mod build;
 mod dot;
+mod draft;
 mod fork;
 mod heuristic;
 mod moving;
@@ -18,6 +21,7 @@ mod select;
 mod separate;
 mod side_table;
 mod stats;
+mod store;
 mod traverse;
 mod validate;
 
@@ -26,12 +30,16 @@ pub use fork::forks_started;
 pub use heuristic::{Heuristic, HeuristicFamily, Parameter, ParseHeuristicError};
 pub use moving::{MovingFrame, MovingScene, MovingSceneError, Placement, UpdateStats};
 pub use stats::TreeStats;
+pub use store::Fragments;
 pub use traverse::{Order, Traversal};
 pub use validate::ValidationError;
 
 use std::ops::Range;
 
-use crate::geom::{Aabb, Plane, Polygon, Tolerance};
+use glam::DVec3;
+
+use crate::geom::{Aabb, Plane, Tolerance};
+use store::FragmentStore;
 
 /// The index of a node in its tree.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -44,36 +52,32 @@ impl NodeId {
 }
 
 /// One node: a splitting plane, the fragments lying in it, and the subtrees on each side.
+/// 28 bytes: the plane is an index into the tree's plane table
+/// ([`BspTree::node_plane`] reads it).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Node {
-    plane: Plane,
+    plane: u32,
     /// `start..same_end` face the plane's way, `same_end..end` face the other way.
     start: u32,
     same_end: u32,
     end: u32,
-    front: Option<NodeId>,
-    back: Option<NodeId>,
+    /// The children's ids, 0 for none: the root is no node's child.
+    front: u32,
+    back: u32,
     depth: u32,
 }
 
 impl Node {
-    /// The splitting plane: the plane of the polygon chosen as splitter, or a free plane
-    /// between parts of the scene (see [`BuildOptions::separate`]), which holds no fragment.
-    #[must_use]
-    pub fn plane(&self) -> &Plane {
-        &self.plane
-    }
-
     /// The subtree in front of the plane, if any.
     #[must_use]
     pub fn front(&self) -> Option<NodeId> {
-        self.front
+        (self.front != 0).then_some(NodeId(self.front))
     }
 
     /// The subtree behind the plane, if any.
     #[must_use]
     pub fn back(&self) -> Option<NodeId> {
-        self.back
+        (self.back != 0).then_some(NodeId(self.back))
     }
 
     /// The node's depth: 0 for the root.
@@ -88,27 +92,16 @@ impl Node {
         (self.end - self.start) as usize
     }
 
-    /// The node as it sits in a larger tree: its node ids after `node_base` others, its
-    /// fragments after `fragment_base` others, its depth below a root at `depth`.
-    fn moved(self, node_base: u32, fragment_base: u32, depth: u32) -> Node {
-        let shift = |id: Option<NodeId>| id.map(|NodeId(i)| NodeId(i + node_base));
-        Node {
-            start: self.start + fragment_base,
-            same_end: self.same_end + fragment_base,
-            end: self.end + fragment_base,
-            front: shift(self.front),
-            back: shift(self.back),
-            depth: self.depth + depth,
-            plane: self.plane,
-        }
-    }
-
     fn same_facing(&self) -> Range<usize> {
         self.start as usize..self.same_end as usize
     }
 
     fn opposite_facing(&self) -> Range<usize> {
         self.same_end as usize..self.end as usize
+    }
+
+    fn fragment_range(&self) -> Range<usize> {
+        self.start as usize..self.end as usize
     }
 }
 
@@ -119,7 +112,8 @@ impl Node {
 #[derive(Clone, Debug)]
 pub struct BspTree {
     nodes: Vec<Node>,
-    fragments: Vec<Polygon>,
+    /// The fragments, node by node in node order, with the planes of nodes and fragments.
+    store: FragmentStore,
     tolerance: Tolerance,
     heuristic: Heuristic,
     input_polygons: usize,
@@ -150,17 +144,45 @@ impl BspTree {
         &self.nodes
     }
 
+    /// The node's splitting plane: the plane of the polygon chosen as splitter, or a free
+    /// plane between parts of the scene (see [`BuildOptions::separate`]), which holds no
+    /// fragment.
+    ///
+    /// # Panics
+    /// If the id is not from this tree.
+    #[must_use]
+    pub fn node_plane(&self, id: NodeId) -> &Plane {
+        self.store.plane(self.node(id).plane)
+    }
+
+    /// Every node's plane, in node order.
+    pub fn node_planes(&self) -> impl ExactSizeIterator<Item = &Plane> + '_ {
+        self.nodes.iter().map(|node| self.store.plane(node.plane))
+    }
+
     /// The fragments lying in a node's plane: same-facing ones first.
     #[must_use]
-    pub fn node_fragments(&self, id: NodeId) -> &[Polygon] {
-        let node = self.node(id);
-        &self.fragments[node.start as usize..node.end as usize]
+    pub fn node_fragments(&self, id: NodeId) -> Fragments<'_> {
+        Fragments::new(&self.store, self.node(id).fragment_range())
     }
 
     /// Every fragment of the tree, node by node in node order.
     #[must_use]
-    pub fn fragments(&self) -> &[Polygon] {
-        &self.fragments
+    pub fn fragments(&self) -> Fragments<'_> {
+        Fragments::new(&self.store, 0..self.store.len())
+    }
+
+    /// How many fragments the tree holds.
+    #[must_use]
+    pub fn fragment_count(&self) -> usize {
+        self.store.len()
+    }
+
+    /// The vertices the fragments share: a fragment's
+    /// [`pooled_corners`](crate::geom::PolygonRef::pooled_corners) index this.
+    #[must_use]
+    pub fn vertex_pool(&self) -> &[DVec3] {
+        self.store.pool()
     }
 
     /// Per node (indexed by [`NodeId`]), the bounding box of every fragment in its subtree.
@@ -168,19 +190,19 @@ impl BspTree {
     #[must_use]
     pub fn subtree_bounds(&self) -> &[Aabb] {
         self.subtree_bounds.get_or_init(|| {
-            let mut bounds: Vec<Option<Aabb>> = self
-                .nodes
-                .iter()
-                .map(|node| {
-                    let fragments = &self.fragments[node.start as usize..node.end as usize];
-                    Aabb::from_points(fragments.iter().flat_map(|f| f.vertices().iter().copied()))
+            let mut bounds: Vec<Option<Aabb>> = (0..self.nodes.len())
+                .map(|i| {
+                    Aabb::from_points(
+                        self.node_fragments(NodeId(i as u32))
+                            .flat_map(|f| f.vertices()),
+                    )
                 })
                 .collect();
             // Children come after their parents in the node list: a reverse pass sees
             // every child's subtree before its parent's.
             for index in (0..self.nodes.len()).rev() {
                 let node = &self.nodes[index];
-                for child in [node.front, node.back].into_iter().flatten() {
+                for child in [node.front(), node.back()].into_iter().flatten() {
                     bounds[index] = Aabb::union(bounds[index], bounds[child.index()]);
                 }
             }
@@ -213,6 +235,6 @@ impl BspTree {
     /// Fragments made by splitting: fragments minus input polygons.
     #[must_use]
     pub fn splits(&self) -> usize {
-        self.fragments.len().saturating_sub(self.input_polygons)
+        self.store.len().saturating_sub(self.input_polygons)
     }
 }

@@ -16,13 +16,15 @@
 //! `side_table`), and hands down to the chosen plane's sides what its rollout counted
 //! there ([`Known`]).
 
+use std::ops::ControlFlow;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use rayon::prelude::*;
 
+use super::draft::Draft;
 use super::side_table::{RolloutTree, SideTable};
-use super::{BspTree, BuildOptions, Heuristic};
+use super::{BuildOptions, Heuristic};
 use crate::geom::{Plane, Polygon, Split, Tolerance};
 
 /// The candidate a rollout picked, and what its rollout made on each side.
@@ -288,7 +290,9 @@ fn rollout(
             max_fragments: side.len().saturating_add(budget),
             ..*options
         };
-        counts[slot + 1] = BspTree::build(side, &limited).ok()?.splits();
+        counts[slot + 1] = Draft::build(side, &limited, &mut |_| ControlFlow::Continue(()))
+            .ok()?
+            .splits();
     }
     Some(counts)
 }

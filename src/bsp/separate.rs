@@ -16,7 +16,8 @@ use std::ops::ControlFlow;
 
 use rayon::prelude::*;
 
-use super::{BspTree, BuildError, BuildOptions, BuildProgress, Node, NodeId};
+use super::draft::{Draft, DraftNode};
+use super::{BuildError, BuildOptions, BuildProgress, NodeId};
 use crate::geom::{Aabb, Classification, Facing, Plane, Polygon, Tolerance, balanced_gap};
 
 /// A scene divided by free planes: the planes, and the clusters between them.
@@ -184,7 +185,7 @@ impl Separation {
         self,
         options: &BuildOptions,
         control: &mut dyn FnMut(BuildProgress) -> ControlFlow<()>,
-    ) -> Result<BspTree, BuildError> {
+    ) -> Result<Draft, BuildError> {
         let input: usize =
             self.clusters.iter().map(Vec::len).sum::<usize>() + self.separator_fragments();
         let chunk_size = (input / 64).max(1);
@@ -273,7 +274,7 @@ struct ClusterBuilds<'o> {
     /// those built.
     made: usize,
     placed: usize,
-    trees: Vec<BspTree>,
+    trees: Vec<Draft>,
 }
 
 impl ClusterBuilds<'_> {
@@ -286,28 +287,25 @@ impl ClusterBuilds<'_> {
     ) -> Result<(), BuildError> {
         let size: usize = chunk.iter().map(|(_, c)| c.len()).sum();
         let (placed, others) = (self.placed, self.made - size);
-        let trees =
-            if let [(index, _)] = chunk[..] {
-                let options = self.options_for(index, others);
-                let cluster = chunk.into_iter().flat_map(|(_, c)| c).collect();
-                let mut forward = |p: BuildProgress| {
-                    control(BuildProgress {
-                        placed: placed + p.placed,
-                        total: others + p.total,
-                    })
-                };
-                vec![BspTree::build_unseparated(cluster, &options, &mut forward)?]
-            } else {
-                chunk
-                    .into_par_iter()
-                    .map(|(index, cluster)| {
-                        let options = self.options_for(index, others);
-                        BspTree::build_unseparated(cluster, &options, &mut |_| {
-                            ControlFlow::Continue(())
-                        })
-                    })
-                    .collect::<Result<Vec<_>, _>>()?
+        let trees = if let [(index, _)] = chunk[..] {
+            let options = self.options_for(index, others);
+            let cluster = chunk.into_iter().flat_map(|(_, c)| c).collect();
+            let mut forward = |p: BuildProgress| {
+                control(BuildProgress {
+                    placed: placed + p.placed,
+                    total: others + p.total,
+                })
             };
+            vec![Draft::build_unseparated(cluster, &options, &mut forward)?]
+        } else {
+            chunk
+                .into_par_iter()
+                .map(|(index, cluster)| {
+                    let options = self.options_for(index, others);
+                    Draft::build_unseparated(cluster, &options, &mut |_| ControlFlow::Continue(()))
+                })
+                .collect::<Result<Vec<_>, _>>()?
+        };
         for tree in trees {
             self.placed += tree.fragments.len();
             self.made += tree.splits();
@@ -347,13 +345,13 @@ impl ClusterBuilds<'_> {
 /// nodes (the root first), then each cluster's nodes, in cluster order.
 fn join(
     separators: Vec<Separator>,
-    trees: Vec<BspTree>,
+    trees: Vec<Draft>,
     cluster_depths: &[u32],
     options: &BuildOptions,
     input_polygons: usize,
-) -> BspTree {
+) -> Draft {
     let node_count = separators.len() + trees.iter().map(|t| t.nodes.len()).sum::<usize>();
-    let fragment_count = input_polygons + trees.iter().map(BspTree::splits).sum::<usize>();
+    let fragment_count = input_polygons + trees.iter().map(Draft::splits).sum::<usize>();
     let mut nodes = Vec::with_capacity(node_count);
     let mut fragments = Vec::with_capacity(fragment_count);
     let mut roots = Vec::with_capacity(trees.len());
@@ -373,7 +371,7 @@ fn join(
         fragments.extend(separator.same);
         let same_end = fragments.len() as u32;
         fragments.extend(separator.opposite);
-        nodes.push(Node {
+        nodes.push(DraftNode {
             plane: separator.plane,
             start,
             same_end,
@@ -392,12 +390,11 @@ fn join(
         );
         fragments.extend(tree.fragments);
     }
-    BspTree {
+    Draft {
         nodes,
         fragments,
         tolerance: options.tolerance,
         heuristic: options.heuristic,
         input_polygons,
-        subtree_bounds: std::sync::OnceLock::new(),
     }
 }

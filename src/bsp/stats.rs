@@ -3,7 +3,6 @@
 use serde::Serialize;
 
 use super::{BspTree, Node};
-use crate::geom::Polygon;
 
 /// Size and shape of a tree. How many polygons went in and how much memory the tree holds
 /// are [`BspTree::input_polygons`] and [`BspTree::memory_bytes`].
@@ -60,16 +59,16 @@ impl BspTree {
     #[must_use]
     pub fn stats(&self) -> TreeStats {
         let nodes = self.nodes.len();
-        let fragments = self.fragments.len();
+        let fragments = self.fragment_count();
         let subtree = self.subtree_fragment_counts();
         let fragments_at = |n: &Node| n.fragment_count();
         let count = |child: Option<super::NodeId>| child.map_or(0, |c| subtree[c.index()]);
         let internal: Vec<f64> = self
             .nodes
             .iter()
-            .filter(|n| n.front.is_some() || n.back.is_some())
+            .filter(|n| n.front().is_some() || n.back().is_some())
             .map(|n| {
-                let (f, b) = (count(n.front), count(n.back));
+                let (f, b) = (count(n.front()), count(n.back()));
                 f.min(b) as f64 / f.max(b) as f64
             })
             .collect();
@@ -91,7 +90,7 @@ impl BspTree {
             leaves: self
                 .nodes
                 .iter()
-                .filter(|n| n.front.is_none() && n.back.is_none())
+                .filter(|n| n.front().is_none() && n.back().is_none())
                 .count(),
             max_depth: self.nodes.iter().map(|n| n.depth).max().unwrap_or(0),
             mean_depth,
@@ -121,7 +120,7 @@ impl BspTree {
         let mut counts: Vec<usize> = self.nodes.iter().map(Node::fragment_count).collect();
         for i in (0..self.nodes.len()).rev() {
             let node = &self.nodes[i];
-            let below: usize = [node.front, node.back]
+            let below: usize = [node.front(), node.back()]
                 .into_iter()
                 .flatten()
                 .map(|c| counts[c.index()])
@@ -131,17 +130,11 @@ impl BspTree {
         counts
     }
 
-    /// Bytes held by the tree: nodes, fragments and their vertices.
+    /// Bytes held by the tree: nodes, fragments, their corners, the shared vertices and
+    /// planes.
     #[must_use]
     pub fn memory_bytes(&self) -> usize {
-        let vertex_bytes: usize = self
-            .fragments
-            .iter()
-            .map(|f| std::mem::size_of_val(f.vertices()))
-            .sum();
-        self.nodes.capacity() * std::mem::size_of::<Node>()
-            + self.fragments.capacity() * std::mem::size_of::<Polygon>()
-            + vertex_bytes
+        self.nodes.capacity() * std::mem::size_of::<Node>() + self.store.memory_bytes()
     }
 }
 

@@ -4,7 +4,7 @@
 use std::ops::Range;
 
 use super::{BspTree, NodeId};
-use crate::geom::{Plane, Polygon, Viewpoint};
+use crate::geom::{Plane, PolygonRef, Viewpoint};
 
 /// Which way to walk the tree for an eye point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
@@ -77,12 +77,18 @@ impl BspTree {
     }
 
     /// The fragments back to front for a viewpoint: the painter's order.
-    pub fn back_to_front(&self, viewpoint: impl Into<Viewpoint>) -> impl Iterator<Item = &Polygon> {
+    pub fn back_to_front(
+        &self,
+        viewpoint: impl Into<Viewpoint>,
+    ) -> impl Iterator<Item = PolygonRef<'_>> {
         self.traverse(viewpoint, Order::BackToFront).map(|(_, p)| p)
     }
 
     /// The fragments front to back for a viewpoint.
-    pub fn front_to_back(&self, viewpoint: impl Into<Viewpoint>) -> impl Iterator<Item = &Polygon> {
+    pub fn front_to_back(
+        &self,
+        viewpoint: impl Into<Viewpoint>,
+    ) -> impl Iterator<Item = PolygonRef<'_>> {
         self.traverse(viewpoint, Order::FrontToBack).map(|(_, p)| p)
     }
 }
@@ -103,7 +109,7 @@ impl Traversal<'_> {
     /// (reversed as a whole for front-to-back).
     fn node_ranges(&self, id: NodeId) -> (Range<usize>, Option<Range<usize>>) {
         let node = self.tree.node(id);
-        let (facing_eye, facing_away) = if self.eye_in_front(&node.plane) {
+        let (facing_eye, facing_away) = if self.eye_in_front(self.tree.store.plane(node.plane)) {
             (node.same_facing(), node.opposite_facing())
         } else {
             (node.opposite_facing(), node.same_facing())
@@ -120,10 +126,10 @@ impl Traversal<'_> {
 
     fn expand(&mut self, id: NodeId) {
         let node = self.tree.node(id);
-        let (near, far) = if self.eye_in_front(&node.plane) {
-            (node.front, node.back)
+        let (near, far) = if self.eye_in_front(self.tree.store.plane(node.plane)) {
+            (node.front(), node.back())
         } else {
-            (node.back, node.front)
+            (node.back(), node.front())
         };
         let (first, last) = match self.order {
             Order::BackToFront => (far, near),
@@ -143,7 +149,7 @@ impl<'a> Traversal<'a> {
     pub fn next_entering(
         &mut self,
         enter: &mut impl FnMut(NodeId) -> bool,
-    ) -> Option<(NodeId, &'a Polygon)> {
+    ) -> Option<(NodeId, PolygonRef<'a>)> {
         loop {
             if let Some((id, range, then)) = &mut self.current {
                 let id = *id;
@@ -152,7 +158,7 @@ impl<'a> Traversal<'a> {
                     Order::FrontToBack => range.next_back(),
                 };
                 if let Some(index) = index {
-                    return Some((id, &self.tree.fragments[index]));
+                    return Some((id, self.tree.store.get(index)));
                 }
                 match then.take() {
                     Some(next_range) => *range = next_range,
@@ -176,7 +182,7 @@ impl<'a> Traversal<'a> {
 }
 
 impl<'a> Iterator for Traversal<'a> {
-    type Item = (NodeId, &'a Polygon);
+    type Item = (NodeId, PolygonRef<'a>);
 
     fn next(&mut self) -> Option<Self::Item> {
         self.next_entering(&mut |_| true)

@@ -2,8 +2,8 @@
 
 use std::collections::HashMap;
 
-use super::{BspTree, NodeId};
-use crate::geom::{Classification, Facing, Plane, Polygon};
+use super::{BspTree, Fragments, NodeId};
+use crate::geom::{Classification, Facing, Plane, Polygon, PolygonRef};
 
 /// A broken tree invariant, with enough detail to find it.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -73,10 +73,10 @@ impl BspTree {
             path.extend(parent);
             self.check_node(id, &path)?;
             let node = self.node(id);
-            if let Some(back) = node.back {
+            if let Some(back) = node.back() {
                 stack.push((back, depth + 1, Some((id, false))));
             }
-            if let Some(front) = node.front {
+            if let Some(front) = node.front() {
                 stack.push((front, depth + 1, Some((id, true))));
             }
         }
@@ -100,7 +100,7 @@ impl BspTree {
         for p in input {
             sums.entry(p.face().0).or_default().1 += p.area();
         }
-        for f in &self.fragments {
+        for f in self.fragments() {
             sums.entry(f.face().0).or_default().0 += f.area();
         }
         let mut faces: Vec<_> = sums.into_iter().collect();
@@ -134,7 +134,7 @@ impl BspTree {
             }
             next_fragment = node.end;
         }
-        if next_fragment as usize != self.fragments.len() {
+        if next_fragment as usize != self.fragment_count() {
             return structure(0, "fragment runs do not cover every fragment".into());
         }
         let Some(root) = self.root() else {
@@ -152,10 +152,15 @@ impl BspTree {
                 return structure(id.0, format!("depth {} but reached at {depth}", node.depth));
             }
             // Only a free plane holds no fragment, and it divides something.
-            if node.start == node.end && node.front.is_none() && node.back.is_none() {
+            if node.start == node.end && node.front().is_none() && node.back().is_none() {
                 return structure(id.0, "a leaf that holds no fragment".into());
             }
-            stack.extend(node.front.iter().chain(&node.back).map(|&c| (c, depth + 1)));
+            stack.extend(
+                node.front()
+                    .iter()
+                    .chain(&node.back())
+                    .map(|&c| (c, depth + 1)),
+            );
         }
         match seen.iter().position(|&s| !s) {
             Some(unreached) => structure(unreached as u32, "unreachable from the root".into()),
@@ -170,8 +175,10 @@ impl BspTree {
             (node.same_facing(), Facing::Same, "same-facing"),
             (node.opposite_facing(), Facing::Opposite, "opposite-facing"),
         ] {
-            for fragment in &self.fragments[range] {
-                if fragment.classify(&node.plane, tolerance) != Classification::Coplanar(facing) {
+            for fragment in Fragments::new(&self.store, range) {
+                if fragment.classify(self.node_plane(id), tolerance)
+                    != Classification::Coplanar(facing)
+                {
                     return Err(ValidationError::NotCoplanar {
                         node: id.0,
                         face: fragment.face().0,
@@ -181,7 +188,7 @@ impl BspTree {
             }
         }
         for &(ancestor, in_front) in path {
-            let plane = self.node(ancestor).plane;
+            let plane = *self.node_plane(ancestor);
             for fragment in self.node_fragments(id) {
                 let overshoot =
                     wrong_side_overshoot(fragment, &plane, in_front, self.tolerance.get());
@@ -202,12 +209,11 @@ impl BspTree {
 /// How far the fragment's worst vertex is past the tolerance on the wrong side of `plane`
 /// (zero or negative if none is). Split vertices are interpolated, so a vertex of a piece
 /// may sit a few rounding errors beyond a vertex of its parent: the check allows that.
-fn wrong_side_overshoot(fragment: &Polygon, plane: &Plane, in_front: bool, eps: f64) -> f64 {
+fn wrong_side_overshoot(fragment: PolygonRef<'_>, plane: &Plane, in_front: bool, eps: f64) -> f64 {
     let sign = if in_front { 1.0 } else { -1.0 };
     fragment
         .vertices()
-        .iter()
-        .map(|&v| {
+        .map(|v| {
             let rounding = 16.0 * f64::EPSILON * (v.abs().max_element() + plane.d().abs());
             -sign * plane.signed_distance(v) - eps - rounding
         })

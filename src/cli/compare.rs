@@ -83,7 +83,7 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
         Some(n) => {
             let planes: Vec<_> = renderer
                 .tree()
-                .map(|tree| tree.nodes().iter().map(|node| *node.plane()).collect())
+                .map(|tree| tree.node_planes().copied().collect())
                 .unwrap_or_default();
             check_views(&scene, &planes, n, args.camera.size)
                 .into_iter()

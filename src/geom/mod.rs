@@ -9,6 +9,7 @@ mod gap;
 mod outline;
 mod plane;
 mod polygon;
+mod polygon_ref;
 mod sphere;
 mod tolerance;
 mod triangulate;
@@ -24,6 +25,7 @@ pub use polygon::{
     polygon_area, sides_of,
 };
 pub(crate) use polygon::{dedup_ring, face_plane, remove_spikes};
+pub use polygon_ref::{PolygonRef, Vertices};
 pub use sphere::{Sphere, SphereSide};
 pub use tolerance::Tolerance;
 pub use triangulate::ear_clip;

@@ -126,6 +126,22 @@ impl Polygon {
         }
     }
 
+    /// A polygon from parts known to fit together: the vertices of a convex part of a
+    /// polygon with this plane, face and material (a copy of a tree's fragment).
+    pub(crate) fn with_parts(
+        vertices: Vec<DVec3>,
+        plane: Plane,
+        face: FaceId,
+        material: MaterialId,
+    ) -> Self {
+        Self {
+            vertices,
+            plane,
+            face,
+            material,
+        }
+    }
+
     /// Makes `self` the rigid move of `source` (rotated about the origin, then translated),
     /// reusing `self`'s vertex storage: a moving object's fragments are posed this way each
     /// frame without allocating.
@@ -364,11 +380,21 @@ pub enum PointSides {
 #[must_use]
 #[inline]
 pub fn sides_of(points: &[DVec3], plane: &Plane, tolerance: Tolerance) -> PointSides {
+    sides_of_points(points.iter().copied(), plane, tolerance)
+}
+
+/// [`sides_of`] for points from an iterator (a pooled polygon's vertices).
+#[inline]
+pub(crate) fn sides_of_points(
+    points: impl Iterator<Item = DVec3>,
+    plane: &Plane,
+    tolerance: Tolerance,
+) -> PointSides {
     // Without branches or an early exit: this is the build's innermost test, and whether
     // a vertex is in front is too random for the branch predictor.
     let eps = tolerance.get();
     let (mut front, mut back) = (false, false);
-    for &v in points {
+    for v in points {
         let distance = plane.signed_distance(v);
         front |= distance > eps;
         back |= distance < -eps;

@@ -20,7 +20,7 @@
 use glam::{DVec2, DVec3};
 
 use crate::camera::Camera;
-use crate::geom::{Polygon, Tolerance, Viewpoint, clip_convex};
+use crate::geom::{Polygon, PolygonRef, Tolerance, Viewpoint, clip_convex};
 use crate::raster::{OrderSource, SceneView};
 
 /// What a plain depth sort sorts by.
@@ -43,14 +43,16 @@ pub enum Baseline {
 }
 
 impl OrderSource for Baseline {
-    fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<&'a Polygon>) {
+    fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<PolygonRef<'a>>) {
         let polygons = view.scene.polygons();
         match *self {
             Baseline::DepthSort(key) => {
-                out.extend(depth_sorted(polygons, view.camera.viewpoint(), key));
+                let sorted = depth_sorted(polygons, view.camera.viewpoint(), key);
+                out.extend(sorted.into_iter().map(PolygonRef::from));
             }
             Baseline::Newell => {
-                out.extend(newell_order(polygons, &view.camera, view.scene.tolerance()));
+                let sorted = newell_order(polygons, &view.camera, view.scene.tolerance());
+                out.extend(sorted.into_iter().map(PolygonRef::from));
             }
         }
     }

@@ -550,7 +550,7 @@ pub fn measure(
         }
         let planes: Vec<_> = trees
             .first()
-            .map(|(_, t)| t.nodes().iter().map(|n| *n.plane()).collect())
+            .map(|(_, t)| t.node_planes().copied().collect())
             .unwrap_or_default();
         let views = check_views(&scene, &planes, plan.views, plan.size);
         progress(Progress::Stage(format!("{name}: methods")));

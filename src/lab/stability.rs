@@ -404,11 +404,9 @@ fn cameras(case: &Case, scene: &Scene) -> Result<Vec<Camera>, ExperimentError> {
             .collect(),
         CameraPlan::OnRootPlanes(n) => {
             let tree = BspTree::build_scene(scene, &BuildOptions::for_scene(scene))?;
-            tree.nodes()
-                .iter()
+            tree.node_planes()
                 .take(n)
-                .filter_map(|node| {
-                    let plane = node.plane();
+                .filter_map(|plane| {
                     // A point well off the scene, projected onto the plane.
                     let away = centre + (bounds.max() - bounds.min()) * 0.8;
                     let eye = away - plane.normal() * plane.signed_distance(away);

@@ -9,7 +9,7 @@ use glam::DVec2;
 
 use super::edge_flags::EdgeFlags;
 use super::project::{ProjectedFrame, ProjectedPolygon, ScreenVertex};
-use crate::geom::{Polygon, Viewpoint};
+use crate::geom::{PolygonRef, Viewpoint};
 use crate::scene::Scene;
 
 /// How outlines are drawn: `--edges`.
@@ -37,20 +37,19 @@ impl Default for EdgeStyle {
 
 /// Classifies each edge of `polygon` (a fragment of one of `scene`'s faces) into `out`
 /// (cleared first), one entry per vertex for the edge it starts.
-pub fn classify_edges(
-    polygon: &Polygon,
+pub fn classify_edges<'p>(
+    polygon: impl Into<PolygonRef<'p>>,
     scene: &Scene,
     viewpoint: &Viewpoint,
     out: &mut Vec<EdgeFlags>,
 ) {
     out.clear();
+    let polygon = polygon.into();
     let outlines = scene.outlines();
     let tolerance = scene.tolerance();
     let facing = viewpoint.side(polygon.plane()) >= 0.0;
-    let vertices = polygon.vertices();
-    let n = vertices.len();
-    out.extend((0..n).map(|i| {
-        let (a, b) = (vertices[i], vertices[(i + 1) % n]);
+    let ahead = polygon.vertices().cycle().skip(1);
+    out.extend(polygon.vertices().zip(ahead).map(|(a, b)| {
         match outlines.segment_under(polygon.face(), a, b, tolerance) {
             // Made by splitting or triangulating: the same face lies on the other side.
             None => EdgeFlags::SEAM,

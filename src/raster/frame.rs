@@ -13,7 +13,7 @@ use super::order::{Occlusion, OrderSource, SceneView};
 use super::project::{ProjectedFrame, Projector, screen_bounds};
 use super::shade::Shader;
 use crate::camera::Camera;
-use crate::geom::{Aabb, Polygon};
+use crate::geom::{Aabb, PolygonRef};
 use crate::scene::Scene;
 
 /// Where a frame's projected polygons go: a canvas, a depth buffer, a vector file.
@@ -124,7 +124,7 @@ struct CullingWalk<'c> {
     view: glam::DMat4,
     projection: glam::DMat4,
     shader: Shader<'c>,
-    projector: Projector,
+    projector: &'c mut Projector,
     canvas: &'c mut dyn CullingSink,
     batch: &'c mut ProjectedFrame,
     stats: CullingStats,
@@ -157,7 +157,7 @@ impl<'a> Occlusion<'a> for CullingWalk<'_> {
         hidden
     }
 
-    fn polygon(&mut self, polygon: &'a Polygon) {
+    fn polygon(&mut self, polygon: PolygonRef<'a>) {
         let before = self.batch.polygons().len();
         let (colour, alpha) = (self.shader.colour(polygon), self.shader.alpha(polygon));
         if !self.projector.project(polygon, colour, alpha, self.batch) {
@@ -229,8 +229,8 @@ fn screen_box(
 
 /// Clips, projects and shades polygons in the given order, appending to `frame`; with
 /// `options.edges`, says what each edge is.
-pub fn project_fragments<'a>(
-    fragments: impl IntoIterator<Item = &'a Polygon>,
+pub fn project_fragments<'a, P: Into<PolygonRef<'a>>>(
+    fragments: impl IntoIterator<Item = P>,
     scene: &Scene,
     camera: &Camera,
     options: &PaintOptions,
@@ -241,25 +241,26 @@ pub fn project_fragments<'a>(
         scene,
         camera,
         options,
-        options.edges.is_some(),
+        (&mut Projector::new(camera), options.edges.is_some()),
         frame,
     );
 }
 
-/// As [`project_fragments`], saying what each edge is when `classify` holds.
-fn project_classified<'a>(
-    fragments: impl IntoIterator<Item = &'a Polygon>,
+/// As [`project_fragments`], with `projector` aimed at `camera`, saying what each edge is
+/// when `classify` holds.
+fn project_classified<'a, P: Into<PolygonRef<'a>>>(
+    fragments: impl IntoIterator<Item = P>,
     scene: &Scene,
     camera: &Camera,
     options: &PaintOptions,
-    classify: bool,
+    (projector, classify): (&mut Projector, bool),
     frame: &mut ProjectedFrame,
 ) {
     let shader = Shader::new(scene, camera, options);
-    let mut projector = Projector::new(camera);
     let viewpoint = camera.viewpoint();
     let mut flags = Vec::new();
     for polygon in fragments {
+        let polygon = polygon.into();
         let (colour, alpha) = (shader.colour(polygon), shader.alpha(polygon));
         if classify {
             classify_edges(polygon, scene, &viewpoint, &mut flags);
@@ -270,11 +271,20 @@ fn project_classified<'a>(
     }
 }
 
+/// The projector kept in `slot` (made on first use), aimed at `camera` for a new frame.
+fn aimed<'p>(slot: &'p mut Option<Projector>, camera: &Camera) -> &'p mut Projector {
+    let projector = slot.get_or_insert_with(|| Projector::new(camera));
+    projector.aim(camera);
+    projector
+}
+
 /// Draws frames from any order source into any sink, keeping its buffers from frame to
 /// frame: the loop every picture of the crate goes through.
 #[derive(Clone, Debug, Default)]
 pub struct FrameDrawer {
     frame: ProjectedFrame,
+    /// Kept from frame to frame with its buffers and its room for shared vertices.
+    projector: Option<Projector>,
     times: FrameTimes,
     ordered: usize,
     culling: Option<CullingStats>,
@@ -299,7 +309,7 @@ impl FrameDrawer {
     ) -> FrameTimes {
         let options = options.effective();
         let start = Instant::now();
-        let mut order: Vec<&Polygon> = Vec::new();
+        let mut order: Vec<PolygonRef<'_>> = Vec::new();
         let view = SceneView {
             scene,
             camera: *camera,
@@ -323,7 +333,15 @@ impl FrameDrawer {
         let ordered = Instant::now();
         self.frame.clear();
         let classify = options.edges.is_some() || sink.wants_edge_flags();
-        project_classified(order, scene, camera, &options, classify, &mut self.frame);
+        let projector = aimed(&mut self.projector, camera);
+        project_classified(
+            order,
+            scene,
+            camera,
+            &options,
+            (projector, classify),
+            &mut self.frame,
+        );
         let projected = Instant::now();
         if !stream {
             sink.begin(size, &options);
@@ -352,12 +370,13 @@ impl FrameDrawer {
     ) {
         self.frame.clear();
         let camera = view.camera;
+        let projector = aimed(&mut self.projector, &camera);
         let mut walk = CullingWalk {
             camera,
             view: camera.view(),
             projection: camera.projection(),
             shader: Shader::new(view.scene, &camera, options),
-            projector: Projector::new(&camera),
+            projector,
             canvas,
             batch: &mut self.frame,
             stats: CullingStats::default(),

@@ -33,6 +33,7 @@ mod project;
 mod rasterise;
 mod shade;
 mod supersample;
+mod vertex_cache;
 mod zbuffer;
 
 pub use abuffer::ABuffer;

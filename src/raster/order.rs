@@ -7,7 +7,7 @@
 
 use crate::bsp::{BspTree, MovingFrame, NodeId, Order};
 use crate::camera::Camera;
-use crate::geom::{Aabb, Polygon};
+use crate::geom::{Aabb, PolygonRef};
 use crate::scene::Scene;
 
 /// What an order is asked for: a scene seen from a camera.
@@ -25,7 +25,7 @@ pub struct SceneView<'a> {
 pub trait OrderSource {
     /// Appends the polygons to draw for `view` to `out`, back to front: a polygon comes
     /// after every polygon it may hide.
-    fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<&'a Polygon>);
+    fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<PolygonRef<'a>>);
 
     /// Hands the same polygons to `occlusion` front to back (the exact reverse of
     /// [`order`](Self::order)), leaving out any group of them `occlusion` says is hidden.
@@ -47,12 +47,12 @@ pub trait Occlusion<'a> {
     /// say so wrongly; may always answer `false`.
     fn hidden(&mut self, bounds: &Aabb) -> bool;
     /// Takes the next polygon, nearest first.
-    fn polygon(&mut self, polygon: &'a Polygon);
+    fn polygon(&mut self, polygon: PolygonRef<'a>);
 }
 
 /// The BSP painter's order: the tree's view-dependent in-order walk.
 impl OrderSource for BspTree {
-    fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<&'a Polygon>) {
+    fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<PolygonRef<'a>>) {
         out.extend(
             self.traverse(view.camera.viewpoint(), Order::BackToFront)
                 .cull_back_faces(view.cull_back_faces)
@@ -78,7 +78,7 @@ impl OrderSource for BspTree {
 
 /// A moving scene's frame: the static tree with the posed objects merged in.
 impl OrderSource for MovingFrame {
-    fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<&'a Polygon>) {
+    fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<PolygonRef<'a>>) {
         self.back_to_front(view.camera.viewpoint(), view.cull_back_faces, out);
     }
 }
@@ -89,26 +89,26 @@ impl OrderSource for MovingFrame {
 pub struct SceneOrder;
 
 impl OrderSource for SceneOrder {
-    fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<&'a Polygon>) {
-        out.extend(view.scene.polygons());
+    fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<PolygonRef<'a>>) {
+        out.extend(view.scene.polygons().iter().map(PolygonRef::from));
     }
 }
 
 /// Polygons in an order fixed beforehand, whatever the camera: for tests and examples
 /// that paint a given order. Back faces are culled by their side of the eye.
 #[derive(Clone, Debug, Default)]
-pub struct GivenOrder<'p>(pub Vec<&'p Polygon>);
+pub struct GivenOrder<'p>(pub Vec<PolygonRef<'p>>);
 
-impl<'p> FromIterator<&'p Polygon> for GivenOrder<'p> {
-    fn from_iter<I: IntoIterator<Item = &'p Polygon>>(polygons: I) -> Self {
-        GivenOrder(polygons.into_iter().collect())
+impl<'p, P: Into<PolygonRef<'p>>> FromIterator<P> for GivenOrder<'p> {
+    fn from_iter<I: IntoIterator<Item = P>>(polygons: I) -> Self {
+        GivenOrder(polygons.into_iter().map(Into::into).collect())
     }
 }
 
 impl OrderSource for GivenOrder<'_> {
-    fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<&'a Polygon>) {
+    fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<PolygonRef<'a>>) {
         let viewpoint = view.camera.viewpoint();
-        let shown = |p: &&Polygon| !view.cull_back_faces || viewpoint.in_front_of(p.plane());
+        let shown = |p: &PolygonRef<'a>| !view.cull_back_faces || viewpoint.in_front_of(p.plane());
         out.extend(self.0.iter().copied().filter(shown));
     }
 }
@@ -124,7 +124,7 @@ pub struct FirstOf<'s> {
 }
 
 impl OrderSource for FirstOf<'_> {
-    fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<&'a Polygon>) {
+    fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<PolygonRef<'a>>) {
         let start = out.len();
         self.source.order(view, out);
         out.truncate(start + self.count);

@@ -10,8 +10,9 @@
 use glam::{DMat4, DVec3, DVec4};
 
 use super::edge_flags::EdgeFlags;
+use super::vertex_cache::VertexCache;
 use crate::camera::Camera;
-use crate::geom::{Cut, FaceId, Polygon, clip_convex_by};
+use crate::geom::{Cut, FaceId, PolygonRef, clip_convex_by};
 
 /// The guard band as a multiple of the viewport's half-size in NDC: clipped polygons stay
 /// within `[-GUARD_BAND, GUARD_BAND]` in NDC, about three image sizes beyond each border.
@@ -174,6 +175,8 @@ pub struct Projector {
     clipped: Vec<(DVec3, EdgeFlags)>,
     clip_space: Vec<(DVec4, EdgeFlags)>,
     clip_scratch: Vec<(DVec4, EdgeFlags)>,
+    /// View-space positions of the shared vertices met this frame.
+    cache: VertexCache,
 }
 
 /// The vertex where a clipping plane cuts the edge from `a` to `b`: a cut where the ring
@@ -197,24 +200,38 @@ impl Projector {
     /// A projector for `camera`.
     #[must_use]
     pub fn new(camera: &Camera) -> Self {
-        Self {
-            view: camera.view(),
-            projection: camera.projection(),
-            near: camera.near(),
-            width: f64::from(camera.width()),
-            height: f64::from(camera.height()),
+        let mut projector = Self {
+            view: DMat4::IDENTITY,
+            projection: DMat4::IDENTITY,
+            near: 0.0,
+            width: 0.0,
+            height: 0.0,
             view_space: Vec::new(),
             clipped: Vec::new(),
             clip_space: Vec::new(),
             clip_scratch: Vec::new(),
-        }
+            cache: VertexCache::default(),
+        };
+        projector.aim(camera);
+        projector
+    }
+
+    /// Starts a frame for `camera`, keeping the buffers (and the room for shared
+    /// vertices) of earlier frames.
+    pub fn aim(&mut self, camera: &Camera) {
+        self.view = camera.view();
+        self.projection = camera.projection();
+        self.near = camera.near();
+        self.width = f64::from(camera.width());
+        self.height = f64::from(camera.height());
+        self.cache.next_frame();
     }
 
     /// Clips `polygon` to the view volume (near, far, guard band) and appends its screen
     /// polygon to `frame`. Returns `false` (appending nothing) if nothing is left.
-    pub fn project(
+    pub fn project<'p>(
         &mut self,
-        polygon: &Polygon,
+        polygon: impl Into<PolygonRef<'p>>,
         colour: [u8; 3],
         alpha: u8,
         frame: &mut ProjectedFrame,
@@ -225,20 +242,35 @@ impl Projector {
     /// As [`project`](Self::project), carrying what each edge of `polygon` is (`flags[i]`
     /// for the edge from vertex `i`) through the clipping; edges along a clipping plane
     /// get [`EdgeFlags::NONE`].
-    pub fn project_flagged(
+    pub fn project_flagged<'p>(
         &mut self,
-        polygon: &Polygon,
+        polygon: impl Into<PolygonRef<'p>>,
         flags: Option<&[EdgeFlags]>,
         colour: [u8; 3],
         alpha: u8,
         frame: &mut ProjectedFrame,
     ) -> bool {
         self.view_space.clear();
-        let vertices = polygon.vertices();
+        let polygon = polygon.into();
         let flag = |i: usize| flags.map_or(EdgeFlags::NONE, |f| f[i]);
-        self.view_space.extend(
-            (0..vertices.len()).map(|i| (self.view.transform_point3(vertices[i]), flag(i))),
-        );
+        let view = self.view;
+        match polygon.pooled_corners() {
+            Some((pool, indices)) => {
+                let cache = &mut self.cache;
+                self.view_space.extend(
+                    indices
+                        .iter()
+                        .enumerate()
+                        .map(|(i, &k)| (cache.view_position(pool, k, &view), flag(i))),
+                );
+            }
+            None => self.view_space.extend(
+                polygon
+                    .vertices()
+                    .enumerate()
+                    .map(|(i, v)| (view.transform_point3(v), flag(i))),
+            ),
+        }
         // Near plane in view space: inside where -z - near >= 0. Clipping a polygon wholly
         // inside a plane would copy it unchanged, so only polygons crossing it are clipped.
         let near = self.near;
@@ -310,7 +342,7 @@ impl Projector {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geom::{MaterialId, Tolerance};
+    use crate::geom::{MaterialId, Polygon, Tolerance};
 
     fn camera() -> Camera {
         Camera::new(

@@ -3,7 +3,7 @@
 
 use super::PaintOptions;
 use crate::camera::Camera;
-use crate::geom::{FaceId, Polygon};
+use crate::geom::{FaceId, PolygonRef};
 use crate::scene::{Opacity, Scene};
 
 /// How fragments are coloured.
@@ -46,7 +46,8 @@ impl<'a> Shader<'a> {
 
     /// The colour of a fragment.
     #[must_use]
-    pub fn colour(&self, polygon: &Polygon) -> [u8; 3] {
+    pub fn colour<'p>(&self, polygon: impl Into<PolygonRef<'p>>) -> [u8; 3] {
+        let polygon = polygon.into();
         match self.shading {
             Shading::FaceId => face_colour(polygon.face()),
             Shading::Flat => {
@@ -61,7 +62,8 @@ impl<'a> Shader<'a> {
     /// The 8-bit alpha a fragment composites with: its material's opacity (or the
     /// override); face-id images are always opaque.
     #[must_use]
-    pub fn alpha(&self, polygon: &Polygon) -> u8 {
+    pub fn alpha<'p>(&self, polygon: impl Into<PolygonRef<'p>>) -> u8 {
+        let polygon = polygon.into();
         match self.shading {
             Shading::FaceId => 255,
             Shading::Flat | Shading::Unlit => self

@@ -13,7 +13,7 @@ use tiny_skia::Pixmap;
 
 use crate::bsp::{BspTree, MovingFrame, NodeId, Order};
 use crate::camera::Camera;
-use crate::geom::{FaceId, Plane, Polygon};
+use crate::geom::{FaceId, Plane, PolygonRef};
 use crate::lab::check::{Reference, Timing, Truth, evaluate};
 use crate::lab::method::{Method, Renderer};
 use crate::raster::{
@@ -414,7 +414,7 @@ impl PictureMaker {
         }
     }
 
-    fn outline(&mut self, polygon: &Polygon, camera: &Camera) {
+    fn outline(&mut self, polygon: PolygonRef<'_>, camera: &Camera) {
         let mut frame = ProjectedFrame::new();
         if Projector::new(camera).project(polygon, STEP_OUTLINE, 255, &mut frame)
             && let Some(projected) = frame.polygons().first()
@@ -450,9 +450,9 @@ fn step_info(
     tree: &BspTree,
     camera: &Camera,
     last: usize,
-    (node, polygon): (NodeId, &Polygon),
+    (node, polygon): (NodeId, PolygonRef<'_>),
 ) -> StepInfo {
-    let plane = *tree.node(node).plane();
+    let plane = *tree.node_plane(node);
     StepInfo {
         index: last + 1,
         face: polygon.face(),

@@ -8,7 +8,8 @@ pub mod cli;
 use bspaint::lab::check::{Comparison, Reference};
 use bspaint::raster::{DepthPrecision, GivenOrder, IdImage, OrderSource};
 use bspaint::{
-    BspTree, BuildOptions, Camera, Heuristic, PaintOptions, Painter, Polygon, Scene, SceneOptions,
+    BspTree, BuildOptions, Camera, Heuristic, PaintOptions, Painter, Polygon, PolygonRef, Scene,
+    SceneOptions,
 };
 use glam::DVec3;
 use tiny_skia::Pixmap;
@@ -106,8 +107,8 @@ pub fn ids_of(source: &dyn OrderSource, scene: &Scene, camera: &Camera) -> IdIma
 }
 
 /// The painter's face-id image for polygons in a given drawing order.
-pub fn ids_in_order<'a>(
-    order: impl IntoIterator<Item = &'a Polygon>,
+pub fn ids_in_order<'a, P: Into<PolygonRef<'a>>>(
+    order: impl IntoIterator<Item = P>,
     scene: &Scene,
     camera: &Camera,
 ) -> IdImage {
@@ -228,18 +229,25 @@ pub fn can_hide(
 
 /// Checks a drawing order (painter's: later on top) against the oracle; returns the first
 /// pair drawn the wrong way round, as positions in the order.
-pub fn first_order_violation(
-    order: &[&Polygon],
+pub fn first_order_violation<'p, P: Copy + Into<PolygonRef<'p>>>(
+    order: &[P],
     eye: DVec3,
     margin: f64,
 ) -> Option<(usize, usize)> {
-    first_violation_where(order, eye, margin, |_| true, |_, _, _, _| false)
+    let owned = owned(order);
+    let order: Vec<&Polygon> = owned.iter().collect();
+    first_violation_where(&order, eye, margin, |_| true, |_, _, _, _| false)
+}
+
+/// Owned copies of polygons, whether borrowed from a scene or from a tree.
+pub fn owned<'p, P: Copy + Into<PolygonRef<'p>>>(polygons: &[P]) -> Vec<Polygon> {
+    polygons.iter().map(|&p| p.into().to_polygon()).collect()
 }
 
 /// As [`first_order_violation`], but only for what a camera can see: points (on both
 /// polygons) nearer than the near plane or outside the image do not count.
-pub fn first_visible_violation(
-    order: &[&Polygon],
+pub fn first_visible_violation<'p, P: Copy + Into<PolygonRef<'p>>>(
+    order: &[P],
     camera: &bspaint::Camera,
     margin: f64,
 ) -> Option<(usize, usize)> {
@@ -251,7 +259,9 @@ pub fn first_visible_violation(
             .is_some_and(|(s, _)| s.x >= 0.0 && s.x <= w && s.y >= 0.0 && s.y <= h)
     };
     let visible = move |p: DVec3| (p - eye).dot(forward) > near && in_image(p);
-    first_violation_where(order, eye, margin, visible, |_, _, _, _| false)
+    let owned = owned(order);
+    let order: Vec<&Polygon> = owned.iter().collect();
+    first_violation_where(&order, eye, margin, visible, |_, _, _, _| false)
 }
 
 /// The tree's own guarantee, checked: fragments come out of the walk in an order that is
@@ -263,7 +273,10 @@ pub fn first_visible_violation(
 /// within the tolerance. Any other such line of sight is an error.
 pub fn first_violation_in_tree(tree: &BspTree, eye: DVec3, margin: f64) -> Option<(usize, usize)> {
     use bspaint::bsp::{NodeId, Order};
-    let walk: Vec<(NodeId, &Polygon)> = tree.traverse(eye, Order::BackToFront).collect();
+    let walk: Vec<(NodeId, Polygon)> = tree
+        .traverse(eye, Order::BackToFront)
+        .map(|(id, p)| (id, p.to_polygon()))
+        .collect();
     let mut parent = vec![None; tree.nodes().len()];
     for (i, node) in tree.nodes().iter().enumerate() {
         for child in [node.front(), node.back()].into_iter().flatten() {
@@ -278,11 +291,11 @@ pub fn first_violation_in_tree(tree: &BspTree, eye: DVec3, margin: f64) -> Optio
                 v = parent[v.0 as usize].unwrap_or(v);
             }
         }
-        *tree.node(u).plane()
+        *tree.node_plane(u)
     };
     let eps = tree.tolerance().get();
     let slack = eps * (1.0 + 1e-9) + 1e-12;
-    let order: Vec<&Polygon> = walk.iter().map(|(_, p)| *p).collect();
+    let order: Vec<&Polygon> = walk.iter().map(|(_, p)| p).collect();
     let excused = |earlier: usize, later: usize, on_earlier: DVec3, on_later: DVec3| {
         let plane = separating(walk[earlier].0, walk[later].0);
         // The side of the plane the later-drawn fragment is on (it is the eye's).

@@ -6,7 +6,8 @@ use std::ops::Range;
 use super::{MovingFrame, Placement};
 use crate::bsp::{BspTree, BuildError, Node, NodeId, Order};
 use crate::geom::{
-    Classification, Facing, Plane, Polygon, Sphere, SphereSide, Split, Viewpoint, balanced_gap,
+    Classification, Facing, Plane, Polygon, PolygonRef, Sphere, SphereSide, Split, Viewpoint,
+    balanced_gap,
 };
 
 /// A subtree of the frame's tree.
@@ -44,6 +45,23 @@ struct Run {
     start: u32,
     same_end: u32,
     end: u32,
+}
+
+/// The polygons of one [`Store`], read in place.
+#[derive(Clone, Copy)]
+enum StoreView<'a> {
+    Tree(&'a BspTree),
+    Pool(&'a [Polygon]),
+}
+
+impl<'a> StoreView<'a> {
+    /// The polygons at `range`, in order.
+    fn range(self, range: Range<usize>) -> impl Iterator<Item = PolygonRef<'a>> {
+        range.map(move |i| match self {
+            StoreView::Tree(tree) => tree.store.get(i),
+            StoreView::Pool(pool) => PolygonRef::from(&pool[i]),
+        })
+    }
 }
 
 impl Run {
@@ -417,8 +435,8 @@ impl MovingFrame {
     fn split_run(&mut self, run: Run, plane: &Plane) -> Result<(Run, Run), BuildError> {
         let tolerance = self.moving.tolerance;
         let fragments = self.fragments(run.store);
-        let mut sides = fragments[run.start as usize..run.end as usize]
-            .iter()
+        let mut sides = fragments
+            .range(run.start as usize..run.end as usize)
             .map(|p| goes_front(p.classify(plane, tolerance)));
         match sides.next() {
             None => return Ok((run, Run::EMPTY)),
@@ -431,6 +449,7 @@ impl MovingFrame {
             }
             Some(_) => {}
         }
+        drop(sides);
         // Per side, the pieces facing the node's way and those facing the other way.
         let mut front = [Vec::new(), Vec::new()];
         let mut back = [Vec::new(), Vec::new()];
@@ -439,7 +458,8 @@ impl MovingFrame {
             .into_iter()
             .enumerate()
         {
-            for polygon in &fragments[range] {
+            for polygon in fragments.range(range) {
+                let polygon = polygon.to_polygon();
                 match polygon.split(plane, tolerance) {
                     Split::Spanning { front: f, back: b } => {
                         front[group].push(f);
@@ -447,10 +467,10 @@ impl MovingFrame {
                         splits += 1;
                     }
                     Split::Front | Split::Coplanar(Facing::Same) => {
-                        front[group].push(polygon.clone());
+                        front[group].push(polygon);
                     }
                     Split::Back | Split::Coplanar(Facing::Opposite) => {
-                        back[group].push(polygon.clone());
+                        back[group].push(polygon);
                     }
                 }
             }
@@ -501,11 +521,11 @@ impl MovingFrame {
         let from_tree = |tree: &BspTree, id: NodeId, store, wrap: &dyn Fn(NodeId) -> Link| {
             let node = tree.node(id);
             FrameNode {
-                plane: node.plane,
+                plane: *tree.node_plane(id),
                 run: Run::of(store, node),
                 sphere: None,
-                front: node.front.map_or(Link::Empty, wrap),
-                back: node.back.map_or(Link::Empty, wrap),
+                front: node.front().map_or(Link::Empty, wrap),
+                back: node.back().map_or(Link::Empty, wrap),
             }
         };
         match link {
@@ -536,15 +556,15 @@ impl MovingFrame {
         }
     }
 
-    fn fragments(&self, store: Store) -> &[Polygon] {
+    fn fragments(&self, store: Store) -> StoreView<'_> {
         match store {
             Store::Static => self
                 .moving
                 .static_tree
-                .as_ref()
-                .map_or(&[], |t| t.fragments()),
-            Store::Object(object) => self.posed[object as usize].fragments(),
-            Store::Pool => &self.pool,
+                .as_deref()
+                .map_or(StoreView::Pool(&[]), StoreView::Tree),
+            Store::Object(object) => StoreView::Tree(&self.posed[object as usize]),
+            Store::Pool => StoreView::Pool(&self.pool),
         }
     }
 
@@ -555,7 +575,7 @@ impl MovingFrame {
         link: Link,
         viewpoint: Viewpoint,
         cull_back_faces: bool,
-        out: &mut Vec<&'a Polygon>,
+        out: &mut Vec<PolygonRef<'a>>,
     ) {
         let whole = |tree: &'a BspTree, id| {
             tree.traverse_from(Some(id), viewpoint, Order::BackToFront)
@@ -597,9 +617,9 @@ impl MovingFrame {
                         (run.opposite_facing(), run.same_facing())
                     };
                     if !cull_back_faces {
-                        out.extend(&fragments[facing_away]);
+                        out.extend(fragments.range(facing_away));
                     }
-                    out.extend(&fragments[facing_eye]);
+                    out.extend(fragments.range(facing_eye));
                 }
             }
         }

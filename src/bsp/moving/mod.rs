@@ -35,7 +35,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use super::{BspTree, BuildError, BuildOptions, BuildProgress, Heuristic, NodeId};
-use crate::geom::{Aabb, Polygon, Sphere, Tolerance, Viewpoint};
+use crate::geom::{Aabb, Polygon, PolygonRef, Sphere, Tolerance, Viewpoint};
 use crate::scene::{AnimatedScene, LoadError, Motion, Scene, SceneOptions};
 
 use merge::{Cut, FrameNode, Link};
@@ -160,7 +160,7 @@ impl MovingScene {
             .static_tree
             .iter()
             .flat_map(|t| t.fragments())
-            .flat_map(|p| p.vertices().iter().copied());
+            .flat_map(|p| p.vertices());
         let objects = self.objects.iter().flat_map(|object| {
             (0..64).flat_map(move |i| {
                 let pose = object.motion.at(duration * f64::from(i) / 63.0);
@@ -188,12 +188,12 @@ impl MovingScene {
     /// Fragments before any frame splits them: the static tree's and the objects' trees'.
     #[must_use]
     pub fn base_fragments(&self) -> usize {
-        let statics = self.static_tree.as_ref().map_or(0, |t| t.fragments().len());
+        let statics = self.static_tree.as_ref().map_or(0, |t| t.fragment_count());
         statics
             + self
                 .objects
                 .iter()
-                .map(|o| o.tree.fragments().len())
+                .map(|o| o.tree.fragment_count())
                 .sum::<usize>()
     }
 }
@@ -215,11 +215,10 @@ fn subtree_spheres(tree: &BspTree) -> Vec<Sphere> {
     for (index, node) in tree.nodes().iter().enumerate().rev() {
         let own = || {
             tree.node_fragments(NodeId(index as u32))
-                .iter()
-                .flat_map(|p| p.vertices().iter().copied())
+                .flat_map(|p| p.vertices())
         };
         let children = || {
-            [node.front, node.back]
+            [node.front(), node.back()]
                 .into_iter()
                 .flatten()
                 .inspect(|child| debug_assert!(child.index() > index))
@@ -383,12 +382,9 @@ impl MovingFrame {
         {
             let pose = object.motion.at(time);
             let (rotation, translation) = (pose.rotation, pose.translation);
-            for (to, from) in posed.nodes.iter_mut().zip(&object.tree.nodes) {
-                to.plane = from.plane.moved_rigidly(rotation, translation);
-            }
-            for (to, from) in posed.fragments.iter_mut().zip(&object.tree.fragments) {
-                to.move_rigidly_from(from, rotation, translation);
-            }
+            posed
+                .store
+                .move_rigidly_from(&object.tree.store, rotation, translation);
             for (to, from) in spheres.iter_mut().zip(&object.spheres) {
                 *to = from.moved_rigidly(rotation, translation);
             }
@@ -401,7 +397,7 @@ impl MovingFrame {
         &'a self,
         viewpoint: Viewpoint,
         cull_back_faces: bool,
-        out: &mut Vec<&'a Polygon>,
+        out: &mut Vec<PolygonRef<'a>>,
     ) {
         self.emit(self.root, viewpoint, cull_back_faces, out);
     }
