@@ -38,8 +38,7 @@ use std::ops::Range;
 
 use glam::DVec3;
 
-use crate::geom::{Aabb, Plane, Tolerance};
-use store::FragmentStore;
+use crate::geom::{Aabb, PackedPolygons, Plane, Tolerance};
 
 /// The index of a node in its tree.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -113,7 +112,7 @@ impl Node {
 pub struct BspTree {
     nodes: Vec<Node>,
     /// The fragments, node by node in node order, with the planes of nodes and fragments.
-    store: FragmentStore,
+    store: PackedPolygons,
     tolerance: Tolerance,
     heuristic: Heuristic,
     input_polygons: usize,

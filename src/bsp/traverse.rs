@@ -47,7 +47,9 @@ pub struct Traversal<'a> {
 #[derive(Clone, Copy, Debug)]
 enum Step {
     Visit(NodeId),
-    Emit(NodeId),
+    /// A node's own fragments, with the side of its plane the eye is on (worked out when
+    /// the node was visited).
+    Emit(NodeId, bool),
 }
 
 impl BspTree {
@@ -107,9 +109,9 @@ impl Traversal<'_> {
 
     /// The node's fragment ranges in drawing order: facing away first, then facing the eye
     /// (reversed as a whole for front-to-back).
-    fn node_ranges(&self, id: NodeId) -> (Range<usize>, Option<Range<usize>>) {
+    fn node_ranges(&self, id: NodeId, eye_in_front: bool) -> (Range<usize>, Option<Range<usize>>) {
         let node = self.tree.node(id);
-        let (facing_eye, facing_away) = if self.eye_in_front(self.tree.store.plane(node.plane)) {
+        let (facing_eye, facing_away) = if eye_in_front {
             (node.same_facing(), node.opposite_facing())
         } else {
             (node.opposite_facing(), node.same_facing())
@@ -126,7 +128,8 @@ impl Traversal<'_> {
 
     fn expand(&mut self, id: NodeId) {
         let node = self.tree.node(id);
-        let (near, far) = if self.eye_in_front(self.tree.store.plane(node.plane)) {
+        let in_front = self.eye_in_front(self.tree.store.plane(node.plane));
+        let (near, far) = if in_front {
             (node.front(), node.back())
         } else {
             (node.back(), node.front())
@@ -137,7 +140,7 @@ impl Traversal<'_> {
         };
         // Pushed in reverse: `first` is popped first.
         self.stack.extend(last.map(Step::Visit));
-        self.stack.push(Step::Emit(id));
+        self.stack.push(Step::Emit(id, in_front));
         self.stack.extend(first.map(Step::Visit));
     }
 }
@@ -146,6 +149,7 @@ impl<'a> Traversal<'a> {
     /// The next fragment, skipping every subtree whose root `enter` turns down (it is asked
     /// once for each node, before the walk goes into it): a front-to-back walk that leaves
     /// out what is already hidden.
+    #[inline]
     pub fn next_entering(
         &mut self,
         enter: &mut impl FnMut(NodeId) -> bool,
@@ -172,8 +176,8 @@ impl<'a> Traversal<'a> {
                         self.expand(id);
                     }
                 }
-                Step::Emit(id) => {
-                    let (first, then) = self.node_ranges(id);
+                Step::Emit(id, in_front) => {
+                    let (first, then) = self.node_ranges(id, in_front);
                     self.current = Some((id, first, then));
                 }
             }
@@ -184,6 +188,7 @@ impl<'a> Traversal<'a> {
 impl<'a> Iterator for Traversal<'a> {
     type Item = (NodeId, PolygonRef<'a>);
 
+    #[inline]
     fn next(&mut self) -> Option<Self::Item> {
         self.next_entering(&mut |_| true)
     }

@@ -7,6 +7,7 @@ mod aabb;
 mod clip;
 mod gap;
 mod outline;
+mod packed;
 mod plane;
 mod polygon;
 mod polygon_ref;
@@ -19,6 +20,8 @@ pub use aabb::Aabb;
 pub use clip::{Cut, clip_convex, clip_convex_by};
 pub use gap::balanced_gap;
 pub use outline::{FaceOutlines, OutlineSegment};
+pub use packed::PackedPolygons;
+pub(crate) use packed::Packer;
 pub use plane::{Plane, PointSide, side_of_distance};
 pub use polygon::{
     Classification, FaceId, Facing, MaterialId, PointSides, Polygon, PolygonError, Split,

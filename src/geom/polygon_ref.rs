@@ -7,64 +7,47 @@
 
 use glam::DVec3;
 
+use super::packed::PackedPolygons;
 use super::polygon::{Polygon, sides_of_points};
 use super::{Classification, FaceId, Facing, MaterialId, Plane, PointSides, Tolerance};
 
 /// A convex polygon borrowed from a scene or a tree: its vertices, plane, face and
-/// material. Cheap to copy.
+/// material. Two words, cheap to copy: the drawing path passes thousands a frame.
 #[derive(Clone, Copy)]
-pub struct PolygonRef<'a> {
-    corners: Corners<'a>,
-    plane: &'a Plane,
-    face: FaceId,
-    material: MaterialId,
-}
+pub struct PolygonRef<'a>(Source<'a>);
 
-/// Where a borrowed polygon's vertices are.
+/// Where a borrowed polygon is.
 #[derive(Clone, Copy)]
-enum Corners<'a> {
-    /// In the polygon itself.
-    Own(&'a [DVec3]),
-    /// In a pool shared with other polygons, by index.
-    Pooled {
-        pool: &'a [DVec3],
-        indices: &'a [u32],
-    },
+enum Source<'a> {
+    /// A polygon that owns its vertices.
+    Own(&'a Polygon),
+    /// Polygon `index` of packed ones, its vertices in their shared pool.
+    Packed(&'a PackedPolygons, u32),
 }
 
 impl<'a> PolygonRef<'a> {
-    /// A polygon whose vertices are `pool[i]` for each `i` of `indices`, in order.
-    #[must_use]
-    pub(crate) fn pooled(
-        pool: &'a [DVec3],
-        indices: &'a [u32],
-        plane: &'a Plane,
-        face: FaceId,
-        material: MaterialId,
-    ) -> Self {
-        Self {
-            corners: Corners::Pooled { pool, indices },
-            plane,
-            face,
-            material,
-        }
+    /// Polygon `index` of `packed`.
+    pub(crate) fn packed(packed: &'a PackedPolygons, index: u32) -> Self {
+        Self(Source::Packed(packed, index))
     }
 
     /// The vertices, counter-clockwise around the plane's normal.
     #[must_use]
     pub fn vertices(&self) -> Vertices<'a> {
-        Vertices(match self.corners {
-            Corners::Own(vertices) => VertexIter::Own(vertices.iter()),
-            Corners::Pooled { pool, indices } => VertexIter::Pooled(pool, indices.iter()),
+        Vertices(match self.0 {
+            Source::Own(polygon) => VertexIter::Own(polygon.vertices().iter()),
+            Source::Packed(packed, index) => {
+                VertexIter::Pooled(packed.pool(), packed.corners(index).iter())
+            }
         })
     }
 
     /// How many vertices the polygon has.
     #[must_use]
     pub fn vertex_count(&self) -> usize {
-        match self.corners {
-            Corners::Own(vertices) => vertices.len(),
-            Corners::Pooled { indices, .. } => indices.len(),
+        match self.0 {
+            Source::Own(polygon) => polygon.vertices().len(),
+            Source::Packed(packed, index) => packed.corners(index).len(),
         }
     }
 
@@ -73,28 +56,37 @@ impl<'a> PolygonRef<'a> {
     /// these. `None` for a polygon that owns its vertices.
     #[must_use]
     pub fn pooled_corners(&self) -> Option<(&'a [DVec3], &'a [u32])> {
-        match self.corners {
-            Corners::Own(_) => None,
-            Corners::Pooled { pool, indices } => Some((pool, indices)),
+        match self.0 {
+            Source::Own(_) => None,
+            Source::Packed(packed, index) => Some((packed.pool(), packed.corners(index))),
         }
     }
 
     /// The polygon's plane.
     #[must_use]
     pub fn plane(&self) -> &'a Plane {
-        self.plane
+        match self.0 {
+            Source::Own(polygon) => polygon.plane(),
+            Source::Packed(packed, index) => packed.parts(index).0,
+        }
     }
 
     /// The id of the input face the polygon came from.
     #[must_use]
     pub fn face(&self) -> FaceId {
-        self.face
+        match self.0 {
+            Source::Own(polygon) => polygon.face(),
+            Source::Packed(packed, index) => packed.parts(index).1,
+        }
     }
 
     /// The polygon's material.
     #[must_use]
     pub fn material(&self) -> MaterialId {
-        self.material
+        match self.0 {
+            Source::Own(polygon) => polygon.material(),
+            Source::Packed(packed, index) => packed.parts(index).2,
+        }
     }
 
     /// Where the polygon lies relative to `plane` (as [`Polygon::classify`]).
@@ -105,7 +97,7 @@ impl<'a> PolygonRef<'a> {
             PointSides::Front => Classification::Front,
             PointSides::Back => Classification::Back,
             PointSides::On => {
-                Classification::Coplanar(if self.plane.normal().dot(plane.normal()) >= 0.0 {
+                Classification::Coplanar(if self.plane().normal().dot(plane.normal()) >= 0.0 {
                     Facing::Same
                 } else {
                     Facing::Opposite
@@ -117,9 +109,9 @@ impl<'a> PolygonRef<'a> {
     /// The polygon's area.
     #[must_use]
     pub fn area(&self) -> f64 {
-        match self.corners {
-            Corners::Own(vertices) => super::polygon_area(vertices),
-            Corners::Pooled { .. } => super::polygon_area(&self.vertices().collect::<Vec<_>>()),
+        match self.0 {
+            Source::Own(polygon) => polygon.area(),
+            Source::Packed(..) => super::polygon_area(&self.vertices().collect::<Vec<_>>()),
         }
     }
 
@@ -132,32 +124,30 @@ impl<'a> PolygonRef<'a> {
     /// An owned copy, with the same vertices, plane, face and material.
     #[must_use]
     pub fn to_polygon(&self) -> Polygon {
-        Polygon::with_parts(
-            self.vertices().collect(),
-            *self.plane,
-            self.face,
-            self.material,
-        )
+        match self.0 {
+            Source::Own(polygon) => polygon.clone(),
+            Source::Packed(..) => Polygon::with_parts(
+                self.vertices().collect(),
+                *self.plane(),
+                self.face(),
+                self.material(),
+            ),
+        }
     }
 }
 
 impl<'a> From<&'a Polygon> for PolygonRef<'a> {
     fn from(polygon: &'a Polygon) -> Self {
-        Self {
-            corners: Corners::Own(polygon.vertices()),
-            plane: polygon.plane(),
-            face: polygon.face(),
-            material: polygon.material(),
-        }
+        Self(Source::Own(polygon))
     }
 }
 
 /// Equal when the vertices, plane, face and material are: wherever the vertices are kept.
 impl PartialEq for PolygonRef<'_> {
     fn eq(&self, other: &Self) -> bool {
-        self.plane == other.plane
-            && self.face == other.face
-            && self.material == other.material
+        self.plane() == other.plane()
+            && self.face() == other.face()
+            && self.material() == other.material()
             && self.vertices().eq(other.vertices())
     }
 }
@@ -172,9 +162,9 @@ impl std::fmt::Debug for PolygonRef<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("PolygonRef")
             .field("vertices", &self.vertices().collect::<Vec<_>>())
-            .field("plane", self.plane)
-            .field("face", &self.face)
-            .field("material", &self.material)
+            .field("plane", self.plane())
+            .field("face", &self.face())
+            .field("material", &self.material())
             .finish()
     }
 }
@@ -223,11 +213,12 @@ impl DoubleEndedIterator for Vertices<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geom::Packer;
 
-    fn triangle() -> Polygon {
+    fn polygon(points: [[f64; 3]; 3], face: u32) -> Polygon {
         Polygon::new(
-            vec![DVec3::ZERO, DVec3::X, DVec3::Y],
-            FaceId(7),
+            points.into_iter().map(DVec3::from).collect(),
+            FaceId(face),
             MaterialId(1),
             Tolerance::new(1e-9).expect("tolerance"),
         )
@@ -235,33 +226,30 @@ mod tests {
     }
 
     #[test]
-    fn pooled_and_owned_read_the_same() {
-        let owned = triangle();
-        let pool = [DVec3::Z, DVec3::Y, DVec3::ZERO, DVec3::X];
-        let indices = [2, 3, 1];
-        let pooled = PolygonRef::pooled(
-            &pool,
-            &indices,
-            owned.plane(),
-            owned.face(),
-            owned.material(),
+    fn packed_and_owned_read_the_same() {
+        let first = polygon([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]], 7);
+        let second = polygon([[1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]], 8);
+        let mut packer = Packer::with_capacity(2);
+        packer.push(&first);
+        packer.push(&second);
+        let packed = packer.finish();
+        let (a, b) = (packed.get(0), packed.get(1));
+        assert_eq!(a, PolygonRef::from(&first));
+        assert_eq!(b, PolygonRef::from(&second));
+        assert_ne!(a, b);
+        assert_eq!(b.to_polygon(), second);
+        assert_eq!(
+            (b.vertex_count(), b.face(), b.material()),
+            (3, FaceId(8), MaterialId(1))
         );
-        assert_eq!(pooled, PolygonRef::from(&owned));
-        assert_eq!(pooled.to_polygon(), owned);
-        assert_eq!(pooled.vertex_count(), 3);
-        assert_eq!(pooled.pooled_corners(), Some((&pool[..], &indices[..])));
-        assert_eq!(PolygonRef::from(&owned).pooled_corners(), None);
-        assert!((pooled.area() - 0.5).abs() < 1e-15);
-        let reversed: Vec<DVec3> = pooled.vertices().rev().collect();
-        assert_eq!(reversed, vec![DVec3::Y, DVec3::X, DVec3::ZERO]);
-        let other_indices = [2, 3, 0];
-        let moved = PolygonRef::pooled(
-            &pool,
-            &other_indices,
-            owned.plane(),
-            owned.face(),
-            owned.material(),
-        );
-        assert_ne!(moved, pooled);
+        assert!((b.area() - 0.5).abs() < 1e-15);
+        // The two triangles share an edge: four vertices in the pool, not six.
+        let (pool, corners) = b.pooled_corners().expect("packed");
+        assert_eq!(pool.len(), 4);
+        assert_eq!(corners.len(), 3);
+        assert_eq!(PolygonRef::from(&first).pooled_corners(), None);
+        let reversed: Vec<DVec3> = b.vertices().rev().collect();
+        assert_eq!(reversed, vec![DVec3::Y, DVec3::ONE.with_z(0.0), DVec3::X]);
+        assert_eq!(std::mem::size_of::<PolygonRef<'_>>(), 16);
     }
 }
