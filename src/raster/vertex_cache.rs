@@ -78,6 +78,12 @@ impl VertexCache {
 mod tests {
     use super::*;
 
+    /// Asserts that the cache gives exactly the transformed vertex.
+    fn assert_exact(cache: &mut VertexCache, pool: &[DVec3], index: u32, view: &DMat4) {
+        let expected = view.transform_point3(pool[index as usize]);
+        assert_eq!(cache.view_position(pool, index, view), expected);
+    }
+
     #[test]
     fn positions_are_exact_and_follow_the_frame() {
         let pool = [DVec3::new(1.0, 2.0, 3.0), DVec3::new(-4.0, 0.5, 9.0)];
@@ -86,30 +92,15 @@ mod tests {
         let second = DMat4::from_rotation_y(0.7);
         let mut cache = VertexCache::default();
         cache.next_frame();
-        for _ in 0..2 {
-            assert_eq!(
-                cache.view_position(&pool, 1, &first),
-                first.transform_point3(pool[1])
-            );
+        // The first look-up of a frame transforms, the second reads the cache; a second
+        // pool in the same frame is transformed, not cached, and leaves the first one's.
+        for (pool, index) in [(&pool[..], 1), (&pool, 1), (&other, 0), (&pool, 1)] {
+            assert_exact(&mut cache, pool, index, &first);
         }
-        // A second pool in the same frame is transformed, not cached.
-        assert_eq!(
-            cache.view_position(&other, 0, &first),
-            first.transform_point3(other[0])
-        );
-        assert_eq!(
-            cache.view_position(&pool, 1, &first),
-            first.transform_point3(pool[1])
-        );
         // The next frame's camera is not served the last frame's positions.
         cache.next_frame();
-        assert_eq!(
-            cache.view_position(&pool, 1, &second),
-            second.transform_point3(pool[1])
-        );
-        assert_eq!(
-            cache.view_position(&pool, 0, &second),
-            second.transform_point3(pool[0])
-        );
+        for index in [1, 0] {
+            assert_exact(&mut cache, &pool, index, &second);
+        }
     }
 }
