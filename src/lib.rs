@@ -9,11 +9,13 @@
 //!        │                         part (in parallel) choose splitters (Heuristic),
 //!        │                         split spanning polygons
 //!        ▼
-//!  BspTree (nodes, fragments)
+//!  BspTree (nodes, fragments)    packed: each distinct vertex and plane once, a fragment
+//!        │                         a few indices (geom::PackedPolygons)
 //!        │  BspTree::traverse(eye) far subtree, node, near subtree
 //!        ▼
-//!  fragments back to front
-//!        │  raster::Projector      near-plane clip in view space, guard band, divide
+//!  fragments back to front       geom::PolygonRef: a scene polygon or a packed fragment
+//!        │  raster::Projector      each shared vertex into view space once a frame;
+//!        │                         near-plane clip, guard band, divide
 //!        ▼
 //!  ProjectedFrame (screen polygons, colours)
 //!        │  raster::FrameSink      the painter's Canvas (tiny-skia: opaque fills back to
@@ -49,7 +51,8 @@
 //!   `viewer` (feature `viewer`, on by default), the eframe/egui app behind `bspaint view`.
 //!
 //! Without default features the library depends only on what drawing and checking need
-//! (glam, tiny-skia, tobj, image, pdf-writer, rayon, thiserror, serde, csv).
+//! (glam, tiny-skia, tobj, image, pdf-writer, rayon, thiserror, serde, csv, and
+//! hashbrown and rustc-hash for the build's and the packer's look-ups).
 //!
 //! ## Conventions
 //!
