@@ -9,7 +9,7 @@ use glam::DVec3;
 
 use super::packed::PackedPolygons;
 use super::polygon::{Polygon, sides_of_points};
-use super::{Classification, FaceId, Facing, MaterialId, Plane, PointSides, Tolerance};
+use super::{Classification, FaceId, Facing, MaterialId, Plane, PointSides, Split, Tolerance};
 
 /// A convex polygon borrowed from a scene or a tree: its vertices, plane, face and
 /// material. Two words, cheap to copy: the drawing path passes thousands a frame.
@@ -115,10 +115,13 @@ impl<'a> PolygonRef<'a> {
         }
     }
 
-    /// The average of the vertices.
-    #[must_use]
-    pub fn centroid(&self) -> DVec3 {
-        self.vertices().sum::<DVec3>() / self.vertex_count() as f64
+    /// Splits the polygon by `plane` (as [`Polygon::split`]). A scene polygon is split in
+    /// place; a packed one is copied out first, since the pieces own their vertices.
+    pub fn split(&self, plane: &Plane, tolerance: Tolerance) -> Split {
+        match self.0 {
+            Source::Own(polygon) => polygon.split(plane, tolerance),
+            Source::Packed(..) => self.to_polygon().split(plane, tolerance),
+        }
     }
 
     /// An owned copy, with the same vertices, plane, face and material.

@@ -459,7 +459,6 @@ impl MovingFrame {
             .enumerate()
         {
             for polygon in fragments.range(range) {
-                let polygon = polygon.to_polygon();
                 match polygon.split(plane, tolerance) {
                     Split::Spanning { front: f, back: b } => {
                         front[group].push(f);
@@ -467,10 +466,10 @@ impl MovingFrame {
                         splits += 1;
                     }
                     Split::Front | Split::Coplanar(Facing::Same) => {
-                        front[group].push(polygon);
+                        front[group].push(polygon.to_polygon());
                     }
                     Split::Back | Split::Coplanar(Facing::Opposite) => {
-                        back[group].push(polygon);
+                        back[group].push(polygon.to_polygon());
                     }
                 }
             }
