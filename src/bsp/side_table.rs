@@ -34,11 +34,13 @@
 //! its time: 390 of its 5,483 nodes judge rollouts, and 389 of those know their first
 //! candidate's count from their parent.
 
-use glam::DVec3;
+mod dense;
+
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::OnceLock;
 
+use self::dense::DenseTally;
 use crate::geom::{Plane, PointSides, Polygon, Split, Tolerance, sides_of};
 
 /// Where a polygon lies against a plane, as a row byte.
@@ -47,11 +49,12 @@ const BACK: u8 = 1;
 const ON: u8 = 2;
 const BOTH: u8 = 3;
 
-/// The side code of `polygon` (with its bounding sphere) against `plane`. The one test
-/// every table entry comes from, so that a column agrees with the bitsets bit for bit.
+/// The side code of `polygon` (with its bounding sphere) against `plane`, one pair at a
+/// time: what [`classify_block`] computes for a block at once, and is tested against.
+#[cfg(test)]
 fn classify(
     polygon: &Polygon,
-    (center, radius): (DVec3, f64),
+    (center, radius): (glam::DVec3, f64),
     plane: &Plane,
     tolerance: Tolerance,
 ) -> u8 {
@@ -77,6 +80,117 @@ fn code(sides: PointSides) -> u8 {
     }
 }
 
+/// Every polygon's side codes against every plane (its column, polygon by polygon), and
+/// the bitsets of [`SideTable::row`]: 64 polygons at a time (blocks in parallel), each
+/// block giving every plane one word of each bitset.
+fn classify_all(
+    polygons: &[&Polygon],
+    planes: &[Plane],
+    tolerance: Tolerance,
+) -> (Vec<u8>, Vec<u64>) {
+    let words = polygons.len().div_ceil(64).max(1);
+    let mut codes = vec![0u8; polygons.len() * planes.len()];
+    let mut bits = vec![0u64; planes.len() * 3 * words];
+    if planes.is_empty() {
+        return (codes, bits);
+    }
+    let blocks: Vec<Vec<[u64; 3]>> = codes
+        .par_chunks_mut(64 * planes.len())
+        .zip(polygons.par_chunks(64))
+        .map(|(codes, block)| classify_block(block, planes, tolerance, codes))
+        .collect();
+    for (w, block) in blocks.iter().enumerate() {
+        for (plane, word) in block.iter().enumerate() {
+            bits[plane * 3 * words + 3 * w..][..3].copy_from_slice(word);
+        }
+    }
+    (codes, bits)
+}
+
+/// A side code not yet decided: the bounding sphere meets the plane.
+const UNSURE: u8 = 4;
+
+/// Classifies a block of at most 64 polygons against every plane into their columns
+/// (`codes`, one after another), and gives each plane's front, back and spanning words.
+///
+/// The bounding spheres are held coordinate by coordinate, so that one plane's distances
+/// to the whole block are computed in vector registers; the vertices are looked at only
+/// where a sphere meets the plane. The sphere test and the vertex test are [`classify`]'s.
+fn classify_block(
+    block: &[&Polygon],
+    planes: &[Plane],
+    tolerance: Tolerance,
+    codes: &mut [u8],
+) -> Vec<[u64; 3]> {
+    const LANES: usize = 64;
+    let (mut x, mut y, mut z) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+    // Lanes past the block's end are never clear of a plane, and are not written.
+    let mut reach = [f64::INFINITY; LANES];
+    for (j, polygon) in block.iter().enumerate() {
+        let (center, radius) = polygon.bounding_sphere();
+        (x[j], y[j], z[j]) = (center.x, center.y, center.z);
+        reach[j] = radius + tolerance.get();
+    }
+    let count = planes.len();
+    let mut words = Vec::with_capacity(count);
+    let mut lane_codes = [0u8; LANES];
+    for (p, plane) in planes.iter().enumerate() {
+        let (n, d) = (plane.normal(), plane.d());
+        for j in 0..LANES {
+            // The same sum, in the same order, as `Plane::signed_distance`.
+            let distance = n.x * x[j] + n.y * y[j] + n.z * z[j] + d;
+            lane_codes[j] = if distance > reach[j] {
+                FRONT
+            } else if distance < -reach[j] {
+                BACK
+            } else {
+                UNSURE
+            };
+        }
+        // The few spheres that meet the plane: their polygons' vertices decide.
+        let mut unsure = lanes_equal(&lane_codes, UNSURE);
+        unsure &= if block.len() == LANES {
+            u64::MAX
+        } else {
+            (1 << block.len()) - 1
+        };
+        while unsure != 0 {
+            let j = unsure.trailing_zeros() as usize;
+            unsure &= unsure - 1;
+            lane_codes[j] = code(sides_of(block[j].vertices(), plane, tolerance));
+        }
+        for (j, &code) in lane_codes[..block.len()].iter().enumerate() {
+            codes[j * count + p] = code;
+        }
+        let word = [FRONT, BACK, BOTH].map(|kind| lanes_equal(&lane_codes, kind));
+        words.push(word);
+    }
+    words
+}
+
+/// The lanes (of 64) whose code is `value`, as bits.
+fn lanes_equal(codes: &[u8; 64], value: u8) -> u64 {
+    let mut lanes = 0;
+    for (chunk, bytes) in codes.chunks_exact(8).enumerate() {
+        let mut word = [0u8; 8];
+        word.copy_from_slice(bytes);
+        lanes |= bytes_equal(u64::from_le_bytes(word), value) << (8 * chunk);
+    }
+    lanes
+}
+
+/// The bytes of `bytes` equal to `value`: bit `i` for byte `i` (eight at once, in one
+/// word, where a loop over the bytes would branch or shift each).
+fn bytes_equal(bytes: u64, value: u8) -> u64 {
+    const LOW7: u64 = 0x7F7F_7F7F_7F7F_7F7F;
+    let x = bytes ^ (u64::from(value) * 0x0101_0101_0101_0101);
+    // Bit 7 of each byte of `zero` is set exactly where that byte of `x` is zero: adding
+    // 0x7F to its low bits carries into bit 7 unless they are all clear.
+    let zero = !(((x & LOW7) + LOW7) | x | LOW7);
+    // Gather the eight bits 7, 15, ..., 63 into the top byte, in order, then shift down.
+    (zero >> 7).wrapping_mul(0x0102_0408_1020_4080) >> 56
+}
+
 /// Which side of each distinct plane of a node's polygons each polygon lies on.
 pub(crate) struct SideTable<'p> {
     /// The node's polygons, in input order: a polygon's position is its tie order.
@@ -87,61 +201,61 @@ pub(crate) struct SideTable<'p> {
     plane_of: Vec<u32>,
     /// Per plane, the position of its first polygon.
     first: Vec<u32>,
+    /// Per plane, whether more than one polygon lies in it (its tie order in a node is
+    /// then not always its first polygon's).
+    shared: Vec<bool>,
     /// 64-bit words per bitset.
     words: usize,
     /// Per plane, three bitsets over the polygons: in front, behind, spanning (see
     /// [`SideTable::row`]).
     bits: Vec<u64>,
-    /// Per polygon, its bounding sphere, and once a rollout cuts it, its column.
-    spheres: Vec<(DVec3, f64)>,
-    columns: Vec<OnceLock<Column>>,
+    /// Per polygon, its side code against every plane (its column, one byte a plane):
+    /// what a dense tally is corrected by, and what a piece cut from it starts from.
+    codes: Vec<u8>,
+    /// Per polygon, once a rollout cuts it, the planes that span it: only against those
+    /// can a piece of it lie otherwise than it.
+    spanned: Vec<OnceLock<Box<[u32]>>>,
+    /// Every polygon's counts: where each rollout's root starts.
+    full: DenseTally,
     weight: f64,
     tolerance: Tolerance,
 }
 
-/// One polygon's side codes against every plane of the table, and the planes that span
-/// it: what a piece cut from it starts from (only those planes can lie otherwise).
-struct Column {
-    codes: Box<[u8]>,
-    spanned_by: Vec<u32>,
+/// What a plane does to a set of polygons. Four bytes a count keep a candidate's
+/// entry in a node's list to 16 bytes: a table that large would not fit in memory.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+struct Counts {
+    splits: u32,
+    /// Counting both pieces of spanning polygons, as the builder's scores do.
+    front: u32,
+    back: u32,
 }
 
-/// What a plane does to a set of polygons.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-struct Counts {
-    splits: usize,
-    /// Counting both pieces of spanning polygons, as the builder's scores do.
-    front: usize,
-    back: usize,
-}
+/// What one polygon with a side code adds to [`Counts`] (splits, front, back): a table,
+/// so that counting makes no branch on a code.
+const STEPS: [[u32; 3]; 4] = {
+    let mut steps = [[0; 3]; 4];
+    steps[FRONT as usize] = [0, 1, 0];
+    steps[BACK as usize] = [0, 0, 1];
+    steps[BOTH as usize] = [1, 1, 1];
+    steps
+};
 
 impl Counts {
     /// Counts one more polygon with this side code.
     fn add(&mut self, code: u8) {
-        match code {
-            FRONT => self.front += 1,
-            BACK => self.back += 1,
-            BOTH => {
-                self.splits += 1;
-                self.front += 1;
-                self.back += 1;
-            }
-            _ => {}
-        }
+        let [splits, front, back] = STEPS[usize::from(code & 3)];
+        self.splits += splits;
+        self.front += front;
+        self.back += back;
     }
 
     /// Counts one polygon with this side code less.
     fn remove(&mut self, code: u8) {
-        match code {
-            FRONT => self.front -= 1,
-            BACK => self.back -= 1,
-            BOTH => {
-                self.splits -= 1;
-                self.front -= 1;
-                self.back -= 1;
-            }
-            _ => {}
-        }
+        let [splits, front, back] = STEPS[usize::from(code & 3)];
+        self.splits -= splits;
+        self.front -= front;
+        self.back -= back;
     }
 }
 
@@ -185,31 +299,33 @@ impl<'p> SideTable<'p> {
             plane_of.push(id);
         }
         let words = polygons.len().div_ceil(64).max(1);
-        let spheres: Vec<(DVec3, f64)> = polygons.iter().map(|p| p.bounding_sphere()).collect();
-        let mut bits = vec![0u64; planes.len() * 3 * words];
-        bits.par_chunks_mut(3 * words)
-            .zip(planes.par_iter())
-            .for_each(|(row, plane)| {
-                for (i, polygon) in polygons.iter().enumerate() {
-                    let kind = match classify(polygon, spheres[i], plane, tolerance) {
-                        FRONT => 0,
-                        BACK => 1,
-                        BOTH => 2,
-                        _ => continue,
-                    };
-                    row[i / 64 * 3 + kind] |= 1 << (i % 64);
-                }
-            });
-        let columns = (0..polygons.len()).map(|_| OnceLock::new()).collect();
+        let (codes, bits) = classify_all(polygons, &planes, tolerance);
+        let mut in_plane = vec![0usize; planes.len()];
+        for &plane in &plane_of {
+            in_plane[plane as usize] += 1;
+        }
+        let full = DenseTally::from_counts((0..planes.len()).map(|plane| {
+            let row = &bits[plane * 3 * words..][..3 * words];
+            let count = |kind: usize| {
+                row.iter()
+                    .skip(kind)
+                    .step_by(3)
+                    .map(|w| w.count_ones() as usize)
+                    .sum::<usize>()
+            };
+            ([count(0), count(1), count(2)], in_plane[plane])
+        }));
         Self {
             polygons,
             planes,
             plane_of,
             first,
+            shared: in_plane.iter().map(|&n| n > 1).collect(),
             words,
             bits,
-            spheres,
-            columns,
+            codes,
+            spanned: (0..polygons.len()).map(|_| OnceLock::new()).collect(),
+            full,
             weight,
             tolerance,
         }
@@ -261,7 +377,18 @@ impl<'p> SideTable<'p> {
         plane: u32,
         allowance: &dyn Fn() -> Option<usize>,
     ) -> Option<RolloutTree> {
+        self.rollout_tallied(plane, allowance, Tallying::Cheaper)
+    }
+
+    /// [`SideTable::rollout`], with the nodes' counts kept as `tallying` says.
+    fn rollout_tallied(
+        &self,
+        plane: u32,
+        allowance: &dyn Fn() -> Option<usize>,
+        tallying: Tallying,
+    ) -> Option<RolloutTree> {
         let mut rollout = Rollout::new(self);
+        rollout.tallying = tallying;
         let mut tree = RolloutTree::default();
         tree.nodes.push(TreeNode::new(self.planes[plane as usize]));
         let root = Pending {
@@ -270,7 +397,7 @@ impl<'p> SideTable<'p> {
                 pieces: Vec::new(),
             },
             plane,
-            counts: Vec::new(),
+            counts: NodeCounts::Dense(self.full.clone()),
             node: 0,
         };
         // A node's plane is chosen when it is pushed, while its parent's counts are at
@@ -281,45 +408,47 @@ impl<'p> SideTable<'p> {
             let part = rollout.partition(node.members, node.plane);
             splits += part.cut.len();
             tree.nodes[node.node as usize].total = part.cut.len();
-            // A side that is the node but for a few polygons gets its counts from the
-            // node's, corrected for those few.
+            // A side that is the node but for some polygons gets its counts from the
+            // node's, corrected for those.
             let changes = [false, true].map(|in_front| {
-                (!node.counts.is_empty() && part.changed(in_front) <= MAX_CHANGED)
-                    .then(|| part.change(in_front))
+                let changed = part.changed(in_front);
+                let derive = match node.counts {
+                    NodeCounts::Dense(_) => changed < part.side_len(in_front),
+                    NodeCounts::Sparse(_) => changed <= MAX_CHANGED,
+                    NodeCounts::Unknown => false,
+                };
+                derive.then(|| rollout.change(&part, in_front))
             });
-            let sides = part.into_sides();
-            for ((members, change), slot) in sides.into_iter().zip(changes).zip([1, 0]) {
+            let mut parent = node.counts;
+            let sides = rollout.sides_of_partition(part);
+            for (side, (members, change)) in sides.into_iter().zip(changes).enumerate() {
                 if members.len() <= 1 {
+                    rollout.give_members(members);
+                    if let Some((removed, added)) = change {
+                        rollout.give_members(removed);
+                        rollout.give(added);
+                    }
                     continue;
                 }
-                let inherited = change
-                    .as_ref()
-                    .map(|(removed, added)| (&node.counts[..], removed, &added[..]));
-                let Some(plane) = rollout.choose(&members, inherited) else {
+                // The back side first: the front one, last, may take the node's counts.
+                let last = side == 1;
+                let Some((plane, counts)) =
+                    rollout.choose_child(&members, &mut parent, change, last)
+                else {
+                    rollout.give_members(members);
                     continue;
                 };
-                // Where no candidate splits anything, no plane below will either: the
-                // subtree makes no splits, whatever its order.
-                if rollout
-                    .node_counts
-                    .iter()
-                    .all(|(_, counts)| counts.splits == 0)
-                {
-                    continue;
-                }
                 let index = tree.nodes.len() as u32;
                 tree.nodes.push(TreeNode::new(self.planes[plane as usize]));
-                tree.nodes[node.node as usize].sides[slot] = Some(index);
-                let counts = rollout.spare.pop().unwrap_or_default();
-                let child = Pending {
+                tree.nodes[node.node as usize].sides[1 - side] = Some(index);
+                stack.push(Pending {
                     members,
                     plane,
-                    counts: std::mem::replace(&mut rollout.node_counts, counts),
+                    counts,
                     node: index,
-                };
-                stack.push(child);
+                });
             }
-            rollout.spare.push(node.counts);
+            rollout.recycle(parent);
             // Only splits made count against the allowance: what a plane will make can
             // fall short of its count (see `Rollout::cut`), and a rollout is given up only
             // when it must lose, whichever rollout finished first.
@@ -354,20 +483,20 @@ impl<'p> SideTable<'p> {
         counts.map(|c| c as usize)
     }
 
-    /// Whole polygon `i`'s column, classified on first use (the rollouts of a node share
-    /// it).
-    fn column(&self, i: u32) -> &Column {
-        self.columns[i as usize].get_or_init(|| {
-            let (polygon, sphere) = (self.polygons[i as usize], self.spheres[i as usize]);
-            let codes: Box<[u8]> = self
-                .planes
-                .iter()
-                .map(|plane| classify(polygon, sphere, plane, self.tolerance))
-                .collect();
-            let spanned_by = (0..codes.len() as u32)
-                .filter(|&p| codes[p as usize] == BOTH)
-                .collect();
-            Column { codes, spanned_by }
+    /// Whole polygon `i`'s side codes against every plane.
+    fn column(&self, i: u32) -> &[u8] {
+        let planes = self.planes.len();
+        &self.codes[i as usize * planes..][..planes]
+    }
+
+    /// The planes that span whole polygon `i`, found on first use (the rollouts of a node
+    /// share them).
+    fn spanned_by(&self, i: u32) -> &[u32] {
+        self.spanned[i as usize].get_or_init(|| {
+            let column = self.column(i);
+            (0..column.len() as u32)
+                .filter(|&p| column[p as usize] == BOTH)
+                .collect()
         })
     }
 
@@ -384,6 +513,8 @@ impl<'p> SideTable<'p> {
 /// One rollout's working state: its pieces and scratch space.
 struct Rollout<'t, 'p> {
     table: &'t SideTable<'p>,
+    /// How nodes keep their counts.
+    tallying: Tallying,
     pieces: Vec<Piece>,
     /// The current node's whole polygons as bits.
     mask: Vec<u64>,
@@ -395,8 +526,10 @@ struct Rollout<'t, 'p> {
     /// Per piece, its side code against every plane of the table (a row of
     /// `plane_count` bytes), so that a piece's codes are read in one sweep.
     rows: Vec<u8>,
-    /// Emptied count lists, for reuse.
+    /// Emptied lists of polygons, count lists and tallies, for reuse.
+    lists: Vec<Vec<u32>>,
     spare: Vec<Vec<(u32, Counts)>>,
+    spare_dense: Vec<DenseTally>,
     /// The current node's candidates with their counts.
     node_counts: Vec<(u32, Counts)>,
     /// Per plane, scratch for derived counts.
@@ -404,23 +537,49 @@ struct Rollout<'t, 'p> {
 }
 
 /// A rollout node waiting to be built: its polygons, its plane, and its candidates'
-/// counts (empty for the root, whose plane is given).
+/// counts.
 struct Pending {
     members: Members,
     plane: u32,
-    counts: Vec<(u32, Counts)>,
+    counts: NodeCounts,
     /// Its node in the rollout's tree.
     node: u32,
 }
 
+/// How a rollout's nodes keep their candidates' counts. Both ways give the same counts
+/// and choices; tests compare them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Tallying {
+    /// Whichever costs less at each node.
+    Cheaper,
+    /// Always densely (see [`dense`]).
+    #[cfg_attr(not(test), allow(dead_code))]
+    Dense,
+    /// Always in candidate lists.
+    #[cfg_attr(not(test), allow(dead_code))]
+    Listed,
+}
+
+/// A rollout node's candidates' counts, kept for its children to derive theirs from.
+#[derive(Debug, Default)]
+enum NodeCounts {
+    /// Taken by a child, or none.
+    #[default]
+    Unknown,
+    /// Listed per candidate (see [`Rollout::choose`]).
+    Sparse(Vec<(u32, Counts)>),
+    /// For every plane of the table (see [`dense`]).
+    Dense(DenseTally),
+}
+
 /// What a rollout built: per node, its plane and the splits of its subtree. Subtrees
 /// that make no splits are left out.
-#[derive(Debug, Default)]
+#[derive(Debug, Default, PartialEq)]
 pub(crate) struct RolloutTree {
     nodes: Vec<TreeNode>,
 }
 
-#[derive(Debug)]
+#[derive(Debug, PartialEq)]
 struct TreeNode {
     plane: Plane,
     /// The node's own splits while building; its subtree's once summed up.
@@ -477,31 +636,60 @@ impl RolloutTree {
 /// child has instead: what the child's counts are derived from.
 type Inherited<'a> = (&'a [(u32, Counts)], &'a Members, &'a [u32]);
 
-/// The most polygons a child may lack or add against its parent for its counts to be
-/// derived from the parent's rather than counted.
+/// The most polygons a child may lack or add against its parent for its sparse counts to
+/// be derived from the parent's rather than counted.
 const MAX_CHANGED: usize = 64;
+
+/// The planes a dense tally's correction by one polygon handles in the time a list takes
+/// for one candidate word (see [`Rollout::dense_is_cheaper`]), and the sweeps over every
+/// plane it makes besides (a copy and a search for the cheapest).
+const DENSE_LANES: usize = 4;
+const DENSE_SWEEPS: usize = 4;
+
+thread_local! {
+    /// The piece rows of the last rollout on this thread, emptied, for the next. A
+    /// rollout at the top of a large node fills megabytes of rows (the bunny's about 15),
+    /// and growing fresh ones cost a page fault every 4 kB.
+    static SPARE_ROWS: std::cell::Cell<Vec<u8>> = const { std::cell::Cell::new(Vec::new()) };
+}
+
+impl Drop for Rollout<'_, '_> {
+    fn drop(&mut self) {
+        keep_larger(&SPARE_ROWS, std::mem::take(&mut self.rows));
+    }
+}
+
+/// Keeps the larger of `buffer` (emptied) and the spare buffer in `spare`.
+fn keep_larger(
+    spare: &'static std::thread::LocalKey<std::cell::Cell<Vec<u8>>>,
+    mut buffer: Vec<u8>,
+) {
+    buffer.clear();
+    let kept = spare.take();
+    spare.set(if kept.capacity() > buffer.capacity() {
+        kept
+    } else {
+        buffer
+    });
+}
 
 impl<'t, 'p> Rollout<'t, 'p> {
     fn new(table: &'t SideTable<'p>) -> Self {
         Self {
             table,
+            tallying: Tallying::Cheaper,
             pieces: Vec::new(),
             mask: vec![0; table.words],
             seen: vec![u32::MAX; table.planes.len()],
             tie: vec![0; table.planes.len()],
             node: 0,
             candidates: Vec::new(),
-            rows: Vec::new(),
+            rows: SPARE_ROWS.take(),
+            lists: Vec::new(),
             spare: Vec::new(),
+            spare_dense: Vec::new(),
             node_counts: Vec::new(),
-            derived: vec![
-                Counts {
-                    splits: 0,
-                    front: 0,
-                    back: 0
-                };
-                table.planes.len()
-            ],
+            derived: vec![Counts::default(); table.planes.len()],
         }
     }
 
@@ -534,7 +722,7 @@ impl<'t, 'p> Rollout<'t, 'p> {
     /// (over the words `range`). Few members over many words are looked up one by one.
     fn whole_counts(&self, members: &Members, plane: u32, range: std::ops::Range<usize>) -> Counts {
         let [front, back, splits] = if members.whole.len() < range.len() {
-            self.table.tally(plane, &members.whole)
+            self.table.tally(plane, &members.whole).map(|c| c as u32)
         } else {
             let row = self.table.row(plane);
             let mut counts = [0u32; 3];
@@ -544,12 +732,190 @@ impl<'t, 'p> Rollout<'t, 'p> {
                     *count += (row[3 * w + kind] & m).count_ones();
                 }
             }
-            counts.map(|c| c as usize)
+            counts
         };
         Counts {
             splits,
             front: front + splits,
             back: back + splits,
+        }
+    }
+
+    /// The weighted rule's plane for a child `members` of a node with counts `parent`, and
+    /// the child's counts; `None` if it has no candidate or no candidate splits anything
+    /// (then no plane below will either: the subtree makes no splits, whatever its
+    /// order). `change` is what the child lacks against the node and the pieces it adds,
+    /// if its counts are to be derived from the node's; `last` whether the node's counts
+    /// may be taken.
+    ///
+    /// A child holding a large share of the table's planes is tallied densely, a small
+    /// one in a list of its candidates.
+    fn choose_child(
+        &mut self,
+        members: &Members,
+        parent: &mut NodeCounts,
+        change: Option<(Members, Vec<u32>)>,
+        last: bool,
+    ) -> Option<(u32, NodeCounts)> {
+        let chosen = self.choose_child_counts(members, parent, &change, last);
+        if let Some((removed, added)) = change {
+            self.give_members(removed);
+            self.give(added);
+        }
+        chosen
+    }
+
+    /// [`Rollout::choose_child`], with the change borrowed.
+    fn choose_child_counts(
+        &mut self,
+        members: &Members,
+        parent: &mut NodeCounts,
+        change: &Option<(Members, Vec<u32>)>,
+        last: bool,
+    ) -> Option<(u32, NodeCounts)> {
+        if self.dense_is_cheaper(members, parent, change) {
+            let tally = self.dense_counts(members, parent, change, last);
+            let chosen = self.choose_dense(members, &tally);
+            return match chosen {
+                Some(plane) => Some((plane, NodeCounts::Dense(tally))),
+                None => {
+                    self.spare_dense.push(tally);
+                    None
+                }
+            };
+        }
+        let inherited = match (&*parent, change) {
+            (NodeCounts::Sparse(counts), Some((removed, added))) => {
+                Some((&counts[..], removed, &added[..]))
+            }
+            _ => None,
+        };
+        let plane = self.choose(members, inherited)?;
+        if self
+            .node_counts
+            .iter()
+            .all(|(_, counts)| counts.splits == 0)
+        {
+            return None;
+        }
+        let spare = self.spare.pop().unwrap_or_default();
+        let counts = std::mem::replace(&mut self.node_counts, spare);
+        Some((plane, NodeCounts::Sparse(counts)))
+    }
+
+    /// Whether a child's dense tally costs less than its candidate list. A dense tally
+    /// costs a few instructions per plane of the table for each polygon it is corrected
+    /// by (or counted from), a list a word of bits per candidate and 64 whole polygons
+    /// and a byte per candidate and piece. A list derived from the node's list (when both
+    /// are lists) costs less again, and is not weighed here.
+    fn dense_is_cheaper(
+        &self,
+        members: &Members,
+        parent: &NodeCounts,
+        change: &Option<(Members, Vec<u32>)>,
+    ) -> bool {
+        match self.tallying {
+            Tallying::Cheaper => {}
+            Tallying::Dense => return true,
+            Tallying::Listed => return false,
+        }
+        let rows = match (parent, change) {
+            (NodeCounts::Dense(_), Some((removed, added))) => removed.len() + added.len(),
+            _ => members.len(),
+        };
+        let dense = self.table.planes.len() * (rows + DENSE_SWEEPS) / DENSE_LANES;
+        // The node's polygons stand in for its candidates (one plane each, at most).
+        let words = members.whole.len().min(self.table.words);
+        let listed = members.len() * (words + members.pieces.len());
+        dense < listed
+    }
+
+    /// A child's dense tally: the node's, corrected by `change`, where the node's is
+    /// dense and `change` given; else counted afresh.
+    fn dense_counts(
+        &mut self,
+        members: &Members,
+        parent: &mut NodeCounts,
+        change: &Option<(Members, Vec<u32>)>,
+        last: bool,
+    ) -> DenseTally {
+        let planes = self.table.planes.len();
+        let mut tally = match (&mut *parent, change) {
+            (NodeCounts::Dense(counts), Some(_)) if last => std::mem::take(counts),
+            (NodeCounts::Dense(counts), Some(_)) => {
+                let mut tally = self.spare_dense.pop().unwrap_or_default();
+                tally.copy_from(counts);
+                tally
+            }
+            _ => {
+                let mut tally = self.spare_dense.pop().unwrap_or_default();
+                tally.reset(planes);
+                for &i in &members.whole {
+                    tally.add(self.table.column(i), self.table.plane_of[i as usize]);
+                }
+                for &r in &members.pieces {
+                    tally.add(self.piece_row(r), self.pieces[r as usize].plane);
+                }
+                return tally;
+            }
+        };
+        if let Some((removed, added)) = change {
+            for &i in &removed.whole {
+                tally.remove(self.table.column(i), self.table.plane_of[i as usize]);
+            }
+            for &r in &removed.pieces {
+                tally.remove(self.piece_row(r), self.pieces[r as usize].plane);
+            }
+            for &r in added {
+                tally.add(self.piece_row(r), self.pieces[r as usize].plane);
+            }
+        }
+        tally
+    }
+
+    /// The weighted rule's plane from a dense tally (as [`Rollout::choose`] would pick
+    /// it), or `None` if no candidate splits anything.
+    fn choose_dense(&mut self, members: &Members, tally: &DenseTally) -> Option<u32> {
+        let weight = self.table.weight;
+        let cheapest = tally.cheapest(weight)?;
+        if !cheapest.any_splits {
+            return None;
+        }
+        // Planes come in order of first polygon: the first of least cost wins the tie
+        // unless it holds more polygons, whose first in this node may come later.
+        if !self.table.shared[cheapest.plane as usize] {
+            return Some(cheapest.plane);
+        }
+        let tied = tally.costing(cheapest.cost, weight);
+        self.node += 1;
+        let node = self.node;
+        for &plane in &tied {
+            self.seen[plane as usize] = node;
+            self.tie[plane as usize] = u32::MAX;
+        }
+        let wholes = members
+            .whole
+            .iter()
+            .map(|&i| (self.table.plane_of[i as usize], i));
+        let pieces = members.pieces.iter().map(|&r| {
+            let piece = &self.pieces[r as usize];
+            (piece.plane, piece.order)
+        });
+        for (plane, order) in wholes.chain(pieces) {
+            let p = plane as usize;
+            if self.seen[p] == node {
+                self.tie[p] = self.tie[p].min(order);
+            }
+        }
+        tied.into_iter().min_by_key(|&p| self.tie[p as usize])
+    }
+
+    /// Keeps a node's counts for reuse.
+    fn recycle(&mut self, counts: NodeCounts) {
+        match counts {
+            NodeCounts::Sparse(counts) => self.spare.push(counts),
+            NodeCounts::Dense(tally) => self.spare_dense.push(tally),
+            NodeCounts::Unknown => {}
         }
     }
 
@@ -622,12 +988,12 @@ impl<'t, 'p> Rollout<'t, 'p> {
             }
         }
         for &plane in &self.candidates {
-            let mut counts = self.derived[plane as usize];
-            let [front, back, both] = self.table.tally(plane, &removed.whole);
-            counts.splits -= both;
-            counts.front -= front + both;
-            counts.back -= back + both;
-            self.node_counts.push((plane, counts));
+            self.node_counts.push((plane, self.derived[plane as usize]));
+        }
+        // Polygon by polygon, through its column: the candidates' codes then lie within
+        // a few cache lines, where each candidate's row is a line of its own.
+        for &i in &removed.whole {
+            tally_row(&mut self.node_counts, self.table.column(i), Counts::remove);
         }
         let planes = self.table.planes.len();
         for &r in &removed.pieces {
@@ -642,13 +1008,20 @@ impl<'t, 'p> Rollout<'t, 'p> {
 
     /// Sorts the members by `plane` (see [`Partition`]).
     fn partition(&mut self, members: Members, plane: u32) -> Partition {
-        let mut part = Partition::default();
+        let mut part = Partition {
+            front: self.members(),
+            back: self.members(),
+            on: self.members(),
+            cut: self.members(),
+            front_pieces: self.list(),
+            back_pieces: self.list(),
+        };
         let split_plane = self.table.planes[plane as usize];
         let origins = members
             .whole
-            .into_iter()
-            .map(Origin::Whole)
-            .chain(members.pieces.into_iter().map(Origin::Piece));
+            .iter()
+            .map(|&i| Origin::Whole(i))
+            .chain(members.pieces.iter().map(|&r| Origin::Piece(r)));
         for origin in origins {
             let code = match origin {
                 Origin::Whole(i) => self.table.whole_code(i, plane),
@@ -661,7 +1034,60 @@ impl<'t, 'p> Rollout<'t, 'p> {
                 _ => self.cut(origin, &split_plane, &mut part),
             }
         }
+        self.give_members(members);
         part
+    }
+
+    /// An empty list, from those given back if there are any: a rollout files its
+    /// polygons into a few new lists at every node.
+    fn list(&mut self) -> Vec<u32> {
+        self.lists.pop().unwrap_or_default()
+    }
+
+    fn members(&mut self) -> Members {
+        Members {
+            whole: self.list(),
+            pieces: self.list(),
+        }
+    }
+
+    /// Keeps a list for reuse.
+    fn give(&mut self, mut list: Vec<u32>) {
+        if list.capacity() > 0 {
+            list.clear();
+            self.lists.push(list);
+        }
+    }
+
+    fn give_members(&mut self, members: Members) {
+        self.give(members.whole);
+        self.give(members.pieces);
+    }
+
+    /// The polygons behind, and those in front; the lists of the others are kept.
+    fn sides_of_partition(&mut self, part: Partition) -> [Members; 2] {
+        let (mut back, mut front) = (part.back, part.front);
+        back.pieces.extend_from_slice(&part.back_pieces);
+        front.pieces.extend_from_slice(&part.front_pieces);
+        for list in [part.back_pieces, part.front_pieces] {
+            self.give(list);
+        }
+        self.give_members(part.on);
+        self.give_members(part.cut);
+        [back, front]
+    }
+
+    /// What a side lacks against the node, and the pieces it has that the node did not.
+    fn change(&mut self, part: &Partition, in_front: bool) -> (Members, Vec<u32>) {
+        let other = part.parts(!in_front).0;
+        let mut removed = self.members();
+        for lacks in [&part.on, other, &part.cut] {
+            removed.whole.extend_from_slice(&lacks.whole);
+            removed.pieces.extend_from_slice(&lacks.pieces);
+        }
+        let mut added = self.list();
+        added.extend_from_slice(part.parts(in_front).1);
+        (removed, added)
     }
 
     /// Cuts a spanning polygon in two and files the pieces (the defensive cases of
@@ -701,14 +1127,13 @@ impl<'t, 'p> Rollout<'t, 'p> {
         let start = self.rows.len();
         let (plane, spanned_by) = match origin {
             Origin::Whole(i) => {
-                let column = self.table.column(i);
-                self.rows.extend_from_slice(&column.codes);
-                (self.table.plane_of[i as usize], &column.spanned_by)
+                self.rows.extend_from_slice(self.table.column(i));
+                (self.table.plane_of[i as usize], self.table.spanned_by(i))
             }
             Origin::Piece(r) => {
                 let r = r as usize;
                 self.rows.extend_from_within(r * planes..(r + 1) * planes);
-                (self.pieces[r].plane, &self.pieces[r].spanned_by)
+                (self.pieces[r].plane, &self.pieces[r].spanned_by[..])
             }
         };
         let mut spans = Vec::new();
@@ -771,32 +1196,16 @@ struct Partition {
 }
 
 impl Partition {
-    /// The polygons behind, and those in front.
-    fn into_sides(self) -> [Members; 2] {
-        let (mut back, mut front) = (self.back, self.front);
-        back.pieces.extend_from_slice(&self.back_pieces);
-        front.pieces.extend_from_slice(&self.front_pieces);
-        [back, front]
+    /// How many polygons a side has.
+    fn side_len(&self, in_front: bool) -> usize {
+        let (whole, pieces) = self.parts(in_front);
+        whole.len() + pieces.len()
     }
 
     /// How many polygons a side lacks or adds against the node.
     fn changed(&self, in_front: bool) -> usize {
         let (other, pieces) = (self.parts(!in_front).0, self.parts(in_front).1);
         self.on.len() + other.len() + self.cut.len() + pieces.len()
-    }
-
-    /// What a side lacks against the node, and the pieces it has that the node did not.
-    fn change(&self, in_front: bool) -> (Members, Vec<u32>) {
-        let other = self.parts(!in_front).0;
-        let lacks = [&self.on, other, &self.cut];
-        let removed = Members {
-            whole: lacks.iter().flat_map(|m| m.whole.iter().copied()).collect(),
-            pieces: lacks
-                .iter()
-                .flat_map(|m| m.pieces.iter().copied())
-                .collect(),
-        };
-        (removed, self.parts(in_front).1.to_vec())
     }
 
     fn parts(&self, in_front: bool) -> (&Members, &[u32]) {
@@ -855,6 +1264,77 @@ mod tests {
     }
 
     #[test]
+    fn a_block_is_classified_as_each_pair_would_be() {
+        // 150 polygons: two full blocks of 64 and a part block.
+        let (polygons, tolerance) = polygons("teapot");
+        let refs: Vec<&Polygon> = polygons.iter().take(150).collect();
+        let table = SideTable::new(&refs, 11.0, tolerance);
+        let mut unsure = 0;
+        for (i, polygon) in refs.iter().enumerate() {
+            let sphere = polygon.bounding_sphere();
+            for (p, plane) in table.planes.iter().enumerate() {
+                let expected = classify(polygon, sphere, plane, tolerance);
+                let (center, radius) = sphere;
+                unsure +=
+                    usize::from(plane.signed_distance(center).abs() <= radius + tolerance.get());
+                assert_eq!(
+                    table.column(i as u32)[p],
+                    expected,
+                    "polygon {i}, plane {p}"
+                );
+                assert_eq!(table.whole_code(i as u32, p as u32), expected);
+            }
+        }
+        // Both tests were asked for: by the sphere and by the vertices.
+        assert!(unsure > 0 && unsure < refs.len() * table.planes.len());
+    }
+
+    #[test]
+    fn dense_tallies_and_candidate_lists_make_the_same_rollouts() {
+        // Distinct planes (the soup), and planes shared by many polygons (the city's
+        // facades), where ties go by a plane's first polygon in the node.
+        for (name, weight, take) in [("soup:120", 11.0, 120), ("city:1", 11.0, 300)] {
+            let (polygons, tolerance) = polygons(name);
+            let refs: Vec<&Polygon> = polygons.iter().take(take).collect();
+            let table = SideTable::new(&refs, weight, tolerance);
+            assert_eq!(
+                table.shared.iter().any(|&shared| shared),
+                name.starts_with("city"),
+                "{name}"
+            );
+            let mut dense_nodes = 0;
+            for plane in (0..table.planes.len() as u32).step_by(17) {
+                let unlimited = || Some(usize::MAX);
+                let [cheaper, dense, listed] =
+                    [Tallying::Cheaper, Tallying::Dense, Tallying::Listed].map(|tallying| {
+                        table
+                            .rollout_tallied(plane, &unlimited, tallying)
+                            .expect("no limit")
+                    });
+                assert_eq!(dense, listed, "{name}, root plane {plane}");
+                assert_eq!(cheaper, listed, "{name}, root plane {plane}");
+                dense_nodes += dense.nodes.len();
+            }
+            assert!(dense_nodes > 10, "{name}: too few nodes to compare");
+        }
+    }
+
+    #[test]
+    fn bytes_equal_marks_exactly_the_equal_bytes() {
+        for bytes in [0u64, u64::MAX, 0x0001_0203_0405_0607, 0x8000_0080_7F01_00FF] {
+            for value in [0u8, 1, 3, 4, 0x7F, 0x80, 0xFF] {
+                let expected = bytes
+                    .to_le_bytes()
+                    .iter()
+                    .enumerate()
+                    .filter(|&(_, &b)| b == value)
+                    .fold(0, |bits, (i, _)| bits | 1 << i);
+                assert_eq!(bytes_equal(bytes, value), expected, "{bytes:x} {value}");
+            }
+        }
+    }
+
+    #[test]
     fn a_rollout_gives_up_beyond_its_allowance() {
         let (polygons, tolerance) = polygons("soup:40");
         let refs: Vec<&Polygon> = polygons.iter().collect();
@@ -887,7 +1367,7 @@ mod tests {
             pieces: Vec::new(),
         };
         let own = Rollout::new(&table).counts(&all, 0).splits;
-        assert_eq!(tree.total(root), own + below);
+        assert_eq!(tree.total(root), own as usize + below);
         assert_eq!(tree.plane(root), table.plane(0));
     }
 }
