@@ -487,18 +487,25 @@ impl<'o> Builder<'o> {
     fn fast_pilot_choice(&self, task: &Task, weight: f64) -> (u32, [Option<Known>; 2]) {
         let items = &self.indices[task.start..task.end];
         let tolerance = self.options.tolerance;
-        let weighted = Heuristic::Weighted { weight };
-        let at = choose_splitter(
-            &self.view,
-            &self.geometry,
-            &self.memory,
-            weighted,
-            tolerance,
-        );
-        if splits_at(&self.view, &self.geometry, at, tolerance) == 0 {
-            let plane = self.waiting_plane(items[at]);
-            let sides = task.known.as_ref().map_or([None, None], |k| k.sides(plane));
-            return (items[at], sides);
+        // Where the node is large, or the parent's rollout saw the weighted choice split
+        // here, rollouts are all but certain: the side table then finds the weighted
+        // choice as well, and the builder's own scoring of the node is skipped.
+        let rollouts_likely = items.len() >= Heuristic::FAST_PILOT_TABLE_FIRST
+            || task.known.as_ref().is_some_and(Known::root_splits);
+        if !rollouts_likely {
+            let weighted = Heuristic::Weighted { weight };
+            let at = choose_splitter(
+                &self.view,
+                &self.geometry,
+                &self.memory,
+                weighted,
+                tolerance,
+            );
+            if splits_at(&self.view, &self.geometry, at, tolerance) == 0 {
+                let plane = self.waiting_plane(items[at]);
+                let sides = task.known.as_ref().map_or([None, None], |k| k.sides(plane));
+                return (items[at], sides);
+            }
         }
         // A polygon's position in the table is its tie order.
         let (by_input, polygons) = self.by_input_order(items);

@@ -138,6 +138,11 @@ impl Heuristic {
     /// and 1,123) for an eighth fewer rollouts.
     pub const FAST_PILOT_WIDTH: usize = 7;
 
+    /// The smallest node whose `fast-pilot:W` choice starts from a side table rather
+    /// than the builder's own weighted choice: nearly every node this large needs
+    /// rollouts, and the table ranks the candidates anyway.
+    pub const FAST_PILOT_TABLE_FIRST: usize = 1024;
+
     /// The largest node `pilot:W` leaves to the weighted rule: rollouts cost more than
     /// they save in small nodes.
     pub const PILOT_MIN_POLYGONS: usize = 16;

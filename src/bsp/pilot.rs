@@ -166,6 +166,13 @@ pub(crate) struct Known {
 }
 
 impl Known {
+    /// Whether the rollout that counted this subtree split polygons at its root.
+    pub(crate) fn root_splits(&self) -> bool {
+        self.below
+            .as_ref()
+            .is_some_and(|(tree, node)| tree.own_splits(*node) > 0)
+    }
+
     /// What is known of the subtrees in front of and behind this subtree's root, if its
     /// root is split by `plane`: nothing, unless the rollout split it by that plane too.
     pub(crate) fn sides(&self, plane: &Plane) -> [Option<Known>; 2] {
@@ -222,6 +229,11 @@ pub(crate) fn best_by_table_rollout(
     let Some(&first) = ranked.first() else {
         return (0, [None, None]);
     };
+    // The weighted choice splits nothing: a free cut, taken without rollouts.
+    if table.splits(first) == 0 {
+        let sides = known.map_or([None, None], |k| k.sides(table.plane(first)));
+        return (table.first_polygon(first), sides);
+    }
     // Only a count of the same plane's subtree is of use.
     let known = known.filter(|k| {
         k.below

@@ -336,6 +336,11 @@ impl<'p> SideTable<'p> {
         &self.planes[plane as usize]
     }
 
+    /// How many of the table's polygons `plane` splits.
+    pub(crate) fn splits(&self, plane: u32) -> usize {
+        self.full.splits(plane)
+    }
+
     /// The position (in the table's polygons) of the first polygon in plane `plane`.
     pub(crate) fn first_polygon(&self, plane: u32) -> usize {
         self.first[plane as usize] as usize
@@ -619,6 +624,17 @@ impl RolloutTree {
     /// The splits of `node`'s subtree.
     pub(crate) fn total(&self, node: u32) -> usize {
         self.nodes[node as usize].total
+    }
+
+    /// The splits `node` itself made (its subtree's, less its children's).
+    pub(crate) fn own_splits(&self, node: u32) -> usize {
+        let below: usize = self.nodes[node as usize]
+            .sides
+            .iter()
+            .flatten()
+            .map(|&child| self.total(child))
+            .sum();
+        self.total(node) - below
     }
 
     /// The plane `node` was split by.

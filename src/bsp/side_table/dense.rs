@@ -85,6 +85,11 @@ impl DenseTally {
         self.own[own_plane as usize] += SIGN;
     }
 
+    /// How many polygons `plane` spans.
+    pub fn splits(&self, plane: u32) -> usize {
+        self.spans[plane as usize] as usize
+    }
+
     /// The least weighted cost `weight * splits + |front - back|` among the candidates,
     /// and the first plane that has it; `None` if there are no candidates. The cost is
     /// the same `f64` expression as the sparse lists', so the two agree exactly.
