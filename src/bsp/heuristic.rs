@@ -62,13 +62,14 @@ pub enum Heuristic {
     /// The other nodes judge the weighted cost's
     /// best [`Heuristic::FAST_PILOT_WIDTH`] planes by rollouts counted on a *side table*: each
     /// of the node's polygons is classified against each of its distinct planes once,
-    /// into bitsets, and a rollout node scores a plane by population counts instead of by
-    /// geometry (only the pieces its splits make are classified again). The rollouts
-    /// follow the weighted rule with ties to input order, as the builder does, and keep
-    /// their subtrees' counts for the nodes below. On the bunny 390 of 5,483 nodes judge
-    /// rollouts, and `fast-pilot:11` makes 5,490 fragments (pilot:11 5,492) in about a
-    /// twentieth of its time: 4.9 times a one-thread `weighted:11` build, 7.6 times one
-    /// whose large subtrees fork. On the teapot it makes 1,117 (`pilot:8` 1,126).
+    /// 64 polygons at a time, into bitsets and a byte per pair, and a rollout node scores
+    /// a plane by population counts and table look-ups instead of by geometry (only the
+    /// pieces its splits make are classified again). The rollouts follow the weighted
+    /// rule with ties to input order, as the builder does, and keep their subtrees'
+    /// counts for the nodes below. On the bunny 398 of 5,492 nodes judge rollouts, and
+    /// `fast-pilot:11` makes 5,501 fragments (`pilot:11` 5,492) in about a sixtieth of
+    /// its time: 4.4 to 4.8 times a `weighted:11` build in the same criterion run
+    /// (2026-12-21). On the teapot it makes 1,123 (`pilot:8` 1,126).
     FastPilot {
         /// The cost of one split in units of imbalance, for ranking candidates and for
         /// the rollouts.
@@ -133,10 +134,12 @@ impl Heuristic {
     pub const PILOT_WIDTH: usize = 8;
 
     /// How many of the weighted cost's best candidates `fast-pilot:W` judges by
-    /// rollouts: one fewer than `pilot:W`, which on the bunny and the teapot made as few
-    /// fragments (5,490 and 1,117, against 5,492 and 1,117 with eight; six made 5,501
-    /// and 1,123) for an eighth fewer rollouts.
-    pub const FAST_PILOT_WIDTH: usize = 7;
+    /// rollouts: two fewer than `pilot:W`. On the bunny and the teapot, six make 5,501
+    /// and 1,123 fragments (1.497 and 1.132 a polygon); seven made 5,490 and 1,117 and
+    /// eight 5,492 and 1,117, for a sixth and a third more rollouts, and a build 5.3 to
+    /// 5.8 times `weighted:11`'s with seven against 4.8 with six (2026-12-21, criterion,
+    /// both in turn).
+    pub const FAST_PILOT_WIDTH: usize = 6;
 
     /// The smallest node whose `fast-pilot:W` choice starts from a side table rather
     /// than the builder's own weighted choice: nearly every node this large needs

@@ -6,21 +6,30 @@
 //! about a hundred `weighted:11` builds, and the rollouts were nine tenths of it.
 //!
 //! Here the geometry is asked once per pilot node. Which side of each distinct plane each
-//! of the node's polygons lies on is classified into bitsets, one bit per polygon for
-//! *in front*, *behind* and *spanning* (neither bit: in the plane). A rollout node's score
-//! for a plane is then three population counts over the node's membership bits. Pieces
-//! that the rollout's splits make get a row of their own (one byte per plane), copied
-//! from the polygon they were cut from except where that one spanned the plane: only
-//! there can a piece lie differently, and only there is it classified again.
+//! of the node's polygons lies on is classified once, into two forms: per plane, bitsets
+//! with one bit per polygon for *in front*, *behind* and *spanning* (neither bit: in the
+//! plane); and per polygon, its *column*, one code byte per plane. The classification
+//! runs 64 polygons at a time, their bounding spheres held coordinate by coordinate so
+//! that one plane's distances to all 64 are computed in vector registers; only where a
+//! sphere meets the plane are the polygon's vertices asked (on the bunny's root, about
+//! one pair in eight). A rollout node's score for a plane is then three population
+//! counts over the node's membership bits. Pieces that the rollout's splits make get a
+//! row of their own, copied from the column of the polygon they were cut from except
+//! where that one spanned the plane: only there can a piece lie differently, and only
+//! there is it classified again.
 //!
-//! Three more things keep a rollout cheap. A child that is its parent but for a few
+//! Four more things keep a rollout cheap. A child that is its parent but for a few
 //! polygons (the usual step down a list-like tree) derives its counts from the parent's,
-//! corrected for those few, as the builder's own scores are carried down. A node where no
-//! candidate splits anything is not built at all: nothing below it can split either. And
-//! a rollout keeps the split count of every subtree it built (a [`RolloutTree`]), so the
-//! node that the winning rollout's plane makes next need not roll its own first
-//! candidate out again: the count is known, and it bounds the other rollouts from the
-//! start.
+//! corrected for those few through their columns, as the builder's own scores are
+//! carried down. Near a rollout's root, where a node holds most of the table's planes,
+//! the counts are kept densely for every plane ([`dense`]) and corrected by a whole
+//! column at a time; lower down, in a list per candidate, whichever costs less. A node
+//! where no candidate splits anything is not built at all: nothing below it can split
+//! either. And a rollout keeps the split count of every subtree it built (a
+//! [`RolloutTree`]), so the node that the winning rollout's plane makes next need not
+//! roll its own first candidate out again: the count is known, and it bounds the other
+//! rollouts from the start. That node also need not be scored by the builder: the
+//! rollout saw whether its weighted choice splits.
 //!
 //! A rollout follows the weighted rule as the builder does: each node takes the distinct
 //! plane of least `W * splits + |front - back|`, ties to the plane whose first polygon
@@ -30,9 +39,9 @@
 //! (tested). Where planes are shared, ties may go another way: the rollouts then judge
 //! by a tree much like the builder's.
 //!
-//! On the bunny, `fast-pilot:11` makes 5,490 fragments (pilot:11 5,492) in about a twentieth of
-//! its time: 390 of its 5,483 nodes judge rollouts, and 389 of those know their first
-//! candidate's count from their parent.
+//! On the bunny, `fast-pilot:11` makes 5,501 fragments (`pilot:11` 5,492) in about a
+//! sixtieth of its time: 398 of its 5,492 nodes judge rollouts, and 397 of those know
+//! their first candidate's count from their parent.
 
 mod dense;
 
