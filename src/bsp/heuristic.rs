@@ -138,7 +138,8 @@ impl Heuristic {
     /// and 1,123 fragments (1.497 and 1.132 a polygon); seven made 5,490 and 1,117 and
     /// eight 5,492 and 1,117, for a sixth and a third more rollouts, and a build 5.3 to
     /// 5.8 times `weighted:11`'s with seven against 4.8 with six (2026-12-21, criterion,
-    /// both in turn).
+    /// both in turn). Six cost more where many candidates are close: 3,316 fragments of
+    /// `soup:300` and 5,623 of `slivers:300`, against 3,223 and 5,483 with seven.
     pub const FAST_PILOT_WIDTH: usize = 6;
 
     /// The smallest node whose `fast-pilot:W` choice starts from a side table rather

@@ -86,7 +86,8 @@ pub fn load_scene_at(scene: &str, tolerance: Option<f64>, time: f64) -> Result<S
 #[derive(Args, Debug, Clone)]
 pub struct BuildArgs {
     /// Splitter heuristic: fewest-splits, sampled:K, weighted:W, pilot:W (fewest fragments,
-    /// slow), balanced, first, random.
+    /// slow), fast-pilot:W (nearly as few, about 5x weighted:W's build), balanced, first,
+    /// random.
     #[arg(long, default_value = "fewest-splits", value_name = "H")]
     pub heuristic: Heuristic,
 

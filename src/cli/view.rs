@@ -84,7 +84,8 @@ pub struct ViewArgs {
     step: Option<usize>,
 
     /// Splitter heuristic for the first tree: fewest-splits, sampled:K, weighted:W,
-    /// pilot:W (fewest fragments, slow), balanced, first, random.
+    /// pilot:W (fewest fragments, slow), fast-pilot:W (nearly as few, about 5x
+    /// weighted:W's build), balanced, first, random.
     #[arg(long, default_value = "fewest-splits", value_name = "H")]
     heuristic: Heuristic,
 
