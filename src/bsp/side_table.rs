@@ -918,15 +918,7 @@ impl<'t, 'p> Rollout<'t, 'p> {
             self.seen[plane as usize] = node;
             self.tie[plane as usize] = u32::MAX;
         }
-        let wholes = members
-            .whole
-            .iter()
-            .map(|&i| (self.table.plane_of[i as usize], i));
-        let pieces = members.pieces.iter().map(|&r| {
-            let piece = &self.pieces[r as usize];
-            (piece.plane, piece.order)
-        });
-        for (plane, order) in wholes.chain(pieces) {
+        for (plane, order) in own_planes(self.table, &self.pieces, members) {
             let p = plane as usize;
             if self.seen[p] == node {
                 self.tie[p] = self.tie[p].min(order);
@@ -951,15 +943,7 @@ impl<'t, 'p> Rollout<'t, 'p> {
         self.node += 1;
         let node = self.node;
         self.candidates.clear();
-        let wholes = members
-            .whole
-            .iter()
-            .map(|&i| (self.table.plane_of[i as usize], i));
-        let pieces = members.pieces.iter().map(|&r| {
-            let piece = &self.pieces[r as usize];
-            (piece.plane, piece.order)
-        });
-        for (plane, order) in wholes.chain(pieces) {
+        for (plane, order) in own_planes(self.table, &self.pieces, members) {
             let p = plane as usize;
             if self.seen[p] != node {
                 self.seen[p] = node;
@@ -1181,6 +1165,24 @@ impl<'t, 'p> Rollout<'t, 'p> {
         });
         (self.pieces.len() - 1) as u32
     }
+}
+
+/// Each of `members`' own plane and tie order: a whole polygon's position, a piece's
+/// polygon's.
+fn own_planes<'a>(
+    table: &'a SideTable<'_>,
+    pieces: &'a [Piece],
+    members: &'a Members,
+) -> impl Iterator<Item = (u32, u32)> + 'a {
+    let wholes = members
+        .whole
+        .iter()
+        .map(|&i| (table.plane_of[i as usize], i));
+    let pieces = members.pieces.iter().map(|&r| {
+        let piece = &pieces[r as usize];
+        (piece.plane, piece.order)
+    });
+    wholes.chain(pieces)
 }
 
 /// Applies one piece's codes (its row) to every candidate's counts.
