@@ -68,8 +68,8 @@ pub enum Heuristic {
     /// rule with ties to input order, as the builder does, and keep their subtrees'
     /// counts for the nodes below. On the bunny 398 of 5,492 nodes judge rollouts, and
     /// `fast-pilot:11` makes 5,501 fragments (`pilot:11` 5,492) in about a sixtieth of
-    /// its time: 4.4 to 4.8 times a `weighted:11` build in the same criterion run
-    /// (2026-12-21). On the teapot it makes 1,123 (`pilot:8` 1,126).
+    /// its time: 3.8 to 5.0 times a `weighted:11` build in the same criterion run (seven
+    /// runs, 2026-12-21, a busy machine). On the teapot it makes 1,123 (`pilot:8` 1,126).
     FastPilot {
         /// The cost of one split in units of imbalance, for ranking candidates and for
         /// the rollouts.
@@ -138,7 +138,7 @@ impl Heuristic {
     /// and 1,123 fragments (1.497 and 1.132 a polygon); seven made 5,490 and 1,117 and
     /// eight 5,492 and 1,117, for a sixth and a third more rollouts, and a build 5.3 to
     /// 5.8 times `weighted:11`'s with seven against 4.8 with six (2026-12-21, criterion,
-    /// both in turn). Six cost more where many candidates are close: 3,316 fragments of
+    /// both in turn, twice). Six cost more where many candidates are close: 3,316 fragments of
     /// `soup:300` and 5,623 of `slivers:300`, against 3,223 and 5,483 with seven.
     pub const FAST_PILOT_WIDTH: usize = 6;
 
