@@ -40,8 +40,8 @@ pub(super) fn code(sides: PointSides) -> u8 {
 }
 
 /// Every polygon's side codes against every plane (its column, polygon by polygon), and
-/// the bitsets of [`SideTable::row`](super::SideTable): 64 polygons at a time (blocks in parallel), each
-/// block giving every plane one word of each bitset.
+/// the side table's bitsets (see `SideTable::row`): 64 polygons at a time (blocks in
+/// parallel), each block giving every plane one word of each bitset.
 pub(super) fn classify_all(
     polygons: &[&Polygon],
     planes: &[Plane],

@@ -13,8 +13,8 @@ use super::{BACK, BOTH, FRONT};
 /// Per plane of a side table, what it does to one rollout node's polygons.
 #[derive(Clone, Debug, Default)]
 pub(super) struct DenseTally {
-    /// Polygons wholly in front, less those wholly behind: `front - back` of the sparse lists' counts,
-    /// since a spanning polygon counts on both sides.
+    /// Polygons wholly in front, less those wholly behind: the sparse lists'
+    /// `front - back`, since a spanning polygon counts on both sides.
     lean: Vec<i32>,
     /// Polygons the plane spans.
     spans: Vec<i32>,
