@@ -217,17 +217,12 @@ impl<'p> SideTable<'p> {
     /// The `count` planes of least weighted cost over all the table's polygons, best
     /// first, ties to the earlier first polygon.
     pub(crate) fn ranked(&self, count: usize) -> Vec<u32> {
-        let mut rollout = Rollout::new(self);
-        let all = Members {
-            whole: (0..self.polygons.len() as u32).collect(),
-            pieces: Vec::new(),
-        };
-        // No need to clear the mask: the rollout is dropped.
-        let range = rollout.set_mask(&all);
+        // Every plane of the table is a candidate of all its polygons, and the full
+        // tally already holds their counts.
         let mut scored: Vec<(f64, u32, u32)> = (0..self.planes.len() as u32)
             .map(|plane| {
-                let counts = rollout.whole_counts(&all, plane, range.clone());
-                (self.cost(counts), self.first[plane as usize], plane)
+                let cost = self.full.cost(plane, self.weight);
+                (cost, self.first[plane as usize], plane)
             })
             .collect();
         scored.sort_by(|a, b| {

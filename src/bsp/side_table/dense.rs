@@ -90,20 +90,24 @@ impl DenseTally {
         self.spans[plane as usize] as usize
     }
 
+    /// Plane `plane`'s weighted cost `weight * splits + |front - back|`: the same `f64`
+    /// expression as the sparse lists', so the two agree exactly.
+    pub fn cost(&self, plane: u32, weight: f64) -> f64 {
+        let p = plane as usize;
+        weight * f64::from(self.spans[p]) + f64::from(self.lean[p].unsigned_abs())
+    }
+
     /// The least weighted cost `weight * splits + |front - back|` among the candidates,
-    /// and the first plane that has it; `None` if there are no candidates. The cost is
-    /// the same `f64` expression as the sparse lists', so the two agree exactly.
+    /// and the first plane that has it; `None` if there are no candidates.
     pub fn cheapest(&self, weight: f64) -> Option<Cheapest> {
         let mut best: Option<Cheapest> = None;
         let mut any_splits = false;
-        let n = self.own.len();
-        let (lean, spans, own) = (&self.lean[..n], &self.spans[..n], &self.own[..n]);
-        for (plane, ((&lean, &spans), &own)) in lean.iter().zip(spans).zip(own).enumerate() {
+        for (plane, (&own, &spans)) in self.own.iter().zip(&self.spans).enumerate() {
             if own <= 0 {
                 continue;
             }
             any_splits |= spans > 0;
-            let cost = weight * f64::from(spans) + f64::from(lean.unsigned_abs());
+            let cost = self.cost(plane as u32, weight);
             if best.is_none_or(|b| cost < b.cost) {
                 best = Some(Cheapest {
                     plane: plane as u32,
@@ -118,11 +122,7 @@ impl DenseTally {
     /// Every candidate whose cost is exactly `cost` (see [`DenseTally::cheapest`]).
     pub fn costing(&self, cost: f64, weight: f64) -> Vec<u32> {
         (0..self.own.len())
-            .filter(|&p| {
-                self.own[p] > 0
-                    && weight * f64::from(self.spans[p]) + f64::from(self.lean[p].unsigned_abs())
-                        == cost
-            })
+            .filter(|&p| self.own[p] > 0 && self.cost(p as u32, weight) == cost)
             .map(|p| p as u32)
             .collect()
     }
