@@ -51,7 +51,9 @@ use std::sync::OnceLock;
 
 use self::classify::{classify_all, code};
 use self::dense::DenseTally;
-use crate::geom::{Plane, Polygon, Split, Tolerance, sides_of};
+use glam::DVec3;
+
+use crate::geom::{Plane, Polygon, RingPieces, RingSplit, Tolerance, sides_of, split_ring};
 
 /// Where a polygon lies against a plane, as a row byte.
 const FRONT: u8 = 0;
@@ -140,13 +142,16 @@ impl Members {
     }
 }
 
-/// A piece a rollout's split made: its shape, plane, tie order and row of side codes.
+/// A piece a rollout's split made: where its vertices are, its plane and tie order. Its
+/// row of side codes is the rollout's row of the same index.
 struct Piece {
-    polygon: Polygon,
+    /// Its vertices in [`Rollout::vertices`].
+    vertices: std::ops::Range<u32>,
     plane: u32,
     order: u32,
-    /// The planes that span it: where a piece cut from it may lie otherwise than it.
-    spanned_by: Vec<u32>,
+    /// The planes that span it, in [`Rollout::spans`]: where a piece cut from it may lie
+    /// otherwise than it.
+    spanned_by: std::ops::Range<u32>,
 }
 
 impl<'p> SideTable<'p> {
@@ -384,6 +389,13 @@ struct Rollout<'t, 'p> {
     /// How nodes keep their counts.
     tallying: Tallying,
     pieces: Vec<Piece>,
+    /// The pieces' vertices and the planes that span them, one after another: pieces are
+    /// made by the thousand, and a list each would be an allocation each.
+    vertices: Vec<DVec3>,
+    spans: Vec<u32>,
+    /// Scratch for cutting polygons, and for the planes that span a new piece.
+    cut_pieces: RingPieces,
+    span_scratch: Vec<u32>,
     /// The current node's whole polygons as bits.
     mask: Vec<u64>,
     /// Per plane, the node it was last seen in as a candidate, and its tie order there.
@@ -391,6 +403,9 @@ struct Rollout<'t, 'p> {
     tie: Vec<u32>,
     node: u32,
     candidates: Vec<u32>,
+    /// Scratch for putting the candidates in order, a bit per plane: all clear between
+    /// uses.
+    candidate_bits: Vec<u64>,
     /// Per piece, its side code against every plane of the table (a row of
     /// `plane_count` bytes), so that a piece's codes are read in one sweep.
     rows: Vec<u8>,
@@ -558,11 +573,16 @@ impl<'t, 'p> Rollout<'t, 'p> {
             table,
             tallying: Tallying::Cheaper,
             pieces: Vec::new(),
+            vertices: Vec::new(),
+            spans: Vec::new(),
+            cut_pieces: RingPieces::default(),
+            span_scratch: Vec::new(),
             mask: vec![0; table.words],
             seen: vec![u32::MAX; table.planes.len()],
             tie: vec![0; table.planes.len()],
             node: 0,
             candidates: Vec::new(),
+            candidate_bits: vec![0; table.planes.len().div_ceil(64)],
             rows: SPARE_ROWS.take(),
             lists: Vec::new(),
             spare: Vec::new(),
@@ -809,7 +829,7 @@ impl<'t, 'p> Rollout<'t, 'p> {
         }
         // In plane order, so that each piece's row is read front to back.
         if members.pieces.len() > 8 {
-            self.candidates.sort_unstable();
+            self.sort_candidates();
         }
         self.node_counts.clear();
         // Deriving costs a look per changed polygon, counting a word or a look per member.
@@ -840,6 +860,27 @@ impl<'t, 'p> Rollout<'t, 'p> {
             }
         }
         best.map(|(_, _, plane)| plane)
+    }
+
+    /// Puts the candidates in plane order through a bitset of the planes: a bit set and
+    /// found again per candidate, where sorting compared each with many.
+    fn sort_candidates(&mut self) {
+        let (mut lo, mut hi) = (usize::MAX, 0);
+        for &plane in &self.candidates {
+            let word = plane as usize / 64;
+            self.candidate_bits[word] |= 1 << (plane % 64);
+            lo = lo.min(word);
+            hi = hi.max(word + 1);
+        }
+        self.candidates.clear();
+        for word in lo.min(hi)..hi {
+            let mut bits = std::mem::take(&mut self.candidate_bits[word]);
+            while bits != 0 {
+                self.candidates
+                    .push((word * 64) as u32 + bits.trailing_zeros());
+                bits &= bits - 1;
+            }
+        }
     }
 
     /// The candidates' counts from the parent's, less what the removed polygons gave.
@@ -956,24 +997,25 @@ impl<'t, 'p> Rollout<'t, 'p> {
     /// Cuts a spanning polygon in two and files the pieces (the defensive cases of
     /// [`Polygon::split`] keep it whole on one side).
     fn cut(&mut self, origin: Origin, plane: &Plane, part: &mut Partition) {
-        let (polygon, order) = match origin {
-            Origin::Whole(i) => (self.table.polygons[i as usize], i),
+        let (vertices, order) = match origin {
+            Origin::Whole(i) => (self.table.polygons[i as usize].vertices(), i),
             Origin::Piece(r) => {
                 let piece = &self.pieces[r as usize];
-                (&piece.polygon, piece.order)
+                (&self.vertices[range(&piece.vertices)], piece.order)
             }
         };
-        match polygon.split(plane, self.table.tolerance) {
-            Split::Spanning { front, back } => {
-                let front = self.add_piece(front, origin, order);
-                let back = self.add_piece(back, origin, order);
+        let tolerance = self.table.tolerance;
+        match split_ring(vertices, plane, tolerance, &mut self.cut_pieces) {
+            RingSplit::Spanning => {
+                let front = self.add_piece(true, origin, order);
+                let back = self.add_piece(false, origin, order);
                 origin.file(&mut part.cut);
                 part.front_pieces.push(front);
                 part.back_pieces.push(back);
             }
-            Split::Front => origin.file(&mut part.front),
-            Split::Back => origin.file(&mut part.back),
-            Split::Coplanar(_) => origin.file(&mut part.on),
+            RingSplit::Front => origin.file(&mut part.front),
+            RingSplit::Back => origin.file(&mut part.back),
+            RingSplit::On => origin.file(&mut part.on),
         }
     }
 
@@ -983,11 +1025,20 @@ impl<'t, 'p> Rollout<'t, 'p> {
         &self.rows[r as usize * planes..][..planes]
     }
 
-    /// Stores a piece cut from `origin`. Its codes are the origin's, except against the
-    /// planes that spanned the origin: only there can it lie otherwise.
-    fn add_piece(&mut self, polygon: Polygon, origin: Origin, order: u32) -> u32 {
+    /// Stores the piece in front of the last cut (or behind it), cut from `origin`. Its codes are the
+    /// origin's, except against the planes that spanned the origin: only there can it lie
+    /// otherwise.
+    fn add_piece(&mut self, in_front: bool, origin: Origin, order: u32) -> u32 {
         let planes = self.table.planes.len();
         let start = self.rows.len();
+        let cut = if in_front {
+            &self.cut_pieces.front
+        } else {
+            &self.cut_pieces.back
+        };
+        let first_vertex = self.vertices.len() as u32;
+        self.vertices.extend_from_slice(cut);
+        let vertices = first_vertex..self.vertices.len() as u32;
         let (plane, spanned_by) = match origin {
             Origin::Whole(i) => {
                 self.rows.extend_from_slice(self.table.column(i));
@@ -996,29 +1047,42 @@ impl<'t, 'p> Rollout<'t, 'p> {
             Origin::Piece(r) => {
                 let r = r as usize;
                 self.rows.extend_from_within(r * planes..(r + 1) * planes);
-                (self.pieces[r].plane, &self.pieces[r].spanned_by[..])
+                let piece = &self.pieces[r];
+                (piece.plane, &self.spans[range(&piece.spanned_by)])
             }
         };
-        let mut spans = Vec::new();
+        // The planes spanning the piece are gathered aside: those spanning its origin may
+        // be read from the same list they will be appended to.
+        let shape = &self.vertices[range(&vertices)];
+        let mut spanning = std::mem::take(&mut self.span_scratch);
+        spanning.clear();
         for &p in spanned_by {
             let side = code(sides_of(
-                polygon.vertices(),
+                shape,
                 &self.table.planes[p as usize],
                 self.table.tolerance,
             ));
             self.rows[start + p as usize] = side;
             if side == BOTH {
-                spans.push(p);
+                spanning.push(p);
             }
         }
+        let first_span = self.spans.len() as u32;
+        self.spans.extend_from_slice(&spanning);
+        self.span_scratch = spanning;
         self.pieces.push(Piece {
-            polygon,
+            vertices,
             plane,
             order,
-            spanned_by: spans,
+            spanned_by: first_span..self.spans.len() as u32,
         });
         (self.pieces.len() - 1) as u32
     }
+}
+
+/// A stored range as an index range.
+fn range(r: &std::ops::Range<u32>) -> std::ops::Range<usize> {
+    r.start as usize..r.end as usize
 }
 
 /// Each of `members`' own plane and tie order: a whole polygon's position, a piece's

@@ -27,7 +27,9 @@ pub use polygon::{
     Classification, FaceId, Facing, MaterialId, PointSides, Polygon, PolygonError, Split,
     polygon_area, sides_of,
 };
-pub(crate) use polygon::{dedup_ring, face_plane, remove_spikes};
+pub(crate) use polygon::{
+    RingPieces, RingSplit, dedup_ring, face_plane, remove_spikes, split_ring,
+};
 pub use polygon_ref::{PolygonRef, Vertices};
 pub use sphere::{Sphere, SphereSide};
 pub use tolerance::Tolerance;

@@ -235,31 +235,71 @@ impl Polygon {
     /// piece keeps a vertex farther than the tolerance from the plane and two distinct
     /// points on it, so neither is a zero-area sliver.
     pub fn split(&self, plane: &Plane, tolerance: Tolerance) -> Split {
-        match self.classify(plane, tolerance) {
-            Classification::Front => return Split::Front,
-            Classification::Back => return Split::Back,
-            Classification::Coplanar(facing) => return Split::Coplanar(facing),
-            Classification::Spanning => {}
-        }
-        let distances: Vec<f64> = self
-            .vertices
-            .iter()
-            .map(|&v| plane.signed_distance(v))
-            .collect();
-        let (front, back) = partition_ring(&self.vertices, &distances, tolerance)
-            .unwrap_or_else(|| share_on_vertices(&self.vertices, &distances, tolerance));
-        let front = dedup_ring(front, 0.0);
-        let back = dedup_ring(back, 0.0);
-        // Defensive: with a vertex strictly on each side both pieces have three distinct
-        // points; should rounding ever collapse one, keep the polygon whole on the other side.
-        match (front.len() >= 3, back.len() >= 3) {
-            (true, true) => Split::Spanning {
-                front: Polygon::piece_of(self, front),
-                back: Polygon::piece_of(self, back),
+        let mut pieces = RingPieces::default();
+        match split_ring(&self.vertices, plane, tolerance, &mut pieces) {
+            RingSplit::Front => Split::Front,
+            RingSplit::Back => Split::Back,
+            RingSplit::On => Split::Coplanar(self.facing(plane)),
+            RingSplit::Spanning => Split::Spanning {
+                front: Polygon::piece_of(self, pieces.front),
+                back: Polygon::piece_of(self, pieces.back),
             },
-            (true, false) => Split::Front,
-            _ => Split::Back,
         }
+    }
+}
+
+/// Buffers for [`split_ring`]: the vertices' signed distances, and the two pieces. One
+/// kept and reused makes a split allocate nothing.
+#[derive(Debug, Default)]
+pub(crate) struct RingPieces {
+    distances: Vec<f64>,
+    /// The piece in front, after a [`RingSplit::Spanning`] split.
+    pub(crate) front: Vec<DVec3>,
+    /// The piece behind, after a [`RingSplit::Spanning`] split.
+    pub(crate) back: Vec<DVec3>,
+}
+
+/// Where [`split_ring`] put a ring: whole on one side or in the plane, or cut in two.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum RingSplit {
+    Front,
+    Back,
+    On,
+    Spanning,
+}
+
+/// [`Polygon::split`] for a convex ring's vertices: the pieces of a spanning ring are left
+/// in `pieces`.
+pub(crate) fn split_ring(
+    vertices: &[DVec3],
+    plane: &Plane,
+    tolerance: Tolerance,
+    pieces: &mut RingPieces,
+) -> RingSplit {
+    match sides_of(vertices, plane, tolerance) {
+        PointSides::Front => return RingSplit::Front,
+        PointSides::Back => return RingSplit::Back,
+        PointSides::On => return RingSplit::On,
+        PointSides::Both => {}
+    }
+    let RingPieces {
+        distances,
+        front,
+        back,
+    } = pieces;
+    distances.clear();
+    distances.extend(vertices.iter().map(|&v| plane.signed_distance(v)));
+    if !partition_ring(vertices, distances, tolerance, front, back) {
+        share_on_vertices(vertices, distances, tolerance, front, back);
+    }
+    dedup_ring_in_place(front, 0.0);
+    dedup_ring_in_place(back, 0.0);
+    // Defensive: with a vertex strictly on each side both pieces have three distinct
+    // points; should rounding ever collapse one, keep the polygon whole on the other side.
+    match (front.len() >= 3, back.len() >= 3) {
+        (true, true) => RingSplit::Spanning,
+        (true, false) => RingSplit::Front,
+        _ => RingSplit::Back,
     }
 }
 
@@ -280,18 +320,25 @@ fn partition_ring(
     vertices: &[DVec3],
     distances: &[f64],
     tolerance: Tolerance,
-) -> Option<(Vec<DVec3>, Vec<DVec3>)> {
+    front: &mut Vec<DVec3>,
+    back: &mut Vec<DVec3>,
+) -> bool {
     let n = vertices.len();
     let side = |i: usize| side_of_distance(distances[i % n], tolerance);
+    front.clear();
+    back.clear();
     // Start at the first vertex of the front arc.
-    let start =
-        (0..n).find(|&i| side(i) == PointSide::Front && side(i + n - 1) != PointSide::Front)?;
-    let mut front = Vec::with_capacity(n + 2);
-    let mut back = Vec::with_capacity(n + 2);
+    let Some(start) =
+        (0..n).find(|&i| side(i) == PointSide::Front && side(i + n - 1) != PointSide::Front)
+    else {
+        return false;
+    };
+    front.reserve(n + 2);
+    back.reserve(n + 2);
     let mut i = start;
     // The front arc, then the first gap, the back arc and the second gap; each gap's cut
     // point closes one piece and opens the other.
-    let mut current = (&mut front, &mut back);
+    let mut current = (front, back);
     for arc in [PointSide::Front, PointSide::Back] {
         while side(i) == arc {
             current.0.push(vertices[i % n]);
@@ -301,8 +348,7 @@ fn partition_ring(
         while side(i) == PointSide::On {
             i += 1;
         }
-        let gap: Vec<usize> = (gap_start..i).map(|k| k % n).collect();
-        if gap.is_empty() {
+        if gap_start == i {
             // An edge from the last vertex of the arc straight across the plane.
             let (a, b) = ((i + n - 1) % n, i % n);
             let t = distances[a] / (distances[a] - distances[b]);
@@ -310,16 +356,19 @@ fn partition_ring(
             current.0.push(p);
             current.1.push(p);
         } else {
-            let cut = (0..gap.len())
-                .min_by(|&x, &y| distances[gap[x]].abs().total_cmp(&distances[gap[y]].abs()))
-                .unwrap_or(0);
-            current.0.extend(gap[..=cut].iter().map(|&k| vertices[k]));
-            current.1.extend(gap[cut..].iter().map(|&k| vertices[k]));
+            // The gap's vertices, the first nearest the plane becoming the cut.
+            let gap = gap_start..i;
+            let cut = gap
+                .clone()
+                .min_by(|&x, &y| distances[x % n].abs().total_cmp(&distances[y % n].abs()))
+                .unwrap_or(gap_start);
+            current.0.extend((gap_start..=cut).map(|k| vertices[k % n]));
+            current.1.extend((cut..i).map(|k| vertices[k % n]));
         }
         current = (current.1, current.0);
     }
     // Exactly two arcs: the walk came round to where it started.
-    (i == start + n).then_some((front, back))
+    i == start + n
 }
 
 /// The simpler split (as csg.js does it): every vertex within tolerance goes to both
@@ -329,14 +378,18 @@ fn share_on_vertices(
     vertices: &[DVec3],
     distances: &[f64],
     tolerance: Tolerance,
-) -> (Vec<DVec3>, Vec<DVec3>) {
+    front: &mut Vec<DVec3>,
+    back: &mut Vec<DVec3>,
+) {
     let n = vertices.len();
     let sides: Vec<PointSide> = distances
         .iter()
         .map(|&d| side_of_distance(d, tolerance))
         .collect();
-    let mut front = Vec::with_capacity(n + 1);
-    let mut back = Vec::with_capacity(n + 1);
+    front.clear();
+    back.clear();
+    front.reserve(n + 1);
+    back.reserve(n + 1);
     for i in 0..n {
         let j = (i + 1) % n;
         let (a, side_a, dist_a) = (vertices[i], sides[i], distances[i]);
@@ -359,7 +412,6 @@ fn share_on_vertices(
             back.push(p);
         }
     }
-    (front, back)
 }
 
 /// Which sides of a plane a set of points reaches, decided with a [`Tolerance`].
@@ -440,6 +492,12 @@ pub(crate) fn face_plane(points: &[DVec3], tolerance: Tolerance) -> Result<Plane
 /// Removes consecutive vertices (including last-to-first) closer than `min_distance`.
 /// With `min_distance == 0` only exact duplicates go.
 pub(crate) fn dedup_ring(mut points: Vec<DVec3>, min_distance: f64) -> Vec<DVec3> {
+    dedup_ring_in_place(&mut points, min_distance);
+    points
+}
+
+/// [`dedup_ring`] on a ring in place.
+fn dedup_ring_in_place(points: &mut Vec<DVec3>, min_distance: f64) {
     let limit = min_distance * min_distance;
     points.dedup_by(|b, a| a.distance_squared(*b) <= limit);
     while points.len() > 1 {
@@ -450,7 +508,6 @@ pub(crate) fn dedup_ring(mut points: Vec<DVec3>, min_distance: f64) -> Vec<DVec3
             break;
         }
     }
-    points
 }
 
 /// Removes spikes: vertices where the ring runs out along a line and straight back
