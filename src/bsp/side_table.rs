@@ -250,10 +250,31 @@ impl<'p> SideTable<'p> {
         plane: u32,
         allowance: &dyn Fn() -> Option<usize>,
     ) -> Option<RolloutTree> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("popcnt") {
+            // SAFETY: the processor has POPCNT, checked just above.
+            return unsafe { self.rollout_popcnt(plane, allowance) };
+        }
         self.rollout_tallied(plane, allowance, Tallying::Cheaper)
     }
 
-    /// [`SideTable::rollout`], with the nodes' counts kept as `tallying` says.
+    /// [`SideTable::rollout`] compiled for processors with a population count instruction:
+    /// a node's scores are population counts, which the baseline x86-64 target computes
+    /// with a dozen instructions each. To be called only where the processor has POPCNT
+    /// (which is why calling it takes `unsafe`).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "popcnt")]
+    fn rollout_popcnt(
+        &self,
+        plane: u32,
+        allowance: &dyn Fn() -> Option<usize>,
+    ) -> Option<RolloutTree> {
+        self.rollout_tallied(plane, allowance, Tallying::Cheaper)
+    }
+
+    /// [`SideTable::rollout`], with the nodes' counts kept as `tallying` says. Always
+    /// inlined, so that [`SideTable::rollout_popcnt`]'s copy is compiled for POPCNT.
+    #[inline(always)]
     fn rollout_tallied(
         &self,
         plane: u32,
@@ -619,6 +640,7 @@ impl<'t, 'p> Rollout<'t, 'p> {
 
     /// The counts of `plane` over the members' whole polygons, which are in the mask
     /// (over the words `range`). Few members over many words are looked up one by one.
+    #[inline(always)]
     fn whole_counts(&self, members: &Members, plane: u32, range: std::ops::Range<usize>) -> Counts {
         let [front, back, splits] = if members.whole.len() < range.len() {
             self.table.tally(plane, &members.whole).map(|c| c as u32)
@@ -649,6 +671,7 @@ impl<'t, 'p> Rollout<'t, 'p> {
     ///
     /// A child holding a large share of the table's planes is tallied densely, a small
     /// one in a list of its candidates.
+    #[inline(always)] // into `SideTable::rollout_popcnt` (its population counts)
     fn choose_child(
         &mut self,
         members: &Members,
@@ -665,6 +688,7 @@ impl<'t, 'p> Rollout<'t, 'p> {
     }
 
     /// [`Rollout::choose_child`], with the change borrowed.
+    #[inline(always)] // into `SideTable::rollout_popcnt` (its population counts)
     fn choose_child_counts(
         &mut self,
         members: &Members,
@@ -813,6 +837,7 @@ impl<'t, 'p> Rollout<'t, 'p> {
     /// The weighted rule's plane for a node: least cost, ties to the plane whose first
     /// polygon in the node comes earlier in input order. Each candidate's counts are left
     /// in `node_counts`.
+    #[inline(always)] // into `SideTable::rollout_popcnt` (its population counts)
     fn choose(&mut self, members: &Members, inherited: Option<Inherited<'_>>) -> Option<u32> {
         self.node += 1;
         let node = self.node;
