@@ -56,7 +56,7 @@ pub(super) fn classify_all(
     let blocks: Vec<Vec<[u64; 3]>> = codes
         .par_chunks_mut(64 * planes.len())
         .zip(polygons.par_chunks(64))
-        .map(|(codes, block)| classify_block(block, planes, tolerance, codes))
+        .map(|(codes, block)| classify_block_fastest(block, planes, tolerance, codes))
         .collect();
     for (w, block) in blocks.iter().enumerate() {
         for (plane, word) in block.iter().enumerate() {
@@ -69,12 +69,43 @@ pub(super) fn classify_all(
 /// A side code not yet decided: the bounding sphere meets the plane.
 const UNSURE: u8 = 4;
 
+/// [`classify_block`], compiled for AVX2 where the processor has it: four distances to a
+/// vector instead of two. The arithmetic is IEEE without fused operations either way, so
+/// the codes are the same.
+fn classify_block_fastest(
+    block: &[&Polygon],
+    planes: &[Plane],
+    tolerance: Tolerance,
+    codes: &mut [u8],
+) -> Vec<[u64; 3]> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor has AVX2, checked just above.
+        return unsafe { classify_block_avx2(block, planes, tolerance, codes) };
+    }
+    classify_block(block, planes, tolerance, codes)
+}
+
+/// [`classify_block`] compiled for AVX2: to be called only where the processor has it
+/// (which is why calling it takes `unsafe`).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn classify_block_avx2(
+    block: &[&Polygon],
+    planes: &[Plane],
+    tolerance: Tolerance,
+    codes: &mut [u8],
+) -> Vec<[u64; 3]> {
+    classify_block(block, planes, tolerance, codes)
+}
+
 /// Classifies a block of at most 64 polygons against every plane into their columns
 /// (`codes`, one after another), and gives each plane's front, back and spanning words.
 ///
 /// The bounding spheres are held coordinate by coordinate, so that one plane's distances
 /// to the whole block are computed in vector registers; the vertices are looked at only
 /// where a sphere meets the plane. The sphere test and the vertex test are [`classify`]'s.
+#[inline(always)] // into `classify_block_avx2`
 fn classify_block(
     block: &[&Polygon],
     planes: &[Plane],
@@ -128,6 +159,7 @@ fn classify_block(
 }
 
 /// The lanes (of 64) whose code is `value`, as bits.
+#[inline(always)]
 fn lanes_equal(codes: &[u8; 64], value: u8) -> u64 {
     let mut lanes = 0;
     for (chunk, bytes) in codes.chunks_exact(8).enumerate() {
@@ -153,6 +185,29 @@ fn bytes_equal(bytes: u64, value: u8) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scene::{SceneOptions, builtin};
+
+    #[test]
+    fn the_vector_build_of_a_block_classifies_as_the_portable_one() {
+        let Some(Ok(scene)) = builtin("teapot", &SceneOptions::default()) else {
+            panic!("no teapot");
+        };
+        let tolerance = scene.tolerance();
+        let block: Vec<&Polygon> = scene.polygons().iter().take(64).collect();
+        let planes: Vec<Plane> = scene.polygons().iter().map(|p| *p.plane()).collect();
+        let mut portable = vec![0u8; block.len() * planes.len()];
+        let mut fastest = portable.clone();
+        let words = classify_block(&block, &planes, tolerance, &mut portable);
+        assert_eq!(
+            classify_block_fastest(&block, &planes, tolerance, &mut fastest),
+            words
+        );
+        assert_eq!(portable, fastest);
+        // Every kind of code was made, so each lane test was exercised.
+        for kind in [FRONT, BACK, ON, BOTH] {
+            assert!(portable.contains(&kind), "no code {kind}");
+        }
+    }
 
     #[test]
     fn bytes_equal_marks_exactly_the_equal_bytes() {
