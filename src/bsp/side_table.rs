@@ -49,11 +49,11 @@ mod dense;
 use std::collections::HashMap;
 use std::sync::OnceLock;
 
-use self::classify::{classify_all, code};
+use self::classify::{PieceShape, classify_all};
 use self::dense::DenseTally;
 use glam::DVec3;
 
-use crate::geom::{Plane, Polygon, RingPieces, RingSplit, Tolerance, sides_of, split_ring};
+use crate::geom::{Plane, Polygon, RingPieces, RingSplit, Tolerance, split_ring};
 
 /// Where a polygon lies against a plane, as a row byte.
 const FRONT: u8 = 0;
@@ -417,6 +417,7 @@ struct Rollout<'t, 'p> {
     /// Scratch for cutting polygons, and for the planes that span a new piece.
     cut_pieces: RingPieces,
     span_scratch: Vec<u32>,
+    shape: PieceShape,
     /// The current node's whole polygons as bits.
     mask: Vec<u64>,
     /// Per plane, the node it was last seen in as a candidate, and its tie order there.
@@ -598,6 +599,7 @@ impl<'t, 'p> Rollout<'t, 'p> {
             spans: Vec::new(),
             cut_pieces: RingPieces::default(),
             span_scratch: Vec::new(),
+            shape: PieceShape::default(),
             mask: vec![0; table.words],
             seen: vec![u32::MAX; table.planes.len()],
             tie: vec![0; table.planes.len()],
@@ -1078,20 +1080,21 @@ impl<'t, 'p> Rollout<'t, 'p> {
         };
         // The planes spanning the piece are gathered aside: those spanning its origin may
         // be read from the same list they will be appended to.
-        let shape = &self.vertices[range(&vertices)];
+        self.shape.set(&self.vertices[range(&vertices)]);
         let mut spanning = std::mem::take(&mut self.span_scratch);
-        spanning.clear();
+        // Written at every step and kept where the piece spans: no branch on a side that
+        // is two to one for spanning.
+        spanning.resize(spanned_by.len() + 1, 0);
+        let mut kept = 0;
         for &p in spanned_by {
-            let side = code(sides_of(
-                shape,
-                &self.table.planes[p as usize],
-                self.table.tolerance,
-            ));
+            let side = self
+                .shape
+                .code(&self.table.planes[p as usize], self.table.tolerance);
             self.rows[start + p as usize] = side;
-            if side == BOTH {
-                spanning.push(p);
-            }
+            spanning[kept] = p;
+            kept += usize::from(side == BOTH);
         }
+        spanning.truncate(kept);
         let first_span = self.spans.len() as u32;
         self.spans.extend_from_slice(&spanning);
         self.span_scratch = spanning;

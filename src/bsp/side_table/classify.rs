@@ -158,6 +158,43 @@ fn classify_block(
     words
 }
 
+/// A piece's vertices coordinate by coordinate in groups of four, for classifying it
+/// against many planes: the last group is padded with the first vertex, which changes no
+/// classification, so that every group is tested whole and without branches.
+#[derive(Default)]
+pub(super) struct PieceShape {
+    groups: Vec<[[f64; 4]; 3]>,
+}
+
+impl PieceShape {
+    /// Takes the vertices of one piece (at least one).
+    pub(super) fn set(&mut self, vertices: &[glam::DVec3]) {
+        self.groups.clear();
+        for chunk in vertices.chunks(4) {
+            let mut group = [[vertices[0].x; 4], [vertices[0].y; 4], [vertices[0].z; 4]];
+            for (k, v) in chunk.iter().enumerate() {
+                (group[0][k], group[1][k], group[2][k]) = (v.x, v.y, v.z);
+            }
+            self.groups.push(group);
+        }
+    }
+
+    /// The piece's side code against `plane`: [`sides_of`]'s, with the same sums.
+    #[inline]
+    pub(super) fn code(&self, plane: &Plane, tolerance: Tolerance) -> u8 {
+        let (n, d, eps) = (plane.normal(), plane.d(), tolerance.get());
+        let (mut front, mut back) = (false, false);
+        for [x, y, z] in &self.groups {
+            for k in 0..4 {
+                let distance = n.x * x[k] + n.y * y[k] + n.z * z[k] + d;
+                front |= distance > eps;
+                back |= distance < -eps;
+            }
+        }
+        [ON, FRONT, BACK, BOTH][usize::from(front) | usize::from(back) << 1]
+    }
+}
+
 /// The lanes (of 64) whose code is `value`, as bits.
 #[inline(always)]
 fn lanes_equal(codes: &[u8; 64], value: u8) -> u64 {
@@ -207,6 +244,37 @@ mod tests {
         for kind in [FRONT, BACK, ON, BOTH] {
             assert!(portable.contains(&kind), "no code {kind}");
         }
+    }
+
+    #[test]
+    fn a_piece_shape_classifies_as_its_vertices_do() {
+        let Some(Ok(scene)) = builtin("teapot", &SceneOptions::default()) else {
+            panic!("no teapot");
+        };
+        let tolerance = scene.tolerance();
+        let planes: Vec<Plane> = scene.polygons().iter().map(|p| *p.plane()).collect();
+        let mut shape = PieceShape::default();
+        let mut seen = [false; 4];
+        // Triangles, quadrilaterals and a ring of nine: one group, a full one, and three.
+        let rings: Vec<Vec<glam::DVec3>> = scene
+            .polygons()
+            .iter()
+            .take(40)
+            .map(|p| p.vertices().to_vec())
+            .chain([scene.polygons()[..3]
+                .iter()
+                .flat_map(|p| p.vertices().to_vec())
+                .collect()])
+            .collect();
+        for ring in &rings {
+            shape.set(ring);
+            for plane in &planes {
+                let expected = code(sides_of(ring, plane, tolerance));
+                assert_eq!(shape.code(plane, tolerance), expected);
+                seen[expected as usize] = true;
+            }
+        }
+        assert_eq!(seen, [true; 4], "every code was made");
     }
 
     #[test]
