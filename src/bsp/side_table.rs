@@ -49,7 +49,7 @@ mod dense;
 use std::collections::HashMap;
 use std::sync::OnceLock;
 
-use self::classify::{PieceShape, classify_all};
+use self::classify::{PieceShape, classify_all, positions_of};
 use self::dense::DenseTally;
 use glam::DVec3;
 
@@ -386,12 +386,7 @@ impl<'p> SideTable<'p> {
     /// The planes that span whole polygon `i`, found on first use (the rollouts of a node
     /// share them).
     fn spanned_by(&self, i: u32) -> &[u32] {
-        self.spanned[i as usize].get_or_init(|| {
-            let column = self.column(i);
-            (0..column.len() as u32)
-                .filter(|&p| column[p as usize] == BOTH)
-                .collect()
-        })
+        self.spanned[i as usize].get_or_init(|| positions_of(self.column(i), BOTH).into())
     }
 
     /// The side code of whole polygon `i` against plane `plane`.

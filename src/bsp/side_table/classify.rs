@@ -207,6 +207,22 @@ fn lanes_equal(codes: &[u8; 64], value: u8) -> u64 {
     lanes
 }
 
+/// The positions of the bytes of `bytes` equal to `value`, in order: eight bytes tested
+/// at once, where a test per byte would branch on each.
+pub(super) fn positions_of(bytes: &[u8], value: u8) -> Vec<u32> {
+    let mut positions = Vec::new();
+    for (chunk, part) in bytes.chunks(8).enumerate() {
+        let mut word = [!value; 8];
+        word[..part.len()].copy_from_slice(part);
+        let mut found = bytes_equal(u64::from_le_bytes(word), value);
+        while found != 0 {
+            positions.push(chunk as u32 * 8 + found.trailing_zeros());
+            found &= found - 1;
+        }
+    }
+    positions
+}
+
 /// The bytes of `bytes` equal to `value`: bit `i` for byte `i` (eight at once, in one
 /// word, where a loop over the bytes would branch or shift each).
 fn bytes_equal(bytes: u64, value: u8) -> u64 {
@@ -275,6 +291,18 @@ mod tests {
             }
         }
         assert_eq!(seen, [true; 4], "every code was made");
+    }
+
+    #[test]
+    fn positions_of_finds_every_equal_byte_and_no_other() {
+        // Lengths on either side of a word, and a last part word.
+        for len in [0, 1, 7, 8, 9, 23] {
+            let bytes: Vec<u8> = (0..len).map(|i| [3, 0, 3, 1, 2][i % 5]).collect();
+            let expected: Vec<u32> = (0..len as u32)
+                .filter(|&i| bytes[i as usize] == 3)
+                .collect();
+            assert_eq!(positions_of(&bytes, 3), expected);
+        }
     }
 
     #[test]
