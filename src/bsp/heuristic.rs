@@ -68,7 +68,7 @@ pub enum Heuristic {
     /// rule with ties to input order, as the builder does, and keep their subtrees'
     /// counts for the nodes below. On the bunny 398 of 5,492 nodes judge rollouts, and
     /// `fast-pilot:11` makes 5,501 fragments (`pilot:11` 5,492) in about a sixtieth of
-    /// its time: 3.8 to 5.0 times a `weighted:11` build in the same criterion run (seven
+    /// its time: 3.3 to 4.4 times a `weighted:11` build in the same criterion run (seven
     /// runs, 2026-12-21, a busy machine). On the teapot it makes 1,123 (`pilot:8` 1,126).
     FastPilot {
         /// The cost of one split in units of imbalance, for ranking candidates and for

@@ -39,6 +39,13 @@
 //! (tested). Where planes are shared, ties may go another way: the rollouts then judge
 //! by a tree much like the builder's.
 //!
+//! Two things are about the machine rather than the method. The rollouts and the
+//! classification are compiled a second time for processors with POPCNT and AVX2, and
+//! chosen at run time (population counts are a dozen instructions each on the baseline
+//! x86-64 target); the codes and trees are the same. And a rollout's pieces allocate
+//! nothing: their vertices and spanning planes are kept in two lists per rollout, and
+//! polygons are cut into reused buffers ([`split_ring`]).
+//!
 //! On the bunny, `fast-pilot:11` makes 5,501 fragments (`pilot:11` 5,492) in about a
 //! sixtieth of its time: 398 of its 5,492 nodes judge rollouts, and 397 of those know
 //! their first candidate's count from their parent.
