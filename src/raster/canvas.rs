@@ -40,6 +40,7 @@ use super::edges::{EdgeStyle, with_outline_quads};
 use super::frame::{CullingSink, FrameSink, RasterSink};
 use super::ids::IdImage;
 use super::project::{ProjectedFrame, ScreenVertex, screen_bounds};
+use super::scan::{Scan, Span, ring_spans};
 use crate::geom::clip_convex;
 
 /// From this many pixels on, [`Canvas::fill_frame`] fills [`PARALLEL_BANDS`] horizontal
@@ -127,6 +128,8 @@ struct Band {
     writes: u64,
     /// For [`Mode::Once`]: the band's pixels one polygon covers, cleared after each.
     mask: Option<tiny_skia::Mask>,
+    /// For [`Mode::Once`]: one polygon's spans, where they are found without tiny-skia.
+    spans: Vec<Span>,
 }
 
 /// A run of whole rows `y0..y1` that translucent frames composite on their own, with its
@@ -772,6 +775,7 @@ impl Band {
             compositor: Compositor::default(),
             writes: 0,
             mask: None,
+            spans: Vec::new(),
         }
     }
 
@@ -820,6 +824,13 @@ impl Band {
         vertices: &[ScreenVertex],
         colour: [u8; 3],
     ) {
+        // A polygon inside the band: its spans, as tiny-skia would fill them.
+        let size = (pixmap.width(), pixmap.height());
+        self.ring_points(vertices);
+        if ring_spans(&self.local, size, &mut self.spans) == Scan::Spans {
+            paint_spans(&self.spans, pixmap.data_mut(), size.0, colour);
+            return;
+        }
         let mut builder = self.scratch.take().unwrap_or_default();
         let origin = (0.0, f64::from(self.y0));
         push_ring(&mut builder, vertices.iter().map(|v| (v.x, v.y)), origin);
@@ -836,12 +847,24 @@ impl Band {
         }
     }
 
+    /// The polygon's points relative to the band, as `push_ring` makes a path's, into
+    /// `local`.
+    fn ring_points(&mut self, vertices: &[ScreenVertex]) {
+        let origin = f64::from(self.y0);
+        self.local.clear();
+        self.local
+            .extend(vertices.iter().map(|v| (v.x as f32, (v.y - origin) as f32)));
+    }
+
     /// Fills one polygon front to back, writing only the pixels no nearer polygon wrote.
     /// The pixels it covers are the ones [`fill_over`](Self::fill_over) fills: tiny-skia
     /// fills the same path into a mask of the band's size (the same clip, so the same scan
     /// conversion), and the mask is read and cleared over the path's bounds. Painting back
     /// to front, the last polygon over a pixel shows; here the first does, and the walk
     /// is the exact reverse, so the pictures are the same. Returns the pixels written.
+    ///
+    /// A polygon inside the band, the usual small fragment, has its spans found by the
+    /// same scan conversion without tiny-skia's path and mask (see `scan.rs`).
     fn fill_once(
         &mut self,
         bytes: &mut [u8],
@@ -851,6 +874,10 @@ impl Band {
         colour: [u8; 3],
     ) -> u64 {
         let rows = self.y1 - self.y0;
+        self.ring_points(vertices);
+        if ring_spans(&self.local, (width, rows), &mut self.spans) == Scan::Spans {
+            return write_spans(&self.spans, (bytes, coverage), width, colour);
+        }
         if self.mask.as_ref().map(|m| (m.width(), m.height())) != Some((width, rows)) {
             self.mask = tiny_skia::Mask::new(width, rows);
         }
@@ -1068,6 +1095,42 @@ fn solid_paint(colour: [u8; 3], anti_alias: bool) -> Paint<'static> {
         anti_alias,
         ..Paint::default()
     }
+}
+
+/// Paints `colour`, opaque, over every pixel of `spans`: what tiny-skia's fill of the same
+/// polygon writes without anti-aliasing.
+fn paint_spans(spans: &[Span], bytes: &mut [u8], width: u32, colour: [u8; 3]) {
+    let [r, g, b] = colour;
+    for span in spans {
+        let row = span.y as usize * width as usize;
+        let pixels = &mut bytes[(row + span.left as usize) * 4..(row + span.right as usize) * 4];
+        for pixel in pixels.chunks_exact_mut(4) {
+            pixel.copy_from_slice(&[r, g, b, 255]);
+        }
+    }
+}
+
+/// Writes `colour` to the pixels of `spans` that no nearer polygon wrote (`coverage` 0),
+/// marking them written. Returns the pixels written.
+fn write_spans(
+    spans: &[Span],
+    (bytes, coverage): (&mut [u8], &mut [u8]),
+    width: u32,
+    colour: [u8; 3],
+) -> u64 {
+    let [r, g, b] = colour;
+    let mut writes = 0;
+    for span in spans {
+        let row = span.y as usize * width as usize;
+        for i in row + span.left as usize..row + span.right as usize {
+            if coverage[i] == 0 {
+                coverage[i] = 255;
+                bytes[i * 4..i * 4 + 4].copy_from_slice(&[r, g, b, 255]);
+                writes += 1;
+            }
+        }
+    }
+    writes
 }
 
 /// Appends the points, shifted by `-origin`, as one closed subpath.

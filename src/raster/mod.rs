@@ -31,6 +31,7 @@ mod order;
 mod painter;
 mod project;
 mod rasterise;
+mod scan;
 mod shade;
 mod supersample;
 mod vertex_cache;
