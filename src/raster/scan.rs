@@ -275,10 +275,10 @@ mod tests {
             let (cx, cy) = (numbers.next() * 56.0 - 4.0, numbers.next() * 48.0 - 4.0);
             let (rx, ry) = (numbers.next() * 12.0, numbers.next() * 12.0);
             let ry = if case % 10 == 0 { ry * 0.01 } else { ry };
-            let turn = numbers.next() * 6.283;
+            let turn = numbers.next() * std::f32::consts::TAU;
             let points: Vec<(f32, f32)> = (0..n)
                 .map(|k| {
-                    let a = turn + k as f32 * 6.283 / n as f32;
+                    let a = turn + k as f32 * std::f32::consts::TAU / n as f32;
                     (cx + rx * a.cos(), cy + ry * a.sin())
                 })
                 .collect();
