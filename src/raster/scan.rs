@@ -176,7 +176,14 @@ fn walk(edges: &[Edge], (start_y, stop_y): (i32, i32), spans: &mut Vec<Span>) {
             }
         }
         let row = &mut row[..active];
-        row.sort_unstable_by_key(|&(x, _)| x);
+        // Two edges, the usual row of a convex polygon, need one comparison.
+        if let [a, b] = row {
+            if b.0 < a.0 {
+                std::mem::swap(a, b);
+            }
+        } else {
+            row.sort_unstable_by_key(|&(x, _)| x);
+        }
         let (mut winding, mut left) = (0, 0);
         for &(x, edge_winding) in row.iter() {
             // 16.16 to the nearest pixel edge.
