@@ -56,10 +56,10 @@ mod dense;
 use std::collections::HashMap;
 use std::sync::OnceLock;
 
-use self::classify::{PieceShape, classify_all, positions_of};
-use self::dense::DenseTally;
 use glam::DVec3;
 
+use self::classify::{PieceShape, classify_all, positions_of};
+use self::dense::DenseTally;
 use crate::geom::{Plane, Polygon, RingPieces, RingSplit, Tolerance, split_ring};
 
 /// Where a polygon lies against a plane, as a row byte.
@@ -1054,9 +1054,9 @@ impl<'t, 'p> Rollout<'t, 'p> {
         &self.rows[r as usize * planes..][..planes]
     }
 
-    /// Stores the piece in front of the last cut (or behind it), cut from `origin`. Its codes are the
-    /// origin's, except against the planes that spanned the origin: only there can it lie
-    /// otherwise.
+    /// Stores the piece in front of the last cut (or behind it), cut from `origin`. Its
+    /// codes are the origin's, except against the planes that spanned the origin: only
+    /// there can it lie otherwise.
     fn add_piece(&mut self, in_front: bool, origin: Origin, order: u32) -> u32 {
         let planes = self.table.planes.len();
         let start = self.rows.len();
@@ -1080,9 +1080,9 @@ impl<'t, 'p> Rollout<'t, 'p> {
                 (piece.plane, &self.spans[range(&piece.spanned_by)])
             }
         };
+        self.shape.set(&self.vertices[range(&vertices)]);
         // The planes spanning the piece are gathered aside: those spanning its origin may
         // be read from the same list they will be appended to.
-        self.shape.set(&self.vertices[range(&vertices)]);
         let mut spanning = std::mem::take(&mut self.span_scratch);
         // Written at every step and kept where the piece spans: no branch on a side that
         // is two to one for spanning.

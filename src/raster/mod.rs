@@ -18,6 +18,12 @@
 //! group of polygons (a BSP subtree's bounding box) is already hidden, and the drawer
 //! projects and fills what it is handed in batches, each pixel written once
 //! ([`CullingStats`] says what was left out).
+//!
+//! Without anti-aliasing, both orders fill a polygon that lies inside its band of rows
+//! from spans found by tiny-skia's own scan conversion, ported step for step (`scan.rs`),
+//! rather than through a tiny-skia path and fill: the pixels are the same, and most of a
+//! mesh's fragments cover a few pixels each, where building the path cost more than the
+//! pixels.
 
 mod abuffer;
 mod canvas;
