@@ -119,7 +119,8 @@ struct Band {
     scratch: Option<PathBuilder>,
     clipped: Vec<DVec2>,
     clip_scratch: Vec<DVec2>,
-    /// The clipped polygon relative to its region, for [`Coverage`].
+    /// The clipped polygon relative to its region, for [`Coverage`]; in the hard-edged
+    /// modes, the polygon relative to the band, for its spans.
     local: Vec<(f32, f32)>,
     coverage: Coverage,
     /// For [`Mode::Masks`]: the sample-mask accumulation.
@@ -128,7 +129,8 @@ struct Band {
     writes: u64,
     /// For [`Mode::Once`]: the band's pixels one polygon covers, cleared after each.
     mask: Option<tiny_skia::Mask>,
-    /// For [`Mode::Once`]: one polygon's spans, where they are found without tiny-skia.
+    /// For the hard-edged modes ([`Mode::Over`], [`Mode::Once`]): one polygon's spans,
+    /// where they are found without tiny-skia.
     spans: Vec<Span>,
 }
 
@@ -1101,12 +1103,10 @@ fn solid_paint(colour: [u8; 3], anti_alias: bool) -> Paint<'static> {
 /// polygon writes without anti-aliasing.
 fn paint_spans(spans: &[Span], bytes: &mut [u8], width: u32, colour: [u8; 3]) {
     let [r, g, b] = colour;
+    let (pixels, _) = bytes.as_chunks_mut::<4>();
     for span in spans {
         let row = span.y as usize * width as usize;
-        let pixels = &mut bytes[(row + span.left as usize) * 4..(row + span.right as usize) * 4];
-        for pixel in pixels.chunks_exact_mut(4) {
-            pixel.copy_from_slice(&[r, g, b, 255]);
-        }
+        pixels[row + span.left as usize..row + span.right as usize].fill([r, g, b, 255]);
     }
 }
 

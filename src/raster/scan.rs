@@ -114,7 +114,7 @@ pub(super) fn ring_spans(
     if edges.len() < 2 {
         return Scan::Spans;
     }
-    walk(edges, (start_y, stop_y), spans);
+    walk(edges, (start_y, stop_y), width, spans);
     Scan::Spans
 }
 
@@ -162,8 +162,10 @@ fn fdot6_div(a: i32, b: i32) -> i32 {
 /// tiny-skia's `walk_edges` for the non-zero rule: each row's edges in order of `x`,
 /// a span from where the winding leaves zero to where it returns. An edge's `x` steps by
 /// its slope once per row after its first row (or after the walk's first row, should it
-/// begin above it, as tiny-skia's list of active edges would have it).
-fn walk(edges: &[Edge], (start_y, stop_y): (i32, i32), spans: &mut Vec<Span>) {
+/// begin above it, as tiny-skia's list of active edges would have it). A row whose
+/// winding does not return to zero runs on to the clip's right edge, `right_clip`, as
+/// tiny-skia's does (a closed ring's rows always return).
+fn walk(edges: &[Edge], (start_y, stop_y): (i32, i32), right_clip: u32, spans: &mut Vec<Span>) {
     let mut row: [(i32, i32); MAX_EDGES] = [(0, 0); MAX_EDGES];
     for y in start_y..stop_y {
         let mut active = 0;
@@ -199,6 +201,13 @@ fn walk(edges: &[Edge], (start_y, stop_y): (i32, i32), spans: &mut Vec<Span>) {
                     right: x,
                 });
             }
+        }
+        if winding != 0 && right_clip > left {
+            spans.push(Span {
+                y: y as u32,
+                left,
+                right: right_clip,
+            });
         }
     }
 }
