@@ -628,14 +628,7 @@ impl<'t, 'p> Rollout<'t, 'p> {
 
     /// Sets the whole members' bits; the range of words touched.
     fn set_mask(&mut self, members: &Members) -> std::ops::Range<usize> {
-        let (mut lo, mut hi) = (usize::MAX, 0);
-        for &i in &members.whole {
-            let word = i as usize / 64;
-            self.mask[word] |= 1 << (i % 64);
-            lo = lo.min(word);
-            hi = hi.max(word + 1);
-        }
-        lo.min(hi)..hi
+        set_bits(&mut self.mask, &members.whole)
     }
 
     fn clear_mask(&mut self, range: std::ops::Range<usize>) {
@@ -894,15 +887,9 @@ impl<'t, 'p> Rollout<'t, 'p> {
     /// Puts the candidates in plane order through a bitset of the planes: a bit set and
     /// found again per candidate, where sorting compared each with many.
     fn sort_candidates(&mut self) {
-        let (mut lo, mut hi) = (usize::MAX, 0);
-        for &plane in &self.candidates {
-            let word = plane as usize / 64;
-            self.candidate_bits[word] |= 1 << (plane % 64);
-            lo = lo.min(word);
-            hi = hi.max(word + 1);
-        }
+        let words = set_bits(&mut self.candidate_bits, &self.candidates);
         self.candidates.clear();
-        for word in lo.min(hi)..hi {
+        for word in words {
             let mut bits = std::mem::take(&mut self.candidate_bits[word]);
             while bits != 0 {
                 self.candidates
@@ -1108,6 +1095,18 @@ impl<'t, 'p> Rollout<'t, 'p> {
         });
         (self.pieces.len() - 1) as u32
     }
+}
+
+/// Sets bit `i` of `bits` for each of `items`; the range of words touched.
+fn set_bits(bits: &mut [u64], items: &[u32]) -> std::ops::Range<usize> {
+    let (mut lo, mut hi) = (usize::MAX, 0);
+    for &i in items {
+        let word = i as usize / 64;
+        bits[word] |= 1 << (i % 64);
+        lo = lo.min(word);
+        hi = hi.max(word + 1);
+    }
+    lo.min(hi)..hi
 }
 
 /// A stored range as an index range.
