@@ -560,11 +560,8 @@ impl Canvas {
     /// Outlines a polygon on the finished picture (to show one fragment in the viewer).
     pub fn outline(&mut self, vertices: &[ScreenVertex], colour: [u8; 3], width: f32) {
         let mut builder = PathBuilder::new();
-        push_ring(
-            &mut builder,
-            vertices.iter().map(|v| (v.x, v.y)),
-            (0.0, 0.0),
-        );
+        let points: Vec<(f32, f32)> = vertices.iter().map(|v| (v.x as f32, v.y as f32)).collect();
+        push_points(&mut builder, &points);
         if let Some(path) = builder.finish() {
             let stroke = tiny_skia::Stroke {
                 width,
@@ -834,8 +831,7 @@ impl Band {
             return;
         }
         let mut builder = self.scratch.take().unwrap_or_default();
-        let origin = (0.0, f64::from(self.y0));
-        push_ring(&mut builder, vertices.iter().map(|v| (v.x, v.y)), origin);
+        push_points(&mut builder, &self.local);
         if let Some(path) = builder.finish() {
             let paint = solid_paint(colour, false);
             pixmap.fill_path(
@@ -849,8 +845,8 @@ impl Band {
         }
     }
 
-    /// The polygon's points relative to the band, as `push_ring` makes a path's, into
-    /// `local`.
+    /// The polygon's points relative to the band, into `local`: the spans are found from
+    /// them, and the path tiny-skia fills where they are not is made of them.
     fn ring_points(&mut self, vertices: &[ScreenVertex]) {
         let origin = f64::from(self.y0);
         self.local.clear();
@@ -887,8 +883,7 @@ impl Band {
             return 0;
         };
         let mut builder = self.scratch.take().unwrap_or_default();
-        let origin = (0.0, f64::from(self.y0));
-        push_ring(&mut builder, vertices.iter().map(|v| (v.x, v.y)), origin);
+        push_points(&mut builder, &self.local);
         let Some(path) = builder.finish() else {
             self.scratch = Some(PathBuilder::new());
             return 0;
@@ -1133,13 +1128,9 @@ fn write_spans(
     writes
 }
 
-/// Appends the points, shifted by `-origin`, as one closed subpath.
-fn push_ring(
-    builder: &mut PathBuilder,
-    points: impl Iterator<Item = (f64, f64)>,
-    origin: (f64, f64),
-) {
-    let mut points = points.map(|(x, y)| ((x - origin.0) as f32, (y - origin.1) as f32));
+/// Appends the points as one closed subpath.
+fn push_points(builder: &mut PathBuilder, points: &[(f32, f32)]) {
+    let mut points = points.iter().copied();
     let Some((x, y)) = points.next() else {
         return;
     };
