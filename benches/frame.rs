@@ -11,7 +11,9 @@ use std::time::Duration;
 
 use bspaint::bsp::Order;
 use bspaint::lab::baselines::SortKey;
-use bspaint::raster::{Canvas, DepthPrecision, ProjectedFrame, project_fragments};
+use bspaint::raster::{
+    AaMethod, Canvas, DepthPrecision, ProjectedFrame, SampleCount, project_fragments,
+};
 use bspaint::{
     BuildOptions, CameraSettings, Heuristic, Method, PaintOptions, Renderer, SceneOptions,
 };
@@ -49,13 +51,21 @@ fn frames(c: &mut Criterion) {
             group.bench_function(format!("{method}/aa"), |b| {
                 b.iter(|| renderer.time_frame(&scene, &camera, &PaintOptions::default()))
             });
-            let saturating = PaintOptions {
-                sample_masks: false,
-                ..PaintOptions::default()
-            };
-            group.bench_function(format!("{method}/aa_saturate"), |b| {
-                b.iter(|| renderer.time_frame(&scene, &camera, &saturating))
-            });
+            // The other ways of anti-aliasing (`aa` is 16-sample masks, the default).
+            for (name, aa_method) in [
+                ("aa_saturate", AaMethod::Saturate),
+                ("aa_masks4", AaMethod::Masks(SampleCount::Four)),
+                ("aa_masks64", AaMethod::Masks(SampleCount::SixtyFour)),
+                ("aa_tiny_skia", AaMethod::TinySkia),
+            ] {
+                let options = PaintOptions {
+                    aa_method,
+                    ..PaintOptions::default()
+                };
+                group.bench_function(format!("{method}/{name}"), |b| {
+                    b.iter(|| renderer.time_frame(&scene, &camera, &options))
+                });
+            }
         }
     }
     group.finish();

@@ -7,7 +7,7 @@
 
 use std::time::Duration;
 
-use bspaint::raster::PaintOrder;
+use bspaint::raster::{AaMethod, PaintOrder};
 use bspaint::{BuildOptions, CameraSettings, Heuristic, Method, PaintOptions, Renderer, Scene};
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::DVec3;
@@ -57,7 +57,7 @@ fn orders(c: &mut Criterion) {
     let mut group = c.benchmark_group("order_bunny_1280x720");
     group.measurement_time(Duration::from_secs(4));
     let saturating = PaintOptions {
-        sample_masks: false,
+        aa_method: AaMethod::Saturate,
         ..PaintOptions::DEFAULT
     };
     for options in [

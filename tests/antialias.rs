@@ -6,6 +6,7 @@
 
 mod common;
 
+use bspaint::raster::AaMethod;
 use bspaint::scene::SceneBuilder;
 use bspaint::{BspTree, BuildOptions, Camera, PaintOptions, Scene, SceneOptions};
 use common::naive_paint;
@@ -51,16 +52,25 @@ fn seam_pixels(pixmap: &Pixmap, camera: &Camera, expected: [u8; 3]) -> usize {
     bad
 }
 
-/// Both ways of anti-aliasing opaque pictures: 16-sample masks (the default), and
-/// saturating exact-area coverage.
-fn anti_aliasings() -> [PaintOptions; 2] {
-    [
-        PaintOptions::default(),
-        PaintOptions {
-            sample_masks: false,
+/// The seam-free ways of anti-aliasing opaque pictures: sample masks at every count (16
+/// the default), and saturating exact-area coverage.
+fn anti_aliasings() -> impl Iterator<Item = PaintOptions> {
+    AaMethod::ALL
+        .into_iter()
+        .filter(|&method| method != AaMethod::TinySkia)
+        .map(|aa_method| PaintOptions {
+            aa_method,
             ..PaintOptions::default()
-        },
-    ]
+        })
+}
+
+/// The painter's picture anti-aliased by tiny-skia's own fill, back to front.
+fn tiny_skia_aa(tree: &BspTree, scene: &Scene, camera: &Camera) -> Pixmap {
+    let options = PaintOptions {
+        aa_method: AaMethod::TinySkia,
+        ..PaintOptions::default()
+    };
+    common::paint(tree, scene, camera, &options)
 }
 
 #[test]
@@ -75,12 +85,14 @@ fn a_triangulated_square_has_no_seams_on_white() {
         let ours = common::paint(&tree, &scene, &camera, &options);
         assert_eq!(seam_pixels(&ours, &camera, face), 0, "{options:?}");
     }
-    // The naive painter leaks white through the 200-odd shared edges.
+    // The naive painter leaks white through the 200-odd shared edges; the painter's
+    // tiny-skia method is that painter, pixel for pixel.
     let naive = naive_paint(&tree, &scene, &camera, &PaintOptions::DEFAULT);
     assert!(
         seam_pixels(&naive, &camera, face) > 200,
         "the check must be able to fail"
     );
+    assert!(tiny_skia_aa(&tree, &scene, &camera).data() == naive.data());
 }
 
 /// A closed sphere in front of a blue wall, on white.
@@ -150,6 +162,7 @@ fn a_closed_mesh_shows_neither_background_nor_hidden_surfaces_through_its_edges(
         leaks(&naive, &hard, &ids, wall_id) > 100,
         "the check must be able to fail"
     );
+    assert!(tiny_skia_aa(&tree, &scene, &camera).data() == naive.data());
 }
 
 #[test]

@@ -556,3 +556,39 @@ fn masks_are_the_default_anti_aliasing_and_the_old_flag_still_runs() {
     let o = bspaint(&["render", "--saturate", "--sample-masks"], &dir);
     assert_clean_failure(&o, &["--saturate"]);
 }
+
+#[test]
+fn every_anti_aliasing_method_draws_its_own_picture_and_bad_counts_are_refused() {
+    let dir = scratch("cli", "aa-methods");
+    let draw = |name: &str, flags: &[&str]| {
+        let out = format!("{name}.png");
+        let mut args = vec!["render", "teapot", "--size", "160x120", "-o", out.as_str()];
+        args.extend_from_slice(flags);
+        run_ok(&args, &dir);
+        std::fs::read(dir.join(&out)).expect("written")
+    };
+    let pictures = [
+        draw("default", &[]),
+        draw("four", &["--samples", "4"]),
+        draw("sixty-four", &["--aa-method", "masks", "--samples", "64"]),
+        draw("saturate", &["--aa-method", "saturate"]),
+        draw("tiny-skia", &["--aa-method", "tiny-skia"]),
+    ];
+    for (i, a) in pictures.iter().enumerate() {
+        for b in &pictures[i + 1..] {
+            assert_ne!(a, b, "two methods drew the same picture");
+        }
+    }
+    assert_eq!(pictures[0], draw("sixteen", &["--samples", "16"]));
+    assert_eq!(pictures[3], draw("saturate-flag", &["--saturate"]));
+    let o = bspaint(&["render", "--samples", "8"], &dir);
+    assert_clean_failure(&o, &["8 samples", "4, 16 or 64"]);
+    let o = bspaint(&["render", "--saturate", "--aa-method", "masks"], &dir);
+    assert_clean_failure(&o, &["--saturate"]);
+    let o = bspaint(&["render", "--no-aa", "--aa-method", "tiny-skia"], &dir);
+    assert_clean_failure(&o, &["--no-aa"]);
+    assert!(
+        !dir.join("out.png").exists(),
+        "a refused command wrote a picture"
+    );
+}

@@ -5,7 +5,7 @@ mod common;
 
 use bspaint::lab::check::{Comparison, check_views};
 use bspaint::raster::Canvas;
-use bspaint::raster::{CullingStats, DepthPrecision, FrameDrawer, IdImage, PaintOrder};
+use bspaint::raster::{AaMethod, CullingStats, DepthPrecision, FrameDrawer, IdImage, PaintOrder};
 use bspaint::{BspTree, Camera, Heuristic, PaintOptions, Scene};
 use common::{checked_tree, reference_ids, scene, test_scenes};
 
@@ -100,27 +100,32 @@ fn front_to_back_draws_the_back_to_front_pictures_on_every_test_scene() {
 
 #[test]
 fn culling_leaves_anti_aliased_pictures_exactly_as_they_were() {
-    // With anti-aliasing the canvas takes fragments front to back in any case; skipping
-    // what is hidden must change no pixel, with either kind of coverage.
+    // With anti-aliasing the canvas takes fragments front to back in any case (but for
+    // tiny-skia's fill, which never culls); skipping what is hidden must change no pixel,
+    // with any kind of coverage.
     for name in ["bunny", "teapot", "city:2"] {
         let scene = scene(name);
         let tree = checked_tree(&scene, Heuristic::FewestSplits);
         for view in check_views(&scene, &[], 6, SIZE) {
-            for sample_masks in [false, true] {
+            for aa_method in AaMethod::ALL {
                 let options = PaintOptions {
-                    sample_masks,
+                    aa_method,
                     ..PaintOptions::DEFAULT
                 };
                 let (whole, none) = draw(&tree, &scene, &view.camera, &options);
                 assert!(none.is_none(), "drawn back to front when not asked");
                 let (culled, stats) = draw(&tree, &scene, &view.camera, &front_to_back(options));
-                let stats = stats.expect("culled");
                 assert!(
                     whole.data() == culled.data(),
-                    "{name} ({:?}), masks {sample_masks}: culling changed the picture",
+                    "{name} ({:?}), {aa_method:?}: culling changed the picture",
                     view.kind
                 );
-                assert_eq!(stats.covered_pixels, 0, "no pixel count with AA");
+                if aa_method.is_front_to_back() {
+                    let stats = stats.expect("culled");
+                    assert_eq!(stats.covered_pixels, 0, "no pixel count with AA");
+                } else {
+                    assert!(stats.is_none(), "{aa_method:?} cannot go front to back");
+                }
             }
         }
     }

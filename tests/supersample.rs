@@ -5,7 +5,7 @@ mod common;
 
 use bspaint::lab::check::aa_error;
 use bspaint::lab::method::{Method, Renderer};
-use bspaint::raster::DepthPrecision;
+use bspaint::raster::{AaMethod, DepthPrecision, SampleCount};
 use bspaint::{BuildOptions, CameraSettings, PaintOptions};
 
 fn camera(scene: &bspaint::Scene) -> bspaint::Camera {
@@ -102,12 +102,20 @@ fn sample_masks_remove_the_error_saturation_makes_at_occluding_edges() {
         let mut error = |options: PaintOptions| {
             aa_error(&bsp.draw(&scene, &camera, &options), &reference, &edges)
         };
-        // Masks are the default; saturating coverage is the other anti-aliasing.
-        let masked = error(PaintOptions::default());
-        let saturated = error(PaintOptions {
-            sample_masks: false,
-            ..PaintOptions::default()
-        });
+        let mut by = |aa_method| {
+            error(PaintOptions {
+                aa_method,
+                ..PaintOptions::default()
+            })
+        };
+        // Masks of 16 samples are the default.
+        let masked = by(AaMethod::Masks(SampleCount::Sixteen));
+        let saturated = by(AaMethod::Saturate);
+        let tiny_skia = by(AaMethod::TinySkia);
+        let (four, sixty_four) = (
+            by(AaMethod::Masks(SampleCount::Four)),
+            by(AaMethod::Masks(SampleCount::SixtyFour)),
+        );
         let hard = error(PaintOptions::HARD_EDGES);
         // Saturation is worse than none at its worst edge pixels; masks are far better
         // than both, at the worst and on average.
@@ -117,26 +125,44 @@ fn sample_masks_remove_the_error_saturation_makes_at_occluding_edges() {
             masked.mean * 2.0 < saturated.mean,
             "{name}: {masked:?} {saturated:?}"
         );
+        // The bound on the worst edge pixels, and what the sample count buys:
+        // coverage in 5, 17 or 65 levels.
+        assert!(masked.p99 <= 24, "{name}: {masked:?}");
+        assert!(
+            sixty_four.p99 <= masked.p99 && masked.p99 < four.p99,
+            "{name}: {four:?} {masked:?} {sixty_four:?}"
+        );
+        assert!(
+            sixty_four.mean < masked.mean && masked.mean < four.mean,
+            "{name}: {four:?} {masked:?} {sixty_four:?}"
+        );
+        // tiny-skia's fill back to front leaks what lies behind through shared edges.
+        assert!(
+            tiny_skia.p99 > masked.p99 * 2,
+            "{name}: {tiny_skia:?} {masked:?}"
+        );
     }
 }
 
 #[test]
-fn translucent_frames_composite_alike_with_or_without_masks() {
+fn translucent_frames_composite_alike_whatever_the_opaque_anti_aliasing() {
     let scene = common::scene("glass");
     let camera = camera(&scene);
     let options = BuildOptions::for_scene(&scene);
     let mut bsp =
         Renderer::new(Method::Bsp(bspaint::Heuristic::default()), &scene, &options).unwrap();
     let masked = bsp.draw(&scene, &camera, &PaintOptions::default());
-    let saturating = bsp.draw(
-        &scene,
-        &camera,
-        &PaintOptions {
-            sample_masks: false,
-            ..PaintOptions::default()
-        },
-    );
-    assert_eq!(saturating.data(), masked.data());
+    for aa_method in AaMethod::ALL {
+        let other = bsp.draw(
+            &scene,
+            &camera,
+            &PaintOptions {
+                aa_method,
+                ..PaintOptions::default()
+            },
+        );
+        assert!(other.data() == masked.data(), "{aa_method:?}");
+    }
 }
 
 #[test]

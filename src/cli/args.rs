@@ -8,7 +8,7 @@ use glam::DVec3;
 use bspaint::bsp::BuildOptions;
 use bspaint::camera::{CameraError, DEFAULT_FOV_Y};
 use bspaint::output::{FormatError, ImageFormat};
-use bspaint::raster::{DepthPrecision, EdgeStyle, PaintOrder};
+use bspaint::raster::{AaMethod, DepthPrecision, EdgeStyle, PaintOrder, SampleCount};
 use bspaint::scene::{AnimatedScene, Opacity};
 use bspaint::{
     Camera, CameraSettings, Heuristic, PaintOptions, Scene, SceneOptions, Shading, Tolerance,
@@ -232,16 +232,29 @@ pub struct StyleArgs {
     #[arg(long)]
     pub cull_back_faces: bool,
 
-    /// Anti-alias opaque pictures by saturating exact-area coverage instead of the default
-    /// 16-sample masks: a little faster, but a hidden surface then takes the free share
-    /// of a pixel where a nearer edge crosses it (a halo of the far side along occluding
-    /// edges). With masks, each fragment takes only the samples no nearer one took.
-    #[arg(long, conflicts_with = "no_aa")]
+    /// How opaque pictures are anti-aliased. `masks` (the default): each pixel is --samples
+    /// samples, and each fragment takes only those no nearer one took, so nothing hidden
+    /// shows along an occluding edge. `saturate`: saturating exact-area coverage, a little
+    /// faster, but a hidden surface takes the free share of a pixel where a nearer edge
+    /// crosses it (a halo of the far side). `tiny-skia`: tiny-skia's own anti-aliased fill
+    /// back to front, each fragment blended over what is drawn, so that what lies behind
+    /// leaks through every edge fragments share (seams); never front to back. Translucent
+    /// pictures always composite 16-sample masks.
+    #[arg(long, value_enum, value_name = "METHOD", conflicts_with = "no_aa")]
+    pub aa_method: Option<AaMethodArg>,
+
+    /// Samples a pixel with --aa-method masks: 4 (a rotated grid), 16 or 64; more samples,
+    /// finer coverage and a slower frame.
+    #[arg(long, value_name = "N", default_value = "16", value_parser = parse_samples)]
+    pub samples: SampleCount,
+
+    /// Short for --aa-method saturate.
+    #[arg(long, conflicts_with_all = ["no_aa", "aa_method"])]
     pub saturate: bool,
 
     /// Masks are the default now: the flag that asked for them is still accepted, so that
     /// older command lines run.
-    #[arg(long, hide = true, conflicts_with_all = ["no_aa", "saturate"])]
+    #[arg(long, hide = true, conflicts_with_all = ["no_aa", "saturate", "aa_method"])]
     pub sample_masks: bool,
 
     /// The painter's drawing order; the picture is the same either way. `front-to-back`
@@ -296,7 +309,7 @@ impl StyleArgs {
         PaintOptions {
             shading: self.shade.into(),
             anti_alias: !self.no_aa,
-            sample_masks: !self.saturate,
+            aa_method: self.aa_method(),
             order: match self.order {
                 OrderArg::BackToFront => PaintOrder::BackToFront,
                 OrderArg::FrontToBack => PaintOrder::FrontToBack,
@@ -307,6 +320,37 @@ impl StyleArgs {
             edges: self.edges.style(),
         }
     }
+}
+
+impl StyleArgs {
+    /// The anti-aliasing method the flags ask for.
+    fn aa_method(&self) -> AaMethod {
+        match (self.saturate, self.aa_method) {
+            (true, _) | (false, Some(AaMethodArg::Saturate)) => AaMethod::Saturate,
+            (false, Some(AaMethodArg::TinySkia)) => AaMethod::TinySkia,
+            (false, Some(AaMethodArg::Masks) | None) => AaMethod::Masks(self.samples),
+        }
+    }
+}
+
+/// `--aa-method`: how opaque pictures are anti-aliased.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AaMethodArg {
+    /// Per-pixel sample masks, front to back (--samples of them).
+    Masks,
+    /// Saturating exact-area coverage, front to back.
+    Saturate,
+    /// tiny-skia's anti-aliased fill, back to front.
+    TinySkia,
+}
+
+/// `--samples`: 4, 16 or 64.
+fn parse_samples(text: &str) -> Result<SampleCount, String> {
+    let samples: u32 = text
+        .parse()
+        .map_err(|_| format!("{text:?} is not a number of samples: expected 4, 16 or 64"))?;
+    SampleCount::from_samples(samples)
+        .ok_or_else(|| format!("{samples} samples a pixel: expected 4, 16 or 64"))
 }
 
 /// `--order`: the painter's drawing order.

@@ -8,6 +8,7 @@ use clap::Args;
 use bspaint::camera::Projection;
 use bspaint::lab::check::{Reference, Timing, Truth, ViewCheck, aa_error, check_views, evaluate};
 use bspaint::output::write_png;
+use bspaint::raster::{AaMethod, SampleCount};
 use bspaint::scene::Opacity;
 use bspaint::{Camera, Method, PaintOptions, Renderer};
 
@@ -49,11 +50,12 @@ pub struct CompareArgs {
     views: Option<usize>,
 
     /// Also judge the method's anti-aliasing: its flat anti-aliased picture of the (worst)
-    /// view (by the default 16-sample masks) against the z-buffer with S x S samples a
-    /// pixel, box-filtered, on the edge pixels (whose samples show more than one face):
+    /// view (by the default 16-sample masks, `aa_`) against the z-buffer with S x S samples
+    /// a pixel, box-filtered, on the edge pixels (whose samples show more than one face):
     /// mean, 99th percentile and largest channel error in 1/255 steps, beside the same for
-    /// its picture anti-aliased by saturating coverage (--saturate) and without
-    /// anti-aliasing. Opaque scenes only.
+    /// its pictures by 4- and 64-sample masks (`masks4_`, `masks64_`), saturating coverage
+    /// (`saturate_`), tiny-skia's fill back to front (`tinyskia_`) and without
+    /// anti-aliasing (`noaa_`). Opaque scenes only.
     #[arg(long, value_name = "S", value_parser = clap::value_parser!(u8).range(2..=16))]
     supersample: Option<u8>,
 
@@ -182,32 +184,33 @@ fn print_aa_error(
     let mut reference = Renderer::new(method, scene, &args.build.options(scene))?;
     let truth = reference.draw(scene, camera, &flat);
     let edges = reference.edge_pixels().unwrap_or_default();
-    let smooth = aa_error(&renderer.draw(scene, camera, &flat), &truth, edges);
-    let aliased = PaintOptions {
-        anti_alias: false,
-        ..flat
-    };
-    let hard = aa_error(&renderer.draw(scene, camera, &aliased), &truth, edges);
-    let saturating = PaintOptions {
-        sample_masks: false,
-        ..flat
-    };
-    let saturated = aa_error(&renderer.draw(scene, camera, &saturating), &truth, edges);
-    println!(
-        "reference={method} edge_pixels={} aa_mean={:.1} aa_p99={} aa_max={} \
-         saturate_mean={:.1} saturate_p99={} saturate_max={} noaa_mean={:.1} noaa_p99={} \
-         noaa_max={}",
-        smooth.edge_pixels,
-        smooth.mean,
-        smooth.p99,
-        smooth.max,
-        saturated.mean,
-        saturated.p99,
-        saturated.max,
-        hard.mean,
-        hard.p99,
-        hard.max
-    );
+    // The default (`aa_`, 16-sample masks), the other methods, and none.
+    let mut methods: Vec<(&str, PaintOptions)> = vec![("aa", flat)];
+    for (key, aa_method) in [
+        ("masks4", AaMethod::Masks(SampleCount::Four)),
+        ("masks64", AaMethod::Masks(SampleCount::SixtyFour)),
+        ("saturate", AaMethod::Saturate),
+        ("tinyskia", AaMethod::TinySkia),
+    ] {
+        methods.push((key, PaintOptions { aa_method, ..flat }));
+    }
+    methods.push((
+        "noaa",
+        PaintOptions {
+            anti_alias: false,
+            ..flat
+        },
+    ));
+    let edge_pixels = edges.iter().filter(|&&edge| edge).count();
+    let mut line = format!("reference={method} edge_pixels={edge_pixels}");
+    for (key, options) in methods {
+        let error = aa_error(&renderer.draw(scene, camera, &options), &truth, edges);
+        line += &format!(
+            " {key}_mean={:.1} {key}_p99={} {key}_max={}",
+            error.mean, error.p99, error.max
+        );
+    }
+    println!("{line}");
     Ok(())
 }
 

@@ -156,7 +156,7 @@ pub fn run(args: &ViewArgs) -> Result<(), CliError> {
         settings: DrawSettings {
             mode: args.mode.into(),
             anti_alias: !args.no_aa,
-            sample_masks: true,
+            aa_method: bspaint::raster::AaMethod::default(),
             front_to_back: args.front_to_back,
             shading: args.shade.into(),
             cull_back_faces: args.cull_back_faces,

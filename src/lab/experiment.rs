@@ -490,7 +490,7 @@ impl Plan {
         let moving = self.moving.0.len() * self.moving.1.len();
         let depth = self.depth.len() * 2;
         // At most: translucent scenes have no anti-aliasing runs.
-        let antialias = self.scenes.len() * 3;
+        let antialias = self.scenes.len() * super::frames::AA_RUNS_PER_SCENE;
         self.scenes.len() * per_scene
             + scaling
             + Self::TOLERANCES.len()

@@ -19,7 +19,9 @@ use super::check::aa_error;
 use super::method::{Method, Renderer};
 use crate::bsp::{BspTree, BuildError, BuildOptions};
 use crate::camera::{Camera, CameraError, CameraSettings};
-use crate::raster::{ABuffer, FrameDrawer, PaintOptions, PaintOrder, RasterSink, SceneOrder};
+use crate::raster::{
+    ABuffer, AaMethod, FrameDrawer, PaintOptions, PaintOrder, RasterSink, SceneOrder,
+};
 use crate::scene::{LoadError, Scene, SceneOptions};
 
 /// Why a frame run could not be made.
@@ -135,7 +137,8 @@ fn depth_complexity(scene: &Scene, camera: &Camera) -> f64 {
 pub struct AaRun {
     /// The scene's name.
     pub scene: String,
-    /// `none`, `saturating coverage` or `16-sample masks`.
+    /// `none`, or the method's name ([`AaMethod::name`]): `tiny-skia`, `saturate`,
+    /// `masks:4`, `masks:16`, `masks:64`.
     pub anti_aliasing: String,
     /// The median frame time, milliseconds.
     pub frame_ms: f64,
@@ -149,19 +152,20 @@ pub struct AaRun {
     pub max: u8,
 }
 
-/// The ways of anti-aliasing an opaque picture, with their names in the runs.
-fn anti_aliasings() -> [(PaintOptions, &'static str); 3] {
-    [
-        (PaintOptions::HARD_EDGES, "none"),
-        (
-            PaintOptions {
-                sample_masks: false,
-                ..PaintOptions::DEFAULT
-            },
-            "saturating coverage",
-        ),
-        (PaintOptions::DEFAULT, "16-sample masks"),
-    ]
+/// The runs [`aa_runs`] makes per opaque scene: no anti-aliasing, and every [`AaMethod`].
+pub const AA_RUNS_PER_SCENE: usize = 1 + AaMethod::ALL.len();
+
+/// The ways of anti-aliasing an opaque picture (none, and every [`AaMethod`]), with their
+/// names in the runs.
+fn anti_aliasings() -> impl Iterator<Item = (PaintOptions, String)> {
+    let methods = AaMethod::ALL.into_iter().map(|aa_method| {
+        let options = PaintOptions {
+            aa_method,
+            ..PaintOptions::DEFAULT
+        };
+        (options, aa_method.name())
+    });
+    std::iter::once((PaintOptions::HARD_EDGES, "none".to_owned())).chain(methods)
 }
 
 /// Samples per pixel side of the anti-aliasing reference.
@@ -194,7 +198,7 @@ pub fn aa_runs(
             let error = aa_error(&bsp.draw(&scene, &camera, &paint), &truth, &edges);
             let run = AaRun {
                 scene: name.clone(),
-                anti_aliasing: anti_aliasing.to_owned(),
+                anti_aliasing,
                 frame_ms: median_frame_ms(&mut bsp, (&scene, &camera), &paint, frames),
                 edge_pixels: error.edge_pixels,
                 mean: error.mean,
@@ -253,22 +257,22 @@ mod tests {
     }
 
     #[test]
-    fn sample_masks_beat_saturation_and_no_anti_aliasing_at_the_worst_edge_pixels() {
+    fn sample_masks_beat_the_other_methods_at_the_worst_edge_pixels() {
         let scenes = ["teapot".to_owned(), "glass".to_owned()];
         let runs = aa_runs(&scenes, (160, 120), 1, |_| {}).expect("runs");
         // The translucent glass is left out; the teapot has a run per anti-aliasing.
-        assert_eq!(runs.len(), 3, "{runs:?}");
-        let p99 = |name: &str| {
-            runs.iter()
-                .find(|r| r.anti_aliasing == name)
-                .map(|r| r.p99)
-                .expect("run")
-        };
-        assert!(p99("16-sample masks") < p99("none"), "{runs:?}");
-        assert!(
-            p99("16-sample masks") < p99("saturating coverage"),
-            "{runs:?}"
-        );
+        assert_eq!(runs.len(), AA_RUNS_PER_SCENE, "{runs:?}");
+        let run = |name: &str| runs.iter().find(|r| r.anti_aliasing == name).expect("run");
+        let p99 = |name: &str| run(name).p99;
+        for others in ["none", "saturate", "tiny-skia", "masks:4"] {
+            assert!(
+                p99("masks:16") < p99(others),
+                "masks:16 against {others}: {runs:?}"
+            );
+        }
+        // More samples, finer coverage: 64 samples are at least as close as 16 on average.
+        assert!(run("masks:64").mean <= run("masks:16").mean, "{runs:?}");
+        assert!(run("masks:16").mean < run("masks:4").mean, "{runs:?}");
         assert!(runs.iter().all(|r| r.edge_pixels > 0 && r.frame_ms > 0.0));
     }
 }

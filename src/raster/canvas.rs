@@ -33,14 +33,16 @@ use glam::DVec2;
 use rayon::prelude::*;
 use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, PixmapMut, Shader, Transform};
 
-use super::PaintOptions;
-use super::composite::{BandPixels, Compositor, div_255, resolve_masks};
+use super::composite::{BandPixels, Compositor, div_255};
 use super::coverage::Coverage;
 use super::edges::{EdgeStyle, with_outline_quads};
 use super::frame::{CullingSink, FrameSink, RasterSink};
 use super::ids::IdImage;
+use super::masks::{MaskPlane, MaskRows, resolve_rows};
 use super::project::{ProjectedFrame, ScreenVertex, screen_bounds};
+use super::samples::SampleCount;
 use super::scan::{Scan, Span, ring_spans};
+use super::{AaMethod, PaintOptions};
 use crate::geom::clip_convex;
 
 /// From this many pixels on, [`Canvas::fill_frame`] fills [`PARALLEL_BANDS`] horizontal
@@ -77,10 +79,10 @@ pub struct Canvas {
     /// Coverage used so far per pixel (0 to 255), for [`Mode::Saturate`].
     coverage: Vec<u8>,
     /// Per pixel, the sum of coverage times colour (at most 255 * 255, so `u16` holds it);
-    /// for [`Mode::Masks`], of the taken samples' colours (at most 16 * 255).
+    /// for [`Mode::Masks`], of the taken samples' colours (at most 64 * 255).
     colour: Vec<[u16; 3]>,
-    /// The samples taken per pixel, a bit each, for [`Mode::Masks`].
-    masks: Vec<u16>,
+    /// The samples taken per pixel, a bit each, for [`Mode::Masks`] (see `masks.rs`).
+    masks: MaskPlane,
     bands: Vec<Band>,
     /// The rows in which a translucent frame is composited, each on its own.
     strips: Vec<Strip>,
@@ -95,14 +97,19 @@ pub struct Canvas {
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Mode {
-    /// Back to front, opaque, no anti-aliasing.
-    Over,
+    /// Back to front, opaque: without anti-aliasing; or with tiny-skia's own, each
+    /// polygon blended over what is drawn by its coverage (conflation at shared edges).
+    Over {
+        /// tiny-skia's anti-aliased fill.
+        anti_alias: bool,
+    },
     /// Front to back, opaque, no anti-aliasing: each pixel written once, by the nearest
-    /// polygon that covers it as [`Mode::Over`] would (see `Band::fill_once`).
+    /// polygon that covers it as [`Mode::Over`] without anti-aliasing would (see
+    /// `Band::fill_once`).
     Once,
     /// Front to back, coverage accumulated and saturated.
     Saturate,
-    /// Front to back, 16-sample coverage masks (see `composite.rs`).
+    /// Front to back, coverage masks of the plane's sample count (see `masks.rs`).
     Masks,
     /// Back to front, translucent, composited sample by sample (see `composite.rs`).
     Composite {
@@ -148,7 +155,10 @@ struct Strip {
 
 /// The pixels one band draws into: its rows of the pixmap, or of the accumulation.
 enum Target<'a> {
-    Over(PixmapMut<'a>),
+    Over {
+        pixmap: PixmapMut<'a>,
+        anti_alias: bool,
+    },
     Saturate {
         coverage: &'a mut [u8],
         colour: &'a mut [[u16; 3]],
@@ -160,7 +170,7 @@ enum Target<'a> {
     },
     /// The band's sample masks and colour sums, its first row, and one past its last.
     Masks {
-        masks: &'a mut [u16],
+        masks: MaskRows<'a>,
         colour: &'a mut [[u16; 3]],
         rows: (u32, u32),
     },
@@ -198,10 +208,10 @@ impl Canvas {
         Some(Self {
             pixmap: Pixmap::new(width, height)?,
             background: [255; 3],
-            mode: Mode::Over,
+            mode: Mode::Over { anti_alias: false },
             coverage: vec![0; pixels],
             colour: vec![[0; 3]; pixels],
-            masks: vec![0; pixels],
+            masks: MaskPlane::new(SampleCount::default(), pixels),
             bands,
             strips,
             finished_tiles: vec![false; tiles(width) * tiles(height)],
@@ -231,23 +241,13 @@ impl Canvas {
     /// Starts a picture. Without anti-aliasing, [`fill`](Self::fill) then takes polygons
     /// back to front (painter's order); with it, front to back (see the module docs).
     pub fn start(&mut self, anti_alias: bool, background: [u8; 3]) {
-        self.begin_picture(anti_alias, false, background);
+        let aa = anti_alias.then_some(AaMethod::Saturate);
+        self.begin_with(aa, false, background);
     }
 
-    /// [`start`](Self::start), anti-aliasing by 16-sample masks if `sample_masks`.
-    fn begin_picture(&mut self, anti_alias: bool, sample_masks: bool, background: [u8; 3]) {
-        self.begin_with(anti_alias, sample_masks, false, background);
-    }
-
-    /// Starts a picture; without anti-aliasing and with `once`, front to back writing each
-    /// pixel once ([`Mode::Once`]).
-    fn begin_with(
-        &mut self,
-        anti_alias: bool,
-        sample_masks: bool,
-        once: bool,
-        background: [u8; 3],
-    ) {
+    /// Starts a picture anti-aliased by `aa`, or without anti-aliasing (`None`): then with
+    /// `once`, front to back writing each pixel once ([`Mode::Once`]).
+    fn begin_with(&mut self, aa: Option<AaMethod>, once: bool, background: [u8; 3]) {
         self.background = background;
         self.finished_tiles.fill(false);
         for band in &mut self.bands {
@@ -258,24 +258,30 @@ impl Canvas {
             Mode::Saturate | Mode::Masks | Mode::Once => {
                 self.coverage.fill(0);
                 self.colour.fill([0; 3]);
-                self.masks.fill(0);
+                self.masks.clear();
             }
             Mode::Composite { .. } => self.resolve_composite(),
-            Mode::Over => {}
+            Mode::Over { .. } => {}
         }
-        self.mode = if anti_alias && sample_masks {
-            Mode::Masks
-        } else if anti_alias {
+        self.mode = match aa {
+            Some(AaMethod::Masks(count)) => {
+                if self.masks.count() != count {
+                    self.masks = MaskPlane::new(count, self.coverage.len());
+                }
+                Mode::Masks
+            }
             // The accumulation is all zero (see `resolve`), and `finish` writes every
             // pixel, so there is nothing to clear.
-            Mode::Saturate
-        } else if once {
+            Some(AaMethod::Saturate) => Mode::Saturate,
             // Likewise: `finish` writes the background where no polygon wrote.
-            Mode::Once
-        } else {
-            let [r, g, b] = background;
-            self.pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
-            Mode::Over
+            None if once => Mode::Once,
+            Some(AaMethod::TinySkia) | None => {
+                let [r, g, b] = background;
+                self.pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
+                Mode::Over {
+                    anti_alias: aa.is_some(),
+                }
+            }
         };
     }
 
@@ -333,7 +339,7 @@ impl Canvas {
             let row = y as usize * width;
             let (from, to) = (row + x0 as usize, row + x1 as usize);
             match self.mode {
-                Mode::Masks => self.masks[from..to].iter().all(|&m| m == u16::MAX),
+                Mode::Masks => self.masks.all_taken(from..to),
                 _ => self.coverage[from..to].iter().all(|&c| c == 255),
             }
         })
@@ -437,7 +443,7 @@ impl Canvas {
                 self.pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
                 Mode::Composite { anti_alias: false }
             }
-            Mode::Over => Mode::Composite { anti_alias: false },
+            Mode::Over { anti_alias } => Mode::Composite { anti_alias },
             composite @ Mode::Composite { .. } => composite,
         };
     }
@@ -502,14 +508,14 @@ impl Canvas {
         match self.mode {
             // Composited by strips instead (see `for_each_strip`).
             Mode::Composite { .. } => {}
-            Mode::Over => {
+            Mode::Over { anti_alias } => {
                 let mut rest = self.pixmap.data_mut();
                 for band in &self.bands {
                     let rows = (band.y1 - band.y0) as usize;
                     let (mine, others) = rest.split_at_mut(rows * width * 4);
                     rest = others;
                     if let Some(pixmap) = PixmapMut::from_bytes(mine, width as u32, rows as u32) {
-                        targets.push(Target::Over(pixmap));
+                        targets.push(Target::Over { pixmap, anti_alias });
                     }
                 }
             }
@@ -527,10 +533,10 @@ impl Canvas {
                 }
             }
             Mode::Masks => {
-                let (mut masks, mut colour) = (&mut self.masks[..], &mut self.colour[..]);
+                let (mut masks, mut colour) = (self.masks.rows(), &mut self.colour[..]);
                 for band in &self.bands {
                     let n = (band.y1 - band.y0) as usize * width;
-                    let (m, rest_m) = masks.split_at_mut(n);
+                    let (m, rest_m) = masks.split_at(n);
                     let (s, rest_s) = colour.split_at_mut(n);
                     (masks, colour) = (rest_m, rest_s);
                     targets.push(Target::Masks {
@@ -589,9 +595,9 @@ impl Canvas {
             Mode::Masks => self.resolve_masks(),
             Mode::Once => covered = self.resolve_background(),
             Mode::Composite { .. } => self.resolve_composite(),
-            Mode::Over => {}
+            Mode::Over { .. } => {}
         }
-        self.mode = Mode::Over;
+        self.mode = Mode::Over { anti_alias: false };
         covered
     }
 
@@ -651,40 +657,9 @@ impl Canvas {
     /// Writes each pixel's sample masks resolved over the background and zeroes them for
     /// the next picture, in parallel by rows.
     fn resolve_masks(&mut self) {
-        let background = self.background;
-        resolve_rows(
-            &mut self.pixmap,
-            &mut self.masks,
-            &mut self.colour,
-            |mask, sum| resolve_masks(mask, sum, background),
-        );
+        self.masks
+            .resolve(&mut self.pixmap, &mut self.colour, self.background);
     }
-}
-
-/// Writes `colour_of(accumulation, colour sum)` to every pixel and zeroes both, in
-/// parallel by blocks of rows. The pixmap is opaque RGBA8, so premultiplied bytes are plain
-/// colour bytes.
-fn resolve_rows<T: Copy + Default + Send>(
-    pixmap: &mut Pixmap,
-    accumulation: &mut [T],
-    colour: &mut [[u16; 3]],
-    colour_of: impl Fn(T, [u16; 3]) -> [u8; 3] + Sync,
-) {
-    const ROWS: usize = 16;
-    let width = pixmap.width() as usize;
-    pixmap
-        .data_mut()
-        .par_chunks_mut(width * 4 * ROWS)
-        .zip(accumulation.par_chunks_mut(width * ROWS))
-        .zip(colour.par_chunks_mut(width * ROWS))
-        .for_each(|((bytes, accumulated), sums)| {
-            for ((pixel, taken), sum) in bytes.chunks_exact_mut(4).zip(accumulated).zip(sums) {
-                pixel[..3].copy_from_slice(&colour_of(*taken, *sum));
-                pixel[3] = 255;
-                *taken = T::default();
-                *sum = [0; 3];
-            }
-        });
 }
 
 /// The painter's sink: opaque fills back to front, or exact-area coverage front to back.
@@ -697,12 +672,8 @@ impl FrameSink for Canvas {
         {
             *self = canvas;
         }
-        self.begin_with(
-            options.anti_alias,
-            options.sample_masks,
-            options.culls(),
-            options.background,
-        );
+        let aa = options.anti_alias.then_some(options.aa_method);
+        self.begin_with(aa, options.culls(), options.background);
         self.edges = options.edges;
     }
 
@@ -795,7 +766,9 @@ impl Band {
             return;
         }
         match target {
-            Target::Over(pixmap) => self.fill_over(pixmap, vertices, colour),
+            Target::Over { pixmap, anti_alias } => {
+                self.fill_over(pixmap, vertices, colour, *anti_alias);
+            }
             Target::Saturate {
                 coverage,
                 colour: sums,
@@ -808,8 +781,7 @@ impl Band {
                 rows: (y0, y1),
             } => {
                 let band = (width, *y0, *y1);
-                self.compositor
-                    .accumulate((masks, sums), band, vertices, colour);
+                masks.accumulate(&mut self.compositor, sums, band, (vertices, colour));
             }
             Target::Once { bytes, coverage } => {
                 self.writes += self.fill_once(bytes, coverage, width, vertices, colour);
@@ -817,23 +789,26 @@ impl Band {
         }
     }
 
+    /// Fills one polygon over what is drawn: hard-edged, or by tiny-skia's anti-aliased
+    /// fill (`anti_alias`).
     fn fill_over(
         &mut self,
         pixmap: &mut PixmapMut<'_>,
         vertices: &[ScreenVertex],
         colour: [u8; 3],
+        anti_alias: bool,
     ) {
-        // A polygon inside the band: its spans, as tiny-skia would fill them.
+        // A hard-edged polygon inside the band: its spans, as tiny-skia would fill them.
         let size = (pixmap.width(), pixmap.height());
         self.ring_points(vertices);
-        if ring_spans(&self.local, size, &mut self.spans) == Scan::Spans {
+        if !anti_alias && ring_spans(&self.local, size, &mut self.spans) == Scan::Spans {
             paint_spans(&self.spans, pixmap.data_mut(), size.0, colour);
             return;
         }
         let mut builder = self.scratch.take().unwrap_or_default();
         push_points(&mut builder, &self.local);
         if let Some(path) = builder.finish() {
-            let paint = solid_paint(colour, false);
+            let paint = solid_paint(colour, anti_alias);
             pixmap.fill_path(
                 &path,
                 &paint,

@@ -32,9 +32,10 @@
 
 use super::project::{ScreenVertex, screen_bounds};
 use super::rasterise::for_each_fan_piece;
+use super::samples::{MaskWord, Pattern, SIXTEEN, all_samples, samples_inside};
 
-/// Samples per pixel with anti-aliasing.
-pub(super) const SAMPLES: usize = 16;
+/// Samples per pixel of a translucent frame with anti-aliasing.
+const SAMPLES: usize = 16;
 
 /// A set of one pixel's samples, a bit per sample. (As bits it stays in one register
 /// between the edges that narrow it; a blend widens it to a lane per sample.)
@@ -45,55 +46,17 @@ impl SampleSet {
     /// Every sample of a pixel.
     const ALL: Self = Self(u16::MAX);
 
-    /// The set of the samples for which `inside(i)` holds.
-    #[inline(always)]
-    fn from_fn(inside: impl Fn(usize) -> bool) -> Self {
-        Self((0..SAMPLES).fold(0, |bits, i| bits | (u16::from(inside(i)) << i)))
-    }
-
-    #[inline(always)]
-    fn and(self, other: Self) -> Self {
-        Self(self.0 & other.0)
-    }
-
-    #[inline(always)]
-    fn is_empty(self) -> bool {
-        self.0 == 0
-    }
-
-    /// The set as a bit per sample.
-    #[inline(always)]
-    fn bits(self) -> u16 {
-        self.0
-    }
-
     /// A lane per sample: `value` for a sample in the set, 0 for one not in it.
     #[inline(always)]
     fn lanes(self, value: u16) -> [u16; SAMPLES] {
         std::array::from_fn(|i| if self.0 & (1 << i) != 0 { value } else { 0 })
     }
 
+    /// The set of the samples for which `inside(i)` holds.
     #[cfg(test)]
-    fn contains(self, i: usize) -> bool {
-        self.0 & (1 << i) != 0
+    fn from_fn(inside: impl Fn(usize) -> bool) -> Self {
+        Self((0..SAMPLES).fold(0, |bits, i| bits | (u16::from(inside(i)) << i)))
     }
-}
-
-/// Where the samples sit in a pixel, as fractions of its side: one in each row and column
-/// of a 16x16 grid (n-rooks), so that edges of every slope sweep through 16 coverage steps.
-const SAMPLE_X: [f64; SAMPLES] = sample_positions(1);
-const SAMPLE_Y: [f64; SAMPLES] = sample_positions(7);
-
-/// The centres of the 16 columns of a 16x16 grid, the `i`-th sample in column
-/// `(i * step + 3) mod 16` (for a step coprime to 16, a permutation).
-const fn sample_positions(step: usize) -> [f64; SAMPLES] {
-    let mut out = [0.0; SAMPLES];
-    let mut i = 0;
-    while i < SAMPLES {
-        out[i] = (((i * step + 3) % SAMPLES) as f64 + 0.5) / SAMPLES as f64;
-        i += 1;
-    }
-    out
 }
 
 /// The most edges one polygon is composited with at once (a bit each in a `u32`); larger
@@ -133,8 +96,6 @@ struct Edge {
     /// Whether a point exactly on the edge is inside: fixed by the edge's direction, so
     /// that of two polygons sharing the edge (in opposite directions) exactly one has it.
     inclusive: bool,
-    /// `a dx + b dy` for each sample's offset in its pixel.
-    offsets: [f32; SAMPLES],
     /// The least and the greatest of `a dx + b dy` over the pixel's square.
     low: f64,
     high: f64,
@@ -153,21 +114,8 @@ impl Edge {
             b,
             c,
             inclusive: a > 0.0 || (a == 0.0 && b > 0.0),
-            offsets: std::array::from_fn(|i| (a * SAMPLE_X[i] + b * SAMPLE_Y[i]) as f32),
             low: a.min(0.0) + b.min(0.0),
             high: a.max(0.0) + b.max(0.0),
-        }
-    }
-
-    /// The samples of a pixel inside this edge, given the edge's value at the pixel's
-    /// top-left corner: those whose `corner + offset` is positive (or zero, for an
-    /// inclusive edge).
-    #[inline(always)]
-    fn sample_mask(&self, corner: f32) -> SampleSet {
-        if self.inclusive {
-            SampleSet::from_fn(|i| corner + self.offsets[i] >= 0.0)
-        } else {
-            SampleSet::from_fn(|i| corner + self.offsets[i] > 0.0)
         }
     }
 
@@ -267,6 +215,9 @@ pub(super) struct Compositor {
     /// The band's pixels that have samples, for the resolve.
     sampled: Vec<u32>,
     edges: Vec<Edge>,
+    /// Each edge's offsets from a pixel's corner to its samples (see
+    /// [`Pattern::push_offsets`]), edge after edge.
+    offsets: Vec<f32>,
     /// The same edges four by four, for the per-pixel tests.
     quads: [EdgeQuad; EDGE_QUADS],
 }
@@ -379,7 +330,7 @@ impl Compositor {
             y0: pixels.y0,
             y1: pixels.y1,
         };
-        let Some((x0, x1, y0, y1)) = self.set_up(vertices, &rows) else {
+        let Some((x0, x1, y0, y1)) = self.set_up(vertices, &rows, &SIXTEEN) else {
             return;
         };
         if anti_alias {
@@ -393,13 +344,15 @@ impl Compositor {
         }
     }
 
-    /// The polygon's edges, and the pixels of the band its bounding box touches (columns
-    /// `x0..x1`, rows `y0..y1`); `None` if it has no area or misses the band.
+    /// The polygon's edges with their offsets to the samples of `pattern`, and the pixels
+    /// of the band its bounding box touches (columns `x0..x1`, rows `y0..y1`); `None` if
+    /// it has no area or misses the band.
     #[inline(always)]
-    fn set_up(
+    fn set_up<const N: usize>(
         &mut self,
         vertices: &[ScreenVertex],
         pixels: &BandRows,
+        pattern: &Pattern<N>,
     ) -> Option<(u32, u32, u32, u32)> {
         let n = vertices.len();
         if n < 3 {
@@ -418,10 +371,13 @@ impl Compositor {
         // function is positive; a negative one is walked the other way round.
         let point = |i: usize| (vertices[i].x, vertices[i].y);
         self.edges.clear();
+        self.offsets.clear();
         for i in 0..n {
             let (p, q) = (point(i), point((i + 1) % n));
             let (p, q) = if doubled_area > 0.0 { (p, q) } else { (q, p) };
-            self.edges.push(Edge::new(p, q));
+            let edge = Edge::new(p, q);
+            pattern.push_offsets(edge.a, edge.b, &mut self.offsets);
+            self.edges.push(edge);
         }
         self.quads = [EdgeQuad::default(); EDGE_QUADS];
         for (k, edge) in self.edges.iter().enumerate() {
@@ -477,6 +433,7 @@ impl Compositor {
             samples,
             sampled,
             edges,
+            offsets,
             quads,
         } = self;
         let mut blend = Blend {
@@ -486,50 +443,33 @@ impl Compositor {
             pixels,
             paint: (colour, alpha),
         };
-        scan(edges, quads, (width, band_y0), bounds, &mut blend);
+        let polygon = ScanPolygon::<SAMPLES>::new(edges, offsets, quads);
+        scan(&polygon, (width, band_y0), bounds, &mut blend);
     }
 
-    /// Accumulates an opaque polygon front to back into per-pixel sample masks: it takes
-    /// the samples of its own no nearer polygon took (`covered`), adding its colour once
-    /// per sample to `sums`; a pixel whose samples are all taken is skipped. Resolved by
-    /// [`resolve_masks`]. The polygon must have been [`set_up`](Self::set_up) against the
-    /// band (see [`accumulate`](Self::accumulate)).
-    fn accumulate_masks(
-        &self,
-        (covered, sums): (&mut [u16], &mut [[u16; 3]]),
-        (width, band_y0): (usize, u32),
-        bounds: (u32, u32, u32, u32),
-        colour: [u8; 3],
+    /// Accumulates an opaque polygon front to back into per-pixel sample masks of the
+    /// `N` samples of `pattern`, kept in words `W`: it takes the samples of its own no
+    /// nearer polygon took (`covered`), adding its colour once per sample to `sums`; a
+    /// pixel whose samples are all taken is skipped. A polygon of more than
+    /// [`MAX_EDGES`] edges goes as a fan of pieces. Resolved by `masks::resolve_mask`.
+    pub(super) fn accumulate<W: MaskWord, const N: usize>(
+        &mut self,
+        (covered, sums): (&mut [W], &mut [[u16; 3]]),
+        (width, y0, y1): (u32, u32, u32),
+        (vertices, colour): (&[ScreenVertex], [u8; 3]),
+        pattern: &Pattern<N>,
     ) {
+        const { assert!(W::SAMPLES == N, "a mask word of another sample count") };
         let mut accumulate = Accumulate {
             covered,
             sums,
             colour,
         };
-        scan(
-            &self.edges,
-            &self.quads,
-            (width, band_y0),
-            bounds,
-            &mut accumulate,
-        );
-    }
-
-    /// Accumulates one opaque polygon into sample masks (see `accumulate_masks`), as a
-    /// fan of pieces if it has more than [`MAX_EDGES`] edges.
-    pub(super) fn accumulate(
-        &mut self,
-        target: (&mut [u16], &mut [[u16; 3]]),
-        band: (u32, u32, u32),
-        vertices: &[ScreenVertex],
-        colour: [u8; 3],
-    ) {
-        let (width, y0, y1) = band;
-        let (covered, sums) = target;
         for_each_fan_piece(vertices, MAX_EDGES, |piece| {
             let rows = BandRows { width, y0, y1 };
-            if let Some(bounds) = self.set_up(piece, &rows) {
-                self.accumulate_masks((covered, sums), (width as usize, y0), bounds, colour);
+            if let Some(bounds) = self.set_up(piece, &rows, pattern) {
+                let polygon = ScanPolygon::<N>::new(&self.edges, &self.offsets, &self.quads);
+                scan(&polygon, (width as usize, y0), bounds, &mut accumulate);
             }
         });
     }
@@ -557,6 +497,26 @@ pub(super) struct BandRows {
     pub y1: u32,
 }
 
+/// A set-up polygon as [`scan`] reads it: its edges, their offsets to the `N` samples of
+/// a pixel, and the edges four by four.
+struct ScanPolygon<'a, const N: usize> {
+    edges: &'a [Edge],
+    offsets: &'a [[f32; N]],
+    quads: &'a [EdgeQuad; EDGE_QUADS],
+}
+
+impl<'a, const N: usize> ScanPolygon<'a, N> {
+    fn new(edges: &'a [Edge], offsets: &'a [f32], quads: &'a [EdgeQuad; EDGE_QUADS]) -> Self {
+        let (offsets, rest) = offsets.as_chunks::<N>();
+        debug_assert!(rest.is_empty() && offsets.len() == edges.len());
+        Self {
+            edges,
+            offsets,
+            quads,
+        }
+    }
+}
+
 /// Visits the pixels of a set-up polygon's bounding box (`x0..x1`, `y0..y1`) that it
 /// covers at least a sample of, with the samples it covers, skipping those `skip` names.
 ///
@@ -566,13 +526,17 @@ pub(super) struct BandRows {
 /// all of it, or crosses it. A neighbour across a shared edge computes exactly the negated
 /// values, so the two always decide the same samples oppositely.
 #[inline(always)]
-fn scan(
-    edges: &[Edge],
-    quads: &[EdgeQuad; EDGE_QUADS],
+fn scan<const N: usize>(
+    polygon: &ScanPolygon<'_, N>,
     (width, band_y0): (usize, u32),
     (x0, x1, y0, y1): (u32, u32, u32, u32),
     visitor: &mut impl PixelVisitor,
 ) {
+    let ScanPolygon {
+        edges,
+        offsets,
+        quads,
+    } = polygon;
     let count = edges.len().div_ceil(4);
     let mut row_terms = [[EMPTY_LANE_TERM; 4]; EDGE_QUADS];
     let mut corners = [[0.0f32; 4]; EDGE_QUADS];
@@ -604,13 +568,14 @@ fn scan(
             if visitor.skip(pixel) {
                 continue;
             }
-            let mut mask = SampleSet::ALL;
-            while crossing != 0 && !mask.is_empty() {
+            let mut mask = all_samples::<N>();
+            while crossing != 0 && mask != 0 {
                 let k = crossing.trailing_zeros() as usize;
                 crossing &= crossing - 1;
-                mask = mask.and(edges[k].sample_mask(corners[k / 4][k % 4]));
+                let corner = corners[k / 4][k % 4];
+                mask &= samples_inside(&offsets[k], corner, edges[k].inclusive);
             }
-            if !mask.is_empty() {
+            if mask != 0 {
                 visitor.visit(pixel, mask);
             }
         }
@@ -622,8 +587,8 @@ fn scan(
 trait PixelVisitor {
     /// Whether to pass over the pixel (its samples all taken already).
     fn skip(&self, pixel: usize) -> bool;
-    /// A pixel, with the samples the polygon covers (not none).
-    fn visit(&mut self, pixel: usize, mask: SampleSet);
+    /// A pixel, with the samples the polygon covers as bits (not none).
+    fn visit(&mut self, pixel: usize, mask: u64);
 }
 
 /// Compositing a translucent polygon's colour over a band (see [`apply`]).
@@ -643,14 +608,14 @@ impl PixelVisitor for Blend<'_, '_, '_> {
     }
 
     #[inline(always)]
-    fn visit(&mut self, pixel: usize, mask: SampleSet) {
+    fn visit(&mut self, pixel: usize, mask: u64) {
         apply(
             self.slots,
             self.samples,
             self.sampled,
             self.pixels,
             pixel,
-            mask,
+            SampleSet(mask as u16),
             self.paint,
         );
     }
@@ -659,23 +624,25 @@ impl PixelVisitor for Blend<'_, '_, '_> {
 /// Accumulating an opaque polygon front to back into sample masks: it takes the samples
 /// of its own no nearer polygon took (`covered`), adding its colour once per sample to
 /// `sums`.
-struct Accumulate<'a> {
-    covered: &'a mut [u16],
+struct Accumulate<'a, W> {
+    covered: &'a mut [W],
     sums: &'a mut [[u16; 3]],
     colour: [u8; 3],
 }
 
-impl PixelVisitor for Accumulate<'_> {
+impl<W: MaskWord> PixelVisitor for Accumulate<'_, W> {
     #[inline(always)]
     fn skip(&self, pixel: usize) -> bool {
-        self.covered[pixel] == u16::MAX
+        self.covered[pixel] == W::ALL
     }
 
     #[inline(always)]
-    fn visit(&mut self, pixel: usize, mask: SampleSet) {
-        let new = mask.bits() & !self.covered[pixel];
+    fn visit(&mut self, pixel: usize, mask: u64) {
+        let taken = self.covered[pixel].bits();
+        let new = mask & !taken;
         if new != 0 {
-            self.covered[pixel] |= new;
+            self.covered[pixel] = W::from_bits(taken | new);
+            // At most 64 samples of 255 each: the sum stays within `u16`.
             let n = new.count_ones() as u16;
             for (sum, &c) in self.sums[pixel].iter_mut().zip(&self.colour) {
                 *sum += u16::from(c) * n;
@@ -713,18 +680,6 @@ fn apply(
         slots[pixel]
     };
     samples[slot as usize].blend(mask, colour, alpha);
-}
-
-/// The colour of a pixel accumulated by sample masks: the sums of its taken samples'
-/// colours, and the background on the samples left free, averaged and rounded.
-#[inline]
-#[must_use]
-pub(super) fn resolve_masks(covered: u16, sums: [u16; 3], background: [u8; 3]) -> [u8; 3] {
-    let free = SAMPLES as u32 - covered.count_ones();
-    std::array::from_fn(|c| {
-        let total = u32::from(sums[c]) + free * u32::from(background[c]);
-        ((total + SAMPLES as u32 / 2) / SAMPLES as u32) as u8
-    })
 }
 
 #[cfg(test)]
@@ -780,16 +735,24 @@ mod tests {
         }
     }
 
+    /// An edge's mask of the 16 samples of the pixel at the origin.
+    fn mask_at_origin(edge: &Edge) -> u64 {
+        let mut offsets = Vec::new();
+        SIXTEEN.push_offsets(edge.a, edge.b, &mut offsets);
+        let offsets: &[f32; SAMPLES] = offsets.as_slice().try_into().expect("16 offsets");
+        samples_inside(offsets, edge.at(0.0, 0.0) as f32, edge.inclusive)
+    }
+
     #[test]
     fn an_edges_sample_mask_is_the_samples_on_its_inner_side_ties_by_direction() {
         // The vertical edge x = 0.5 of a pixel, once each way.
         let left = Edge::new((0.5, 1.0), (0.5, 0.0));
         let right = Edge::new((0.5, 0.0), (0.5, 1.0));
-        let expected = |inside: &dyn Fn(f64) -> bool| SampleSet::from_fn(|i| inside(SAMPLE_X[i]));
-        let mask_at_origin = |edge: &Edge| edge.sample_mask(edge.at(0.0, 0.0) as f32);
+        let expected = |inside: &dyn Fn(f64) -> bool| {
+            u64::from(SampleSet::from_fn(|i| inside(SIXTEEN.x[i])).0)
+        };
         let (l, r) = (mask_at_origin(&left), mask_at_origin(&right));
-        assert!((0..SAMPLES).all(|i| l.contains(i) != r.contains(i)));
-        assert!(l.and(r).is_empty());
+        assert_eq!(l ^ r, all_samples::<SAMPLES>());
         assert_eq!(l, expected(&|x| x > 0.5));
         assert_eq!(r, expected(&|x| x < 0.5));
         // A sample exactly on an edge goes to one side only: the line x = 3/32 meets the
@@ -799,19 +762,8 @@ mod tests {
             Edge::new((3.0 / 32.0, 0.0), (3.0 / 32.0, 1.0)),
         );
         let (ma, mb) = (mask_at_origin(&a), mask_at_origin(&b));
-        assert!((0..SAMPLES).all(|i| ma.contains(i) != mb.contains(i)));
-    }
-
-    #[test]
-    fn samples_are_n_rooks() {
-        let column = |xs: &[f64; SAMPLES]| {
-            let mut seen: Vec<usize> = xs.iter().map(|x| (x * 16.0) as usize).collect();
-            seen.sort_unstable();
-            seen
-        };
-        let all: Vec<usize> = (0..SAMPLES).collect();
-        assert_eq!(column(&SAMPLE_X), all);
-        assert_eq!(column(&SAMPLE_Y), all);
+        assert_eq!(ma ^ mb, all_samples::<SAMPLES>());
+        assert_eq!(ma & mb, 0);
     }
 
     #[test]

@@ -33,10 +33,12 @@ mod edge_flags;
 mod edges;
 mod frame;
 mod ids;
+mod masks;
 mod order;
 mod painter;
 mod project;
 mod rasterise;
+mod samples;
 mod scan;
 mod shade;
 mod supersample;
@@ -54,6 +56,7 @@ pub use ids::IdImage;
 pub use order::{FirstOf, GivenOrder, Occlusion, OrderSource, SceneOrder, SceneView};
 pub use painter::Painter;
 pub use project::{GUARD_BAND, ProjectedFrame, ProjectedPolygon, Projector, ScreenVertex};
+pub use samples::SampleCount;
 pub use shade::{Shader, Shading, face_at, face_colour};
 pub use supersample::{MAX_SAMPLES, MAX_SUPERSAMPLE, SupersampledZBuffer};
 pub use zbuffer::{DepthPrecision, ZBuffer};
@@ -67,12 +70,9 @@ pub struct PaintOptions {
     pub shading: Shading,
     /// Anti-aliased edges. Ignored for [`Shading::FaceId`], whose colours must stay exact.
     pub anti_alias: bool,
-    /// With anti-aliasing of opaque frames: 16-sample coverage masks per pixel (the
-    /// default) instead of saturating exact-area coverage. A fragment takes only the
-    /// samples no nearer one took, so a hidden surface cannot show where a nearer edge
-    /// crosses the pixel; saturating coverage, a little faster, lets it take the pixel's
-    /// free share there (a halo of the far side along an occluding edge).
-    pub sample_masks: bool,
+    /// How an opaque frame is anti-aliased, with `anti_alias` on (see [`AaMethod`]).
+    /// Translucent frames always composite 16-sample masks.
+    pub aa_method: AaMethod,
     /// Which way the painter walks: see [`PaintOrder`].
     pub order: PaintOrder,
     /// The background colour. Face-id images always use black.
@@ -87,14 +87,73 @@ pub struct PaintOptions {
     pub edges: Option<EdgeStyle>,
 }
 
+/// How the painter anti-aliases an opaque frame.
+///
+/// The methods differ at two kinds of edge pixel. Where two fragments of one surface
+/// share an edge, each covers part of the pixel and together they cover all of it: masks
+/// and saturating coverage add the parts up exactly, while tiny-skia's fill blends each
+/// part over what is drawn, and what lies behind leaks through ("conflation", a seam).
+/// Where a nearer edge crosses a pixel and a farther surface lies under the same part,
+/// only masks know which part is taken: saturating coverage gives the farther surface the
+/// free share (a halo of the far side along occluding edges).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum AaMethod {
+    /// Per-pixel sample masks, front to back (the default, at 16 samples): a fragment
+    /// takes only the samples no nearer fragment took (see `masks.rs`).
+    Masks(SampleCount),
+    /// Saturating exact-area coverage, front to back: OpenGL's classic polygon
+    /// anti-aliasing, a little faster than masks, with halos at occluding edges.
+    Saturate,
+    /// tiny-skia's own anti-aliased fill, back to front, every fragment blended over what
+    /// is drawn by its coverage: the painter's algorithm with a vector library's
+    /// anti-aliasing, seams and all; the baseline the other methods are measured against.
+    /// Never culls: it cannot be drawn front to back.
+    TinySkia,
+}
+
+impl Default for AaMethod {
+    fn default() -> Self {
+        Self::Masks(SampleCount::default())
+    }
+}
+
+impl AaMethod {
+    /// Every method, masks at each sample count, in the order charts list them.
+    pub const ALL: [AaMethod; 5] = [
+        Self::TinySkia,
+        Self::Saturate,
+        Self::Masks(SampleCount::Four),
+        Self::Masks(SampleCount::Sixteen),
+        Self::Masks(SampleCount::SixtyFour),
+    ];
+
+    /// A short name: `tiny-skia`, `saturate`, `masks:4`, `masks:16`, `masks:64`.
+    #[must_use]
+    pub fn name(self) -> String {
+        match self {
+            Self::Masks(count) => format!("masks:{}", count.samples()),
+            Self::Saturate => "saturate".to_owned(),
+            Self::TinySkia => "tiny-skia".to_owned(),
+        }
+    }
+
+    /// Whether the canvas takes the frame front to back with this method (every method
+    /// but tiny-skia's).
+    #[must_use]
+    pub fn is_front_to_back(self) -> bool {
+        self != Self::TinySkia
+    }
+}
+
 /// The painter's drawing order for an opaque frame.
 ///
 /// Front to back, the tree is walked nearest first by a walk that skips every subtree and
 /// fragment whose pixels are already finished, each pixel written once (see `frame.rs`).
 /// The pictures are the back-to-front painter's, pixel for pixel: without anti-aliasing a
 /// polygon covers exactly the pixels tiny-skia would fill for it, and with anti-aliasing
-/// the canvas accumulates coverage front to back in either order. Translucent frames and
-/// frames with edges are always drawn back to front.
+/// the canvas accumulates coverage front to back in either order. Translucent frames,
+/// frames with edges and frames anti-aliased by [`AaMethod::TinySkia`] are always drawn
+/// back to front.
 ///
 /// Back to front is the default: where little is hidden (a single mesh) front to back is
 /// slower, since a batch of neighbouring fragments often lies in one band of rows and
@@ -102,8 +161,9 @@ pub struct PaintOptions {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum PaintOrder {
     /// Farthest first, every fragment filled: the reference the other order is tested
-    /// against, and what the viewer's step-through shows. (With anti-aliasing the canvas
-    /// takes the whole frame front to back, culling nothing.)
+    /// against, and what the viewer's step-through shows. (With anti-aliasing by masks or
+    /// saturating coverage the canvas takes the whole frame front to back, culling
+    /// nothing.)
     #[default]
     BackToFront,
     /// Nearest first with occlusion culling, with or without anti-aliasing.
@@ -111,10 +171,12 @@ pub enum PaintOrder {
 }
 
 impl PaintOptions {
-    /// Whether an opaque frame with these options is drawn front to back with culling.
+    /// Whether an opaque frame with these options is drawn front to back with culling:
+    /// in that order, unless anti-aliased by tiny-skia's fill.
     #[must_use]
     pub fn culls(&self) -> bool {
         self.order == PaintOrder::FrontToBack
+            && (!self.anti_alias || self.aa_method.is_front_to_back())
     }
 }
 
@@ -125,11 +187,11 @@ impl Default for PaintOptions {
 }
 
 impl PaintOptions {
-    /// Flat shading, anti-aliased by sample masks, on white, every face drawn.
+    /// Flat shading, anti-aliased by 16-sample masks, on white, every face drawn.
     pub const DEFAULT: PaintOptions = PaintOptions {
         shading: Shading::Flat,
         anti_alias: true,
-        sample_masks: true,
+        aa_method: AaMethod::Masks(SampleCount::Sixteen),
         order: PaintOrder::BackToFront,
         background: [255, 255, 255],
         cull_back_faces: false,
@@ -150,7 +212,7 @@ impl PaintOptions {
         Self {
             shading: Shading::FaceId,
             anti_alias: false,
-            sample_masks: false,
+            aa_method: AaMethod::Masks(SampleCount::Sixteen),
             order: PaintOrder::BackToFront,
             background: [0, 0, 0],
             cull_back_faces: false,

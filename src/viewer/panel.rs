@@ -16,7 +16,7 @@ use super::playback::{PlaybackState, SPEEDS};
 use super::{HeuristicChoice, Mode};
 use crate::Shading;
 use crate::bsp::{Heuristic, Parameter};
-use crate::raster::EdgeStyle;
+use crate::raster::{AaMethod, EdgeStyle};
 use crate::scene::Opacity;
 
 /// What the user asked for this frame.
@@ -325,12 +325,7 @@ fn view_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) 
     );
     ui.checkbox(&mut settings.anti_alias, "Anti-aliasing");
     if settings.anti_alias {
-        ui.checkbox(&mut settings.sample_masks, "  by 16-sample masks")
-            .on_hover_text(
-                "each fragment takes only the samples of a pixel no nearer one took: no \
-                 hidden surface shows along an occluding edge (off: saturating coverage, a \
-                 little faster, with a halo of the far side there)",
-            );
+        aa_method_choice(ui, &mut settings.aa_method);
     }
     ui.horizontal(|ui| {
         ui.label("Shading:");
@@ -510,6 +505,48 @@ fn step_figures(ui: &mut Ui, step: Option<StepInfo>, total: usize) {
         info.plane.d(),
         if info.eye_in_front { "front" } else { "back" }
     ));
+}
+
+/// The anti-aliasing method, with what each does at edges.
+fn aa_method_choice(ui: &mut Ui, method: &mut AaMethod) {
+    ui.horizontal(|ui| {
+        ui.label("  by");
+        egui::ComboBox::from_id_salt("aa-method")
+            .selected_text(aa_method_label(*method))
+            .show_ui(ui, |ui| {
+                for choice in AaMethod::ALL {
+                    ui.selectable_value(method, choice, aa_method_label(choice))
+                        .on_hover_text(aa_method_about(choice));
+                }
+            })
+            .response
+            .accessible_name("Anti-aliasing method");
+    });
+}
+
+fn aa_method_label(method: AaMethod) -> String {
+    match method {
+        AaMethod::Masks(count) => format!("{}-sample masks", count.samples()),
+        AaMethod::Saturate => "saturating coverage".to_owned(),
+        AaMethod::TinySkia => "tiny-skia, back to front".to_owned(),
+    }
+}
+
+fn aa_method_about(method: AaMethod) -> &'static str {
+    match method {
+        AaMethod::Masks(_) => {
+            "each fragment takes only the samples of a pixel no nearer one took: no hidden \
+             surface shows along an occluding edge; more samples, finer coverage"
+        }
+        AaMethod::Saturate => {
+            "exact-area coverage, saturating: a little faster than masks, with a halo of the \
+             far side along occluding edges"
+        }
+        AaMethod::TinySkia => {
+            "every fragment blended over what is drawn: seams where fragments share an edge \
+             (never front to back)"
+        }
+    }
 }
 
 fn tree_section(input: &PanelInput<'_>, ui: &mut Ui, actions: &mut Vec<Action>) {

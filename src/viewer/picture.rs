@@ -17,8 +17,8 @@ use crate::geom::{FaceId, Plane, PolygonRef};
 use crate::lab::check::{Reference, Timing, Truth, evaluate};
 use crate::lab::method::{Method, Renderer};
 use crate::raster::{
-    DepthPrecision, EdgeStyle, FirstOf, OrderSource, PaintOptions, Painter, ProjectedFrame,
-    Projector, Shading,
+    AaMethod, DepthPrecision, EdgeStyle, FirstOf, OrderSource, PaintOptions, Painter,
+    ProjectedFrame, Projector, Shading,
 };
 use crate::scene::{Opacity, Scene};
 
@@ -70,8 +70,8 @@ pub struct DrawSettings {
     pub mode: Mode,
     /// Anti-aliased edges (painter only; the z-buffer samples pixel centres).
     pub anti_alias: bool,
-    /// Anti-aliasing by 16-sample masks instead of saturating coverage (opaque frames).
-    pub sample_masks: bool,
+    /// How opaque frames are anti-aliased.
+    pub aa_method: AaMethod,
     /// The whole picture (not a step-through, which follows the back-to-front order)
     /// drawn front to back, hidden subtrees and fragments skipped.
     pub front_to_back: bool,
@@ -94,7 +94,7 @@ impl Default for DrawSettings {
         Self {
             mode: Mode::Painter,
             anti_alias: true,
-            sample_masks: true,
+            aa_method: AaMethod::default(),
             front_to_back: false,
             shading: Shading::Flat,
             cull_back_faces: false,
@@ -112,7 +112,7 @@ impl DrawSettings {
         PaintOptions {
             shading: self.shading,
             anti_alias: self.anti_alias,
-            sample_masks: self.sample_masks,
+            aa_method: self.aa_method,
             // A step-through draws a prefix of the back-to-front order.
             order: if self.front_to_back && self.step.is_none() {
                 crate::raster::PaintOrder::FrontToBack

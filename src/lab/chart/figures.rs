@@ -284,7 +284,10 @@ fn antialias_chart(dir: &Path, runs: &[AaRun]) -> Result<Vec<String>, ChartError
         .collect();
     let notes = vec![
         "against the z-buffer with 8x8 samples a pixel, box-filtered, on edge pixels; \
-         default tree, back to front, each scene from its default camera"
+         default tree, default order, each scene from its default camera"
+            .to_owned(),
+        "masks:N = N-sample masks, saturate = saturating coverage (both take the frame \
+         front to back), tiny-skia = its anti-aliased fill back to front, none = hard edges"
             .to_owned(),
     ];
     let chart = Chart::new(

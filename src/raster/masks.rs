@@ -1,0 +1,223 @@
+//! Opaque anti-aliasing by per-pixel sample masks, front to back, at 4, 16 or 64 samples
+//! a pixel (Carpenter's A-buffer masks, without its fragment lists: the painter's
+//! front-to-back order makes them unnecessary).
+//!
+//! Each pixel keeps a mask of the samples taken so far and the sum of the colours they
+//! were taken in. A fragment takes only those of its samples no nearer fragment took (how
+//! an edge decides its samples, so that two fragments sharing an edge split them exactly,
+//! is in `composite.rs`); the resolve averages the taken samples with the background on
+//! the free ones. A hidden surface can therefore never show where a nearer edge crosses a
+//! pixel, at any count. The count sets how finely coverage is quantised (`N + 1` levels),
+//! and what a frame costs: the masks' memory (a byte, two or eight a pixel) and the sample
+//! tests of the pixels an edge crosses.
+//!
+//! A mask whose samples are all taken is a finished pixel, so the masks are also the
+//! coverage the front-to-back walk asks whether a subtree is hidden (see
+//! `Canvas::covered`).
+
+use rayon::prelude::*;
+use tiny_skia::Pixmap;
+
+use super::composite::Compositor;
+use super::project::ScreenVertex;
+use super::samples::{FOUR, MaskWord, SIXTEEN, SIXTY_FOUR, SampleCount};
+
+/// Every pixel's sample mask, in the word of its sample count.
+#[derive(Clone, Debug)]
+pub(super) enum MaskPlane {
+    Four(Vec<u8>),
+    Sixteen(Vec<u16>),
+    SixtyFour(Vec<u64>),
+}
+
+/// Some rows of a [`MaskPlane`]: one band's, as it accumulates its fragments.
+pub(super) enum MaskRows<'a> {
+    Four(&'a mut [u8]),
+    Sixteen(&'a mut [u16]),
+    SixtyFour(&'a mut [u64]),
+}
+
+impl MaskPlane {
+    /// A plane of `pixels` masks of `count` samples, none taken.
+    pub fn new(count: SampleCount, pixels: usize) -> Self {
+        match count {
+            SampleCount::Four => Self::Four(vec![0; pixels]),
+            SampleCount::Sixteen => Self::Sixteen(vec![0; pixels]),
+            SampleCount::SixtyFour => Self::SixtyFour(vec![0; pixels]),
+        }
+    }
+
+    /// The samples a mask of this plane has.
+    pub fn count(&self) -> SampleCount {
+        match self {
+            Self::Four(_) => SampleCount::Four,
+            Self::Sixteen(_) => SampleCount::Sixteen,
+            Self::SixtyFour(_) => SampleCount::SixtyFour,
+        }
+    }
+
+    /// Every mask cleared: nothing taken.
+    pub fn clear(&mut self) {
+        match self {
+            Self::Four(masks) => masks.fill(0),
+            Self::Sixteen(masks) => masks.fill(0),
+            Self::SixtyFour(masks) => masks.fill(0),
+        }
+    }
+
+    /// Whether every pixel of `pixels` has all its samples taken.
+    pub fn all_taken(&self, pixels: std::ops::Range<usize>) -> bool {
+        fn all<W: MaskWord>(masks: &[W]) -> bool {
+            masks.iter().all(|&m| m == W::ALL)
+        }
+        match self {
+            Self::Four(masks) => all(&masks[pixels]),
+            Self::Sixteen(masks) => all(&masks[pixels]),
+            Self::SixtyFour(masks) => all(&masks[pixels]),
+        }
+    }
+
+    /// All the plane's rows, to be split between bands.
+    pub fn rows(&mut self) -> MaskRows<'_> {
+        match self {
+            Self::Four(masks) => MaskRows::Four(masks),
+            Self::Sixteen(masks) => MaskRows::Sixteen(masks),
+            Self::SixtyFour(masks) => MaskRows::SixtyFour(masks),
+        }
+    }
+
+    /// Writes each pixel's samples resolved over the background into the pixmap and
+    /// clears the masks and the colour sums for the next picture.
+    pub fn resolve(&mut self, pixmap: &mut Pixmap, sums: &mut [[u16; 3]], background: [u8; 3]) {
+        fn resolve<W: MaskWord>(
+            pixmap: &mut Pixmap,
+            masks: &mut [W],
+            sums: &mut [[u16; 3]],
+            background: [u8; 3],
+        ) {
+            resolve_rows(pixmap, masks, sums, |mask, sum| {
+                resolve_mask(mask, sum, background)
+            });
+        }
+        match self {
+            Self::Four(masks) => resolve(pixmap, masks, sums, background),
+            Self::Sixteen(masks) => resolve(pixmap, masks, sums, background),
+            Self::SixtyFour(masks) => resolve(pixmap, masks, sums, background),
+        }
+    }
+}
+
+impl<'a> MaskRows<'a> {
+    /// The first `pixels` masks, and the rest.
+    pub fn split_at(self, pixels: usize) -> (Self, Self) {
+        match self {
+            Self::Four(masks) => {
+                let (mine, rest) = masks.split_at_mut(pixels);
+                (Self::Four(mine), Self::Four(rest))
+            }
+            Self::Sixteen(masks) => {
+                let (mine, rest) = masks.split_at_mut(pixels);
+                (Self::Sixteen(mine), Self::Sixteen(rest))
+            }
+            Self::SixtyFour(masks) => {
+                let (mine, rest) = masks.split_at_mut(pixels);
+                (Self::SixtyFour(mine), Self::SixtyFour(rest))
+            }
+        }
+    }
+
+    /// Accumulates one opaque polygon into these rows, band rows `y0..y1` of a canvas
+    /// `width` wide, adding its colour to `sums` once per sample it takes.
+    pub fn accumulate(
+        &mut self,
+        compositor: &mut Compositor,
+        sums: &mut [[u16; 3]],
+        band: (u32, u32, u32),
+        polygon: (&[ScreenVertex], [u8; 3]),
+    ) {
+        match self {
+            Self::Four(masks) => compositor.accumulate((masks, sums), band, polygon, &FOUR),
+            Self::Sixteen(masks) => compositor.accumulate((masks, sums), band, polygon, &SIXTEEN),
+            Self::SixtyFour(masks) => {
+                compositor.accumulate((masks, sums), band, polygon, &SIXTY_FOUR);
+            }
+        }
+    }
+}
+
+/// The colour of a pixel accumulated by sample masks: the sums of its taken samples'
+/// colours, and the background on the samples left free, averaged and rounded.
+#[inline]
+#[must_use]
+fn resolve_mask<W: MaskWord>(taken: W, sums: [u16; 3], background: [u8; 3]) -> [u8; 3] {
+    let samples = W::SAMPLES as u32;
+    let free = samples - taken.bits().count_ones();
+    std::array::from_fn(|c| {
+        let total = u32::from(sums[c]) + free * u32::from(background[c]);
+        ((total + samples / 2) / samples) as u8
+    })
+}
+
+/// Writes `colour_of(accumulation, colour sum)` to every pixel and zeroes both, in
+/// parallel by blocks of rows: the resolve of the masks here and of the canvas's
+/// saturating coverage. The pixmap is opaque RGBA8, so premultiplied bytes are plain
+/// colour bytes.
+pub(super) fn resolve_rows<T: Copy + Default + Send>(
+    pixmap: &mut Pixmap,
+    accumulation: &mut [T],
+    colour: &mut [[u16; 3]],
+    colour_of: impl Fn(T, [u16; 3]) -> [u8; 3] + Sync,
+) {
+    const ROWS: usize = 16;
+    let width = pixmap.width() as usize;
+    pixmap
+        .data_mut()
+        .par_chunks_mut(width * 4 * ROWS)
+        .zip(accumulation.par_chunks_mut(width * ROWS))
+        .zip(colour.par_chunks_mut(width * ROWS))
+        .for_each(|((bytes, accumulated), sums)| {
+            for ((pixel, taken), sum) in bytes.chunks_exact_mut(4).zip(accumulated).zip(sums) {
+                pixel[..3].copy_from_slice(&colour_of(*taken, *sum));
+                pixel[3] = 255;
+                *taken = T::default();
+                *sum = [0; 3];
+            }
+        });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_mask_resolves_to_the_mean_of_its_samples_and_the_background_on_the_rest() {
+        // Half the samples taken in black, on white: mid grey, at every count.
+        assert_eq!(resolve_mask(0b0011u8, [0; 3], [255; 3]), [128; 3]);
+        assert_eq!(resolve_mask(0x00FFu16, [0; 3], [255; 3]), [128; 3]);
+        assert_eq!(
+            resolve_mask(u64::from(u32::MAX), [0; 3], [255; 3]),
+            [128; 3]
+        );
+        // All taken: the mean of the sums alone.
+        let sums = [64 * 10, 64 * 20, 64 * 255];
+        assert_eq!(resolve_mask(u64::MAX, sums, [0; 3]), [10, 20, 255]);
+        assert_eq!(resolve_mask(0u8, [0; 3], [1, 2, 3]), [1, 2, 3]);
+    }
+
+    #[test]
+    fn rows_split_where_asked_and_a_plane_knows_its_count() {
+        for count in SampleCount::ALL {
+            let mut plane = MaskPlane::new(count, 10);
+            assert_eq!(plane.count(), count);
+            assert!(!plane.all_taken(0..10));
+            let (first, rest) = plane.rows().split_at(4);
+            let length = |rows: &MaskRows<'_>| match rows {
+                MaskRows::Four(m) => m.len(),
+                MaskRows::Sixteen(m) => m.len(),
+                MaskRows::SixtyFour(m) => m.len(),
+            };
+            assert_eq!((length(&first), length(&rest)), (4, 6));
+            assert!(plane.all_taken(3..3), "an empty range is finished");
+        }
+    }
+}
