@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # bspaint's frame against Mesa's llvmpipe z-buffer, alternating, best frame against best
 # frame, in one run on this machine: the bunny and city:24 (street camera and an aerial
-# view) at 1280x720, without anti-aliasing, both orders of the painter.
+# view) at 1280x720, both orders of the painter, without anti-aliasing (Mesa's frame never
+# has it), and the bunny again with the painter's default anti-aliasing.
 #
 #   cargo build --release && pip install moderngl numpy && benches/mesa-ratio.sh [ROUNDS]
 set -euo pipefail
@@ -13,15 +14,17 @@ trap 'rm -rf "$work"' EXIT
 "$bspaint" export bunny -o "$work/bunny.obj" > /dev/null
 "$bspaint" export city:24 -o "$work/city.obj" > /dev/null
 
-# name, scene, heuristic, camera flags (the same for both programs)
+# name, scene, heuristic, the painter's anti-aliasing flags, camera flags (the same for
+# both programs)
 views=(
-  "bunny|bunny|fewest-splits|--eye 0,5,14 --target 0,4.5,0 --near 0.1 --far 100"
-  "city-street|city:24|sampled:8|--eye 630,1.7,6 --target 633,0,162 --near 0.1 --far 3000"
-  "city-aerial|city:24|sampled:8|--eye=-150,250,-150 --target 624,0,624 --near 1 --far 3000"
+  "bunny|bunny|fewest-splits|--no-aa|--eye 0,5,14 --target 0,4.5,0 --near 0.1 --far 100"
+  "bunny-aa|bunny|fewest-splits|--aa|--eye 0,5,14 --target 0,4.5,0 --near 0.1 --far 100"
+  "city-street|city:24|sampled:8|--no-aa|--eye 630,1.7,6 --target 633,0,162 --near 0.1 --far 3000"
+  "city-aerial|city:24|sampled:8|--no-aa|--eye=-150,250,-150 --target 624,0,624 --near 1 --far 3000"
 )
 best() { tr ' ' '\n' | sed -n 's/^min_ms=//p' | sort -g | head -1; }
 for view in "${views[@]}"; do
-  IFS='|' read -r name scene heuristic camera <<< "$view"
+  IFS='|' read -r name scene heuristic aa camera <<< "$view"
   obj="$work/${scene%%:*}.obj"
   mesa=() front=() back=()
   for _ in $(seq "$rounds"); do
@@ -29,7 +32,7 @@ for view in "${views[@]}"; do
     mesa+=("$(python3 benches/mesa.py "$obj" $camera --size 1280x720 --repeat 30 | best)")
     for order in back-to-front front-to-back; do
       # shellcheck disable=SC2086
-      t=$("$bspaint" render "$scene" --heuristic "$heuristic" $camera --size 1280x720 --no-aa \
+      t=$("$bspaint" render "$scene" --heuristic "$heuristic" $camera --size 1280x720 $aa \
             --order "$order" --repeat 30 -o "$work/out.png" | tail -1 | best)
       if [ "$order" = back-to-front ]; then back+=("$t"); else front+=("$t"); fi
     done

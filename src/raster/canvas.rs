@@ -38,7 +38,7 @@ use super::coverage::Coverage;
 use super::edges::{EdgeStyle, with_outline_quads};
 use super::frame::{CullingSink, FrameSink, RasterSink};
 use super::ids::IdImage;
-use super::masks::{MaskPlane, MaskRows, resolve_rows};
+use super::masks::{MaskPlane, MaskRows, resolve_pixels, resolve_rows};
 use super::project::{ProjectedFrame, ScreenVertex, screen_bounds};
 use super::samples::SampleCount;
 use super::scan::{Scan, Span, ring_spans};
@@ -622,9 +622,11 @@ impl Canvas {
             &mut self.pixmap,
             &mut self.coverage,
             &mut self.colour,
-            |used, sum| {
-                let free = 255 - u32::from(used);
-                std::array::from_fn(|c| div_255(u32::from(sum[c]) + free * background[c]))
+            |bytes, coverage, sums| {
+                resolve_pixels(bytes, coverage, sums, |used, sum| {
+                    let free = 255 - u32::from(used);
+                    std::array::from_fn(|c| div_255(u32::from(sum[c]) + free * background[c]))
+                });
             },
         );
     }

@@ -452,7 +452,43 @@ impl Compositor {
     /// nearer polygon took (`covered`), adding its colour once per sample to `sums`; a
     /// pixel whose samples are all taken is skipped. A polygon of more than
     /// [`MAX_EDGES`] edges goes as a fan of pieces. Resolved by `masks::resolve_mask`.
+    ///
+    /// As [`fill`](Self::fill), compiled a second time for AVX2 (and POPCNT, for the
+    /// samples a pixel takes) where the processor has them: the same picture.
     pub(super) fn accumulate<W: MaskWord, const N: usize>(
+        &mut self,
+        target: (&mut [W], &mut [[u16; 3]]),
+        band: (u32, u32, u32),
+        polygon: (&[ScreenVertex], [u8; 3]),
+        pattern: &Pattern<N>,
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("popcnt")
+        {
+            // SAFETY: the processor has AVX2 and POPCNT, checked just above.
+            unsafe { self.accumulate_avx2(target, band, polygon, pattern) };
+            return;
+        }
+        self.accumulate_portable(target, band, polygon, pattern);
+    }
+
+    /// [`accumulate_portable`](Self::accumulate_portable) compiled for AVX2 and POPCNT:
+    /// to be called only where the processor has them.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,popcnt")]
+    fn accumulate_avx2<W: MaskWord, const N: usize>(
+        &mut self,
+        target: (&mut [W], &mut [[u16; 3]]),
+        band: (u32, u32, u32),
+        polygon: (&[ScreenVertex], [u8; 3]),
+        pattern: &Pattern<N>,
+    ) {
+        self.accumulate_portable(target, band, polygon, pattern);
+    }
+
+    #[inline(always)]
+    fn accumulate_portable<W: MaskWord, const N: usize>(
         &mut self,
         (covered, sums): (&mut [W], &mut [[u16; 3]]),
         (width, y0, y1): (u32, u32, u32),
@@ -465,13 +501,29 @@ impl Compositor {
             sums,
             colour,
         };
-        for_each_fan_piece(vertices, MAX_EDGES, |piece| {
-            let rows = BandRows { width, y0, y1 };
-            if let Some(bounds) = self.set_up(piece, &rows, pattern) {
-                let polygon = ScanPolygon::<N>::new(&self.edges, &self.offsets, &self.quads);
-                scan(&polygon, (width as usize, y0), bounds, &mut accumulate);
-            }
-        });
+        let rows = BandRows { width, y0, y1 };
+        if vertices.len() <= MAX_EDGES {
+            // The common case, called directly so that it is compiled into the caller.
+            self.accumulate_convex(vertices, &rows, pattern, &mut accumulate);
+        } else {
+            for_each_fan_piece(vertices, MAX_EDGES, |piece| {
+                self.accumulate_convex(piece, &rows, pattern, &mut accumulate);
+            });
+        }
+    }
+
+    #[inline(always)]
+    fn accumulate_convex<W: MaskWord, const N: usize>(
+        &mut self,
+        vertices: &[ScreenVertex],
+        rows: &BandRows,
+        pattern: &Pattern<N>,
+        accumulate: &mut Accumulate<'_, W>,
+    ) {
+        if let Some(bounds) = self.set_up(vertices, rows, pattern) {
+            let polygon = ScanPolygon::<N>::new(&self.edges, &self.offsets, &self.quads);
+            scan(&polygon, (rows.width as usize, rows.y0), bounds, accumulate);
+        }
     }
 
     /// Writes the mean of each sampled pixel's samples back to the pixel, and forgets the
@@ -827,5 +879,67 @@ mod tests {
             false,
         );
         assert_eq!(&none[..3], &[255, 255, 255], "the centre is not covered");
+    }
+
+    /// Random convex polygons (triangles and quads) within a `w` x `h` band.
+    fn random_polygons(count: usize, (w, h): (f64, f64)) -> Vec<Vec<ScreenVertex>> {
+        let mut rng = crate::rng::SplitMix64::new(7);
+        (0..count)
+            .map(|_| {
+                let (cx, cy) = (rng.unit() * w, rng.unit() * h);
+                let radius = 0.3 + rng.unit() * 4.0;
+                let sides = 3 + (rng.unit() * 2.0) as usize;
+                let start = rng.unit() * std::f64::consts::TAU;
+                (0..sides)
+                    .map(|i| {
+                        let angle = start + std::f64::consts::TAU * i as f64 / sides as f64;
+                        v(cx + radius * angle.cos(), cy + radius * angle.sin())
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The masks and sums of the polygons accumulated front to back, by `accumulate`.
+    fn accumulated<W: MaskWord, const N: usize>(
+        polygons: &[Vec<ScreenVertex>],
+        pattern: &Pattern<N>,
+        vector: bool,
+    ) -> (Vec<W>, Vec<[u16; 3]>) {
+        let (w, h) = (40u32, 30u32);
+        let mut masks = vec![W::default(); (w * h) as usize];
+        let mut sums = vec![[0u16; 3]; (w * h) as usize];
+        let mut compositor = Compositor::default();
+        for (i, polygon) in polygons.iter().enumerate() {
+            let colour = [(i * 37 % 256) as u8, (i * 11 % 256) as u8, 200];
+            let target = (&mut masks[..], &mut sums[..]);
+            if vector {
+                compositor.accumulate(target, (w, 0, h), (polygon, colour), pattern);
+            } else {
+                compositor.accumulate_portable(target, (w, 0, h), (polygon, colour), pattern);
+            }
+        }
+        (masks, sums)
+    }
+
+    #[test]
+    fn the_vector_build_of_the_mask_accumulation_takes_the_portable_ones_samples() {
+        let polygons = random_polygons(120, (40.0, 30.0));
+        let four = accumulated::<u8, 4>(&polygons, &crate::raster::samples::FOUR, true);
+        assert_eq!(
+            four,
+            accumulated(&polygons, &crate::raster::samples::FOUR, false)
+        );
+        let sixteen = accumulated::<u16, 16>(&polygons, &SIXTEEN, true);
+        assert_eq!(sixteen, accumulated(&polygons, &SIXTEEN, false));
+        let sixty_four =
+            accumulated::<u64, 64>(&polygons, &crate::raster::samples::SIXTY_FOUR, true);
+        assert_eq!(
+            sixty_four,
+            accumulated(&polygons, &crate::raster::samples::SIXTY_FOUR, false)
+        );
+        // The polygons overlap and leave gaps: neither nothing nor everything is taken.
+        let taken: u32 = sixteen.0.iter().map(|m| m.count_ones()).sum();
+        assert!(taken > 1_200 * 16 / 4 && taken < 1_200 * 16 * 3 / 4, "{taken}");
     }
 }

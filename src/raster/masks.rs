@@ -89,21 +89,66 @@ impl MaskPlane {
     /// Writes each pixel's samples resolved over the background into the pixmap and
     /// clears the masks and the colour sums for the next picture.
     pub fn resolve(&mut self, pixmap: &mut Pixmap, sums: &mut [[u16; 3]], background: [u8; 3]) {
-        fn resolve<W: MaskWord>(
-            pixmap: &mut Pixmap,
-            masks: &mut [W],
-            sums: &mut [[u16; 3]],
-            background: [u8; 3],
-        ) {
-            resolve_rows(pixmap, masks, sums, |mask, sum| {
-                resolve_mask(mask, sum, background)
-            });
-        }
         match self {
-            Self::Four(masks) => resolve(pixmap, masks, sums, background),
-            Self::Sixteen(masks) => resolve(pixmap, masks, sums, background),
-            Self::SixtyFour(masks) => resolve(pixmap, masks, sums, background),
+            Self::Four(masks) => resolve_plane(pixmap, masks, sums, background),
+            Self::Sixteen(masks) => resolve_plane(pixmap, masks, sums, background),
+            Self::SixtyFour(masks) => resolve_plane(pixmap, masks, sums, background),
         }
+    }
+}
+
+/// [`MaskPlane::resolve`] for one word type, in parallel by blocks of rows.
+fn resolve_plane<W: MaskWord>(
+    pixmap: &mut Pixmap,
+    masks: &mut [W],
+    sums: &mut [[u16; 3]],
+    background: [u8; 3],
+) {
+    resolve_rows(pixmap, masks, sums, |bytes, masks, sums| {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("popcnt") {
+            // SAFETY: the processor has POPCNT, checked just above.
+            unsafe { resolve_block_popcnt(bytes, masks, sums, background) };
+            return;
+        }
+        resolve_block(bytes, masks, sums, background);
+    });
+}
+
+/// [`resolve_block`] compiled for POPCNT, which counts a mask's samples in one
+/// instruction (the baseline x86-64 target has none): to be called only where the
+/// processor has it.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "popcnt")]
+fn resolve_block_popcnt<W: MaskWord>(
+    bytes: &mut [u8],
+    masks: &mut [W],
+    sums: &mut [[u16; 3]],
+    background: [u8; 3],
+) {
+    resolve_block(bytes, masks, sums, background);
+}
+
+/// Resolves a block of pixels (RGBA8 bytes, their masks and sums) and clears the masks
+/// and sums. A pixel no fragment took a sample of (most of the frame, around a single
+/// mesh) has nothing to clear: its sums are zero too, so it just takes the background.
+#[inline(always)]
+fn resolve_block<W: MaskWord>(
+    bytes: &mut [u8],
+    masks: &mut [W],
+    sums: &mut [[u16; 3]],
+    background: [u8; 3],
+) {
+    let [r, g, b] = background;
+    for ((pixel, mask), sum) in bytes.chunks_exact_mut(4).zip(masks).zip(sums) {
+        if *mask == W::default() {
+            pixel.copy_from_slice(&[r, g, b, 255]);
+            continue;
+        }
+        let [r, g, b] = resolve_mask(*mask, *sum, background);
+        pixel.copy_from_slice(&[r, g, b, 255]);
+        *mask = W::default();
+        *sum = [0; 3];
     }
 }
 
@@ -158,15 +203,14 @@ fn resolve_mask<W: MaskWord>(taken: W, sums: [u16; 3], background: [u8; 3]) -> [
     })
 }
 
-/// Writes `colour_of(accumulation, colour sum)` to every pixel and zeroes both, in
-/// parallel by blocks of rows: the resolve of the masks here and of the canvas's
-/// saturating coverage. The pixmap is opaque RGBA8, so premultiplied bytes are plain
-/// colour bytes.
-pub(super) fn resolve_rows<T: Copy + Default + Send>(
+/// Runs `block` on every block of rows of the pixmap (opaque RGBA8, so premultiplied
+/// bytes are plain colour bytes), with the block's accumulation and colour sums, in
+/// parallel: the resolve of the masks here and of the canvas's saturating coverage.
+pub(super) fn resolve_rows<T: Send>(
     pixmap: &mut Pixmap,
     accumulation: &mut [T],
     colour: &mut [[u16; 3]],
-    colour_of: impl Fn(T, [u16; 3]) -> [u8; 3] + Sync,
+    block: impl Fn(&mut [u8], &mut [T], &mut [[u16; 3]]) + Sync,
 ) {
     const ROWS: usize = 16;
     let width = pixmap.width() as usize;
@@ -175,14 +219,24 @@ pub(super) fn resolve_rows<T: Copy + Default + Send>(
         .par_chunks_mut(width * 4 * ROWS)
         .zip(accumulation.par_chunks_mut(width * ROWS))
         .zip(colour.par_chunks_mut(width * ROWS))
-        .for_each(|((bytes, accumulated), sums)| {
-            for ((pixel, taken), sum) in bytes.chunks_exact_mut(4).zip(accumulated).zip(sums) {
-                pixel[..3].copy_from_slice(&colour_of(*taken, *sum));
-                pixel[3] = 255;
-                *taken = T::default();
-                *sum = [0; 3];
-            }
-        });
+        .for_each(|((bytes, accumulated), sums)| block(bytes, accumulated, sums));
+}
+
+/// Writes `colour_of(accumulation, colour sum)` to every pixel of a block and zeroes
+/// both.
+#[inline(always)]
+pub(super) fn resolve_pixels<T: Copy + Default>(
+    bytes: &mut [u8],
+    accumulation: &mut [T],
+    colour: &mut [[u16; 3]],
+    colour_of: impl Fn(T, [u16; 3]) -> [u8; 3],
+) {
+    for ((pixel, taken), sum) in bytes.chunks_exact_mut(4).zip(accumulation).zip(colour) {
+        pixel[..3].copy_from_slice(&colour_of(*taken, *sum));
+        pixel[3] = 255;
+        *taken = T::default();
+        *sum = [0; 3];
+    }
 }
 
 #[cfg(test)]
