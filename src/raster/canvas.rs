@@ -340,7 +340,7 @@ impl Canvas {
             let (from, to) = (row + x0 as usize, row + x1 as usize);
             match self.mode {
                 Mode::Masks => self.masks.all_taken(from..to),
-                _ => self.coverage[from..to].iter().all(|&c| c == 255),
+                _ => all_full(&self.coverage[from..to]),
             }
         })
     }
@@ -1091,18 +1091,29 @@ fn write_spans(
     colour: [u8; 3],
 ) -> u64 {
     let [r, g, b] = colour;
+    let (pixels, _) = bytes.as_chunks_mut::<4>();
     let mut writes = 0;
     for span in spans {
         let row = span.y as usize * width as usize;
-        for i in row + span.left as usize..row + span.right as usize {
-            if coverage[i] == 0 {
-                coverage[i] = 255;
-                bytes[i * 4..i * 4 + 4].copy_from_slice(&[r, g, b, 255]);
+        let run = row + span.left as usize..row + span.right as usize;
+        for (pixel, written) in pixels[run.clone()].iter_mut().zip(&mut coverage[run]) {
+            if *written == 0 {
+                *pixel = [r, g, b, 255];
+                *written = 255;
                 writes += 1;
             }
         }
     }
     writes
+}
+
+/// Whether every coverage value is full (255), eight at a time.
+fn all_full(coverage: &[u8]) -> bool {
+    let (words, rest) = coverage.as_chunks::<8>();
+    words
+        .iter()
+        .all(|&word| u64::from_ne_bytes(word) == u64::MAX)
+        && rest.iter().all(|&c| c == 255)
 }
 
 /// Appends the points as one closed subpath.

@@ -940,6 +940,9 @@ mod tests {
         );
         // The polygons overlap and leave gaps: neither nothing nor everything is taken.
         let taken: u32 = sixteen.0.iter().map(|m| m.count_ones()).sum();
-        assert!(taken > 1_200 * 16 / 4 && taken < 1_200 * 16 * 3 / 4, "{taken}");
+        assert!(
+            taken > 1_200 * 16 / 4 && taken < 1_200 * 16 * 3 / 4,
+            "{taken}"
+        );
     }
 }

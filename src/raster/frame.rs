@@ -121,8 +121,7 @@ const BATCH_SHARE: f64 = 0.125;
 /// hidden.
 struct CullingWalk<'c> {
     camera: Camera,
-    view: glam::DMat4,
-    projection: glam::DMat4,
+    boxes: BoxProjection,
     shader: Shader<'c>,
     projector: &'c mut Projector,
     canvas: &'c mut dyn CullingSink,
@@ -147,8 +146,7 @@ impl CullingWalk<'_> {
 
 impl<'a> Occlusion<'a> for CullingWalk<'_> {
     fn hidden(&mut self, bounds: &Aabb) -> bool {
-        let matrices = (&self.view, &self.projection);
-        let hidden = match screen_box(&self.camera, matrices, bounds) {
+        let hidden = match self.boxes.screen_box(bounds) {
             ScreenBox::Nowhere => true,
             ScreenBox::Unknown => false,
             ScreenBox::Within(rect) => self.canvas.covered(rect),
@@ -193,38 +191,89 @@ enum ScreenBox {
     Within((f64, f64, f64, f64)),
 }
 
-/// The screen rectangle holding a world box's projection: the bounds of its eight
-/// corners' projections, which hold all of it when the whole box lies beyond the near
-/// plane (a convex set in front of the eye projects into the hull of its corners).
-fn screen_box(
-    camera: &Camera,
-    (view, projection): (&glam::DMat4, &glam::DMat4),
-    bounds: &Aabb,
-) -> ScreenBox {
-    // Each corner in view space once: its depth, then its projection.
-    let corners = bounds.corners().map(|p| view.transform_point3(p));
-    let (near, far) = (camera.near(), camera.far());
-    let depths = corners.map(|p| -p.z);
-    if depths.iter().all(|&d| d < near) || depths.iter().all(|&d| d > far) {
-        return ScreenBox::Nowhere;
+/// A camera's view and projection as four linear functions of a world point: its depth
+/// in front of the eye and its clip `x`, `y` and `w`. Because they are linear, a box's
+/// eight corners are its lowest corner's values plus sums of three steps (one per axis),
+/// so a box costs four dot products and additions rather than eight matrix products.
+#[derive(Clone, Copy, Debug)]
+struct BoxProjection {
+    /// Depth, clip x, clip y, clip w, each as `(coefficients, constant)`.
+    rows: [(glam::DVec3, f64); 4],
+    near: f64,
+    far: f64,
+    width: f64,
+    height: f64,
+}
+
+impl BoxProjection {
+    fn new(camera: &Camera) -> Self {
+        let (view, projection) = (camera.view(), camera.projection());
+        let clip = projection * view;
+        let row = |m: &glam::DMat4, i: usize, sign: f64| {
+            let r = m.row(i) * sign;
+            (r.truncate(), r.w)
+        };
+        Self {
+            // Depth is minus the view-space z.
+            rows: [
+                row(&view, 2, -1.0),
+                row(&clip, 0, 1.0),
+                row(&clip, 1, 1.0),
+                row(&clip, 3, 1.0),
+            ],
+            near: camera.near(),
+            far: camera.far(),
+            width: f64::from(camera.width()),
+            height: f64::from(camera.height()),
+        }
     }
-    if depths.iter().any(|&d| d < near) {
-        return ScreenBox::Unknown;
+
+    /// The screen rectangle holding a world box's projection: the bounds of its eight
+    /// corners' projections, which hold all of it when the whole box lies beyond the near
+    /// plane (a convex set in front of the eye projects into the hull of its corners).
+    fn screen_box(&self, bounds: &Aabb) -> ScreenBox {
+        let size = bounds.max() - bounds.min();
+        // Per function: its value at the lowest corner, and its step along each axis.
+        let base = self.rows.map(|(r, c)| r.dot(bounds.min()) + c);
+        let steps = self.rows.map(|(r, _)| r * size);
+        let corner = |k: usize, i: usize| {
+            let mut value = base[k];
+            if i & 1 != 0 {
+                value += steps[k].x;
+            }
+            if i & 2 != 0 {
+                value += steps[k].y;
+            }
+            if i & 4 != 0 {
+                value += steps[k].z;
+            }
+            value
+        };
+        let depths: [f64; 8] = std::array::from_fn(|i| corner(0, i));
+        if depths.iter().all(|&d| d < self.near) || depths.iter().all(|&d| d > self.far) {
+            return ScreenBox::Nowhere;
+        }
+        if depths.iter().any(|&d| d < self.near) {
+            return ScreenBox::Unknown;
+        }
+        let (mut lo, mut hi) = (glam::DVec2::INFINITY, glam::DVec2::NEG_INFINITY);
+        for i in 0..8 {
+            let w = corner(3, i);
+            // As `Camera::ndc_to_pixel`.
+            let pixel = glam::DVec2::new(
+                (corner(1, i) / w + 1.0) * 0.5 * self.width,
+                (1.0 - corner(2, i) / w) * 0.5 * self.height,
+            );
+            (lo, hi) = (lo.min(pixel), hi.max(pixel));
+        }
+        if !(lo.is_finite() && hi.is_finite()) {
+            return ScreenBox::Unknown;
+        }
+        if hi.x < 0.0 || hi.y < 0.0 || lo.x > self.width || lo.y > self.height {
+            return ScreenBox::Nowhere;
+        }
+        ScreenBox::Within((lo.x, lo.y, hi.x, hi.y))
     }
-    let (mut lo, mut hi) = (glam::DVec2::INFINITY, glam::DVec2::NEG_INFINITY);
-    for p in corners {
-        let clip = *projection * p.extend(1.0);
-        let pixel = camera.ndc_to_pixel(glam::DVec2::new(clip.x, clip.y) / clip.w);
-        (lo, hi) = (lo.min(pixel), hi.max(pixel));
-    }
-    if !(lo.is_finite() && hi.is_finite()) {
-        return ScreenBox::Unknown;
-    }
-    let (width, height) = (f64::from(camera.width()), f64::from(camera.height()));
-    if hi.x < 0.0 || hi.y < 0.0 || lo.x > width || lo.y > height {
-        return ScreenBox::Nowhere;
-    }
-    ScreenBox::Within((lo.x, lo.y, hi.x, hi.y))
 }
 
 /// Clips, projects and shades polygons in the given order, appending to `frame`; with
@@ -373,8 +422,7 @@ impl FrameDrawer {
         let projector = aimed(&mut self.projector, &camera);
         let mut walk = CullingWalk {
             camera,
-            view: camera.view(),
-            projection: camera.projection(),
+            boxes: BoxProjection::new(&camera),
             shader: Shader::new(view.scene, &camera, options),
             projector,
             canvas,
