@@ -273,8 +273,13 @@ impl Canvas {
             // The accumulation is all zero (see `resolve`), and `finish` writes every
             // pixel, so there is nothing to clear.
             Some(AaMethod::Saturate) => Mode::Saturate,
-            // Likewise: `finish` writes the background where no polygon wrote.
-            None if once => Mode::Once,
+            // The coverage is all zero (see `finish_once`); the pixels no polygon writes
+            // keep the background, filled at memory speed.
+            None if once => {
+                let [r, g, b] = background;
+                self.pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
+                Mode::Once
+            }
             Some(AaMethod::TinySkia) | None => {
                 let [r, g, b] = background;
                 self.pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
@@ -593,7 +598,7 @@ impl Canvas {
         match self.mode {
             Mode::Saturate => self.resolve(),
             Mode::Masks => self.resolve_masks(),
-            Mode::Once => covered = self.resolve_background(),
+            Mode::Once => covered = self.finish_once(),
             Mode::Composite { .. } => self.resolve_composite(),
             Mode::Over { .. } => {}
         }
@@ -631,29 +636,13 @@ impl Canvas {
         );
     }
 
-    /// Writes the background on every pixel no polygon wrote, and clears the coverage for
-    /// the next picture, in parallel by rows. Returns how many pixels a polygon wrote.
-    fn resolve_background(&mut self) -> u64 {
-        let [r, g, b] = self.background;
-        let width = self.pixmap.width() as usize;
-        const ROWS: usize = 16;
-        self.pixmap
-            .data_mut()
-            .par_chunks_mut(width * 4 * ROWS)
-            .zip(self.coverage.par_chunks_mut(width * ROWS))
-            .map(|(bytes, coverage)| {
-                let mut written_pixels = 0;
-                for (pixel, written) in bytes.chunks_exact_mut(4).zip(coverage) {
-                    if *written == 0 {
-                        pixel.copy_from_slice(&[r, g, b, 255]);
-                    } else {
-                        written_pixels += 1;
-                    }
-                    *written = 0;
-                }
-                written_pixels
-            })
-            .sum()
+    /// Counts the pixels a polygon wrote (independently of the bands' count of writes, so
+    /// that the two can be compared) and clears the coverage for the next picture. The
+    /// other pixels hold the background since the picture began.
+    fn finish_once(&mut self) -> u64 {
+        let written = self.coverage.iter().filter(|&&c| c != 0).count();
+        self.coverage.fill(0);
+        written as u64
     }
 
     /// Writes each pixel's sample masks resolved over the background and zeroes them for
