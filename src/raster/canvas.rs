@@ -25,7 +25,13 @@
 //!
 //! Each fragment's coverage is its exact area per pixel over its bounding box (see
 //! `coverage.rs`, and why not tiny-skia's supersampling rasteriser there); without
-//! anti-aliasing, tiny-skia fills the paths.
+//! anti-aliasing, the fragments' spans are tiny-skia's (`scan.rs`).
+//!
+//! Sample masks, the default ([`AaMethod::Masks`]), remove that limit: each pixel keeps
+//! which of its 4, 16 or 64 samples are taken, and a fragment takes only the free ones
+//! inside it (see `masks.rs`). [`AaMethod::TinySkia`] is the naive painter kept for
+//! comparison: tiny-skia's anti-aliased fill over what is drawn, back to front, seams and
+//! all.
 
 use std::borrow::Cow;
 

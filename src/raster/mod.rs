@@ -24,6 +24,12 @@
 //! rather than through a tiny-skia path and fill: the pixels are the same, and most of a
 //! mesh's fragments cover a few pixels each, where building the path cost more than the
 //! pixels.
+//!
+//! With anti-aliasing, an opaque frame is drawn by one of the [`AaMethod`]s: per-pixel
+//! sample masks of 4, 16 (the default) or 64 samples (`masks.rs`, with the sample
+//! patterns in `samples.rs`) or saturating coverage, both front to back, or tiny-skia's
+//! own fill back to front. `compare --supersample` and `bspaint chart` measure each one's
+//! error against a supersampled z-buffer.
 
 mod abuffer;
 mod canvas;
