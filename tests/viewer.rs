@@ -290,6 +290,39 @@ fn rebuilding_with_another_heuristic_changes_the_tree_not_the_picture() {
 }
 
 #[test]
+fn choosing_an_anti_aliasing_method_redraws_with_it() {
+    let mut harness = viewer("teapot");
+    let masks = picture(&harness);
+    harness.get_by_label("Anti-aliasing method").click();
+    harness.run();
+    harness.get_by_label("tiny-skia, back to front").click();
+    settle(&mut harness);
+    let tiny_skia = picture(&harness);
+    assert_eq!(tiny_skia.size, masks.size);
+    assert!(
+        tiny_skia.pixels != masks.pixels,
+        "the method changed nothing"
+    );
+    // Seams: tiny-skia's fill lets the white background through the teapot's shared
+    // edges, so some pixels well inside it are lighter than with masks.
+    let lighter = masks
+        .pixels
+        .iter()
+        .zip(&tiny_skia.pixels)
+        .filter(|(m, t)| m.r() < 200 && t.r() > m.r().saturating_add(20))
+        .count();
+    assert!(lighter > 50, "{lighter} pixels lighter");
+    harness.get_by_label("Anti-aliasing method").click();
+    harness.run();
+    harness.get_by_label("16-sample masks").click();
+    settle(&mut harness);
+    assert!(
+        picture(&harness).pixels == masks.pixels,
+        "back to the first picture"
+    );
+}
+
+#[test]
 fn turning_free_planes_off_rebuilds_the_terrain_as_an_auto_partition() {
     let mut harness = viewer("terrain:8");
     let before = harness.state().built().expect("built").stats;
