@@ -587,6 +587,8 @@ fn every_anti_aliasing_method_draws_its_own_picture_and_bad_counts_are_refused()
     assert_clean_failure(&o, &["--saturate"]);
     let o = bspaint(&["render", "--no-aa", "--aa-method", "tiny-skia"], &dir);
     assert_clean_failure(&o, &["--no-aa"]);
+    let o = bspaint(&["render", "--no-aa", "--samples", "4"], &dir);
+    assert_clean_failure(&o, &["--no-aa", "--samples"]);
     assert!(
         !dir.join("out.png").exists(),
         "a refused command wrote a picture"

@@ -234,9 +234,9 @@ pub struct StyleArgs {
 
     /// How opaque pictures are anti-aliased. `masks` (the default): each pixel is --samples
     /// samples, and each fragment takes only those no nearer one took, so nothing hidden
-    /// shows along an occluding edge. `saturate`: saturating exact-area coverage, a little
-    /// faster, but a hidden surface takes the free share of a pixel where a nearer edge
-    /// crosses it (a halo of the far side). `tiny-skia`: tiny-skia's own anti-aliased fill
+    /// shows along an occluding edge. `saturate`: saturating exact-area coverage, exact
+    /// along long straight edges, but a hidden surface takes the free share of a pixel
+    /// where a nearer edge crosses it (a halo of the far side). `tiny-skia`: tiny-skia's own anti-aliased fill
     /// back to front, each fragment blended over what is drawn, so that what lies behind
     /// leaks through every edge fragments share (seams); never front to back. Translucent
     /// pictures always composite 16-sample masks.
@@ -245,7 +245,13 @@ pub struct StyleArgs {
 
     /// Samples a pixel with --aa-method masks: 4 (a rotated grid), 16 or 64; more samples,
     /// finer coverage and a slower frame.
-    #[arg(long, value_name = "N", default_value = "16", value_parser = parse_samples)]
+    #[arg(
+        long,
+        value_name = "N",
+        default_value = "16",
+        value_parser = parse_samples,
+        conflicts_with_all = ["no_aa", "saturate"]
+    )]
     pub samples: SampleCount,
 
     /// Short for --aa-method saturate.

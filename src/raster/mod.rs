@@ -108,7 +108,7 @@ pub enum AaMethod {
     /// takes only the samples no nearer fragment took (see `masks.rs`).
     Masks(SampleCount),
     /// Saturating exact-area coverage, front to back: OpenGL's classic polygon
-    /// anti-aliasing, a little faster than masks, with halos at occluding edges.
+    /// anti-aliasing: exact along long straight edges, with halos at occluding edges.
     Saturate,
     /// tiny-skia's own anti-aliased fill, back to front, every fragment blended over what
     /// is drawn by its coverage: the painter's algorithm with a vector library's

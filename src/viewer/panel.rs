@@ -539,8 +539,8 @@ fn aa_method_about(method: AaMethod) -> &'static str {
              surface shows along an occluding edge; more samples, finer coverage"
         }
         AaMethod::Saturate => {
-            "exact-area coverage, saturating: a little faster than masks, with a halo of the \
-             far side along occluding edges"
+            "exact-area coverage, saturating: exact along long straight edges, with a halo of \
+             the far side along occluding edges"
         }
         AaMethod::TinySkia => {
             "every fragment blended over what is drawn: seams where fragments share an edge \
