@@ -5,11 +5,12 @@
 //! Every pattern puts one sample in each row and each column of an `N` x `N` grid
 //! ("n-rooks"), so that a nearly horizontal or nearly vertical edge sweeps through all
 //! `N + 1` coverage levels as it crosses the pixel. Which permutation matters for the
-//! other slopes: the 16- and 64-sample patterns step through the columns by a stride
-//! coprime to `N`, chosen for the smallest coverage error over edges of every slope
-//! through the pixel (at 16, one 16th of the pixel at worst against the exact area; at
-//! 64, one 15th of that again); the 4-sample pattern is the rotated grid of graphics
-//! hardware (RGSS), which no stride gives.
+//! other slopes. The 16- and 64-sample patterns step down the rows by a stride coprime to
+//! `N` (7 and 27); 27 has about the smallest worst coverage error of the strides over
+//! 1,500 random edges through a pixel: 0.065 of the pixel's area against the exact area,
+//! where stride 7 at 16 samples has 0.18 (and its 1,500 edges' 99th percentile is 0.14
+//! against 0.038). The 4-sample pattern is the rotated grid of graphics hardware (RGSS),
+//! which no stride gives (0.30 at worst).
 
 /// The positions of `N` samples in a pixel, as fractions of its side.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -229,15 +230,39 @@ mod tests {
         worst
     }
 
-    /// The area of the unit square where `a x + b y + c > 0`, on a fine grid.
+    /// The area of the unit square where `a x + b y + c > 0`: the square clipped by the
+    /// half-plane, by the shoelace formula.
     fn exact_area(a: f64, b: f64, c: f64) -> f64 {
-        const GRID: u32 = 200;
-        let centre = |i: u32| (f64::from(i) + 0.5) / f64::from(GRID);
-        let inside = (0..GRID)
-            .flat_map(|i| (0..GRID).map(move |j| (centre(i), centre(j))))
-            .filter(|&(x, y)| a * x + b * y + c > 0.0)
-            .count();
-        inside as f64 / f64::from(GRID * GRID)
+        let square = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)];
+        let value = |(x, y): (f64, f64)| a * x + b * y + c;
+        let mut clipped: Vec<(f64, f64)> = Vec::new();
+        for (i, &p) in square.iter().enumerate() {
+            let q = square[(i + 1) % 4];
+            let (vp, vq) = (value(p), value(q));
+            if vp > 0.0 {
+                clipped.push(p);
+            }
+            if (vp > 0.0) != (vq > 0.0) {
+                let t = vp / (vp - vq);
+                clipped.push((p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1)));
+            }
+        }
+        let n = clipped.len();
+        let twice: f64 = (0..n)
+            .map(|i| {
+                let (p, q) = (clipped[i], clipped[(i + 1) % n]);
+                p.0 * q.1 - q.0 * p.1
+            })
+            .sum();
+        twice.abs() / 2.0
+    }
+
+    #[test]
+    fn the_exact_area_is_the_square_cut_by_the_line() {
+        assert_eq!(exact_area(1.0, 0.0, -0.25), 0.75);
+        assert_eq!(exact_area(-1.0, -1.0, 1.0), 0.5);
+        assert_eq!(exact_area(0.0, 1.0, 1.0), 1.0);
+        assert_eq!(exact_area(0.0, 1.0, -2.0), 0.0);
     }
 
     #[test]
