@@ -8,7 +8,7 @@ use clap::Args;
 use bspaint::camera::Projection;
 use bspaint::lab::check::{Reference, Timing, Truth, ViewCheck, aa_error, check_views, evaluate};
 use bspaint::output::write_png;
-use bspaint::raster::{AaMethod, SampleCount};
+use bspaint::raster::AaMethod;
 use bspaint::scene::Opacity;
 use bspaint::{Camera, Method, PaintOptions, Renderer};
 
@@ -53,8 +53,8 @@ pub struct CompareArgs {
     /// view (by the default 16-sample masks, `aa_`) against the z-buffer with S x S samples
     /// a pixel, box-filtered, on the edge pixels (whose samples show more than one face):
     /// mean, 99th percentile and largest channel error in 1/255 steps, beside the same for
-    /// its pictures by 4- and 64-sample masks (`masks4_`, `masks64_`), saturating coverage
-    /// (`saturate_`), tiny-skia's fill back to front (`tinyskia_`) and without
+    /// its pictures by tiny-skia's fill back to front (`tinyskia_`), saturating coverage
+    /// (`saturate_`), 4- and 64-sample masks (`masks4_`, `masks64_`) and without
     /// anti-aliasing (`noaa_`). Opaque scenes only.
     #[arg(long, value_name = "S", value_parser = clap::value_parser!(u8).range(2..=16))]
     supersample: Option<u8>,
@@ -184,23 +184,22 @@ fn print_aa_error(
     let mut reference = Renderer::new(method, scene, &args.build.options(scene))?;
     let truth = reference.draw(scene, camera, &flat);
     let edges = reference.edge_pixels().unwrap_or_default();
-    // The default (`aa_`, 16-sample masks), the other methods, and none.
-    let mut methods: Vec<(&str, PaintOptions)> = vec![("aa", flat)];
-    for (key, aa_method) in [
-        ("masks4", AaMethod::Masks(SampleCount::Four)),
-        ("masks64", AaMethod::Masks(SampleCount::SixtyFour)),
-        ("saturate", AaMethod::Saturate),
-        ("tinyskia", AaMethod::TinySkia),
-    ] {
-        methods.push((key, PaintOptions { aa_method, ..flat }));
-    }
-    methods.push((
-        "noaa",
-        PaintOptions {
-            anti_alias: false,
-            ..flat
-        },
-    ));
+    // The default first (`aa_`), then every other method under its name without
+    // punctuation (`tinyskia_`, `saturate_`, `masks4_`, `masks64_`), then none (`noaa_`).
+    let others = AaMethod::ALL
+        .into_iter()
+        .filter(|&aa_method| aa_method != flat.aa_method)
+        .map(|aa_method| {
+            let key = aa_method.name().replace([':', '-'], "");
+            (key, PaintOptions { aa_method, ..flat })
+        });
+    let aliased = PaintOptions {
+        anti_alias: false,
+        ..flat
+    };
+    let methods = std::iter::once(("aa".to_owned(), flat))
+        .chain(others)
+        .chain(std::iter::once(("noaa".to_owned(), aliased)));
     let edge_pixels = edges.iter().filter(|&&edge| edge).count();
     let mut line = format!("reference={method} edge_pixels={edge_pixels}");
     for (key, options) in methods {
