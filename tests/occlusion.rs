@@ -188,3 +188,48 @@ fn translucent_frames_and_edges_stay_back_to_front() {
         "outlines come after their faces: back to front"
     );
 }
+
+#[test]
+fn bands_walked_on_their_own_draw_the_one_picture() {
+    // From 200,000 pixels on the canvas has four bands of rows and each band walks the
+    // tree on its own, asking only its rows what is hidden. The pictures must still be
+    // the back-to-front painter's, with and without anti-aliasing, and each pixel written
+    // once.
+    let size = (640, 400);
+    for name in ["bunny", "city:4"] {
+        let scene = scene(name);
+        let tree = checked_tree(&scene, Heuristic::Sampled { k: 8 });
+        for view in check_views(&scene, &[], 4, size) {
+            let camera = view.camera;
+            let (ids, stats) = culled_ids(&tree, &scene, &camera);
+            let (painted, _) = draw(
+                &tree,
+                &scene,
+                &camera,
+                &back_to_front(PaintOptions::face_ids()),
+            );
+            assert!(
+                ids == IdImage::from_pixmap(&painted),
+                "{name} ({:?}): face ids differ from back to front",
+                view.kind
+            );
+            assert_eq!(
+                stats.pixel_writes, stats.covered_pixels,
+                "{name}: {stats:?}"
+            );
+            let zbuffer =
+                Comparison::new(&ids, &reference_ids(&scene, &camera, DepthPrecision::F64));
+            assert_eq!(zbuffer.interior_differing, 0, "{name} ({:?})", view.kind);
+            for options in [PaintOptions::HARD_EDGES, PaintOptions::DEFAULT] {
+                let (whole, _) = draw(&tree, &scene, &camera, &back_to_front(options));
+                let (culled, _) = draw(&tree, &scene, &camera, &front_to_back(options));
+                assert!(
+                    whole.data() == culled.data(),
+                    "{name} ({:?}), anti-aliased {}: culling in bands changed the picture",
+                    view.kind,
+                    options.anti_alias
+                );
+            }
+        }
+    }
+}

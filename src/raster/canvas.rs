@@ -42,7 +42,7 @@ use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, PixmapMut, Shader, Transfo
 use super::composite::{BandPixels, Compositor, div_255};
 use super::coverage::Coverage;
 use super::edges::{EdgeStyle, with_outline_quads};
-use super::frame::{CullingSink, FrameSink, RasterSink};
+use super::frame::{CullingBand, CullingSink, FrameSink, RasterSink};
 use super::ids::IdImage;
 use super::masks::{MaskPlane, MaskRows, resolve_pixels, resolve_rows};
 use super::project::{ProjectedFrame, ScreenVertex, screen_bounds};
@@ -92,9 +92,6 @@ pub struct Canvas {
     bands: Vec<Band>,
     /// The rows in which a translucent frame is composited, each on its own.
     strips: Vec<Strip>,
-    /// Per tile of [`TILE`] x [`TILE`] pixels, whether [`covered`](Canvas::covered) found
-    /// every pixel of it finished: nothing can change there for the rest of the picture.
-    finished_tiles: Vec<bool>,
     /// The outline style of the picture being drawn, if edges are drawn.
     edges: Option<EdgeStyle>,
     /// The frame with outline quads after each polygon (scratch, kept between frames).
@@ -145,6 +142,10 @@ struct Band {
     /// For the hard-edged modes ([`Mode::Over`], [`Mode::Once`]): one polygon's spans,
     /// where they are found without tiny-skia.
     spans: Vec<Span>,
+    /// Per tile of [`TILE`] x [`TILE`] pixels of the band (counted from its first row),
+    /// whether [`covered`](Band::covered) found every pixel of it finished: nothing can
+    /// change there for the rest of the picture.
+    finished_tiles: Vec<bool>,
 }
 
 /// A run of whole rows `y0..y1` that translucent frames composite on their own, with its
@@ -220,7 +221,6 @@ impl Canvas {
             masks: MaskPlane::new(SampleCount::default(), pixels),
             bands,
             strips,
-            finished_tiles: vec![false; tiles(width) * tiles(height)],
             edges: None,
             outlined: ProjectedFrame::new(),
         })
@@ -255,9 +255,12 @@ impl Canvas {
     /// `once`, front to back writing each pixel once ([`Mode::Once`]).
     fn begin_with(&mut self, aa: Option<AaMethod>, once: bool, background: [u8; 3]) {
         self.background = background;
-        self.finished_tiles.fill(false);
+        let width = self.width();
         for band in &mut self.bands {
             band.writes = 0;
+            let tile_count = tiles(width) * tiles(band.y1 - band.y0);
+            band.finished_tiles.clear();
+            band.finished_tiles.resize(tile_count, false);
         }
         match self.mode {
             // A picture begun and never finished: its accumulation is still there.
@@ -307,53 +310,16 @@ impl Canvas {
     /// covered by what is drawn, so that nothing drawn later can show there. Always false
     /// when back to front. Tiles found finished are remembered for the rest of the
     /// picture, so that asking about large rectangles stays cheap.
-    pub fn covered(&mut self, (x0, y0, x1, y1): (f64, f64, f64, f64)) -> bool {
+    pub fn covered(&mut self, rect: (f64, f64, f64, f64)) -> bool {
         if !self.wants_front_to_back() {
             return false;
         }
-        let (width, height) = (self.width(), self.height());
-        let clamp = |v: f64, max: u32| v.clamp(0.0, f64::from(max)) as u32;
-        let (x0, x1) = (clamp(x0.floor(), width), clamp(x1.ceil(), width));
-        let (y0, y1) = (clamp(y0.floor(), height), clamp(y1.ceil(), height));
-        let columns = tiles(width);
-        for ty in y0 / TILE..y1.div_ceil(TILE) {
-            for tx in x0 / TILE..x1.div_ceil(TILE) {
-                let tile = ty as usize * columns + tx as usize;
-                if self.finished_tiles[tile] {
-                    continue;
-                }
-                // The tile's part of the canvas, and of it the part the rectangle holds.
-                let tile_area = (
-                    tx * TILE,
-                    ty * TILE,
-                    ((tx + 1) * TILE).min(width),
-                    ((ty + 1) * TILE).min(height),
-                );
-                let (ax, ay) = (tile_area.0.max(x0), tile_area.1.max(y0));
-                let (bx, by) = (tile_area.2.min(x1), tile_area.3.min(y1));
-                if !self.finished(ax, ay, bx, by) {
-                    return false;
-                }
-                if (ax, ay, bx, by) == tile_area {
-                    // All of the tile was looked at: remember it finished.
-                    self.finished_tiles[tile] = true;
-                }
-            }
-        }
-        true
-    }
-
-    /// Whether every pixel of columns `x0..x1`, rows `y0..y1` is fully covered.
-    fn finished(&self, x0: u32, y0: u32, x1: u32, y1: u32) -> bool {
-        let width = self.width() as usize;
-        (y0..y1).all(|y| {
-            let row = y as usize * width;
-            let (from, to) = (row + x0 as usize, row + x1 as usize);
-            match self.mode {
-                Mode::Masks => self.masks.all_taken(from..to),
-                _ => all_full(&self.coverage[from..to]),
-            }
-        })
+        let width = self.width();
+        let (bands, targets) = self.bands_and_targets();
+        bands
+            .iter_mut()
+            .zip(&targets)
+            .all(|(band, target)| band.covered(target, width, rect))
     }
 
     /// How many times a pixel was written since the picture began, when each pixel is
@@ -392,8 +358,8 @@ impl Canvas {
     }
 
     /// Fills the polygons of an opaque frame that come nearest first, in their order, into
-    /// a front-to-back picture: one batch of a walk that asks [`covered`](Self::covered)
-    /// between batches.
+    /// a front-to-back picture, bands in parallel. (The frame drawer's walk fills each band
+    /// on its own instead, polygon by polygon; see [`CullingSink`].)
     pub fn fill_nearest_first(&mut self, frame: &ProjectedFrame) {
         debug_assert!(self.wants_front_to_back() && frame.is_opaque());
         self.fill_polygons(frame, false);
@@ -700,14 +666,23 @@ impl FrameSink for Canvas {
     }
 }
 
-/// The canvas of a front-to-back picture: what [`Canvas::covered`] and the rest say.
+/// The canvas of a front-to-back picture: its bands, each filled nearest first by a walk of
+/// its own.
 impl CullingSink for Canvas {
-    fn covered(&mut self, rect: (f64, f64, f64, f64)) -> bool {
-        Canvas::covered(self, rect)
-    }
-
-    fn fill_nearest_first(&mut self, batch: &ProjectedFrame) {
-        Canvas::fill_nearest_first(self, batch);
+    fn bands(&mut self) -> Vec<Box<dyn CullingBand + Send + '_>> {
+        let width = self.width();
+        let (bands, targets) = self.bands_and_targets();
+        bands
+            .iter_mut()
+            .zip(targets)
+            .map(|(band, target)| {
+                Box::new(CanvasBand {
+                    band,
+                    target,
+                    width,
+                }) as Box<dyn CullingBand + Send + '_>
+            })
+            .collect()
     }
 
     fn finish_counting(&mut self) -> u64 {
@@ -716,6 +691,29 @@ impl CullingSink for Canvas {
 
     fn pixel_writes(&self) -> u64 {
         Canvas::pixel_writes(self)
+    }
+}
+
+/// One band of a front-to-back picture with the rows it draws into, handed to a walk of
+/// its own.
+struct CanvasBand<'a> {
+    band: &'a mut Band,
+    target: Target<'a>,
+    width: u32,
+}
+
+impl CullingBand for CanvasBand<'_> {
+    fn rows(&self) -> (u32, u32) {
+        (self.band.y0, self.band.y1)
+    }
+
+    fn covered(&mut self, rect: (f64, f64, f64, f64)) -> bool {
+        self.band.covered(&self.target, self.width, rect)
+    }
+
+    fn fill(&mut self, vertices: &[ScreenVertex], colour: [u8; 3]) {
+        self.band
+            .fill(&mut self.target, self.width, vertices, colour);
     }
 }
 
@@ -743,7 +741,53 @@ impl Band {
             writes: 0,
             mask: None,
             spans: Vec::new(),
+            finished_tiles: Vec::new(),
         }
+    }
+
+    /// Whether every pixel of the band whose centre lies in the rectangle `x0..x1` x
+    /// `y0..y1` (picture coordinates, clamped to the band) is finished; see
+    /// [`Canvas::covered`]. True when the rectangle holds none of the band's pixels.
+    fn covered(
+        &mut self,
+        target: &Target<'_>,
+        width: u32,
+        (x0, y0, x1, y1): (f64, f64, f64, f64),
+    ) -> bool {
+        let (x0, x1) = (pixel_floor(x0, 0, width), pixel_ceil(x1, 0, width));
+        let (y0, y1) = (
+            pixel_floor(y0, self.y0, self.y1),
+            pixel_ceil(y1, self.y0, self.y1),
+        );
+        // Band rows from here on.
+        let (y0, y1) = (y0 - self.y0, y1 - self.y0);
+        let rows = self.y1 - self.y0;
+        let columns = tiles(width);
+        for ty in y0 / TILE..y1.div_ceil(TILE) {
+            for tx in x0 / TILE..x1.div_ceil(TILE) {
+                let tile = ty as usize * columns + tx as usize;
+                if self.finished_tiles[tile] {
+                    continue;
+                }
+                // The tile's part of the band, and of it the part the rectangle holds.
+                let tile_area = (
+                    tx * TILE,
+                    ty * TILE,
+                    ((tx + 1) * TILE).min(width),
+                    ((ty + 1) * TILE).min(rows),
+                );
+                let (ax, ay) = (tile_area.0.max(x0), tile_area.1.max(y0));
+                let (bx, by) = (tile_area.2.min(x1), tile_area.3.min(y1));
+                if !finished(target, width, (ax, ay, bx, by)) {
+                    return false;
+                }
+                if (ax, ay, bx, by) == tile_area {
+                    // All of the tile was looked at: remember it finished.
+                    self.finished_tiles[tile] = true;
+                }
+            }
+        }
+        true
     }
 
     /// Whether the polygon's rows miss this band altogether.
@@ -1100,6 +1144,42 @@ fn write_spans(
         }
     }
     writes
+}
+
+/// Whether every pixel of band columns `x0..x1`, band rows `y0..y1` of the target is
+/// finished: fully covered (no anti-aliasing, or saturating coverage), or with every
+/// sample taken (masks). Never in a back-to-front picture.
+fn finished(target: &Target<'_>, width: u32, (x0, y0, x1, y1): (u32, u32, u32, u32)) -> bool {
+    let width = width as usize;
+    (y0..y1).all(|y| {
+        let row = y as usize * width;
+        let pixels = row + x0 as usize..row + x1 as usize;
+        match target {
+            Target::Once { coverage, .. } | Target::Saturate { coverage, .. } => {
+                all_full(&coverage[pixels])
+            }
+            Target::Masks { masks, .. } => masks.all_taken(pixels),
+            Target::Over { .. } => false,
+        }
+    })
+}
+
+/// The pixel row or column a coordinate lies in, clamped to `min..=max`: its floor, which
+/// for a value at least 0 is the truncation (the baseline x86-64 target has no rounding
+/// instruction, so `f64::floor` is a library call). NaN gives `min`.
+fn pixel_floor(v: f64, min: u32, max: u32) -> u32 {
+    (v.clamp(f64::from(min), f64::from(max)) as u32).max(min)
+}
+
+/// As [`pixel_floor`], rounding up: the first row or column past a coordinate.
+fn pixel_ceil(v: f64, min: u32, max: u32) -> u32 {
+    let clamped = v.clamp(f64::from(min), f64::from(max));
+    let down = (clamped as u32).max(min);
+    if f64::from(down) < clamped {
+        down + 1
+    } else {
+        down
+    }
 }
 
 /// Whether every coverage value is full (255), eight at a time.

@@ -10,11 +10,12 @@ use super::PaintOptions;
 use super::edges::classify_edges;
 use super::ids::IdImage;
 use super::order::{Occlusion, OrderSource, SceneView};
-use super::project::{ProjectedFrame, Projector, screen_bounds};
+use super::project::{ProjectedFrame, Projector, ScreenVertex, screen_bounds};
 use super::shade::Shader;
 use crate::camera::Camera;
 use crate::geom::{Aabb, PolygonRef};
 use crate::scene::Scene;
+use rayon::prelude::*;
 
 /// Where a frame's projected polygons go: a canvas, a depth buffer, a vector file.
 ///
@@ -72,21 +73,40 @@ impl FrameTimes {
     }
 }
 
-/// A sink drawing a front-to-back picture: it takes opaque polygons nearest first, in
-/// batches, and says where nothing drawn later could show.
+/// A sink drawing a front-to-back picture: its rows are split into bands, and each band
+/// takes opaque polygons nearest first from a walk of its own and says where nothing drawn
+/// later could show.
+///
+/// Why a walk per band, not one walk filling every band: a polygon can only be left out
+/// once what is nearer has been filled, so one walk would fill each polygon as it comes,
+/// on one core, or fill batches of them in parallel and not see what a batch hides until
+/// it is filled. A walk per band (Molnar's "sort-first") fills each polygon as it comes
+/// and runs the bands on all cores; a polygon or subtree that spans bands is projected
+/// by each of them.
 pub trait CullingSink {
-    /// Whether every pixel whose centre lies in the rectangle `(x0, y0, x1, y1)` (pixel
-    /// coordinates) is finished. Must never say so wrongly.
-    fn covered(&mut self, rect: (f64, f64, f64, f64)) -> bool;
-    /// Fills a batch of opaque polygons that come nearest first, in their order.
-    fn fill_nearest_first(&mut self, batch: &ProjectedFrame);
+    /// The picture's bands, top to bottom, for one walk each (in parallel).
+    fn bands(&mut self) -> Vec<Box<dyn CullingBand + Send + '_>>;
     /// Finishes the picture; returns how many pixels a polygon wrote, where it counts them.
     fn finish_counting(&mut self) -> u64;
     /// Pixel writes since the picture began.
     fn pixel_writes(&self) -> u64;
 }
 
-/// What a front-to-back frame left out and wrote.
+/// One band of rows of a front-to-back picture (see [`CullingSink`]).
+pub trait CullingBand {
+    /// The band's rows of the picture, `y0..y1`.
+    fn rows(&self) -> (u32, u32);
+    /// Whether every pixel of the band whose centre lies in the rectangle `(x0, y0, x1,
+    /// y1)` (picture pixel coordinates) is finished. Must never say so wrongly.
+    fn covered(&mut self, rect: (f64, f64, f64, f64)) -> bool;
+    /// Fills an opaque polygon (picture coordinates) into the band's pixels that no
+    /// polygon filled before it took.
+    fn fill(&mut self, vertices: &[ScreenVertex], colour: [u8; 3]);
+}
+
+/// What a front-to-back frame left out and wrote. The counts of fragments and subtrees
+/// are summed over the bands' walks (see [`CullingSink`]): a fragment filled in two bands
+/// counts as drawn twice.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct CullingStats {
     /// Fragments projected and filled.
@@ -101,6 +121,16 @@ pub struct CullingStats {
     pub covered_pixels: u64,
 }
 
+impl std::ops::AddAssign for CullingStats {
+    fn add_assign(&mut self, other: Self) {
+        self.drawn += other.drawn;
+        self.skipped += other.skipped;
+        self.subtrees_skipped += other.subtrees_skipped;
+        self.pixel_writes += other.pixel_writes;
+        self.covered_pixels += other.covered_pixels;
+    }
+}
+
 impl CullingStats {
     /// Pixel writes per covered pixel: 1.00 when each pixel is written once. `None`
     /// without a count of covered pixels.
@@ -110,37 +140,26 @@ impl CullingStats {
     }
 }
 
-/// A front-to-back frame's polygons are filled in batches, each once its polygons' screen
-/// boxes add up to this share of the picture: the walk's view of what is hidden lags by
-/// one batch, and each fill runs the bands in parallel (a batch of the walk's nearby
-/// polygons often lies in one band, so small batches would fill on one core).
-const BATCH_SHARE: f64 = 0.125;
-
-/// The front-to-back walk's side: projects and shades each polygon it is given, drops it
-/// if its screen box is finished, fills the rest in batches, and says which boxes are
-/// hidden.
+/// One band's front-to-back walk: projects and shades each polygon it is given, drops it
+/// if it misses the band or its screen box is finished there, fills the rest as they
+/// come, and says which boxes are hidden.
 struct CullingWalk<'c> {
-    camera: Camera,
     boxes: BoxProjection,
     shader: Shader<'c>,
     projector: &'c mut Projector,
-    canvas: &'c mut dyn CullingSink,
-    batch: &'c mut ProjectedFrame,
+    band: &'c mut dyn CullingBand,
+    /// The band's rows, `y0..y1`.
+    rows: (f64, f64),
+    /// Holds the polygon being projected.
+    scratch: &'c mut ProjectedFrame,
     stats: CullingStats,
     fill: Duration,
-    /// The summed screen boxes of the batch's polygons, in pixels.
-    batch_area: f64,
 }
 
 impl CullingWalk<'_> {
-    fn flush(&mut self) {
-        if !self.batch.polygons().is_empty() {
-            let start = Instant::now();
-            self.canvas.fill_nearest_first(self.batch);
-            self.fill += start.elapsed();
-            self.batch.clear();
-            self.batch_area = 0.0;
-        }
+    /// Whether a screen rectangle's rows miss the band, as the band's fill sees them.
+    fn misses_band(&self, (_, y0, _, y1): (f64, f64, f64, f64)) -> bool {
+        y1 < self.rows.0 || y0 > self.rows.1
     }
 }
 
@@ -149,35 +168,34 @@ impl<'a> Occlusion<'a> for CullingWalk<'_> {
         let hidden = match self.boxes.screen_box(bounds) {
             ScreenBox::Nowhere => true,
             ScreenBox::Unknown => false,
-            ScreenBox::Within(rect) => self.canvas.covered(rect),
+            // Another band's: not hidden, so not counted.
+            ScreenBox::Within(rect) if self.misses_band(rect) => return true,
+            ScreenBox::Within(rect) => self.band.covered(rect),
         };
         self.stats.subtrees_skipped += usize::from(hidden);
         hidden
     }
 
     fn polygon(&mut self, polygon: PolygonRef<'a>) {
-        let before = self.batch.polygons().len();
+        self.scratch.clear();
         let (colour, alpha) = (self.shader.colour(polygon), self.shader.alpha(polygon));
-        if !self.projector.project(polygon, colour, alpha, self.batch) {
+        if !self.projector.project(polygon, colour, alpha, self.scratch) {
             return;
         }
-        let projected = self.batch.polygons()[before];
-        let (lo, hi) = screen_bounds(self.batch.vertices(&projected));
-        if self.canvas.covered((lo.0, lo.1, hi.0, hi.1)) {
-            self.batch.truncate(before);
+        let vertices = self.scratch.vertices(&self.scratch.polygons()[0]);
+        let (lo, hi) = screen_bounds(vertices);
+        let rect = (lo.0, lo.1, hi.0, hi.1);
+        if self.misses_band(rect) {
+            return;
+        }
+        if self.band.covered(rect) {
             self.stats.skipped += 1;
             return;
         }
         self.stats.drawn += 1;
-        let (width, height) = (
-            f64::from(self.camera.width()),
-            f64::from(self.camera.height()),
-        );
-        let extent = |lo: f64, hi: f64, side: f64| (hi.min(side) - lo.max(0.0)).max(0.0) + 1.0;
-        self.batch_area += extent(lo.0, hi.0, width) * extent(lo.1, hi.1, height);
-        if self.batch_area >= BATCH_SHARE * width * height {
-            self.flush();
-        }
+        let start = Instant::now();
+        self.band.fill(vertices, colour);
+        self.fill += start.elapsed();
     }
 }
 
@@ -327,6 +345,13 @@ fn aimed<'p>(slot: &'p mut Option<Projector>, camera: &Camera) -> &'p mut Projec
     projector
 }
 
+/// What one band's front-to-back walk keeps from frame to frame.
+#[derive(Clone, Debug, Default)]
+struct BandWalk {
+    projector: Option<Projector>,
+    scratch: ProjectedFrame,
+}
+
 /// Draws frames from any order source into any sink, keeping its buffers from frame to
 /// frame: the loop every picture of the crate goes through.
 #[derive(Clone, Debug, Default)]
@@ -334,6 +359,8 @@ pub struct FrameDrawer {
     frame: ProjectedFrame,
     /// Kept from frame to frame with its buffers and its room for shared vertices.
     projector: Option<Projector>,
+    /// Each band's projector and scratch for front-to-back frames, kept likewise.
+    band_walks: Vec<BandWalk>,
     times: FrameTimes,
     ordered: usize,
     culling: Option<CullingStats>,
@@ -405,10 +432,12 @@ impl FrameDrawer {
         self.times
     }
 
-    /// Draws a front-to-back frame onto `canvas`: `source` walks near to far, asking the
-    /// canvas what is hidden, and the polygons it hands over are projected and filled in
-    /// batches. The walk and the projection go together, so their time is all counted as
-    /// projection (`order` is zero); the last frame then holds the last batch only.
+    /// Draws a front-to-back frame onto `canvas`: for each of its bands, in parallel,
+    /// `source` walks near to far, asking the band what is hidden, and the polygons it
+    /// hands over are projected and filled as they come. The walk and the projection go
+    /// together, so their time is counted as projection (`order` is zero), and the frame
+    /// is split between projection and fill as the bands' summed time is. The drawer's
+    /// [`frame`](Self::frame) is then empty.
     fn stream(
         &mut self,
         source: &dyn OrderSource,
@@ -418,28 +447,57 @@ impl FrameDrawer {
         start: Instant,
     ) {
         self.frame.clear();
-        let camera = view.camera;
-        let projector = aimed(&mut self.projector, &camera);
-        let mut walk = CullingWalk {
-            camera,
-            boxes: BoxProjection::new(&camera),
-            shader: Shader::new(view.scene, &camera, options),
-            projector,
-            canvas,
-            batch: &mut self.frame,
-            stats: CullingStats::default(),
-            fill: Duration::ZERO,
-            batch_area: 0.0,
+        let mut bands = canvas.bands();
+        self.band_walks.resize_with(bands.len(), BandWalk::default);
+        let walk_band = |(band, work): (&mut Box<dyn CullingBand + Send + '_>, &mut BandWalk)| {
+            let begun = Instant::now();
+            let (y0, y1) = band.rows();
+            let mut walk = CullingWalk {
+                boxes: BoxProjection::new(&view.camera),
+                shader: Shader::new(view.scene, &view.camera, options),
+                projector: aimed(&mut work.projector, &view.camera),
+                band: band.as_mut(),
+                rows: (f64::from(y0), f64::from(y1)),
+                scratch: &mut work.scratch,
+                stats: CullingStats::default(),
+                fill: Duration::ZERO,
+            };
+            source.front_to_back(view, &mut walk);
+            (walk.stats, walk.fill, begun.elapsed())
         };
-        source.front_to_back(view, &mut walk);
-        walk.flush();
-        let (fill, mut stats) = (walk.fill, walk.stats);
+        let walks: Vec<_> = if bands.len() > 1 {
+            bands
+                .par_iter_mut()
+                .zip(self.band_walks.par_iter_mut())
+                .map(walk_band)
+                .collect()
+        } else {
+            bands
+                .iter_mut()
+                .zip(&mut self.band_walks)
+                .map(walk_band)
+                .collect()
+        };
+        drop(bands);
+        let (mut stats, mut fill, mut busy) =
+            (CullingStats::default(), Duration::ZERO, Duration::ZERO);
+        for (band_stats, band_fill, band_busy) in walks {
+            stats += band_stats;
+            fill += band_fill;
+            busy += band_busy;
+        }
+        let walked = start.elapsed();
         let resolve = Instant::now();
         stats.covered_pixels = canvas.finish_counting();
         stats.pixel_writes = canvas.pixel_writes();
         self.ordered = stats.drawn + stats.skipped;
         self.culling = Some(stats);
-        let fill = fill + resolve.elapsed();
+        let fill_share = if busy.is_zero() {
+            0.0
+        } else {
+            fill.as_secs_f64() / busy.as_secs_f64()
+        };
+        let fill = walked.mul_f64(fill_share) + resolve.elapsed();
         self.times = FrameTimes {
             order: Duration::ZERO,
             project: start.elapsed().saturating_sub(fill),

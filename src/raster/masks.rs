@@ -65,18 +65,6 @@ impl MaskPlane {
         }
     }
 
-    /// Whether every pixel of `pixels` has all its samples taken.
-    pub fn all_taken(&self, pixels: std::ops::Range<usize>) -> bool {
-        fn all<W: MaskWord>(masks: &[W]) -> bool {
-            masks.iter().all(|&m| m == W::ALL)
-        }
-        match self {
-            Self::Four(masks) => all(&masks[pixels]),
-            Self::Sixteen(masks) => all(&masks[pixels]),
-            Self::SixtyFour(masks) => all(&masks[pixels]),
-        }
-    }
-
     /// All the plane's rows, to be split between bands.
     pub fn rows(&mut self) -> MaskRows<'_> {
         match self {
@@ -153,6 +141,18 @@ fn resolve_block<W: MaskWord>(
 }
 
 impl<'a> MaskRows<'a> {
+    /// Whether every pixel of `pixels` has all its samples taken.
+    pub fn all_taken(&self, pixels: std::ops::Range<usize>) -> bool {
+        fn all<W: MaskWord>(masks: &[W]) -> bool {
+            masks.iter().all(|&m| m == W::ALL)
+        }
+        match self {
+            Self::Four(masks) => all(&masks[pixels]),
+            Self::Sixteen(masks) => all(&masks[pixels]),
+            Self::SixtyFour(masks) => all(&masks[pixels]),
+        }
+    }
+
     /// The first `pixels` masks, and the rest.
     pub fn split_at(self, pixels: usize) -> (Self, Self) {
         match self {
@@ -263,7 +263,7 @@ mod tests {
         for count in SampleCount::ALL {
             let mut plane = MaskPlane::new(count, 10);
             assert_eq!(plane.count(), count);
-            assert!(!plane.all_taken(0..10));
+            assert!(!plane.rows().all_taken(0..10));
             let (first, rest) = plane.rows().split_at(4);
             let length = |rows: &MaskRows<'_>| match rows {
                 MaskRows::Four(m) => m.len(),
@@ -271,7 +271,7 @@ mod tests {
                 MaskRows::SixtyFour(m) => m.len(),
             };
             assert_eq!((length(&first), length(&rest)), (4, 6));
-            assert!(plane.all_taken(3..3), "an empty range is finished");
+            assert!(rest.all_taken(3..3), "an empty range is finished");
         }
     }
 }

@@ -16,8 +16,9 @@
 //! shape of the same path: the order source walks nearest first
 //! ([`OrderSource::front_to_back`]), asking the canvas through [`Occlusion`] whether each
 //! group of polygons (a BSP subtree's bounding box) is already hidden, and the drawer
-//! projects and fills what it is handed in batches, each pixel written once
-//! ([`CullingStats`] says what was left out).
+//! projects and fills what it is handed as it comes, each pixel written once
+//! ([`CullingStats`] says what was left out). The canvas is split into bands of rows,
+//! and each band has a walk of its own, in parallel ([`CullingSink`]).
 //!
 //! Without anti-aliasing, both orders fill a polygon that lies inside its band of rows
 //! from spans found by tiny-skia's own scan conversion, ported step for step (`scan.rs`),

@@ -22,7 +22,7 @@ pub struct SceneView<'a> {
 }
 
 /// Puts polygons in painter's order (back to front) for a camera.
-pub trait OrderSource {
+pub trait OrderSource: Sync {
     /// Appends the polygons to draw for `view` to `out`, back to front: a polygon comes
     /// after every polygon it may hide.
     fn order<'a>(&'a self, view: &SceneView<'a>, out: &mut Vec<PolygonRef<'a>>);
