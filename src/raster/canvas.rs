@@ -143,9 +143,14 @@ struct Band {
     /// where they are found without tiny-skia.
     spans: Vec<Span>,
     /// Per tile of [`TILE`] x [`TILE`] pixels of the band (counted from its first row),
-    /// whether [`covered`](Band::covered) found every pixel of it finished: nothing can
-    /// change there for the rest of the picture.
-    finished_tiles: Vec<bool>,
+    /// a bit saying whether [`covered`](Band::covered) found every pixel of it finished:
+    /// nothing can change there for the rest of the picture. Row by row of tiles, each
+    /// row in [`Band::tile_words`] words.
+    finished_tiles: Vec<u64>,
+    /// Words per row of tiles in `finished_tiles`.
+    tile_words: usize,
+    /// A pixel (band coordinates) [`covered`](Band::covered) last found not finished.
+    witness: Option<(u32, u32)>,
 }
 
 /// A run of whole rows `y0..y1` that translucent frames composite on their own, with its
@@ -257,10 +262,7 @@ impl Canvas {
         self.background = background;
         let width = self.width();
         for band in &mut self.bands {
-            band.writes = 0;
-            let tile_count = tiles(width) * tiles(band.y1 - band.y0);
-            band.finished_tiles.clear();
-            band.finished_tiles.resize(tile_count, false);
+            band.begin(width);
         }
         match self.mode {
             // A picture begun and never finished: its accumulation is still there.
@@ -612,9 +614,29 @@ impl Canvas {
     /// that the two can be compared) and clears the coverage for the next picture. The
     /// other pixels hold the background since the picture began.
     fn finish_once(&mut self) -> u64 {
-        let written = self.coverage.iter().filter(|&&c| c != 0).count();
-        self.coverage.fill(0);
-        written as u64
+        const BLOCK: usize = 1 << 16;
+        let count_and_clear = |block: &mut [u8]| {
+            // Eight pixels at a time: a written pixel's coverage is 255, so its low bit
+            // alone counts it, and the product's top byte sums the eight low bits.
+            let (words, rest) = block.as_chunks_mut::<8>();
+            let mut written = 0;
+            for word in words {
+                let ones = u64::from_ne_bytes(*word) & 0x0101_0101_0101_0101;
+                written += ones.wrapping_mul(0x0101_0101_0101_0101) >> 56;
+                *word = [0; 8];
+            }
+            written += rest.iter().filter(|&&c| c != 0).count() as u64;
+            rest.fill(0);
+            written
+        };
+        if self.bands.len() > 1 {
+            self.coverage
+                .par_chunks_mut(BLOCK)
+                .map(count_and_clear)
+                .sum()
+        } else {
+            count_and_clear(&mut self.coverage)
+        }
     }
 
     /// Writes each pixel's sample masks resolved over the background and zeroes them for
@@ -742,7 +764,19 @@ impl Band {
             mask: None,
             spans: Vec::new(),
             finished_tiles: Vec::new(),
+            tile_words: 0,
+            witness: None,
         }
+    }
+
+    /// Starts a picture `width` pixels wide: no tile finished, no pixel written.
+    fn begin(&mut self, width: u32) {
+        self.writes = 0;
+        self.tile_words = tiles(width).div_ceil(64);
+        let words = self.tile_words * tiles(self.y1 - self.y0);
+        self.finished_tiles.clear();
+        self.finished_tiles.resize(words, 0);
+        self.witness = None;
     }
 
     /// Whether every pixel of the band whose centre lies in the rectangle `x0..x1` x
@@ -761,29 +795,48 @@ impl Band {
         );
         // Band rows from here on.
         let (y0, y1) = (y0 - self.y0, y1 - self.y0);
+        if x0 >= x1 || y0 >= y1 {
+            return true;
+        }
+        // The pixel the last question found open is often in this rectangle too (a
+        // subtree's box is in its parent's, the walk's next polygon is near its last).
+        if let Some((x, y)) = self.witness
+            && (x0..x1).contains(&x)
+            && (y0..y1).contains(&y)
+            && first_open(target, width, (x, y, x + 1, y + 1)).is_some()
+        {
+            return false;
+        }
         let rows = self.y1 - self.y0;
-        let columns = tiles(width);
+        let (tx0, tx1) = (x0 / TILE, x1.div_ceil(TILE));
         for ty in y0 / TILE..y1.div_ceil(TILE) {
-            for tx in x0 / TILE..x1.div_ceil(TILE) {
-                let tile = ty as usize * columns + tx as usize;
-                if self.finished_tiles[tile] {
-                    continue;
-                }
-                // The tile's part of the band, and of it the part the rectangle holds.
-                let tile_area = (
-                    tx * TILE,
-                    ty * TILE,
-                    ((tx + 1) * TILE).min(width),
-                    ((ty + 1) * TILE).min(rows),
-                );
-                let (ax, ay) = (tile_area.0.max(x0), tile_area.1.max(y0));
-                let (bx, by) = (tile_area.2.min(x1), tile_area.3.min(y1));
-                if !finished(target, width, (ax, ay, bx, by)) {
-                    return false;
-                }
-                if (ax, ay, bx, by) == tile_area {
-                    // All of the tile was looked at: remember it finished.
-                    self.finished_tiles[tile] = true;
+            let row = ty as usize * self.tile_words;
+            for word in (tx0 / 64) as usize..=((tx1 - 1) / 64) as usize {
+                // The tiles of this word the rectangle reaches and not known finished.
+                let first = (word as u32 * 64).max(tx0);
+                let last = (word as u32 * 64 + 64).min(tx1);
+                let reached = bit_range(first % 64, last - word as u32 * 64);
+                let mut open = reached & !self.finished_tiles[row + word];
+                while open != 0 {
+                    let tx = word as u32 * 64 + open.trailing_zeros();
+                    open &= open - 1;
+                    // The tile's part of the band, and of it the part the rectangle holds.
+                    let tile_area = (
+                        tx * TILE,
+                        ty * TILE,
+                        ((tx + 1) * TILE).min(width),
+                        ((ty + 1) * TILE).min(rows),
+                    );
+                    let (ax, ay) = (tile_area.0.max(x0), tile_area.1.max(y0));
+                    let (bx, by) = (tile_area.2.min(x1), tile_area.3.min(y1));
+                    if let Some(open) = first_open(target, width, (ax, ay, bx, by)) {
+                        self.witness = Some(open);
+                        return false;
+                    }
+                    if (ax, ay, bx, by) == tile_area {
+                        // All of the tile was looked at: remember it finished.
+                        self.finished_tiles[row + word] |= 1 << (tx % 64);
+                    }
                 }
             }
         }
@@ -1146,22 +1199,42 @@ fn write_spans(
     writes
 }
 
-/// Whether every pixel of band columns `x0..x1`, band rows `y0..y1` of the target is
-/// finished: fully covered (no anti-aliasing, or saturating coverage), or with every
-/// sample taken (masks). Never in a back-to-front picture.
-fn finished(target: &Target<'_>, width: u32, (x0, y0, x1, y1): (u32, u32, u32, u32)) -> bool {
+/// The first pixel of band columns `x0..x1`, band rows `y0..y1` of the target, row by
+/// row, that is not finished (fully covered without anti-aliasing or with saturating
+/// coverage, every sample taken with masks); `None` if they all are. In a back-to-front
+/// picture no pixel is ever finished.
+fn first_open(
+    target: &Target<'_>,
+    width: u32,
+    (x0, y0, x1, y1): (u32, u32, u32, u32),
+) -> Option<(u32, u32)> {
+    if x0 >= x1 {
+        return None;
+    }
     let width = width as usize;
-    (y0..y1).all(|y| {
+    (y0..y1).find_map(|y| {
         let row = y as usize * width;
         let pixels = row + x0 as usize..row + x1 as usize;
-        match target {
+        let open = match target {
             Target::Once { coverage, .. } | Target::Saturate { coverage, .. } => {
-                all_full(&coverage[pixels])
+                let coverage = &coverage[pixels];
+                if all_full(coverage) {
+                    None
+                } else {
+                    coverage.iter().position(|&c| c != 255)
+                }
             }
-            Target::Masks { masks, .. } => masks.all_taken(pixels),
-            Target::Over { .. } => false,
-        }
+            Target::Masks { masks, .. } => masks.first_free(pixels),
+            Target::Over { .. } => Some(0),
+        };
+        open.map(|i| (x0 + i as u32, y))
     })
+}
+
+/// The bits `from..to` of a word (`from < to <= 64`).
+fn bit_range(from: u32, to: u32) -> u64 {
+    let below_to = if to == 64 { u64::MAX } else { (1 << to) - 1 };
+    below_to & !((1 << from) - 1)
 }
 
 /// The pixel row or column a coordinate lies in, clamped to `min..=max`: its floor, which

@@ -58,10 +58,11 @@ pub trait RasterSink: FrameSink {
 pub struct FrameTimes {
     /// Putting the fragments in drawing order (the BSP walk, or a sort).
     pub order: Duration,
-    /// Clipping, projection and shading.
+    /// Clipping, projection and shading. In a front-to-back frame, the walk with its
+    /// projection and fills (they go together).
     pub project: Duration,
     /// The sink's work: filling the canvas (and resolving anti-aliasing), or rasterising
-    /// with a depth test.
+    /// with a depth test. In a front-to-back frame, the finish only.
     pub fill: Duration,
 }
 
@@ -153,7 +154,6 @@ struct CullingWalk<'c> {
     /// Holds the polygon being projected.
     scratch: &'c mut ProjectedFrame,
     stats: CullingStats,
-    fill: Duration,
 }
 
 impl CullingWalk<'_> {
@@ -193,9 +193,7 @@ impl<'a> Occlusion<'a> for CullingWalk<'_> {
             return;
         }
         self.stats.drawn += 1;
-        let start = Instant::now();
         self.band.fill(vertices, colour);
-        self.fill += start.elapsed();
     }
 }
 
@@ -434,9 +432,10 @@ impl FrameDrawer {
 
     /// Draws a front-to-back frame onto `canvas`: for each of its bands, in parallel,
     /// `source` walks near to far, asking the band what is hidden, and the polygons it
-    /// hands over are projected and filled as they come. The walk and the projection go
-    /// together, so their time is counted as projection (`order` is zero), and the frame
-    /// is split between projection and fill as the bands' summed time is. The drawer's
+    /// hands over are projected and filled as they come. The walk, the projection and the
+    /// fills go together, so their time is all counted as projection (`order` is zero,
+    /// and `fill` is the finish: the resolve of anti-aliasing, or the count of written
+    /// pixels); timing each fill apart would cost more than a small fill. The drawer's
     /// [`frame`](Self::frame) is then empty.
     fn stream(
         &mut self,
@@ -450,7 +449,6 @@ impl FrameDrawer {
         let mut bands = canvas.bands();
         self.band_walks.resize_with(bands.len(), BandWalk::default);
         let walk_band = |(band, work): (&mut Box<dyn CullingBand + Send + '_>, &mut BandWalk)| {
-            let begun = Instant::now();
             let (y0, y1) = band.rows();
             let mut walk = CullingWalk {
                 boxes: BoxProjection::new(&view.camera),
@@ -460,10 +458,9 @@ impl FrameDrawer {
                 rows: (f64::from(y0), f64::from(y1)),
                 scratch: &mut work.scratch,
                 stats: CullingStats::default(),
-                fill: Duration::ZERO,
             };
             source.front_to_back(view, &mut walk);
-            (walk.stats, walk.fill, begun.elapsed())
+            walk.stats
         };
         let walks: Vec<_> = if bands.len() > 1 {
             bands
@@ -479,29 +476,19 @@ impl FrameDrawer {
                 .collect()
         };
         drop(bands);
-        let (mut stats, mut fill, mut busy) =
-            (CullingStats::default(), Duration::ZERO, Duration::ZERO);
-        for (band_stats, band_fill, band_busy) in walks {
+        let mut stats = CullingStats::default();
+        for band_stats in walks {
             stats += band_stats;
-            fill += band_fill;
-            busy += band_busy;
         }
-        let walked = start.elapsed();
         let resolve = Instant::now();
         stats.covered_pixels = canvas.finish_counting();
         stats.pixel_writes = canvas.pixel_writes();
         self.ordered = stats.drawn + stats.skipped;
         self.culling = Some(stats);
-        let fill_share = if busy.is_zero() {
-            0.0
-        } else {
-            fill.as_secs_f64() / busy.as_secs_f64()
-        };
-        let fill = walked.mul_f64(fill_share) + resolve.elapsed();
         self.times = FrameTimes {
             order: Duration::ZERO,
-            project: start.elapsed().saturating_sub(fill),
-            fill,
+            project: resolve - start,
+            fill: resolve.elapsed(),
         };
     }
 

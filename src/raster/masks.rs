@@ -141,15 +141,15 @@ fn resolve_block<W: MaskWord>(
 }
 
 impl<'a> MaskRows<'a> {
-    /// Whether every pixel of `pixels` has all its samples taken.
-    pub fn all_taken(&self, pixels: std::ops::Range<usize>) -> bool {
-        fn all<W: MaskWord>(masks: &[W]) -> bool {
-            masks.iter().all(|&m| m == W::ALL)
+    /// The first pixel of `pixels` (counted from its start) with a sample free.
+    pub fn first_free(&self, pixels: std::ops::Range<usize>) -> Option<usize> {
+        fn first<W: MaskWord>(masks: &[W]) -> Option<usize> {
+            masks.iter().position(|&m| m != W::ALL)
         }
         match self {
-            Self::Four(masks) => all(&masks[pixels]),
-            Self::Sixteen(masks) => all(&masks[pixels]),
-            Self::SixtyFour(masks) => all(&masks[pixels]),
+            Self::Four(masks) => first(&masks[pixels]),
+            Self::Sixteen(masks) => first(&masks[pixels]),
+            Self::SixtyFour(masks) => first(&masks[pixels]),
         }
     }
 
@@ -263,7 +263,7 @@ mod tests {
         for count in SampleCount::ALL {
             let mut plane = MaskPlane::new(count, 10);
             assert_eq!(plane.count(), count);
-            assert!(!plane.rows().all_taken(0..10));
+            assert_eq!(plane.rows().first_free(0..10), Some(0));
             let (first, rest) = plane.rows().split_at(4);
             let length = |rows: &MaskRows<'_>| match rows {
                 MaskRows::Four(m) => m.len(),
@@ -271,7 +271,7 @@ mod tests {
                 MaskRows::SixtyFour(m) => m.len(),
             };
             assert_eq!((length(&first), length(&rest)), (4, 6));
-            assert!(rest.all_taken(3..3), "an empty range is finished");
+            assert_eq!(rest.first_free(3..3), None, "an empty range is finished");
         }
     }
 }
