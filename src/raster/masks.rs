@@ -127,6 +127,31 @@ fn resolve_block<W: MaskWord>(
     sums: &mut [[u16; 3]],
     background: [u8; 3],
 ) {
+    const RUN: usize = 8;
+    let [r, g, b] = background;
+    let eight_backgrounds: [u8; 4 * RUN] = std::array::from_fn(|i| [r, g, b, 255][i % 4]);
+    let (runs, rest) = masks.as_chunks_mut::<RUN>();
+    let (byte_runs, rest_bytes) = bytes.as_chunks_mut::<{ 4 * RUN }>();
+    let (sum_runs, rest_sums) = sums.as_chunks_mut::<RUN>();
+    for ((pixels, run), run_sums) in byte_runs.iter_mut().zip(runs).zip(sum_runs) {
+        // Eight pixels no fragment reached, as most around a mesh: one test, one store.
+        if run.iter().all(|&m| m == W::default()) {
+            *pixels = eight_backgrounds;
+            continue;
+        }
+        resolve_each(pixels, run, run_sums, background);
+    }
+    resolve_each(rest_bytes, rest, rest_sums, background);
+}
+
+/// [`resolve_block`] pixel by pixel.
+#[inline(always)]
+fn resolve_each<W: MaskWord>(
+    bytes: &mut [u8],
+    masks: &mut [W],
+    sums: &mut [[u16; 3]],
+    background: [u8; 3],
+) {
     let [r, g, b] = background;
     for ((pixel, mask), sum) in bytes.chunks_exact_mut(4).zip(masks).zip(sums) {
         if *mask == W::default() {
@@ -144,7 +169,13 @@ impl<'a> MaskRows<'a> {
     /// The first pixel of `pixels` (counted from its start) with a sample free.
     pub fn first_free(&self, pixels: std::ops::Range<usize>) -> Option<usize> {
         fn first<W: MaskWord>(masks: &[W]) -> Option<usize> {
-            masks.iter().position(|&m| m != W::ALL)
+            // Eight at a time, to find the run that holds it.
+            let (runs, rest) = masks.as_chunks::<8>();
+            let open = |m: &W| *m != W::ALL;
+            match runs.iter().position(|run| run.iter().any(open)) {
+                Some(run) => runs[run].iter().position(open).map(|i| run * 8 + i),
+                None => rest.iter().position(open).map(|i| runs.len() * 8 + i),
+            }
         }
         match self {
             Self::Four(masks) => first(&masks[pixels]),
