@@ -112,8 +112,8 @@ fn culling_leaves_anti_aliased_pictures_exactly_as_they_were() {
                     aa_method,
                     ..PaintOptions::DEFAULT
                 };
-                let (whole, none) = draw(&tree, &scene, &view.camera, &options);
-                assert!(none.is_none(), "drawn back to front when not asked");
+                let (whole, none) = draw(&tree, &scene, &view.camera, &back_to_front(options));
+                assert!(none.is_none(), "culled when asked to draw back to front");
                 let (culled, stats) = draw(&tree, &scene, &view.camera, &front_to_back(options));
                 assert!(
                     whole.data() == culled.data(),

@@ -264,12 +264,12 @@ pub struct StyleArgs {
     pub sample_masks: bool,
 
     /// The painter's drawing order; the picture is the same either way. `front-to-back`
-    /// walks the tree nearest first and skips every subtree and fragment whose pixels are
-    /// already covered, writing each pixel once: much faster where much is hidden (a
-    /// city's streets), slower on a single mesh. `back-to-front` fills every fragment,
-    /// farthest first (the reference). Translucent pictures and --edges are always drawn
-    /// back to front.
-    #[arg(long, value_enum, default_value = "back-to-front")]
+    /// (the default) walks the tree nearest first and skips every subtree and fragment
+    /// whose pixels are already covered, writing each pixel once: much faster where much
+    /// is hidden (a city's streets), and no slower on a single mesh. `back-to-front` fills
+    /// every fragment, farthest first: the reference it is tested against. Translucent
+    /// pictures and --edges are always drawn back to front.
+    #[arg(long, value_enum, default_value = "front-to-back")]
     pub order: OrderArg,
 
     /// Every material's opacity replaced by A, from 0 (invisible) to 1 (opaque) [default:

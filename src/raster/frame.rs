@@ -392,7 +392,10 @@ impl FrameDrawer {
         let size = (camera.width(), camera.height());
         // Outlines go after their faces, so a walk that fills nearest first cannot take
         // them; translucent faces must be composited back to front.
-        let stream = options.culls() && options.edges.is_none() && !options.is_translucent(scene);
+        let stream = options.culls()
+            && options.edges.is_none()
+            && !options.is_translucent(scene)
+            && source.walks_nearest_first();
         self.culling = None;
         if stream {
             sink.begin(size, &options);

@@ -162,18 +162,20 @@ impl AaMethod {
 /// frames with edges and frames anti-aliased by [`AaMethod::TinySkia`] are always drawn
 /// back to front.
 ///
-/// Back to front is the default: where little is hidden (a single mesh) front to back is
-/// slower, since a batch of neighbouring fragments often lies in one band of rows and
-/// fewer bands fill at once than when the whole frame is filled.
+/// Front to back is the default: it is much faster where much is hidden, and on a single
+/// mesh no slower, since each band of rows walks the tree on its own and the bands run in
+/// parallel (see [`CullingSink`]). Only an order source that walks nearest first itself
+/// ([`OrderSource::walks_nearest_first`], the BSP tree) culls; the others' frames are
+/// filled whole, nearest first, each pixel written once.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum PaintOrder {
     /// Farthest first, every fragment filled: the reference the other order is tested
     /// against, and what the viewer's step-through shows. (With anti-aliasing by masks or
     /// saturating coverage the canvas takes the whole frame front to back, culling
     /// nothing.)
-    #[default]
     BackToFront,
     /// Nearest first with occlusion culling, with or without anti-aliasing.
+    #[default]
     FrontToBack,
 }
 
@@ -199,7 +201,7 @@ impl PaintOptions {
         shading: Shading::Flat,
         anti_alias: true,
         aa_method: AaMethod::Masks(SampleCount::Sixteen),
-        order: PaintOrder::BackToFront,
+        order: PaintOrder::FrontToBack,
         background: [255, 255, 255],
         cull_back_faces: false,
         opacity: None,
@@ -220,7 +222,7 @@ impl PaintOptions {
             shading: Shading::FaceId,
             anti_alias: false,
             aa_method: AaMethod::Masks(SampleCount::Sixteen),
-            order: PaintOrder::BackToFront,
+            order: PaintOrder::FrontToBack,
             background: [0, 0, 0],
             cull_back_faces: false,
             opacity: None,

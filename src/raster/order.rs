@@ -38,6 +38,14 @@ pub trait OrderSource: Sync {
             occlusion.polygon(polygon);
         }
     }
+
+    /// Whether [`front_to_back`](Self::front_to_back) is a walk of its own that asks what
+    /// is hidden (the BSP tree's), rather than the order reversed. Only such a source is
+    /// walked band by band: walking the reversed order once per band would put the
+    /// polygons in order and project each of them once per band, for nothing to skip.
+    fn walks_nearest_first(&self) -> bool {
+        false
+    }
 }
 
 /// What a front-to-back walk asks as it goes, and hands what it does not skip to.
@@ -58,6 +66,10 @@ impl OrderSource for BspTree {
                 .cull_back_faces(view.cull_back_faces)
                 .map(|(_, polygon)| polygon),
         );
+    }
+
+    fn walks_nearest_first(&self) -> bool {
+        true
     }
 
     /// The walk near to far, skipping every subtree whose bounding box is hidden.

@@ -73,7 +73,7 @@ pub struct DrawSettings {
     /// How opaque frames are anti-aliased.
     pub aa_method: AaMethod,
     /// The whole picture (not a step-through, which follows the back-to-front order)
-    /// drawn front to back, hidden subtrees and fragments skipped.
+    /// drawn front to back, hidden subtrees and fragments skipped: the default.
     pub front_to_back: bool,
     /// Flat shading or face-id colours.
     pub shading: Shading,
@@ -95,7 +95,7 @@ impl Default for DrawSettings {
             mode: Mode::Painter,
             anti_alias: true,
             aa_method: AaMethod::default(),
-            front_to_back: false,
+            front_to_back: true,
             shading: Shading::Flat,
             cull_back_faces: false,
             step: None,
@@ -124,6 +124,18 @@ impl DrawSettings {
             opacity: self.opacity,
             edges: self.edges,
         }
+    }
+}
+
+/// How many fragments the tree's back-to-front order holds for `camera`: all of them,
+/// or with back faces culled, those facing the eye.
+fn whole_order_length(tree: &BspTree, camera: &Camera, settings: &DrawSettings) -> usize {
+    if settings.cull_back_faces {
+        tree.traverse(camera.viewpoint(), Order::BackToFront)
+            .cull_back_faces(true)
+            .count()
+    } else {
+        tree.fragments().len()
     }
 }
 
@@ -353,9 +365,14 @@ impl PictureMaker {
             self.painter
                 .paint(shot.source.order(), scene, camera, &options);
             figures.painter = Some(self.painter.times());
-            figures.fragments_in_order = self.painter.ordered();
             figures.culling = self.painter.culling();
             figures.fragments_drawn = self.painter.ordered();
+            // A walk that skipped hidden subtrees handed over fewer fragments than the
+            // order holds; the step-through counts in the whole order.
+            figures.fragments_in_order = match (shot.source, figures.culling) {
+                (Source::Tree(tree), Some(_)) => whole_order_length(tree, camera, &settings),
+                _ => self.painter.ordered(),
+            };
             return None;
         };
         let tree = match shot.source {
@@ -370,7 +387,7 @@ impl PictureMaker {
             tree.traverse(camera.viewpoint(), Order::BackToFront)
                 .cull_back_faces(settings.cull_back_faces)
         };
-        let total = in_order().count();
+        let total = whole_order_length(tree, camera, &settings);
         let drawn = k.min(total);
         let first = FirstOf {
             source: tree.as_ref(),
