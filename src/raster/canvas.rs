@@ -972,25 +972,17 @@ impl Band {
             clamp(bounds.bottom() + 2.0, rows),
         );
         let mut writes = 0;
-        let [r, g, b] = colour;
         let data = mask.data_mut();
+        let (pixels, _) = bytes.as_chunks_mut::<4>();
         for y in y0..y1 {
             let row = y as usize * width as usize;
             let span = row + x0 as usize..row + x1 as usize;
-            for ((i, inside), written) in span
-                .clone()
-                .zip(&mut data[span.clone()])
-                .zip(&mut coverage[span])
-            {
-                if *inside != 0 {
-                    *inside = 0;
-                    if *written == 0 {
-                        *written = 255;
-                        bytes[i * 4..i * 4 + 4].copy_from_slice(&[r, g, b, 255]);
-                        writes += 1;
-                    }
-                }
-            }
+            writes += write_masked(
+                &mut data[span.clone()],
+                &mut coverage[span.clone()],
+                &mut pixels[span],
+                colour,
+            );
         }
         self.scratch = Some(path.clear());
         writes
@@ -1172,6 +1164,54 @@ fn paint_spans(spans: &[Span], bytes: &mut [u8], width: u32, colour: [u8; 3]) {
         let row = span.y as usize * width as usize;
         pixels[row + span.left as usize..row + span.right as usize].fill([r, g, b, 255]);
     }
+}
+
+/// Writes `colour` to the pixels of a row inside a polygon (`inside` not 0) that no
+/// nearer polygon wrote (`coverage` 0), marking them written, and clears `inside`.
+/// Returns the pixels written. Eight pixels at a time where all eight are outside, or
+/// inside and all taken or all free, as most of a large polygon's are.
+fn write_masked(
+    inside: &mut [u8],
+    coverage: &mut [u8],
+    pixels: &mut [[u8; 4]],
+    [r, g, b]: [u8; 3],
+) -> u64 {
+    let one_by_one = |inside: &mut [u8], coverage: &mut [u8], pixels: &mut [[u8; 4]]| {
+        let mut writes = 0;
+        for ((inside, written), pixel) in inside.iter_mut().zip(coverage).zip(pixels) {
+            if *inside != 0 {
+                *inside = 0;
+                if *written == 0 {
+                    *written = 255;
+                    *pixel = [r, g, b, 255];
+                    writes += 1;
+                }
+            }
+        }
+        writes
+    };
+    let (inside_eights, inside_rest) = inside.as_chunks_mut::<8>();
+    let (coverage_eights, coverage_rest) = coverage.as_chunks_mut::<8>();
+    let (pixel_eights, pixel_rest) = pixels.as_chunks_mut::<8>();
+    let mut writes = 0;
+    for ((inside, written), pixels) in inside_eights
+        .iter_mut()
+        .zip(coverage_eights)
+        .zip(pixel_eights)
+    {
+        match (u64::from_ne_bytes(*inside), u64::from_ne_bytes(*written)) {
+            (0, _) => {}
+            (u64::MAX, u64::MAX) => *inside = [0; 8],
+            (u64::MAX, 0) => {
+                *inside = [0; 8];
+                *written = [255; 8];
+                *pixels = [[r, g, b, 255]; 8];
+                writes += 8;
+            }
+            _ => writes += one_by_one(inside, written, pixels),
+        }
+    }
+    writes + one_by_one(inside_rest, coverage_rest, pixel_rest)
 }
 
 /// Writes `colour` to the pixels of `spans` that no nearer polygon wrote (`coverage` 0),
