@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # bspaint's frame against Mesa's llvmpipe z-buffer, alternating, best frame against best
-# frame, in one run on this machine: the bunny and city:24 (street camera and an aerial
-# view) at 1280x720, both orders of the painter, without anti-aliasing (Mesa's frame never
-# has it), and the bunny again with the painter's default anti-aliasing.
+# frame, in one run on this machine: the bunny and city:24 (street camera, an aerial
+# view with the whole city in sight, and one over a corner of it as in
+# `benches/order.rs`) at 1280x720, both orders of the painter, without anti-aliasing
+# (Mesa's frame never has it), and the bunny again with the painter's default
+# anti-aliasing.
 #
 #   cargo build --release && pip install moderngl numpy && benches/mesa-ratio.sh [ROUNDS]
 set -euo pipefail
@@ -21,6 +23,7 @@ views=(
   "bunny-aa|bunny|fewest-splits|--aa|--eye 0,5,14 --target 0,4.5,0 --near 0.1 --far 100"
   "city-street|city:24|sampled:8|--no-aa|--eye 630,1.7,6 --target 633,0,162 --near 0.1 --far 3000"
   "city-aerial|city:24|sampled:8|--no-aa|--eye=-150,250,-150 --target 624,0,624 --near 1 --far 3000"
+  "city-corner|city:24|sampled:8|--no-aa|--eye 60,90,160 --target 0,0,0 --near 1 --far 3000"
 )
 best() { tr ' ' '\n' | sed -n 's/^min_ms=//p' | sort -g | head -1; }
 for view in "${views[@]}"; do

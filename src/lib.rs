@@ -24,10 +24,11 @@
 //! ```
 //!
 //! No depth buffer is used anywhere on the painter's path: the order alone hides surfaces.
-//! Opaque frames can also be drawn the other way round ([`raster::PaintOrder`],
-//! `--order front-to-back`): the walk goes nearest first, asks the canvas before each
-//! subtree whether its bounding box is already covered, skips it if so, and writes each
-//! pixel once; the picture is the back-to-front one, byte for byte.
+//! Opaque frames are drawn the other way round by default ([`raster::PaintOrder`],
+//! `--order front-to-back`): each band of rows walks the tree nearest first on its own
+//! thread, asks its rows before each subtree whether its bounding box is already covered,
+//! skips it if so, and writes each pixel once; the picture is the back-to-front one
+//! (`--order back-to-front`, the reference), byte for byte.
 //!
 //! Changing scenes keep their tree: for an animated scene ([`scene::AnimatedScene`]),
 //! [`bsp::MovingScene`] builds the static parts' tree and each moving object's tree once,

@@ -67,9 +67,15 @@ pub struct ViewArgs {
     #[arg(long)]
     cull_back_faces: bool,
 
-    /// Draw the whole picture front to back, skipping every subtree and fragment whose
-    /// pixels are already covered (the same picture; a step-through stays back to front).
+    /// Start drawing the whole picture back to front, every fragment filled, instead of
+    /// front to back (the default), which skips every subtree and fragment whose pixels
+    /// are already covered: the same picture. A step-through is always back to front.
     #[arg(long)]
+    back_to_front: bool,
+
+    /// Front to back is the default now: the flag that asked for it is still accepted, so
+    /// that older command lines run.
+    #[arg(long, hide = true, conflicts_with = "back_to_front")]
     front_to_back: bool,
 
     /// Start with every material's opacity replaced by A (0 to 1).
@@ -157,7 +163,7 @@ pub fn run(args: &ViewArgs) -> Result<(), CliError> {
             mode: args.mode.into(),
             anti_alias: !args.no_aa,
             aa_method: bspaint::raster::AaMethod::default(),
-            front_to_back: args.front_to_back,
+            front_to_back: !args.back_to_front,
             shading: args.shade.into(),
             cull_back_faces: args.cull_back_faces,
             step: args.step,

@@ -1362,6 +1362,120 @@ mod tests {
         assert!(canvas.pixel_writes() > 0, "something was drawn");
     }
 
+    #[test]
+    fn covered_says_what_the_pixels_say_while_tiles_and_the_open_pixel_are_remembered() {
+        // 601 pixels wide: 76 tiles a row, two words of tile bits. Triangles fill the
+        // canvas front to back; between fills, rectangles are asked about (each twice, so
+        // that remembered tiles and the remembered open pixel answer the second time) and
+        // compared with the coverage itself.
+        let (width, height) = (601u32, 61u32);
+        let mut canvas = Canvas::with_bands(width, height, 3, 3).expect("canvas");
+        let options = PaintOptions {
+            order: super::super::PaintOrder::FrontToBack,
+            ..PaintOptions::HARD_EDGES
+        };
+        canvas.begin((width, height), &options);
+        let mut seed = 12_345u64;
+        let mut next = move |range: f64| {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * range
+        };
+        let vertex = |x: f64, y: f64| ScreenVertex {
+            x,
+            y,
+            z: 0.0,
+            inv_w: 1.0,
+        };
+        let (mut covered_seen, mut open_seen) = (0, 0);
+        for i in 0..300u32 {
+            let (x, y, size) = (next(640.0) - 20.0, next(80.0) - 10.0, 2.0 + next(60.0));
+            let triangle = [
+                vertex(x, y),
+                vertex(x + size, y + next(9.0)),
+                vertex(x, y + size),
+            ];
+            let mut one = ProjectedFrame::new();
+            one.push(&triangle, crate::geom::FaceId(i), [1, 2, 3], 255);
+            canvas.fill_nearest_first(&one);
+            for _ in 0..20 {
+                let (x0, y0) = (next(640.0) - 20.0, next(80.0) - 10.0);
+                let rect = (x0, y0, x0 + next(40.0), y0 + next(20.0));
+                let clamp = |v: f64, max: u32| v.clamp(0.0, f64::from(max)) as usize;
+                let (cx0, cx1) = (clamp(rect.0.floor(), width), clamp(rect.2.ceil(), width));
+                let (cy0, cy1) = (clamp(rect.1.floor(), height), clamp(rect.3.ceil(), height));
+                let truth = (cy0..cy1)
+                    .all(|y| (cx0..cx1).all(|x| canvas.coverage[y * width as usize + x] == 255));
+                for _ in 0..2 {
+                    assert_eq!(canvas.covered(rect), truth, "after {i} fills, {rect:?}");
+                }
+                (covered_seen, open_seen) = if truth {
+                    (covered_seen + 1, open_seen)
+                } else {
+                    (covered_seen, open_seen + 1)
+                };
+            }
+        }
+        assert!(
+            covered_seen > 100 && open_seen > 100,
+            "{covered_seen} / {open_seen}"
+        );
+    }
+
+    #[test]
+    fn a_masked_row_is_written_eight_at_a_time_as_pixel_by_pixel() {
+        let mut seed = 99u64;
+        let mut next = move || {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (seed >> 33) as u32
+        };
+        for _ in 0..200 {
+            let length = (next() % 40) as usize;
+            // Runs of inside and outside, taken and free, so that whole eights occur.
+            let mut run = |chance: u32| {
+                let mut value = 0u8;
+                (0..length)
+                    .map(|_| {
+                        if next() % chance == 0 {
+                            value = if value == 0 { 255 } else { 0 };
+                        }
+                        value
+                    })
+                    .collect::<Vec<u8>>()
+            };
+            let (inside, coverage) = (run(9), run(7));
+            let pixels = vec![[7u8, 7, 7, 255]; length];
+            let (mut fast, mut slow) = (
+                (inside.clone(), coverage.clone(), pixels.clone()),
+                (inside.clone(), coverage.clone(), pixels),
+            );
+            let writes = write_masked(&mut fast.0, &mut fast.1, &mut fast.2, [1, 2, 3]);
+            let mut expected = 0;
+            for ((inside, written), pixel) in slow.0.iter_mut().zip(&mut slow.1).zip(&mut slow.2) {
+                if *inside != 0 && *written == 0 {
+                    (*written, *pixel) = (255, [1, 2, 3, 255]);
+                    expected += 1;
+                }
+                *inside = 0;
+            }
+            assert_eq!((writes, &fast), (expected, &slow));
+        }
+    }
+
+    #[test]
+    fn pixel_bounds_round_like_floor_and_ceil_within_their_clamp() {
+        for (v, floor, ceil) in [(3.0, 3, 3), (3.2, 3, 4), (-1.5, 2, 2), (99.0, 10, 10)] {
+            assert_eq!(pixel_floor(v, 2, 10), floor, "{v}");
+            assert_eq!(pixel_ceil(v, 2, 10), ceil, "{v}");
+        }
+        assert_eq!(
+            (pixel_floor(f64::NAN, 2, 10), pixel_ceil(f64::NAN, 2, 10)),
+            (2, 2)
+        );
+        assert_eq!(bit_range(0, 64), u64::MAX);
+        assert_eq!(bit_range(3, 5), 0b11000);
+        assert_eq!(bit_range(63, 64), 1 << 63);
+    }
+
     /// The bunny's default tree, back to front from its default camera, projected at
     /// 301 x 203 (an odd size, so that bands and strips differ in height).
     fn bunny_frame(options: &PaintOptions) -> ProjectedFrame {
