@@ -1,9 +1,9 @@
 //! The painter's two orders in one run: back to front (every fragment filled by tiny-skia,
 //! farthest first) against front to back with occlusion culling (hidden subtrees and
 //! fragments skipped, each pixel written once). On the bunny, whose far side is the only
-//! thing hidden, and on `city:24` (213,501 polygons) from its street camera and from the
-//! air, where most of the scene is hidden. Target: front to back at least 5 times faster
-//! on the city. Compare ratios within one run: the machine is shared and noisy.
+//! thing hidden, and on `city:24` (213,501 polygons) from its street camera, from high
+//! above, and over a corner of it. Target: front to back at least 5 times faster on the
+//! city. Compare ratios within one run: the machine is shared and noisy.
 
 use std::time::Duration;
 
@@ -77,11 +77,25 @@ fn orders(c: &mut Criterion) {
     )
     .expect("renderer");
     let street = camera(&city, city.default_view());
-    let aerial = camera(&city, Some((DVec3::new(60.0, 90.0, 160.0), DVec3::ZERO)));
+    // From high above with the whole city in sight, as `benches/mesa-ratio.sh`.
+    let aerial = camera(
+        &city,
+        Some((
+            DVec3::new(-150.0, 250.0, -150.0),
+            DVec3::new(624.0, 0.0, 624.0),
+        )),
+    );
+    // Over a corner of the city: most of it behind the corner's buildings or off the
+    // picture.
+    let corner = camera(&city, Some((DVec3::new(60.0, 90.0, 160.0), DVec3::ZERO)));
     let mut group = c.benchmark_group("order_city24_1280x720");
     group.sample_size(10);
     group.measurement_time(Duration::from_secs(6));
-    for (name, view) in [("street", &street), ("aerial", &aerial)] {
+    for (name, view) in [
+        ("street", &street),
+        ("aerial", &aerial),
+        ("corner", &corner),
+    ] {
         both_orders(
             &mut group,
             &mut renderer,
