@@ -592,32 +592,39 @@ fn scan<const N: usize>(
     let count = edges.len().div_ceil(4);
     let mut row_terms = [[EMPTY_LANE_TERM; 4]; EDGE_QUADS];
     let mut corners = [[0.0f32; 4]; EDGE_QUADS];
+    // The edges whose value does not grow along a row (`a <= 0`): a pixel one of them
+    // leaves wholly outside has every pixel right of it outside too, so the row ends there.
+    let mut closing = 0u32;
+    for (q, quad) in quads.iter().enumerate().take(count) {
+        for (i, &a) in quad.a.iter().enumerate() {
+            closing |= u32::from(a <= 0.0) << (4 * q + i);
+        }
+    }
     for y in y0..y1 {
         for (k, edge) in edges.iter().enumerate() {
             row_terms[k / 4][k % 4] = (edge.b * f64::from(y) + edge.c) as f32;
         }
         let row = (y - band_y0) as usize * width;
-        // The pixels no edge leaves wholly outside form one run along the row (each edge's
-        // form one, the polygon being convex): the row ends with that run.
-        let mut entered = false;
         for x in x0..x1 {
+            let pixel = row + x as usize;
+            // Before the edges: a pixel a nearer polygon finished costs one load. (The
+            // row's end is found by the closing edges, not by leaving the run, so that
+            // passing over pixels untested cannot miss it.)
+            if visitor.skip(pixel) {
+                continue;
+            }
             let mut crossing = 0u32;
             let mut outside = 0u32;
             for q in 0..count {
                 let (corner, out, cross) = quads[q].test(x as f32, &row_terms[q]);
                 corners[q] = corner;
-                outside |= out;
+                outside |= out << (4 * q);
                 crossing |= cross << (4 * q);
             }
             if outside != 0 {
-                if entered {
+                if outside & closing != 0 {
                     break;
                 }
-                continue;
-            }
-            entered = true;
-            let pixel = row + x as usize;
-            if visitor.skip(pixel) {
                 continue;
             }
             let mut mask = all_samples::<N>();
