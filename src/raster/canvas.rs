@@ -42,6 +42,7 @@ use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, PixmapMut, Shader, Transfo
 use super::composite::{BandPixels, Compositor, div_255};
 use super::coverage::Coverage;
 use super::edges::{EdgeStyle, with_outline_quads};
+use super::finished::FinishedTiles;
 use super::frame::{CullingBand, CullingSink, FrameSink, RasterSink};
 use super::ids::IdImage;
 use super::masks::{MaskPlane, MaskRows, resolve_pixels, resolve_rows};
@@ -67,14 +68,6 @@ const PARALLEL_BANDS: u32 = 4;
 /// depend on where a strip begins (its edge functions are in picture coordinates, see
 /// `composite.rs`), so the strips cost no pixel.
 const COMPOSITE_STRIPS: u32 = 16;
-
-/// The side of the tiles [`Canvas::covered`] remembers as finished, in pixels.
-const TILE: u32 = 8;
-
-/// How many tiles cover `pixels` pixels.
-fn tiles(pixels: u32) -> usize {
-    pixels.div_ceil(TILE) as usize
-}
 
 /// A tiny-skia pixmap that polygons are filled onto.
 #[derive(Clone, Debug)]
@@ -142,15 +135,8 @@ struct Band {
     /// For the hard-edged modes ([`Mode::Over`], [`Mode::Once`]): one polygon's spans,
     /// where they are found without tiny-skia.
     spans: Vec<Span>,
-    /// Per tile of [`TILE`] x [`TILE`] pixels of the band (counted from its first row),
-    /// a bit saying whether [`covered`](Band::covered) found every pixel of it finished:
-    /// nothing can change there for the rest of the picture. Row by row of tiles, each
-    /// row in [`Band::tile_words`] words.
-    finished_tiles: Vec<u64>,
-    /// Words per row of tiles in `finished_tiles`.
-    tile_words: usize,
-    /// A pixel (band coordinates) [`covered`](Band::covered) last found not finished.
-    witness: Option<(u32, u32)>,
+    /// What [`covered`](Band::covered) remembers of the finished pixels.
+    finished: FinishedTiles,
 }
 
 /// A run of whole rows `y0..y1` that translucent frames composite on their own, with its
@@ -763,20 +749,14 @@ impl Band {
             writes: 0,
             mask: None,
             spans: Vec::new(),
-            finished_tiles: Vec::new(),
-            tile_words: 0,
-            witness: None,
+            finished: FinishedTiles::default(),
         }
     }
 
     /// Starts a picture `width` pixels wide: no tile finished, no pixel written.
     fn begin(&mut self, width: u32) {
         self.writes = 0;
-        self.tile_words = tiles(width).div_ceil(64);
-        let words = self.tile_words * tiles(self.y1 - self.y0);
-        self.finished_tiles.clear();
-        self.finished_tiles.resize(words, 0);
-        self.witness = None;
+        self.finished.begin(width, self.y1 - self.y0);
     }
 
     /// Whether every pixel of the band whose centre lies in the rectangle `x0..x1` x
@@ -794,53 +774,9 @@ impl Band {
             pixel_ceil(y1, self.y0, self.y1),
         );
         // Band rows from here on.
-        let (y0, y1) = (y0 - self.y0, y1 - self.y0);
-        if x0 >= x1 || y0 >= y1 {
-            return true;
-        }
-        // The pixel the last question found open is often in this rectangle too (a
-        // subtree's box is in its parent's, the walk's next polygon is near its last).
-        if let Some((x, y)) = self.witness
-            && (x0..x1).contains(&x)
-            && (y0..y1).contains(&y)
-            && first_open(target, width, (x, y, x + 1, y + 1)).is_some()
-        {
-            return false;
-        }
-        let rows = self.y1 - self.y0;
-        let (tx0, tx1) = (x0 / TILE, x1.div_ceil(TILE));
-        for ty in y0 / TILE..y1.div_ceil(TILE) {
-            let row = ty as usize * self.tile_words;
-            for word in (tx0 / 64) as usize..=((tx1 - 1) / 64) as usize {
-                // The tiles of this word the rectangle reaches and not known finished.
-                let first = (word as u32 * 64).max(tx0);
-                let last = (word as u32 * 64 + 64).min(tx1);
-                let reached = bit_range(first % 64, last - word as u32 * 64);
-                let mut open = reached & !self.finished_tiles[row + word];
-                while open != 0 {
-                    let tx = word as u32 * 64 + open.trailing_zeros();
-                    open &= open - 1;
-                    // The tile's part of the band, and of it the part the rectangle holds.
-                    let tile_area = (
-                        tx * TILE,
-                        ty * TILE,
-                        ((tx + 1) * TILE).min(width),
-                        ((ty + 1) * TILE).min(rows),
-                    );
-                    let (ax, ay) = (tile_area.0.max(x0), tile_area.1.max(y0));
-                    let (bx, by) = (tile_area.2.min(x1), tile_area.3.min(y1));
-                    if let Some(open) = first_open(target, width, (ax, ay, bx, by)) {
-                        self.witness = Some(open);
-                        return false;
-                    }
-                    if (ax, ay, bx, by) == tile_area {
-                        // All of the tile was looked at: remember it finished.
-                        self.finished_tiles[row + word] |= 1 << (tx % 64);
-                    }
-                }
-            }
-        }
-        true
+        let area = (x0, y0 - self.y0, x1, y1 - self.y0);
+        self.finished
+            .covered(area, |area| first_open(target, width, area))
     }
 
     /// Whether the polygon's rows miss this band altogether.
@@ -1271,12 +1207,6 @@ fn first_open(
     })
 }
 
-/// The bits `from..to` of a word (`from < to <= 64`).
-fn bit_range(from: u32, to: u32) -> u64 {
-    let below_to = if to == 64 { u64::MAX } else { (1 << to) - 1 };
-    below_to & !((1 << from) - 1)
-}
-
 /// The pixel row or column a coordinate lies in, clamped to `min..=max`: its floor, which
 /// for a value at least 0 is the truncation (the baseline x86-64 target has no rounding
 /// instruction, so `f64::floor` is a library call). NaN gives `min`.
@@ -1471,9 +1401,6 @@ mod tests {
             (pixel_floor(f64::NAN, 2, 10), pixel_ceil(f64::NAN, 2, 10)),
             (2, 2)
         );
-        assert_eq!(bit_range(0, 64), u64::MAX);
-        assert_eq!(bit_range(3, 5), 0b11000);
-        assert_eq!(bit_range(63, 64), 1 << 63);
     }
 
     /// The bunny's default tree, back to front from its default camera, projected at

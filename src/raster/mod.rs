@@ -38,6 +38,7 @@ mod composite;
 mod coverage;
 mod edge_flags;
 mod edges;
+mod finished;
 mod frame;
 mod ids;
 mod masks;
