@@ -501,7 +501,9 @@ impl FrameDrawer {
         self.culling
     }
 
-    /// The projected polygons of the last frame, in drawing (back-to-front) order.
+    /// The projected polygons of the last frame, in drawing (back-to-front) order; empty
+    /// after a frame drawn front to back by bands (see [`CullingSink`](super::CullingSink)),
+    /// whose polygons are filled as they are projected.
     #[must_use]
     pub fn frame(&self) -> &ProjectedFrame {
         &self.frame
@@ -513,7 +515,9 @@ impl FrameDrawer {
         self.times
     }
 
-    /// How many polygons the order source gave for the last frame (before clipping).
+    /// How many polygons the order source gave for the last frame (before clipping). After
+    /// a frame drawn front to back by bands: those the walks drew or found hidden, summed
+    /// over the bands (see [`CullingStats`](super::CullingStats)).
     #[must_use]
     pub fn ordered(&self) -> usize {
         self.ordered

@@ -47,7 +47,9 @@ impl Painter {
         self.canvas.pixmap()
     }
 
-    /// The projected polygons of the last frame, in drawing (back-to-front) order.
+    /// The projected polygons of the last frame, in drawing (back-to-front) order; empty
+    /// after a frame drawn front to back by bands (see [`CullingSink`](super::CullingSink)),
+    /// whose polygons are filled as they are projected.
     #[must_use]
     pub fn frame(&self) -> &ProjectedFrame {
         self.drawer.frame()
@@ -76,7 +78,9 @@ impl Painter {
         self.drawer.culling()
     }
 
-    /// How many polygons the order source gave for the last frame (before clipping).
+    /// How many polygons the order source gave for the last frame (before clipping). After
+    /// a frame drawn front to back by bands: those the walks drew or found hidden, summed
+    /// over the bands (see [`CullingStats`](super::CullingStats)).
     #[must_use]
     pub fn ordered(&self) -> usize {
         self.drawer.ordered()
