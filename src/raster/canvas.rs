@@ -1182,27 +1182,61 @@ fn write_spans(
 fn first_open(
     target: &Target<'_>,
     width: u32,
-    (x0, y0, x1, y1): (u32, u32, u32, u32),
+    area @ (x0, y0, x1, y1): (u32, u32, u32, u32),
 ) -> Option<(u32, u32)> {
     if x0 >= x1 {
         return None;
     }
     let width = width as usize;
+    match target {
+        Target::Once { coverage, .. } | Target::Saturate { coverage, .. } => {
+            first_not_full(coverage, width, area)
+        }
+        Target::Masks { masks, .. } => (y0..y1).find_map(|y| {
+            let row = y as usize * width;
+            let open = masks.first_free(row + x0 as usize..row + x1 as usize);
+            open.map(|i| (x0 + i as u32, y))
+        }),
+        Target::Over { .. } => Some((x0, y0)),
+    }
+}
+
+/// [`first_open`] on a coverage plane (full at 255). A run of at most eight pixels, as
+/// the questions about one tile's part ask, is read as one word per row.
+fn first_not_full(
+    coverage: &[u8],
+    width: usize,
+    (x0, y0, x1, y1): (u32, u32, u32, u32),
+) -> Option<(u32, u32)> {
+    let run = (x1 - x0) as usize;
+    if run <= 8 {
+        // The run's bytes in the low end of a word (little-endian), the rest ignored.
+        let kept = u64::MAX >> (64 - 8 * run);
+        return (y0..y1).find_map(|y| {
+            let start = y as usize * width + x0 as usize;
+            let word = match coverage
+                .get(start..)
+                .and_then(|rest| rest.first_chunk::<8>())
+            {
+                Some(bytes) => u64::from_le_bytes(*bytes),
+                // Near the end of the plane: the run alone, the rest as if full.
+                None => {
+                    let mut bytes = [255; 8];
+                    bytes[..run].copy_from_slice(&coverage[start..start + run]);
+                    u64::from_le_bytes(bytes)
+                }
+            };
+            let open = !word & kept;
+            (open != 0).then(|| (x0 + open.trailing_zeros() / 8, y))
+        });
+    }
     (y0..y1).find_map(|y| {
         let row = y as usize * width;
-        let pixels = row + x0 as usize..row + x1 as usize;
-        let open = match target {
-            Target::Once { coverage, .. } | Target::Saturate { coverage, .. } => {
-                let coverage = &coverage[pixels];
-                if all_full(coverage) {
-                    None
-                } else {
-                    coverage.iter().position(|&c| c != 255)
-                }
-            }
-            Target::Masks { masks, .. } => masks.first_free(pixels),
-            Target::Over { .. } => Some(0),
-        };
+        let coverage = &coverage[row + x0 as usize..row + x1 as usize];
+        if all_full(coverage) {
+            return None;
+        }
+        let open = coverage.iter().position(|&c| c != 255);
         open.map(|i| (x0 + i as u32, y))
     })
 }
