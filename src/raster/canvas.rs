@@ -1339,11 +1339,8 @@ mod tests {
             ..PaintOptions::HARD_EDGES
         };
         canvas.begin((width, height), &options);
-        let mut seed = 12_345u64;
-        let mut next = move |range: f64| {
-            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * range
-        };
+        let mut rng = crate::rng::SplitMix64::new(12_345);
+        let mut next = move |range: f64| rng.range(0.0, range);
         let vertex = |x: f64, y: f64| ScreenVertex {
             x,
             y,
@@ -1387,11 +1384,8 @@ mod tests {
 
     #[test]
     fn a_masked_row_is_written_eight_at_a_time_as_pixel_by_pixel() {
-        let mut seed = 99u64;
-        let mut next = move || {
-            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
-            (seed >> 33) as u32
-        };
+        let mut rng = crate::rng::SplitMix64::new(99);
+        let mut next = move || rng.next_u64() as u32;
         for _ in 0..200 {
             let length = (next() % 40) as usize;
             // Runs of inside and outside, taken and free, so that whole eights occur.

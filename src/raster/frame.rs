@@ -4,6 +4,7 @@
 use std::borrow::Cow;
 use std::time::{Duration, Instant};
 
+use rayon::prelude::*;
 use tiny_skia::Pixmap;
 
 use super::PaintOptions;
@@ -15,7 +16,6 @@ use super::shade::Shader;
 use crate::camera::Camera;
 use crate::geom::{Aabb, PolygonRef};
 use crate::scene::Scene;
-use rayon::prelude::*;
 
 /// Where a frame's projected polygons go: a canvas, a depth buffer, a vector file.
 ///
