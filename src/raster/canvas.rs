@@ -48,7 +48,7 @@ use super::ids::IdImage;
 use super::masks::{MaskPlane, MaskRows, resolve_pixels, resolve_rows};
 use super::project::{ProjectedFrame, ScreenVertex, screen_bounds};
 use super::samples::SampleCount;
-use super::scan::{Scan, Span, ring_spans};
+use super::scan::{Scan, Span, SpanScan};
 use super::{AaMethod, PaintOptions};
 use crate::geom::clip_convex;
 
@@ -134,7 +134,7 @@ struct Band {
     mask: Option<tiny_skia::Mask>,
     /// For the hard-edged modes ([`Mode::Over`], [`Mode::Once`]): one polygon's spans,
     /// where they are found without tiny-skia.
-    spans: Vec<Span>,
+    spans: SpanScan,
     /// What [`covered`](Band::covered) remembers of the finished pixels.
     finished: FinishedTiles,
 }
@@ -748,7 +748,7 @@ impl Band {
             compositor: Compositor::default(),
             writes: 0,
             mask: None,
-            spans: Vec::new(),
+            spans: SpanScan::default(),
             finished: FinishedTiles::default(),
         }
     }
@@ -831,8 +831,8 @@ impl Band {
         // A hard-edged polygon inside the band: its spans, as tiny-skia would fill them.
         let size = (pixmap.width(), pixmap.height());
         self.ring_points(vertices);
-        if !anti_alias && ring_spans(&self.local, size, &mut self.spans) == Scan::Spans {
-            paint_spans(&self.spans, pixmap.data_mut(), size.0, colour);
+        if !anti_alias && self.spans.scan(&self.local, size) == Scan::Spans {
+            paint_spans(self.spans.spans(), pixmap.data_mut(), size.0, colour);
             return;
         }
         let mut builder = self.scratch.take().unwrap_or_default();
@@ -878,8 +878,8 @@ impl Band {
     ) -> u64 {
         let rows = self.y1 - self.y0;
         self.ring_points(vertices);
-        if ring_spans(&self.local, (width, rows), &mut self.spans) == Scan::Spans {
-            return write_spans(&self.spans, (bytes, coverage), width, colour);
+        if self.spans.scan(&self.local, (width, rows)) == Scan::Spans {
+            return write_spans(self.spans.spans(), (bytes, coverage), width, colour);
         }
         if self.mask.as_ref().map(|m| (m.width(), m.height())) != Some((width, rows)) {
             self.mask = tiny_skia::Mask::new(width, rows);

@@ -6,25 +6,30 @@
 //! themselves take a few nanoseconds. Front to back, a fragment must cover exactly the
 //! pixels the back-to-front painter's tiny-skia fill gives it (the pictures are compared
 //! byte for byte), so this is the same scan conversion, step for step, for the one case
-//! that matters here: a ring of straight edges whose bounds lie inside the clip. It is
+//! that matters here: a ring of straight edges, in or across the clip. It is
 //! tiny-skia 0.12's `scan::path::fill_path` with a non-zero fill rule (itself Skia's
 //! `SkScan_Path`): edge ends in 26.6 fixed point, rows from the rounded ends, `x` in
 //! 16.16 stepped by the slope from the first row's centre, and spans between edges of
-//! non-zero winding, each end rounded to the nearest pixel edge. Everything else
-//! (clipping, huge or non-finite coordinates) is left to tiny-skia: [`ring_spans`] says
-//! so and the caller fills as before.
+//! non-zero winding, each end rounded to the nearest pixel edge. A ring reaching past the
+//! clip has its lines clipped as tiny-skia's edge clipper does (`line_clipper::clip`: cut
+//! at the clip's top and bottom, the parts beside it turned into vertical lines along its
+//! sides). What is left (huge or non-finite coordinates, rings of many points) goes to
+//! tiny-skia: [`SpanScan::scan`] says so and the caller fills as before.
 
 /// tiny-skia's margin for rounding a path's bounds outward (`CONSERVATIVE_ROUND_BIAS`).
 const CONSERVATIVE_ROUND_BIAS: f64 = 0.5 + 1.5 / 64.0;
 
 /// Coordinates beyond this are left to tiny-skia: well inside its own limits for fixed
-/// point, and beyond any band's clip.
+/// point (26.6 in an `i32`, and 16.16 for a row's `x` within the clip).
 const MAX_COORDINATE: f32 = 8000.0;
 
-/// The most edges handled here; longer rings are left to tiny-skia.
-const MAX_EDGES: usize = 32;
+/// The most points of a ring handled here; longer rings are left to tiny-skia.
+const MAX_POINTS: usize = 32;
 
-/// What [`ring_spans`] found.
+/// The widest and tallest clip handled here (tiny-skia tiles larger pictures).
+const MAX_CLIP: u32 = 8191;
+
+/// What [`SpanScan::scan`] found.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Scan {
     /// The spans are in the list (none, if tiny-skia would fill nothing).
@@ -52,70 +57,193 @@ struct Edge {
     winding: i32,
 }
 
-/// The spans tiny-skia fills for the closed ring `points` (as a path's points, in pixels)
-/// with the non-zero rule and no anti-aliasing, clipped to `width` x `height` pixels: into
-/// `spans` (cleared first), or [`Scan::Elsewhere`] where the ring is not one handled here.
-pub(super) fn ring_spans(
-    points: &[(f32, f32)],
-    (width, height): (u32, u32),
-    spans: &mut Vec<Span>,
-) -> Scan {
-    spans.clear();
-    if points.len() < 3 || points.len() > MAX_EDGES || width > 8191 || height > 8191 {
-        return Scan::Elsewhere;
+/// A scan converter's buffers, kept from polygon to polygon: the spans found, the edges
+/// they were found from and one row's crossings.
+#[derive(Clone, Debug, Default)]
+pub(super) struct SpanScan {
+    spans: Vec<Span>,
+    edges: Vec<Edge>,
+    row: Vec<(i32, i32)>,
+}
+
+/// The clip as tiny-skia's edge clipper holds it: `0..width` x `0..height` in `f32`.
+#[derive(Clone, Copy, Debug)]
+struct Clip {
+    right: f32,
+    bottom: f32,
+}
+
+impl SpanScan {
+    /// The spans the last [`scan`](Self::scan) found.
+    pub(super) fn spans(&self) -> &[Span] {
+        &self.spans
     }
-    if points
-        .iter()
-        .any(|&(x, y)| !(x.abs() <= MAX_COORDINATE && y.abs() <= MAX_COORDINATE))
-    {
-        return Scan::Elsewhere;
+
+    /// Finds the spans tiny-skia fills for the closed ring `points` (as a path's points,
+    /// in pixels) with the non-zero rule and no anti-aliasing, clipped to `width` x
+    /// `height` pixels, or says [`Scan::Elsewhere`] where the ring is not one handled here
+    /// (too many points, non-finite or huge coordinates, a huge clip).
+    pub(super) fn scan(&mut self, points: &[(f32, f32)], (width, height): (u32, u32)) -> Scan {
+        self.spans.clear();
+        self.edges.clear();
+        if points.len() < 3 || points.len() > MAX_POINTS || width > MAX_CLIP || height > MAX_CLIP {
+            return Scan::Elsewhere;
+        }
+        if points
+            .iter()
+            .any(|&(x, y)| !(x.abs() <= MAX_COORDINATE && y.abs() <= MAX_COORDINATE))
+        {
+            return Scan::Elsewhere;
+        }
+        let (mut left, mut top) = points[0];
+        let (mut right, mut bottom) = points[0];
+        for &(x, y) in points {
+            (left, right) = (left.min(x), right.max(x));
+            (top, bottom) = (top.min(y), bottom.max(y));
+        }
+        // tiny-skia's mask fill skips empty paths and horizontal or vertical lines.
+        let nearly_zero = |v: f32| v.abs() <= 1.0 / 4096.0;
+        if nearly_zero(right - left) || nearly_zero(bottom - top) {
+            return Scan::Spans;
+        }
+        // The bounds rounded outward; a path with an empty such box fills nothing.
+        let round_down = |v: f32| (f64::from(v) - CONSERVATIVE_ROUND_BIAS).ceil() as i32;
+        let round_up = |v: f32| (f64::from(v) + CONSERVATIVE_ROUND_BIAS).floor() as i32;
+        let (mut start_y, mut stop_y) = (round_down(top), round_up(bottom));
+        let (box_left, box_right) = (round_down(left), round_up(right));
+        if box_right <= box_left || stop_y <= start_y {
+            return Scan::Spans;
+        }
+        // A path inside the clip skips the clipper; the others have their lines clipped
+        // and their rows limited to the clip's.
+        let inside =
+            box_left >= 0 && start_y >= 0 && box_right <= width as i32 && stop_y <= height as i32;
+        let segments = points.iter().zip(points.iter().cycle().skip(1));
+        if inside {
+            self.edges
+                .extend(segments.filter_map(|(&from, &to)| line_edge(from, to)));
+        } else {
+            let clip = Clip {
+                right: width as f32,
+                bottom: height as f32,
+            };
+            for (&from, &to) in segments {
+                clip_line(from, to, clip, |a, b| {
+                    self.edges.extend(line_edge(a, b));
+                });
+            }
+            (start_y, stop_y) = (start_y.max(0), stop_y.min(height as i32));
+        }
+        if self.edges.len() < 2 || stop_y <= start_y {
+            return Scan::Spans;
+        }
+        let right_clip = width;
+        walk(
+            &self.edges,
+            (start_y, stop_y),
+            right_clip,
+            &mut self.row,
+            &mut self.spans,
+        );
+        Scan::Spans
     }
-    let (mut left, mut top) = points[0];
-    let (mut right, mut bottom) = points[0];
-    for &(x, y) in points {
-        (left, right) = (left.min(x), right.max(x));
-        (top, bottom) = (top.min(y), bottom.max(y));
+}
+
+/// tiny-skia's `line_clipper::clip` with no culling to the right: the part of the line
+/// from `from` to `to` within the clip's rows, in up to three pieces, the parts beside
+/// the clip turned into vertical lines along its left or right side, each piece handed
+/// to `piece` in the line's direction.
+fn clip_line(
+    from: (f32, f32),
+    to: (f32, f32),
+    clip: Clip,
+    mut piece: impl FnMut((f32, f32), (f32, f32)),
+) {
+    let src = [from, to];
+    let (upper, lower) = if from.1 < to.1 { (0, 1) } else { (1, 0) };
+    if src[lower].1 <= 0.0 || src[upper].1 >= clip.bottom {
+        return;
     }
-    // tiny-skia's mask fill skips empty paths and horizontal or vertical lines.
-    let nearly_zero = |v: f32| v.abs() <= 1.0 / 4096.0;
-    if nearly_zero(right - left) || nearly_zero(bottom - top) {
-        return Scan::Spans;
+    // Chopped to the clip's rows.
+    let mut tmp = src;
+    if src[upper].1 < 0.0 {
+        tmp[upper] = (sect_with_horizontal(src, 0.0), 0.0);
     }
-    // The bounds rounded outward; a path with an empty such box fills nothing.
-    let round_down = |v: f32| (f64::from(v) - CONSERVATIVE_ROUND_BIAS).ceil() as i32;
-    let round_up = |v: f32| (f64::from(v) + CONSERVATIVE_ROUND_BIAS).floor() as i32;
-    let (start_y, stop_y) = (round_down(top), round_up(bottom));
-    let (box_left, box_right) = (round_down(left), round_up(right));
-    if box_right <= box_left || stop_y <= start_y {
-        return Scan::Spans;
+    if tmp[lower].1 > clip.bottom {
+        tmp[lower] = (sect_with_horizontal(src, clip.bottom), clip.bottom);
     }
-    // Only a path inside the clip skips the clipper: others are tiny-skia's.
-    let inside =
-        box_left >= 0 && start_y >= 0 && box_right <= width as i32 && stop_y <= height as i32;
-    if !inside {
-        return Scan::Elsewhere;
+    // Then into pieces within the clip's columns, from left to right.
+    let (first, last, reverse) = if src[0].0 < src[1].0 {
+        (0, 1, false)
+    } else {
+        (1, 0, true)
+    };
+    let mut result = [(0.0f32, 0.0f32); 4];
+    let count;
+    if tmp[last].0 <= 0.0 {
+        // Wholly to the left: a vertical line along the left side, in the line's own
+        // direction (tiny-skia does not reverse it).
+        piece((0.0, tmp[0].1), (0.0, tmp[1].1));
+        return;
+    } else if tmp[first].0 >= clip.right {
+        piece((clip.right, tmp[0].1), (clip.right, tmp[1].1));
+        return;
+    } else {
+        let mut n = 0;
+        if tmp[first].0 < 0.0 {
+            result[n] = (0.0, tmp[first].1);
+            n += 1;
+            result[n] = (0.0, sect_clamp_with_vertical(tmp, 0.0));
+        } else {
+            result[n] = tmp[first];
+        }
+        n += 1;
+        if tmp[last].0 > clip.right {
+            result[n] = (clip.right, sect_clamp_with_vertical(tmp, clip.right));
+            n += 1;
+            result[n] = (clip.right, tmp[last].1);
+        } else {
+            result[n] = tmp[last];
+        }
+        count = n;
     }
-    let mut edges = [Edge {
-        x: 0,
-        dx: 0,
-        first_y: 0,
-        last_y: 0,
-        winding: 0,
-    }; MAX_EDGES];
-    let mut count = 0;
-    for (i, &from) in points.iter().enumerate() {
-        let to = points[(i + 1) % points.len()];
-        if let Some(edge) = line_edge(from, to) {
-            edges[count] = edge;
-            count += 1;
+    if reverse {
+        for i in (0..count).rev() {
+            piece(result[i + 1], result[i]);
+        }
+    } else {
+        for i in 0..count {
+            piece(result[i], result[i + 1]);
         }
     }
-    let edges = &edges[..count];
-    if edges.len() < 2 {
-        return Scan::Spans;
+}
+
+/// tiny-skia's `sect_with_horizontal`: the `x` where the line crosses row `y`, pinned
+/// to the line's ends.
+fn sect_with_horizontal(src: [(f32, f32); 2], y: f32) -> f32 {
+    let dy = src[1].1 - src[0].1;
+    if dy.abs() <= 1.0 / 4096.0 {
+        (src[0].0 + src[1].0) * 0.5
+    } else {
+        let (x0, y0) = (f64::from(src[0].0), f64::from(src[0].1));
+        let (x1, y1) = (f64::from(src[1].0), f64::from(src[1].1));
+        let x = x0 + (f64::from(y) - y0) * (x1 - x0) / (y1 - y0);
+        x.clamp(x0.min(x1), x0.max(x1)) as f32
     }
-    walk(edges, (start_y, stop_y), width, spans);
-    Scan::Spans
+}
+
+/// tiny-skia's `sect_clamp_with_vertical`: the `y` where the line crosses column `x`,
+/// pinned to the line's ends.
+fn sect_clamp_with_vertical(src: [(f32, f32); 2], x: f32) -> f32 {
+    let dx = src[1].0 - src[0].0;
+    let y = if dx.abs() <= 1.0 / 4096.0 {
+        (src[0].1 + src[1].1) * 0.5
+    } else {
+        let (x0, y0) = (f64::from(src[0].0), f64::from(src[0].1));
+        let (x1, y1) = (f64::from(src[1].0), f64::from(src[1].1));
+        (y0 + (f64::from(x) - x0) * (y1 - y0) / (x1 - x0)) as f32
+    };
+    y.clamp(src[0].1.min(src[1].1), src[0].1.max(src[1].1))
 }
 
 /// tiny-skia's `LineEdge::new` (no shift): `None` for an edge that crosses no row centre.
@@ -164,22 +292,28 @@ fn fdot6_div(a: i32, b: i32) -> i32 {
 /// its slope once per row after its first row (or after the walk's first row, should it
 /// begin above it, as tiny-skia's list of active edges would have it). A row whose
 /// winding does not return to zero runs on to the clip's right edge, `right_clip`, as
-/// tiny-skia's does (a closed ring's rows always return).
-fn walk(edges: &[Edge], (start_y, stop_y): (i32, i32), right_clip: u32, spans: &mut Vec<Span>) {
-    let mut row: [(i32, i32); MAX_EDGES] = [(0, 0); MAX_EDGES];
+/// tiny-skia's does (a closed ring's rows always return). Edges at the same `x` may come
+/// in either order: that splits a span or not, but fills the same pixels. (So tiny-skia's
+/// joining of vertical edges, which keeps every row's windings at each `x`, is not
+/// needed either.)
+fn walk(
+    edges: &[Edge],
+    (start_y, stop_y): (i32, i32),
+    right_clip: u32,
+    row: &mut Vec<(i32, i32)>,
+    spans: &mut Vec<Span>,
+) {
     for y in start_y..stop_y {
-        let mut active = 0;
+        row.clear();
         for edge in edges {
             if edge.first_y <= y && y <= edge.last_y {
                 let steps = y - edge.first_y.max(start_y);
                 let x = edge.x.wrapping_add(steps.wrapping_mul(edge.dx));
-                row[active] = (x, edge.winding);
-                active += 1;
+                row.push((x, edge.winding));
             }
         }
-        let row = &mut row[..active];
         // Two edges, the usual row of a convex polygon, need one comparison.
-        if let [a, b] = row {
+        if let [a, b] = row.as_mut_slice() {
             if b.0 < a.0 {
                 std::mem::swap(a, b);
             }
@@ -195,10 +329,11 @@ fn walk(edges: &[Edge], (start_y, stop_y): (i32, i32), right_clip: u32, spans: &
             }
             winding += edge_winding;
             if winding == 0 && x > left {
+                // Within the clip (its lines are), unless a slope's rounding strays.
                 spans.push(Span {
                     y: y as u32,
-                    left,
-                    right: x,
+                    left: left.min(right_clip),
+                    right: x.min(right_clip),
                 });
             }
         }
@@ -278,59 +413,127 @@ mod tests {
         }
     }
 
+    /// Convex rings (points on an ellipse in order) of 3 to 9 points around a centre in
+    /// `centre` and with radii up to `radius`; every tenth is a needle.
+    fn rings(
+        numbers: &mut Numbers,
+        count: usize,
+        centre: ((f32, f32), (f32, f32)),
+        radius: f32,
+    ) -> Vec<Vec<(f32, f32)>> {
+        let ((x0, x1), (y0, y1)) = centre;
+        (0..count)
+            .map(|case| {
+                let n = 3 + case % 7;
+                let cx = x0 + numbers.next() * (x1 - x0);
+                let cy = y0 + numbers.next() * (y1 - y0);
+                let (rx, ry) = (numbers.next() * radius, numbers.next() * radius);
+                let ry = if case % 10 == 0 { ry * 0.01 } else { ry };
+                let turn = numbers.next() * std::f32::consts::TAU;
+                (0..n)
+                    .map(|k| {
+                        let a = turn + k as f32 * std::f32::consts::TAU / n as f32;
+                        (cx + rx * a.cos(), cy + ry * a.sin())
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// Scans every ring, checking its spans against tiny-skia's pixels; returns how many
+    /// filled something and how many reached past the clip.
+    fn check_rings(rings: &[Vec<(f32, f32)>], size: (u32, u32)) -> (usize, usize) {
+        let mut scan = SpanScan::default();
+        let (mut filled, mut clipped) = (0, 0);
+        for (case, points) in rings.iter().enumerate() {
+            let expected = tiny_skia_pixels(points, size);
+            assert_eq!(scan.scan(points, size), Scan::Spans, "case {case}");
+            assert_eq!(
+                span_pixels(scan.spans(), size),
+                expected,
+                "case {case}: {points:?}"
+            );
+            filled += usize::from(!scan.spans().is_empty());
+            let outside =
+                |&(x, y): &(f32, f32)| x < 0.0 || y < 0.0 || x > size.0 as f32 || y > size.1 as f32;
+            clipped += usize::from(points.iter().any(outside));
+        }
+        (filled, clipped)
+    }
+
     #[test]
     fn spans_are_the_pixels_tiny_skia_fills() {
-        let size = (48, 40);
+        // From slivers to tens of pixels, about half of them crossing the clip's edges.
         let mut numbers = Numbers(0x9E37_79B9_7F4A_7C15);
-        let mut spans = Vec::new();
-        let (mut handled, mut filled) = (0, 0);
-        for case in 0..6000 {
-            // Convex rings (points on an ellipse in order) of 3 to 9 points, from slivers
-            // to tens of pixels, some crossing the clip's edges; every tenth is a needle.
-            let n = 3 + case % 7;
-            let (cx, cy) = (numbers.next() * 56.0 - 4.0, numbers.next() * 48.0 - 4.0);
-            let (rx, ry) = (numbers.next() * 12.0, numbers.next() * 12.0);
-            let ry = if case % 10 == 0 { ry * 0.01 } else { ry };
-            let turn = numbers.next() * std::f32::consts::TAU;
-            let points: Vec<(f32, f32)> = (0..n)
-                .map(|k| {
-                    let a = turn + k as f32 * std::f32::consts::TAU / n as f32;
-                    (cx + rx * a.cos(), cy + ry * a.sin())
-                })
-                .collect();
-            let expected = tiny_skia_pixels(&points, size);
-            match ring_spans(&points, size, &mut spans) {
-                Scan::Spans => {
-                    handled += 1;
-                    filled += usize::from(!spans.is_empty());
-                    assert_eq!(
-                        span_pixels(&spans, size),
-                        expected,
-                        "case {case}: {points:?}"
-                    );
-                }
-                Scan::Elsewhere => {}
-            }
-        }
-        // About half the cases lie inside the clip and are handled here (the rest reach
-        // past it), and most of those fill something.
+        let size = (48, 40);
+        let rings = rings(&mut numbers, 6000, ((-4.0, 52.0), (-4.0, 44.0)), 12.0);
+        let (filled, clipped) = check_rings(&rings, size);
         assert!(
-            handled > 2500 && filled > 2000,
-            "{handled} handled, {filled} filled"
+            filled > 4000 && clipped > 2000,
+            "{filled} filled, {clipped} clipped"
         );
     }
 
     #[test]
-    fn rings_that_reach_past_the_clip_are_left_to_tiny_skia() {
-        let mut spans = Vec::new();
-        let across = [(-2.0, 1.0), (5.0, 1.0), (5.0, 6.0)];
-        assert_eq!(ring_spans(&across, (16, 16), &mut spans), Scan::Elsewhere);
-        let huge = [(0.0, 0.0), (9000.0, 0.0), (0.0, 5.0)];
-        assert_eq!(ring_spans(&huge, (16, 16), &mut spans), Scan::Elsewhere);
-        let not_a_number = [(0.0, 0.0), (f32::NAN, 0.0), (0.0, 5.0)];
-        assert_eq!(
-            ring_spans(&not_a_number, (16, 16), &mut spans),
-            Scan::Elsewhere
+    fn spans_of_rings_far_past_the_clip_are_tiny_skias() {
+        // Hundreds of pixels across, as a fragment reaching into the guard band is.
+        let mut numbers = Numbers(0x2545_F491_4F6C_DD1D);
+        let size = (64, 24);
+        let rings = rings(
+            &mut numbers,
+            6000,
+            ((-300.0, 364.0), (-300.0, 324.0)),
+            400.0,
         );
+        let (filled, clipped) = check_rings(&rings, size);
+        // Most miss the clip's few rows; over a fifth fill some of them.
+        assert!(
+            filled > 1200 && clipped > 5800,
+            "{filled} filled, {clipped} clipped"
+        );
+    }
+
+    #[test]
+    fn rings_along_the_clips_sides_are_tiny_skias() {
+        // Points on the clip's sides and corners and on pixel edges, where the clipper's
+        // vertical lines meet the ring's own.
+        let size = (16, 12);
+        let (w, h) = (16.0, 12.0);
+        let rings: Vec<Vec<(f32, f32)>> = vec![
+            vec![(0.0, 0.0), (w, 0.0), (w, h), (0.0, h)],
+            vec![
+                (-3.0, -3.0),
+                (w + 3.0, -3.0),
+                (w + 3.0, h + 3.0),
+                (-3.0, h + 3.0),
+            ],
+            vec![(-5.0, 2.0), (0.0, 2.0), (0.0, 9.0), (-5.0, 9.0)],
+            vec![(-5.0, 2.5), (3.0, 2.5), (3.0, 9.5), (-5.0, 9.5)],
+            vec![(w - 2.0, -1.0), (w + 9.0, 4.0), (w - 2.0, h + 1.0)],
+            vec![(-9.0, 6.0), (8.0, -20.0), (25.0, 6.0), (8.0, 30.0)],
+            vec![(2.0, -0.5), (9.0, -0.5), (9.0, 0.5), (2.0, 0.5)],
+            vec![(2.0, h - 0.25), (9.0, h - 0.25), (9.0, h + 7.0)],
+            vec![(-1.0, -1.0), (0.0, -1.0), (0.0, h + 1.0), (-1.0, h + 1.0)],
+            vec![(w, 3.0), (w + 1.0, 3.0), (w + 1.0, 8.0), (w, 8.0)],
+            vec![(-4.0, 1.0), (w + 4.0, 1.3), (w + 4.0, 1.9), (-4.0, 1.6)],
+        ];
+        let (filled, _) = check_rings(&rings, size);
+        assert!(filled >= 7, "{filled} filled");
+    }
+
+    #[test]
+    fn rings_not_handled_here_are_left_to_tiny_skia() {
+        let mut scan = SpanScan::default();
+        let huge = [(0.0, 0.0), (9000.0, 0.0), (0.0, 5.0)];
+        assert_eq!(scan.scan(&huge, (16, 16)), Scan::Elsewhere);
+        let not_a_number = [(0.0, 0.0), (f32::NAN, 0.0), (0.0, 5.0)];
+        assert_eq!(scan.scan(&not_a_number, (16, 16)), Scan::Elsewhere);
+        let many: Vec<(f32, f32)> = (0..40)
+            .map(|k| {
+                let a = k as f32 * std::f32::consts::TAU / 40.0;
+                (8.0 + 6.0 * a.cos(), 8.0 + 6.0 * a.sin())
+            })
+            .collect();
+        assert_eq!(scan.scan(&many, (16, 16)), Scan::Elsewhere);
     }
 }
