@@ -166,17 +166,95 @@ impl ProjectedFrame {
 /// Clips and projects polygons for one camera, reusing its scratch buffers.
 #[derive(Clone, Debug)]
 pub struct Projector {
+    lens: Lens,
+    view_space: Vec<(DVec3, EdgeFlags)>,
+    clipped: Vec<(DVec3, EdgeFlags)>,
+    clip_space: Vec<(DVec4, EdgeFlags)>,
+    clip_scratch: Vec<(DVec4, EdgeFlags)>,
+    /// One polygon's corners on the screen, when none needs clipping.
+    screen: Vec<ScreenVertex>,
+    /// What was worked out this frame for the shared vertices met so far.
+    cache: VertexCache<Corner>,
+}
+
+/// The camera as the projector uses it: each step below is the one place its arithmetic
+/// is written, so that a vertex projected on its own and one projected as a clipped
+/// polygon's corner land on exactly the same screen position.
+#[derive(Clone, Copy, Debug)]
+struct Lens {
     view: DMat4,
     projection: DMat4,
     near: f64,
     width: f64,
     height: f64,
-    view_space: Vec<(DVec3, EdgeFlags)>,
-    clipped: Vec<(DVec3, EdgeFlags)>,
-    clip_space: Vec<(DVec4, EdgeFlags)>,
-    clip_scratch: Vec<(DVec4, EdgeFlags)>,
-    /// View-space positions of the shared vertices met this frame.
-    cache: VertexCache,
+}
+
+/// What the projector keeps of a pooled vertex for a frame.
+#[derive(Clone, Copy, Debug, Default)]
+struct Corner {
+    /// Its view-space position.
+    view: DVec3,
+    /// Its screen position, if it lies inside every clipping plane: a polygon whose
+    /// corners all have one is not cut by any, so needs no clipping.
+    screen: Option<ScreenVertex>,
+}
+
+/// The clipping planes of clip space, each positive inside: the far plane and the four
+/// sides of the guard band.
+const CLIP_PLANES: [fn(DVec4) -> f64; 5] = [
+    |c| c.w - c.z,
+    |c| GUARD_BAND * c.w - c.x,
+    |c| GUARD_BAND * c.w + c.x,
+    |c| GUARD_BAND * c.w - c.y,
+    |c| GUARD_BAND * c.w + c.y,
+];
+
+impl Lens {
+    fn new(camera: &Camera) -> Self {
+        Self {
+            view: camera.view(),
+            projection: camera.projection(),
+            near: camera.near(),
+            width: f64::from(camera.width()),
+            height: f64::from(camera.height()),
+        }
+    }
+
+    /// How far a view-space point is beyond the near plane (`z <= -near`): negative in
+    /// front of it.
+    fn beyond_near(&self, p: DVec3) -> f64 {
+        -p.z - self.near
+    }
+
+    fn clip(&self, p: DVec3) -> DVec4 {
+        self.projection * p.extend(1.0)
+    }
+
+    fn screen(&self, c: DVec4) -> ScreenVertex {
+        let inv_w = 1.0 / c.w;
+        ScreenVertex {
+            x: (c.x * inv_w + 1.0) * 0.5 * self.width,
+            y: (1.0 - c.y * inv_w) * 0.5 * self.height,
+            z: c.z * inv_w,
+            inv_w,
+        }
+    }
+
+    /// A pooled vertex's view-space position, and its screen position if no clipping
+    /// plane leaves it outside.
+    fn corner(&self, p: DVec3) -> Corner {
+        let view = self.view.transform_point3(p);
+        let screen = (self.beyond_near(view) >= 0.0)
+            .then(|| self.clip(view))
+            .filter(|&c| within(c))
+            .map(|c| self.screen(c));
+        Corner { view, screen }
+    }
+}
+
+/// Whether a clip-space point is inside every plane of [`CLIP_PLANES`].
+fn within(c: DVec4) -> bool {
+    CLIP_PLANES.iter().all(|inside| inside(c) >= 0.0)
 }
 
 /// The vertex where a clipping plane cuts the edge from `a` to `b`: a cut where the ring
@@ -201,15 +279,12 @@ impl Projector {
     #[must_use]
     pub fn new(camera: &Camera) -> Self {
         let mut projector = Self {
-            view: DMat4::IDENTITY,
-            projection: DMat4::IDENTITY,
-            near: 0.0,
-            width: 0.0,
-            height: 0.0,
+            lens: Lens::new(camera),
             view_space: Vec::new(),
             clipped: Vec::new(),
             clip_space: Vec::new(),
             clip_scratch: Vec::new(),
+            screen: Vec::new(),
             cache: VertexCache::default(),
         };
         projector.aim(camera);
@@ -219,11 +294,7 @@ impl Projector {
     /// Starts a frame for `camera`, keeping the buffers (and the room for shared
     /// vertices) of earlier frames.
     pub fn aim(&mut self, camera: &Camera) {
-        self.view = camera.view();
-        self.projection = camera.projection();
-        self.near = camera.near();
-        self.width = f64::from(camera.width());
-        self.height = f64::from(camera.height());
+        self.lens = Lens::new(camera);
         self.cache.next_frame();
     }
 
@@ -253,34 +324,61 @@ impl Projector {
         self.view_space.clear();
         let polygon = polygon.into();
         let flag = |i: usize| flags.map_or(EdgeFlags::NONE, |f| f[i]);
-        let view = self.view;
+        let (face, paint) = (polygon.face(), (colour, alpha));
+        let lens = &self.lens;
         match polygon.pooled_corners() {
             Some((pool, indices)) => {
+                // Shared vertices come worked out; a polygon whose corners are all inside
+                // every clipping plane goes straight to the screen.
+                self.screen.clear();
+                let unclipped = indices.iter().all(|&k| {
+                    let corner = self.cache.get(pool, k, |p| lens.corner(p));
+                    self.screen.extend(corner.screen);
+                    corner.screen.is_some()
+                });
+                if unclipped && self.screen.len() >= 3 {
+                    let flags = (0..self.screen.len()).map(flag);
+                    push_screen(frame, flags, &self.screen, face, paint);
+                    return true;
+                }
                 let cache = &mut self.cache;
-                self.view_space.extend(
-                    indices
-                        .iter()
-                        .enumerate()
-                        .map(|(i, &k)| (cache.view_position(pool, k, &view), flag(i))),
-                );
+                self.view_space
+                    .extend(indices.iter().enumerate().map(|(i, &k)| {
+                        let corner = cache.get(pool, k, |p| lens.corner(p));
+                        (corner.view, flag(i))
+                    }));
             }
             None => self.view_space.extend(
                 polygon
                     .vertices()
                     .enumerate()
-                    .map(|(i, v)| (view.transform_point3(v), flag(i))),
+                    .map(|(i, v)| (lens.view.transform_point3(v), flag(i))),
             ),
         }
-        // Near plane in view space: inside where -z - near >= 0. Clipping a polygon wholly
-        // inside a plane would copy it unchanged, so only polygons crossing it are clipped.
-        let near = self.near;
-        if self.view_space.iter().all(|(p, _)| -p.z - near >= 0.0) {
+        self.clip_and_push(face, paint, frame)
+    }
+
+    /// Clips the polygon in `view_space` and appends what is left of it to `frame`.
+    fn clip_and_push(
+        &mut self,
+        face: FaceId,
+        paint: ([u8; 3], u8),
+        frame: &mut ProjectedFrame,
+    ) -> bool {
+        let lens = &self.lens;
+        // Near plane in view space. Clipping a polygon wholly inside a plane would copy it
+        // unchanged, so only polygons crossing it are clipped.
+        if self
+            .view_space
+            .iter()
+            .all(|&(p, _)| lens.beyond_near(p) >= 0.0)
+        {
             std::mem::swap(&mut self.view_space, &mut self.clipped);
         } else {
             clip_convex_by(
                 &self.view_space,
                 &mut self.clipped,
-                |(p, _)| -p.z - near,
+                |(p, _)| lens.beyond_near(p),
                 cut,
             );
         }
@@ -288,21 +386,10 @@ impl Projector {
             return false;
         }
         self.clip_space.clear();
-        self.clip_space.extend(
-            self.clipped
-                .iter()
-                .map(|&(p, f)| (self.projection * p.extend(1.0), f)),
-        );
-        let planes: [fn(DVec4) -> f64; 5] = [
-            |c| c.w - c.z,
-            |c| GUARD_BAND * c.w - c.x,
-            |c| GUARD_BAND * c.w + c.x,
-            |c| GUARD_BAND * c.w - c.y,
-            |c| GUARD_BAND * c.w + c.y,
-        ];
-        let within = |c: DVec4| planes.iter().all(|inside| inside(c) >= 0.0);
+        self.clip_space
+            .extend(self.clipped.iter().map(|&(p, f)| (lens.clip(p), f)));
         let crossing = !self.clip_space.iter().all(|&(c, _)| within(c));
-        for inside in planes.into_iter().filter(|_| crossing) {
+        for inside in CLIP_PLANES.into_iter().filter(|_| crossing) {
             clip_convex_by(
                 &self.clip_space,
                 &mut self.clip_scratch,
@@ -314,29 +401,33 @@ impl Projector {
                 return false;
             }
         }
-        let start = frame.vertices.len() as u32;
-        let (w, h) = (self.width, self.height);
-        frame
-            .edge_flags
-            .extend(self.clip_space.iter().map(|&(_, f)| f));
-        frame.vertices.extend(self.clip_space.iter().map(|&(c, _)| {
-            let inv_w = 1.0 / c.w;
-            ScreenVertex {
-                x: (c.x * inv_w + 1.0) * 0.5 * w,
-                y: (1.0 - c.y * inv_w) * 0.5 * h,
-                z: c.z * inv_w,
-                inv_w,
-            }
-        }));
-        frame.polygons.push(ProjectedPolygon {
-            start,
-            end: frame.vertices.len() as u32,
-            face: polygon.face(),
-            colour,
-            alpha,
-        });
+        self.screen.clear();
+        self.screen
+            .extend(self.clip_space.iter().map(|&(c, _)| lens.screen(c)));
+        let flags = self.clip_space.iter().map(|&(_, f)| f);
+        push_screen(frame, flags, &self.screen, face, paint);
         true
     }
+}
+
+/// Appends a screen polygon and what its edges are to `frame`.
+fn push_screen(
+    frame: &mut ProjectedFrame,
+    flags: impl Iterator<Item = EdgeFlags>,
+    vertices: &[ScreenVertex],
+    face: FaceId,
+    (colour, alpha): ([u8; 3], u8),
+) {
+    let start = frame.vertices.len() as u32;
+    frame.edge_flags.extend(flags);
+    frame.vertices.extend_from_slice(vertices);
+    frame.polygons.push(ProjectedPolygon {
+        start,
+        end: frame.vertices.len() as u32,
+        face,
+        colour,
+        alpha,
+    });
 }
 
 #[cfg(test)]
@@ -431,5 +522,51 @@ mod tests {
         frame.truncate(1);
         assert_eq!(frame.polygons().len(), 1);
         assert_eq!(frame.vertices(&frame.polygons()[0]).len(), 4);
+    }
+
+    #[test]
+    fn shared_vertices_project_as_a_polygon_of_its_own_does() {
+        // A tree's fragments share pooled vertices, worked out once a frame and sent
+        // straight to the screen when nothing clips them; the same polygons as polygons
+        // of their own are clipped and projected vertex by vertex. From inside the teapot
+        // scene, near planes and guard bands cut many of them.
+        let scene = crate::scene::builtin("teapot", &crate::SceneOptions::default())
+            .expect("a built-in scene")
+            .expect("it loads");
+        let tree = crate::BspTree::build_scene(&scene, &crate::BuildOptions::for_scene(&scene))
+            .expect("it builds");
+        let (mut unclipped, mut clipped) = (0, 0);
+        for eye in [[0.0, 1.5, 6.0], [0.3, 1.0, 0.4], [2.0, 0.2, -0.5]] {
+            let camera = Camera::new(
+                DVec3::from(eye),
+                DVec3::new(0.0, 1.0, 0.0),
+                DVec3::Y,
+                70.0,
+                (160, 120),
+                0.05,
+                50.0,
+            )
+            .unwrap();
+            let (mut pooled, mut owned) = (Projector::new(&camera), Projector::new(&camera));
+            for fragment in tree.fragments() {
+                let own = fragment.to_polygon();
+                let (mut a, mut b) = (ProjectedFrame::new(), ProjectedFrame::new());
+                let drawn = pooled.project(fragment, [1, 2, 3], 255, &mut a);
+                assert_eq!(drawn, owned.project(&own, [1, 2, 3], 255, &mut b));
+                assert_eq!(a.polygons(), b.polygons());
+                if let Some(p) = a.polygons().first() {
+                    assert_eq!(a.vertices(p), b.vertices(&b.polygons()[0]));
+                    if a.vertices(p).len() == fragment.vertex_count() {
+                        unclipped += 1;
+                    } else {
+                        clipped += 1;
+                    }
+                }
+            }
+        }
+        assert!(
+            unclipped > 1000 && clipped > 20,
+            "{unclipped} unclipped, {clipped} clipped"
+        );
     }
 }

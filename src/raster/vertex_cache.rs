@@ -2,15 +2,17 @@
 //!
 //! A tree's fragments index one vertex pool (`bsp::store`): a mesh vertex is a corner of
 //! about six triangles, and a point where a split cut an edge is a corner of both pieces.
-//! The projector looks each pooled corner up here and transforms it into view space only
-//! the first time a frame meets it. Lazily, not the whole pool up front: a front-to-back
-//! frame that skips hidden subtrees never meets most of a city's vertices.
+//! The projector looks each pooled corner up here and works out what it needs of it (its
+//! view-space position and, where no clipping plane cuts near it, its screen position)
+//! only the first time a frame meets it. Lazily, not the whole pool up front: a
+//! front-to-back frame that skips hidden subtrees never meets most of a city's vertices.
 
-use glam::{DMat4, DVec3};
+use glam::DVec3;
 
-/// View-space positions of one vertex pool, each stamped with the frame that worked it out.
+/// What was worked out for each vertex of one vertex pool, each stamped with the frame
+/// that worked it out.
 #[derive(Clone, Debug, Default)]
-pub(super) struct VertexCache {
+pub(super) struct VertexCache<T> {
     /// The pool the cache is bound to this frame (its address and length), if any.
     bound: Option<(usize, usize)>,
     /// Whether the cache was bound during the current frame: a second pool in the same
@@ -18,10 +20,10 @@ pub(super) struct VertexCache {
     bound_this_frame: bool,
     frame: u32,
     stamps: Vec<u32>,
-    positions: Vec<DVec3>,
+    values: Vec<T>,
 }
 
-impl VertexCache {
+impl<T: Copy + Default> VertexCache<T> {
     /// Starts a new frame: every cached position is out of date.
     pub(super) fn next_frame(&mut self) {
         self.bound_this_frame = false;
@@ -33,20 +35,21 @@ impl VertexCache {
         }
     }
 
-    /// Vertex `index` of `pool` in view space, transformed by `view` at most once a frame.
+    /// What `work` makes of vertex `index` of `pool`, worked out at most once a frame
+    /// (the frame's camera is `work`'s to know: the same every call of a frame).
     #[inline]
-    pub(super) fn view_position(&mut self, pool: &[DVec3], index: u32, view: &DMat4) -> DVec3 {
+    pub(super) fn get(&mut self, pool: &[DVec3], index: u32, work: impl FnOnce(DVec3) -> T) -> T {
         let i = index as usize;
         if !self.binds(pool) {
-            return view.transform_point3(pool[i]);
+            return work(pool[i]);
         }
         if self.stamps[i] == self.frame {
-            return self.positions[i];
+            return self.values[i];
         }
-        let position = view.transform_point3(pool[i]);
+        let value = work(pool[i]);
         self.stamps[i] = self.frame;
-        self.positions[i] = position;
-        position
+        self.values[i] = value;
+        value
     }
 
     /// Whether the cache holds `pool`'s positions, binding it to `pool` if this frame has
@@ -65,7 +68,7 @@ impl VertexCache {
             self.bound = Some(key);
             self.stamps.clear();
             self.stamps.resize(pool.len(), 0);
-            self.positions.resize(pool.len(), DVec3::ZERO);
+            self.values.resize(pool.len(), T::default());
             if self.frame == 0 {
                 self.frame = 1;
             }
@@ -77,11 +80,13 @@ impl VertexCache {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::DMat4;
 
     /// Asserts that the cache gives exactly the transformed vertex.
-    fn assert_exact(cache: &mut VertexCache, pool: &[DVec3], index: u32, view: &DMat4) {
+    fn assert_exact(cache: &mut VertexCache<DVec3>, pool: &[DVec3], index: u32, view: &DMat4) {
         let expected = view.transform_point3(pool[index as usize]);
-        assert_eq!(cache.view_position(pool, index, view), expected);
+        let got = cache.get(pool, index, |p| view.transform_point3(p));
+        assert_eq!(got, expected);
     }
 
     #[test]
