@@ -32,7 +32,9 @@
 
 use super::project::{ScreenVertex, screen_bounds};
 use super::rasterise::for_each_fan_piece;
-use super::samples::{MaskWord, Pattern, SIXTEEN, all_samples, samples_inside};
+#[cfg(target_arch = "x86_64")]
+use super::samples::Avx2;
+use super::samples::{MaskWord, Pattern, Portable, SIXTEEN, SampleTest, all_samples};
 
 /// Samples per pixel of a translucent frame with anti-aliasing.
 const SAMPLES: usize = 16;
@@ -281,7 +283,7 @@ impl Compositor {
             unsafe { self.fill_avx2(pixels, vertices, (colour, alpha), anti_alias) };
             return;
         }
-        self.fill_portable(pixels, vertices, (colour, alpha), anti_alias);
+        self.fill_portable(pixels, vertices, (colour, alpha), anti_alias, Portable);
     }
 
     /// [`fill_portable`](Self::fill_portable) compiled for AVX2: to be called only where
@@ -295,7 +297,9 @@ impl Compositor {
         paint: ([u8; 3], u8),
         anti_alias: bool,
     ) {
-        self.fill_portable(pixels, vertices, paint, anti_alias);
+        // SAFETY: this is compiled for AVX2 and called only where the processor has it.
+        let test = unsafe { Avx2::new_unchecked() };
+        self.fill_portable(pixels, vertices, paint, anti_alias, test);
     }
 
     #[inline(always)]
@@ -305,13 +309,14 @@ impl Compositor {
         vertices: &[ScreenVertex],
         (colour, alpha): ([u8; 3], u8),
         anti_alias: bool,
+        test: impl SampleTest,
     ) {
         if vertices.len() <= MAX_EDGES {
             // The common case, called directly so that it is compiled into the caller.
-            self.fill_convex(pixels, vertices, colour, alpha, anti_alias);
+            self.fill_convex(pixels, vertices, (colour, alpha), anti_alias, test);
         } else {
             for_each_fan_piece(vertices, MAX_EDGES, |piece| {
-                self.fill_convex(pixels, piece, colour, alpha, anti_alias);
+                self.fill_convex(pixels, piece, (colour, alpha), anti_alias, test);
             });
         }
     }
@@ -321,9 +326,9 @@ impl Compositor {
         &mut self,
         pixels: &mut BandPixels<'_>,
         vertices: &[ScreenVertex],
-        colour: [u8; 3],
-        alpha: u8,
+        (colour, alpha): ([u8; 3], u8),
         anti_alias: bool,
+        test: impl SampleTest,
     ) {
         let rows = BandRows {
             width: pixels.width,
@@ -338,7 +343,7 @@ impl Compositor {
             if self.slots.len() != band_pixels {
                 self.slots = vec![0; band_pixels];
             }
-            self.fill_masked(pixels, (x0, x1, y0, y1), colour, alpha);
+            self.fill_masked(pixels, (x0, x1, y0, y1), (colour, alpha), test);
         } else {
             self.fill_centres(pixels, (x0, x1, y0, y1), colour, alpha);
         }
@@ -424,8 +429,8 @@ impl Compositor {
         &mut self,
         pixels: &mut BandPixels<'_>,
         bounds: (u32, u32, u32, u32),
-        colour: [u8; 3],
-        alpha: u8,
+        (colour, alpha): ([u8; 3], u8),
+        test: impl SampleTest,
     ) {
         let (width, band_y0) = (pixels.width as usize, pixels.y0);
         let Self {
@@ -444,7 +449,7 @@ impl Compositor {
             paint: (colour, alpha),
         };
         let polygon = ScanPolygon::<SAMPLES>::new(edges, offsets, quads);
-        scan(&polygon, (width, band_y0), bounds, &mut blend);
+        scan(&polygon, (width, band_y0), bounds, &mut blend, test);
     }
 
     /// Accumulates an opaque polygon front to back into per-pixel sample masks of the
@@ -470,7 +475,7 @@ impl Compositor {
             unsafe { self.accumulate_avx2(target, band, polygon, pattern) };
             return;
         }
-        self.accumulate_portable(target, band, polygon, pattern);
+        self.accumulate_portable(target, band, polygon, pattern, Portable);
     }
 
     /// [`accumulate_portable`](Self::accumulate_portable) compiled for AVX2 and POPCNT:
@@ -484,7 +489,9 @@ impl Compositor {
         polygon: (&[ScreenVertex], [u8; 3]),
         pattern: &Pattern<N>,
     ) {
-        self.accumulate_portable(target, band, polygon, pattern);
+        // SAFETY: this is compiled for AVX2 and called only where the processor has it.
+        let test = unsafe { Avx2::new_unchecked() };
+        self.accumulate_portable(target, band, polygon, pattern, test);
     }
 
     #[inline(always)]
@@ -494,6 +501,7 @@ impl Compositor {
         (width, y0, y1): (u32, u32, u32),
         (vertices, colour): (&[ScreenVertex], [u8; 3]),
         pattern: &Pattern<N>,
+        test: impl SampleTest,
     ) {
         const { assert!(W::SAMPLES == N, "a mask word of another sample count") };
         let mut accumulate = Accumulate {
@@ -504,10 +512,10 @@ impl Compositor {
         let rows = BandRows { width, y0, y1 };
         if vertices.len() <= MAX_EDGES {
             // The common case, called directly so that it is compiled into the caller.
-            self.accumulate_convex(vertices, &rows, pattern, &mut accumulate);
+            self.accumulate_convex(vertices, &rows, pattern, &mut accumulate, test);
         } else {
             for_each_fan_piece(vertices, MAX_EDGES, |piece| {
-                self.accumulate_convex(piece, &rows, pattern, &mut accumulate);
+                self.accumulate_convex(piece, &rows, pattern, &mut accumulate, test);
             });
         }
     }
@@ -519,10 +527,17 @@ impl Compositor {
         rows: &BandRows,
         pattern: &Pattern<N>,
         accumulate: &mut Accumulate<'_, W>,
+        test: impl SampleTest,
     ) {
         if let Some(bounds) = self.set_up(vertices, rows, pattern) {
             let polygon = ScanPolygon::<N>::new(&self.edges, &self.offsets, &self.quads);
-            scan(&polygon, (rows.width as usize, rows.y0), bounds, accumulate);
+            scan(
+                &polygon,
+                (rows.width as usize, rows.y0),
+                bounds,
+                accumulate,
+                test,
+            );
         }
     }
 
@@ -583,6 +598,7 @@ fn scan<const N: usize>(
     (width, band_y0): (usize, u32),
     (x0, x1, y0, y1): (u32, u32, u32, u32),
     visitor: &mut impl PixelVisitor,
+    test: impl SampleTest,
 ) {
     let ScanPolygon {
         edges,
@@ -632,7 +648,7 @@ fn scan<const N: usize>(
                 let k = crossing.trailing_zeros() as usize;
                 crossing &= crossing - 1;
                 let corner = corners[k / 4][k % 4];
-                mask &= samples_inside(&offsets[k], corner, edges[k].inclusive);
+                mask &= test.inside(&offsets[k], corner, edges[k].inclusive);
             }
             if mask != 0 {
                 visitor.visit(pixel, mask);
@@ -799,7 +815,7 @@ mod tests {
         let mut offsets = Vec::new();
         SIXTEEN.push_offsets(edge.a, edge.b, &mut offsets);
         let offsets: &[f32; SAMPLES] = offsets.as_slice().try_into().expect("16 offsets");
-        samples_inside(offsets, edge.at(0.0, 0.0) as f32, edge.inclusive)
+        crate::raster::samples::samples_inside(offsets, edge.at(0.0, 0.0) as f32, edge.inclusive)
     }
 
     #[test]
@@ -923,7 +939,13 @@ mod tests {
             if vector {
                 compositor.accumulate(target, (w, 0, h), (polygon, colour), pattern);
             } else {
-                compositor.accumulate_portable(target, (w, 0, h), (polygon, colour), pattern);
+                compositor.accumulate_portable(
+                    target,
+                    (w, 0, h),
+                    (polygon, colour),
+                    pattern,
+                    Portable,
+                );
             }
         }
         (masks, sums)

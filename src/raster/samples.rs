@@ -91,6 +91,84 @@ pub(super) fn samples_inside<const N: usize>(
     bits
 }
 
+/// How a scan finds the samples inside an edge: [`samples_inside`], the same for every
+/// processor, or a build of it for one processor's vector instructions. (The compiler
+/// does not make one comparison and one "move mask" of eight samples out of the loop
+/// above, so the AVX2 build says so itself.)
+pub(super) trait SampleTest: Copy {
+    /// As [`samples_inside`], with exactly its answer.
+    fn inside<const N: usize>(self, offsets: &[f32; N], corner: f32, inclusive: bool) -> u64;
+}
+
+/// [`samples_inside`] as written, for any processor.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Portable;
+
+impl SampleTest for Portable {
+    #[inline(always)]
+    fn inside<const N: usize>(self, offsets: &[f32; N], corner: f32, inclusive: bool) -> u64 {
+        samples_inside(offsets, corner, inclusive)
+    }
+}
+
+/// [`samples_inside`] eight samples at a time in AVX2: one addition, one comparison and
+/// one move of the eight sign bits. The same sums and comparisons as the portable loop
+/// (an `f32` addition, then `>=` or `>` against zero, false for NaN), so the same bits.
+/// Only to be had where the processor has AVX2 ([`Avx2::new_unchecked`]).
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Avx2(());
+
+#[cfg(target_arch = "x86_64")]
+impl Avx2 {
+    /// The AVX2 sample test.
+    ///
+    /// # Safety
+    ///
+    /// The processor must have AVX2.
+    #[inline(always)]
+    pub(super) unsafe fn new_unchecked() -> Self {
+        Self(())
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl SampleTest for Avx2 {
+    #[inline(always)]
+    fn inside<const N: usize>(self, offsets: &[f32; N], corner: f32, inclusive: bool) -> u64 {
+        // SAFETY: an `Avx2` exists only where the processor has AVX2.
+        unsafe { samples_inside_avx2(offsets, corner, inclusive) }
+    }
+}
+
+/// [`samples_inside`] in AVX2 for whole groups of eight samples; fewer than eight (the
+/// 4-sample pattern) go through the portable loop.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn samples_inside_avx2<const N: usize>(offsets: &[f32; N], corner: f32, inclusive: bool) -> u64 {
+    use std::arch::x86_64::{
+        _CMP_GE_OQ, _CMP_GT_OQ, _mm256_add_ps, _mm256_cmp_ps, _mm256_loadu_ps, _mm256_movemask_ps,
+        _mm256_set1_ps, _mm256_setzero_ps,
+    };
+    if !N.is_multiple_of(8) {
+        return samples_inside(offsets, corner, inclusive);
+    }
+    let (corners, zero) = (_mm256_set1_ps(corner), _mm256_setzero_ps());
+    let mut bits = 0u64;
+    for (group, eight) in offsets.as_chunks::<8>().0.iter().enumerate() {
+        // SAFETY: `eight` is eight `f32`s, and an unaligned load reads any of them.
+        let values = _mm256_add_ps(corners, unsafe { _mm256_loadu_ps(eight.as_ptr()) });
+        let inside = if inclusive {
+            _mm256_cmp_ps::<_CMP_GE_OQ>(values, zero)
+        } else {
+            _mm256_cmp_ps::<_CMP_GT_OQ>(values, zero)
+        };
+        bits |= u64::from(_mm256_movemask_ps(inside) as u8) << (8 * group);
+    }
+    bits
+}
+
 /// Every sample of an `N`-sample pixel, as bits.
 #[inline(always)]
 pub(super) const fn all_samples<const N: usize>() -> u64 {
@@ -301,6 +379,58 @@ mod tests {
                 one | other,
                 all_samples::<64>(),
                 "({a}, {b}, {c}): a sample missed"
+            );
+        }
+    }
+
+    #[test]
+    fn the_avx2_sample_test_takes_the_portable_ones_samples() {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2, checked just above.
+            let avx2 = unsafe { Avx2::new_unchecked() };
+            let mut random = crate::rng::SplitMix64::new(7);
+            let mut unit = || (random.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0;
+            let (mut ties, mut partial) = (0, 0);
+            for case in 0..2000 {
+                let (a, b) = (unit(), unit());
+                let mut offsets = Vec::new();
+                SIXTEEN.push_offsets(a, b, &mut offsets);
+                SIXTY_FOUR.push_offsets(a, b, &mut offsets);
+                let (sixteen, sixty_four) = offsets.split_at(16);
+                let sixteen: &[f32; 16] = sixteen.try_into().expect("16 offsets");
+                let sixty_four: &[f32; 64] = sixty_four.try_into().expect("64 offsets");
+                // Every fourth corner lies exactly on a sample, where inclusion decides.
+                let corner = if case % 4 == 0 {
+                    ties += 1;
+                    -sixteen[case % 16]
+                } else {
+                    (unit() * 1.5) as f32
+                };
+                for inclusive in [false, true] {
+                    let want = samples_inside(sixteen, corner, inclusive);
+                    assert_eq!(
+                        avx2.inside(sixteen, corner, inclusive),
+                        want,
+                        "{a} {b} {corner}"
+                    );
+                    partial += usize::from(want != 0 && want != all_samples::<16>());
+                    let want = samples_inside(sixty_four, corner, inclusive);
+                    assert_eq!(
+                        avx2.inside(sixty_four, corner, inclusive),
+                        want,
+                        "{a} {b} {corner}"
+                    );
+                }
+                let four = &sixteen[..4].try_into().expect("4 offsets");
+                assert_eq!(
+                    avx2.inside::<4>(four, corner, true),
+                    samples_inside::<4>(four, corner, true)
+                );
+            }
+            assert!(
+                ties == 500 && partial > 1000,
+                "{ties} ties, {partial} partial"
             );
         }
     }
