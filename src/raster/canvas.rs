@@ -39,6 +39,7 @@ use glam::DVec2;
 use rayon::prelude::*;
 use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, PixmapMut, Shader, Transform};
 
+use super::colour_sum::{ColourSum, Spread};
 use super::composite::{BandPixels, Compositor, div_255};
 use super::coverage::Coverage;
 use super::edges::{EdgeStyle, with_outline_quads};
@@ -79,7 +80,7 @@ pub struct Canvas {
     coverage: Vec<u8>,
     /// Per pixel, the sum of coverage times colour (at most 255 * 255, so `u16` holds it);
     /// for [`Mode::Masks`], of the taken samples' colours (at most 64 * 255).
-    colour: Vec<[u16; 3]>,
+    colour: Vec<ColourSum>,
     /// The samples taken per pixel, a bit each, for [`Mode::Masks`] (see `masks.rs`).
     masks: MaskPlane,
     bands: Vec<Band>,
@@ -159,7 +160,7 @@ enum Target<'a> {
     },
     Saturate {
         coverage: &'a mut [u8],
-        colour: &'a mut [[u16; 3]],
+        colour: &'a mut [ColourSum],
     },
     /// The band's rows of the pixmap and of the coverage (255 where written).
     Once {
@@ -169,7 +170,7 @@ enum Target<'a> {
     /// The band's sample masks and colour sums, its first row, and one past its last.
     Masks {
         masks: MaskRows<'a>,
-        colour: &'a mut [[u16; 3]],
+        colour: &'a mut [ColourSum],
         rows: (u32, u32),
     },
 }
@@ -208,7 +209,7 @@ impl Canvas {
             background: [255; 3],
             mode: Mode::Over { anti_alias: false },
             coverage: vec![0; pixels],
-            colour: vec![[0; 3]; pixels],
+            colour: vec![ColourSum::ZERO; pixels],
             masks: MaskPlane::new(SampleCount::default(), pixels),
             bands,
             strips,
@@ -254,7 +255,7 @@ impl Canvas {
             // A picture begun and never finished: its accumulation is still there.
             Mode::Saturate | Mode::Masks | Mode::Once => {
                 self.coverage.fill(0);
-                self.colour.fill([0; 3]);
+                self.colour.fill(ColourSum::ZERO);
                 self.masks.clear();
             }
             Mode::Composite { .. } => self.resolve_composite(),
@@ -927,7 +928,7 @@ impl Band {
     fn fill_saturate(
         &mut self,
         coverage: &mut [u8],
-        sums: &mut [[u16; 3]],
+        sums: &mut [ColourSum],
         width: u32,
         vertices: &[ScreenVertex],
         colour: [u8; 3],
@@ -962,7 +963,7 @@ impl Band {
                 .iter()
                 .map(|p| ((p.x - origin.0) as f32, (p.y - origin.1) as f32)),
         );
-        let colour = colour.map(u16::from);
+        let colour = Spread::new(colour);
         let first_row = (region.y0 - self.y0) as usize;
         self.coverage.fill(
             &self.local,
@@ -976,10 +977,7 @@ impl Band {
                     let share = share.min(255 - *used);
                     if share > 0 {
                         *used += share;
-                        let share = u16::from(share);
-                        for c in 0..3 {
-                            sum[c] += share * colour[c];
-                        }
+                        sum.add(colour, u16::from(share));
                     }
                 }
             },

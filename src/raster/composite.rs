@@ -30,6 +30,7 @@
 //! it, and the resolve writes their mean back. Without anti-aliasing there is one sample,
 //! at the pixel centre.
 
+use super::colour_sum::{ColourSum, Spread};
 use super::project::{ScreenVertex, screen_bounds};
 use super::rasterise::for_each_fan_piece;
 #[cfg(target_arch = "x86_64")]
@@ -462,7 +463,7 @@ impl Compositor {
     /// samples a pixel takes) where the processor has them: the same picture.
     pub(super) fn accumulate<W: MaskWord, const N: usize>(
         &mut self,
-        target: (&mut [W], &mut [[u16; 3]]),
+        target: (&mut [W], &mut [ColourSum]),
         band: (u32, u32, u32),
         polygon: (&[ScreenVertex], [u8; 3]),
         pattern: &Pattern<N>,
@@ -484,7 +485,7 @@ impl Compositor {
     #[target_feature(enable = "avx2,popcnt")]
     fn accumulate_avx2<W: MaskWord, const N: usize>(
         &mut self,
-        target: (&mut [W], &mut [[u16; 3]]),
+        target: (&mut [W], &mut [ColourSum]),
         band: (u32, u32, u32),
         polygon: (&[ScreenVertex], [u8; 3]),
         pattern: &Pattern<N>,
@@ -497,7 +498,7 @@ impl Compositor {
     #[inline(always)]
     fn accumulate_portable<W: MaskWord, const N: usize>(
         &mut self,
-        (covered, sums): (&mut [W], &mut [[u16; 3]]),
+        (covered, sums): (&mut [W], &mut [ColourSum]),
         (width, y0, y1): (u32, u32, u32),
         (vertices, colour): (&[ScreenVertex], [u8; 3]),
         pattern: &Pattern<N>,
@@ -507,7 +508,7 @@ impl Compositor {
         let mut accumulate = Accumulate {
             covered,
             sums,
-            colour,
+            colour: Spread::new(colour),
         };
         let rows = BandRows { width, y0, y1 };
         if vertices.len() <= MAX_EDGES {
@@ -701,8 +702,8 @@ impl PixelVisitor for Blend<'_, '_, '_> {
 /// `sums`.
 struct Accumulate<'a, W> {
     covered: &'a mut [W],
-    sums: &'a mut [[u16; 3]],
-    colour: [u8; 3],
+    sums: &'a mut [ColourSum],
+    colour: Spread,
 }
 
 impl<W: MaskWord> PixelVisitor for Accumulate<'_, W> {
@@ -719,9 +720,7 @@ impl<W: MaskWord> PixelVisitor for Accumulate<'_, W> {
             self.covered[pixel] = W::from_bits(taken | new);
             // At most 64 samples of 255 each: the sum stays within `u16`.
             let n = new.count_ones() as u16;
-            for (sum, &c) in self.sums[pixel].iter_mut().zip(&self.colour) {
-                *sum += u16::from(c) * n;
-            }
+            self.sums[pixel].add(self.colour, n);
         }
     }
 }
@@ -928,10 +927,10 @@ mod tests {
         polygons: &[Vec<ScreenVertex>],
         pattern: &Pattern<N>,
         vector: bool,
-    ) -> (Vec<W>, Vec<[u16; 3]>) {
+    ) -> (Vec<W>, Vec<ColourSum>) {
         let (w, h) = (40u32, 30u32);
         let mut masks = vec![W::default(); (w * h) as usize];
-        let mut sums = vec![[0u16; 3]; (w * h) as usize];
+        let mut sums = vec![ColourSum::ZERO; (w * h) as usize];
         let mut compositor = Compositor::default();
         for (i, polygon) in polygons.iter().enumerate() {
             let colour = [(i * 37 % 256) as u8, (i * 11 % 256) as u8, 200];

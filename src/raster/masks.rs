@@ -18,6 +18,7 @@
 use rayon::prelude::*;
 use tiny_skia::Pixmap;
 
+use super::colour_sum::ColourSum;
 use super::composite::Compositor;
 use super::project::ScreenVertex;
 use super::samples::{FOUR, MaskWord, SIXTEEN, SIXTY_FOUR, SampleCount};
@@ -76,7 +77,7 @@ impl MaskPlane {
 
     /// Writes each pixel's samples resolved over the background into the pixmap and
     /// clears the masks and the colour sums for the next picture.
-    pub fn resolve(&mut self, pixmap: &mut Pixmap, sums: &mut [[u16; 3]], background: [u8; 3]) {
+    pub fn resolve(&mut self, pixmap: &mut Pixmap, sums: &mut [ColourSum], background: [u8; 3]) {
         match self {
             Self::Four(masks) => resolve_plane(pixmap, masks, sums, background),
             Self::Sixteen(masks) => resolve_plane(pixmap, masks, sums, background),
@@ -89,7 +90,7 @@ impl MaskPlane {
 fn resolve_plane<W: MaskWord>(
     pixmap: &mut Pixmap,
     masks: &mut [W],
-    sums: &mut [[u16; 3]],
+    sums: &mut [ColourSum],
     background: [u8; 3],
 ) {
     resolve_rows(pixmap, masks, sums, |bytes, masks, sums| {
@@ -111,7 +112,7 @@ fn resolve_plane<W: MaskWord>(
 fn resolve_block_popcnt<W: MaskWord>(
     bytes: &mut [u8],
     masks: &mut [W],
-    sums: &mut [[u16; 3]],
+    sums: &mut [ColourSum],
     background: [u8; 3],
 ) {
     resolve_block(bytes, masks, sums, background);
@@ -124,7 +125,7 @@ fn resolve_block_popcnt<W: MaskWord>(
 fn resolve_block<W: MaskWord>(
     bytes: &mut [u8],
     masks: &mut [W],
-    sums: &mut [[u16; 3]],
+    sums: &mut [ColourSum],
     background: [u8; 3],
 ) {
     const RUN: usize = 8;
@@ -149,7 +150,7 @@ fn resolve_block<W: MaskWord>(
 fn resolve_each<W: MaskWord>(
     bytes: &mut [u8],
     masks: &mut [W],
-    sums: &mut [[u16; 3]],
+    sums: &mut [ColourSum],
     background: [u8; 3],
 ) {
     let [r, g, b] = background;
@@ -158,10 +159,10 @@ fn resolve_each<W: MaskWord>(
             pixel.copy_from_slice(&[r, g, b, 255]);
             continue;
         }
-        let [r, g, b] = resolve_mask(*mask, *sum, background);
+        let [r, g, b] = resolve_mask(*mask, sum.channels(), background);
         pixel.copy_from_slice(&[r, g, b, 255]);
         *mask = W::default();
-        *sum = [0; 3];
+        *sum = ColourSum::ZERO;
     }
 }
 
@@ -207,7 +208,7 @@ impl<'a> MaskRows<'a> {
     pub fn accumulate(
         &mut self,
         compositor: &mut Compositor,
-        sums: &mut [[u16; 3]],
+        sums: &mut [ColourSum],
         band: (u32, u32, u32),
         polygon: (&[ScreenVertex], [u8; 3]),
     ) {
@@ -240,8 +241,8 @@ fn resolve_mask<W: MaskWord>(taken: W, sums: [u16; 3], background: [u8; 3]) -> [
 pub(super) fn resolve_rows<T: Send>(
     pixmap: &mut Pixmap,
     accumulation: &mut [T],
-    colour: &mut [[u16; 3]],
-    block: impl Fn(&mut [u8], &mut [T], &mut [[u16; 3]]) + Sync,
+    colour: &mut [ColourSum],
+    block: impl Fn(&mut [u8], &mut [T], &mut [ColourSum]) + Sync,
 ) {
     const ROWS: usize = 16;
     let width = pixmap.width() as usize;
@@ -259,14 +260,14 @@ pub(super) fn resolve_rows<T: Send>(
 pub(super) fn resolve_pixels<T: Copy + Default>(
     bytes: &mut [u8],
     accumulation: &mut [T],
-    colour: &mut [[u16; 3]],
+    colour: &mut [ColourSum],
     colour_of: impl Fn(T, [u16; 3]) -> [u8; 3],
 ) {
     for ((pixel, taken), sum) in bytes.chunks_exact_mut(4).zip(accumulation).zip(colour) {
-        pixel[..3].copy_from_slice(&colour_of(*taken, *sum));
+        pixel[..3].copy_from_slice(&colour_of(*taken, sum.channels()));
         pixel[3] = 255;
         *taken = T::default();
-        *sum = [0; 3];
+        *sum = ColourSum::ZERO;
     }
 }
 

@@ -34,6 +34,7 @@
 
 mod abuffer;
 mod canvas;
+mod colour_sum;
 mod composite;
 mod coverage;
 mod edge_flags;

@@ -1,0 +1,70 @@
+//! A pixel's running sum of colour shares, as anti-aliasing front to back keeps it: each
+//! fragment adds its colour times its share of the pixel (samples taken, or coverage),
+//! and the resolve divides. The three channels sit in 16-bit lanes of one word, so that
+//! adding a share is one multiplication and one addition rather than three of each.
+
+/// A colour spread over the lanes of a [`ColourSum`], to be multiplied by a share.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Spread(u64);
+
+impl Spread {
+    /// `colour`'s channels in lanes 0, 1 and 2.
+    #[inline(always)]
+    pub(super) fn new([r, g, b]: [u8; 3]) -> Self {
+        Self(u64::from(r) | u64::from(g) << 16 | u64::from(b) << 32)
+    }
+}
+
+/// Three channels of summed colour shares, 16 bits each. A lane cannot carry into the
+/// next as long as the shares added to one pixel sum to at most 257 (then no channel
+/// exceeds 257 x 255 = 65,535): 64 samples at most with masks, 255 with saturating
+/// coverage.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(super) struct ColourSum(u64);
+
+impl ColourSum {
+    /// Nothing added.
+    pub(super) const ZERO: Self = Self(0);
+
+    /// Adds `share` times the spread colour.
+    #[inline(always)]
+    pub(super) fn add(&mut self, colour: Spread, share: u16) {
+        debug_assert!(
+            self.channels()
+                .iter()
+                .zip(Self(colour.0).channels())
+                .all(|(&sum, c)| u32::from(sum) + u32::from(c) * u32::from(share) <= 0xFFFF),
+            "a colour sum's channel overflows"
+        );
+        self.0 += colour.0 * u64::from(share);
+    }
+
+    /// The channels' sums.
+    #[inline(always)]
+    pub(super) fn channels(self) -> [u16; 3] {
+        [self.0 as u16, (self.0 >> 16) as u16, (self.0 >> 32) as u16]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shares_add_up_channel_by_channel() {
+        let mut sum = ColourSum::ZERO;
+        // 64 samples of white, the most masks take: every lane at its 16,320, no carry.
+        sum.add(Spread::new([255, 255, 255]), 64);
+        assert_eq!(sum.channels(), [16_320; 3]);
+        let mut sum = ColourSum::ZERO;
+        sum.add(Spread::new([10, 0, 255]), 200);
+        sum.add(Spread::new([255, 7, 1]), 55);
+        assert_eq!(sum.channels(), [2000 + 14_025, 385, 51_000 + 55]);
+        // Saturating coverage: 255 shares of white reach 65,025 and stay in their lanes.
+        let mut sum = ColourSum::ZERO;
+        for _ in 0..5 {
+            sum.add(Spread::new([255, 255, 255]), 51);
+        }
+        assert_eq!(sum.channels(), [65_025; 3]);
+    }
+}
