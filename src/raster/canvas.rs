@@ -1159,16 +1159,29 @@ fn write_spans(
     let [r, g, b] = colour;
     let (pixels, _) = bytes.as_chunks_mut::<4>();
     let mut writes = 0;
-    for span in spans {
-        let row = span.y as usize * width as usize;
-        let run = row + span.left as usize..row + span.right as usize;
-        for (pixel, written) in pixels[run.clone()].iter_mut().zip(&mut coverage[run]) {
+    let mut write = |pixels: &mut [[u8; 4]], coverage: &mut [u8]| {
+        for (pixel, written) in pixels.iter_mut().zip(coverage) {
             if *written == 0 {
                 *pixel = [r, g, b, 255];
                 *written = 255;
                 writes += 1;
             }
         }
+    };
+    for span in spans {
+        let row = span.y as usize * width as usize;
+        let run = row + span.left as usize..row + span.right as usize;
+        // Eight pixels at a time: most of a hidden fragment's pixels are written already
+        // (coverage 255, the only other value), which one word says for all eight.
+        let (pixels, coverage) = (&mut pixels[run.clone()], &mut coverage[run]);
+        let (eights, rest) = coverage.as_chunks_mut::<8>();
+        let (pixel_eights, rest_pixels) = pixels.as_chunks_mut::<8>();
+        for (pixels, coverage) in pixel_eights.iter_mut().zip(eights) {
+            if u64::from_ne_bytes(*coverage) != u64::MAX {
+                write(pixels, coverage);
+            }
+        }
+        write(rest_pixels, rest);
     }
     writes
 }
