@@ -64,6 +64,14 @@ pub(super) struct SpanScan {
     spans: Vec<Span>,
     edges: Vec<Edge>,
     row: Vec<(i32, i32)>,
+    pairs: Vec<RowPair>,
+}
+
+/// The crossings of one row when it has at most two: `(x, winding)` each.
+#[derive(Clone, Copy, Debug, Default)]
+struct RowPair {
+    count: u8,
+    crossings: [(i32, i32); 2],
 }
 
 /// The clip as tiny-skia's edge clipper holds it: `0..width` x `0..height` in `f32`.
@@ -137,14 +145,11 @@ impl SpanScan {
         if self.edges.len() < 2 || stop_y <= start_y {
             return Scan::Spans;
         }
-        let right_clip = width;
-        walk(
-            &self.edges,
-            (start_y, stop_y),
-            right_clip,
-            &mut self.row,
-            &mut self.spans,
-        );
+        let rows = (start_y, stop_y);
+        if !walk_pairs(&self.edges, rows, width, &mut self.pairs, &mut self.spans) {
+            self.spans.clear();
+            walk(&self.edges, rows, width, &mut self.row, &mut self.spans);
+        }
         Scan::Spans
     }
 }
@@ -285,6 +290,67 @@ fn fdot6_div(a: i32, b: i32) -> i32 {
         let v = (i64::from(a) << 16) / i64::from(b);
         v.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
     }
+}
+
+/// [`walk`] for the usual ring, convex, whose every row meets exactly two edges: each
+/// edge steps down its own rows once, leaving its crossing in the row's pair, rather than
+/// every row asking every edge. Each crossing is the one [`walk`] finds (an edge's `x` at
+/// a row depends on the edge and the row alone), and a row of two crossings makes the
+/// same span. Returns `false`, with the spans unfinished, where a row meets more than
+/// two edges (a ring that is not convex after rounding): [`walk`] then does it all.
+fn walk_pairs(
+    edges: &[Edge],
+    (start_y, stop_y): (i32, i32),
+    right_clip: u32,
+    pairs: &mut Vec<RowPair>,
+    spans: &mut Vec<Span>,
+) -> bool {
+    pairs.clear();
+    pairs.resize((stop_y - start_y) as usize, RowPair::default());
+    for edge in edges {
+        let first = edge.first_y.max(start_y);
+        let last = edge.last_y.min(stop_y - 1);
+        let mut x = edge.x;
+        for y in first..=last {
+            let pair = &mut pairs[(y - start_y) as usize];
+            let Some(slot) = pair.crossings.get_mut(usize::from(pair.count)) else {
+                return false;
+            };
+            *slot = (x, edge.winding);
+            pair.count += 1;
+            x = x.wrapping_add(edge.dx);
+        }
+    }
+    for (y, pair) in (start_y..).zip(pairs.iter()) {
+        let [mut a, mut b] = pair.crossings;
+        match pair.count {
+            0 => continue,
+            1 => {
+                // A lone crossing: [`walk`] runs its row to the clip's right edge if it
+                // winds, as tiny-skia does.
+                return false;
+            }
+            _ => {}
+        }
+        if b.0 < a.0 {
+            std::mem::swap(&mut a, &mut b);
+        }
+        let round = |x: i32| ((x + 0x8000) >> 16) as u32;
+        let (left, right) = (round(a.0), round(b.0));
+        if a.1 + b.1 == 0 {
+            if right > left {
+                spans.push(Span {
+                    y: y as u32,
+                    left: left.min(right_clip),
+                    right: right.min(right_clip),
+                });
+            }
+        } else {
+            // Both wind the same way: not a convex ring's row.
+            return false;
+        }
+    }
+    true
 }
 
 /// tiny-skia's `walk_edges` for the non-zero rule: each row's edges in order of `x`,
@@ -519,6 +585,40 @@ mod tests {
         ];
         let (filled, _) = check_rings(&rings, size);
         assert!(filled >= 7, "{filled} filled");
+    }
+
+    #[test]
+    fn rings_that_are_not_convex_are_tiny_skias_too() {
+        // Random points in order: stars, bow ties, rings crossing themselves, where rows
+        // meet more than two edges or two winding the same way and the pairs give up.
+        let mut numbers = Numbers(0xD1B5_4A32_D192_ED03);
+        let size = (40, 32);
+        let rings: Vec<Vec<(f32, f32)>> = (0..3000)
+            .map(|case| {
+                let n = 3 + case % 8;
+                (0..n)
+                    .map(|_| (numbers.next() * 50.0 - 5.0, numbers.next() * 42.0 - 5.0))
+                    .collect()
+            })
+            .collect();
+        let (filled, _) = check_rings(&rings, size);
+        let mut declined = 0;
+        let (mut scan, mut pairs, mut spans) = (SpanScan::default(), Vec::new(), Vec::new());
+        for points in &rings {
+            scan.scan(points, size);
+            let rows = (0, size.1 as i32);
+            declined += usize::from(!walk_pairs(
+                &scan.edges,
+                rows,
+                size.0,
+                &mut pairs,
+                &mut spans,
+            ));
+        }
+        assert!(
+            filled > 2500 && declined > 1000,
+            "{filled} filled, {declined} declined"
+        );
     }
 
     #[test]
