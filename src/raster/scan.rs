@@ -325,11 +325,11 @@ fn walk_pairs(
         let [mut a, mut b] = pair.crossings;
         match pair.count {
             0 => continue,
-            1 => {
-                // A lone crossing: [`walk`] runs its row to the clip's right edge if it
-                // winds, as tiny-skia does.
-                return false;
-            }
+            // A lone crossing, or two winding the same way, cannot happen in a closed
+            // ring (its rows' windings sum to zero, edge ends being shared), but should
+            // rounding ever make one, [`walk`] runs such a row on to the clip's right
+            // edge, as tiny-skia does.
+            1 => return false,
             _ => {}
         }
         if b.0 < a.0 {
@@ -346,7 +346,6 @@ fn walk_pairs(
                 });
             }
         } else {
-            // Both wind the same way: not a convex ring's row.
             return false;
         }
     }
