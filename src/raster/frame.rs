@@ -178,8 +178,9 @@ impl<'a> Occlusion<'a> for CullingWalk<'_> {
 
     fn polygon(&mut self, polygon: PolygonRef<'a>) {
         self.scratch.clear();
-        let (colour, alpha) = (self.shader.colour(polygon), self.shader.alpha(polygon));
-        if !self.projector.project(polygon, colour, alpha, self.scratch) {
+        // Shaded only once it is to be filled: the walk's scenes are opaque (a translucent
+        // one is composited back to front), and most polygons it meets are not filled.
+        if !self.projector.project(polygon, [0; 3], 255, self.scratch) {
             return;
         }
         let vertices = self.scratch.vertices(&self.scratch.polygons()[0]);
@@ -193,7 +194,7 @@ impl<'a> Occlusion<'a> for CullingWalk<'_> {
             return;
         }
         self.stats.drawn += 1;
-        self.band.fill(vertices, colour);
+        self.band.fill(vertices, self.shader.colour(polygon));
     }
 }
 
