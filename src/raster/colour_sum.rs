@@ -39,6 +39,20 @@ impl ColourSum {
         self.0 += colour.0 * u64::from(share);
     }
 
+    /// The mean colour of `samples` samples (a power of two) when these sums are those of
+    /// the taken ones and the `free` others show `background`: each channel's
+    /// `(sum + free x background + samples / 2) / samples`, all three lanes at once (a
+    /// lane's quotient is at most 255, and what the shift brings down from the lane
+    /// above lands above its low byte).
+    #[inline(always)]
+    pub(super) fn mean(self, free: u32, background: Spread, samples: u32) -> [u8; 3] {
+        debug_assert!(samples.is_power_of_two() && free <= samples && samples <= 64);
+        let half = Spread::new([1; 3]).0 * u64::from(samples / 2);
+        let total = self.0 + background.0 * u64::from(free) + half;
+        let means = total >> samples.trailing_zeros();
+        [means as u8, (means >> 16) as u8, (means >> 32) as u8]
+    }
+
     /// The channels' sums.
     #[inline(always)]
     pub(super) fn channels(self) -> [u16; 3] {
@@ -66,5 +80,25 @@ mod tests {
             sum.add(Spread::new([255, 255, 255]), 51);
         }
         assert_eq!(sum.channels(), [65_025; 3]);
+    }
+
+    #[test]
+    fn the_mean_is_each_channels_rounded_quotient() {
+        let colours = [[0, 0, 0], [255, 255, 255], [1, 128, 254], [37, 200, 9]];
+        for samples in [4u32, 16, 64] {
+            for taken in 0..=samples {
+                for (i, &colour) in colours.iter().enumerate() {
+                    let background = colours[(i + 1) % colours.len()];
+                    let mut sum = ColourSum::ZERO;
+                    sum.add(Spread::new(colour), taken as u16);
+                    let free = samples - taken;
+                    let want: [u8; 3] = std::array::from_fn(|c| {
+                        let total = u32::from(colour[c]) * taken + u32::from(background[c]) * free;
+                        ((total + samples / 2) / samples) as u8
+                    });
+                    assert_eq!(sum.mean(free, Spread::new(background), samples), want);
+                }
+            }
+        }
     }
 }

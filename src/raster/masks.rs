@@ -18,7 +18,7 @@
 use rayon::prelude::*;
 use tiny_skia::Pixmap;
 
-use super::colour_sum::ColourSum;
+use super::colour_sum::{ColourSum, Spread};
 use super::composite::Compositor;
 use super::project::ScreenVertex;
 use super::samples::{FOUR, MaskWord, SIXTEEN, SIXTY_FOUR, SampleCount};
@@ -159,7 +159,7 @@ fn resolve_each<W: MaskWord>(
             pixel.copy_from_slice(&[r, g, b, 255]);
             continue;
         }
-        let [r, g, b] = resolve_mask(*mask, sum.channels(), background);
+        let [r, g, b] = resolve_mask(*mask, *sum, Spread::new(background));
         pixel.copy_from_slice(&[r, g, b, 255]);
         *mask = W::default();
         *sum = ColourSum::ZERO;
@@ -226,13 +226,9 @@ impl<'a> MaskRows<'a> {
 /// colours, and the background on the samples left free, averaged and rounded.
 #[inline]
 #[must_use]
-fn resolve_mask<W: MaskWord>(taken: W, sums: [u16; 3], background: [u8; 3]) -> [u8; 3] {
+fn resolve_mask<W: MaskWord>(taken: W, sums: ColourSum, background: Spread) -> [u8; 3] {
     let samples = W::SAMPLES as u32;
-    let free = samples - taken.bits().count_ones();
-    std::array::from_fn(|c| {
-        let total = u32::from(sums[c]) + free * u32::from(background[c]);
-        ((total + samples / 2) / samples) as u8
-    })
+    sums.mean(samples - taken.bits().count_ones(), background, samples)
 }
 
 /// Runs `block` on every block of rows of the pixmap (opaque RGBA8, so premultiplied
@@ -278,16 +274,18 @@ mod tests {
     #[test]
     fn a_mask_resolves_to_the_mean_of_its_samples_and_the_background_on_the_rest() {
         // Half the samples taken in black, on white: mid grey, at every count.
-        assert_eq!(resolve_mask(0b0011u8, [0; 3], [255; 3]), [128; 3]);
-        assert_eq!(resolve_mask(0x00FFu16, [0; 3], [255; 3]), [128; 3]);
-        assert_eq!(
-            resolve_mask(u64::from(u32::MAX), [0; 3], [255; 3]),
-            [128; 3]
-        );
+        let (none, white) = (ColourSum::ZERO, Spread::new([255; 3]));
+        assert_eq!(resolve_mask(0b0011u8, none, white), [128; 3]);
+        assert_eq!(resolve_mask(0x00FFu16, none, white), [128; 3]);
+        assert_eq!(resolve_mask(u64::from(u32::MAX), none, white), [128; 3]);
         // All taken: the mean of the sums alone.
-        let sums = [64 * 10, 64 * 20, 64 * 255];
-        assert_eq!(resolve_mask(u64::MAX, sums, [0; 3]), [10, 20, 255]);
-        assert_eq!(resolve_mask(0u8, [0; 3], [1, 2, 3]), [1, 2, 3]);
+        let mut sums = ColourSum::ZERO;
+        sums.add(Spread::new([10, 20, 255]), 64);
+        assert_eq!(
+            resolve_mask(u64::MAX, sums, Spread::new([0; 3])),
+            [10, 20, 255]
+        );
+        assert_eq!(resolve_mask(0u8, none, Spread::new([1, 2, 3])), [1, 2, 3]);
     }
 
     #[test]
