@@ -130,14 +130,30 @@ impl ProjectedFrame {
         colour: [u8; 3],
         alpha: u8,
     ) {
+        match flags {
+            Some(flags) => {
+                let flags = flags[..vertices.len()].iter().copied();
+                self.append(vertices, flags, face, (colour, alpha));
+            }
+            None => {
+                let flags = std::iter::repeat_n(EdgeFlags::NONE, vertices.len());
+                self.append(vertices, flags, face, (colour, alpha));
+            }
+        }
+    }
+
+    /// Appends a screen polygon and what its edges are (one per vertex).
+    fn append(
+        &mut self,
+        vertices: &[ScreenVertex],
+        flags: impl Iterator<Item = EdgeFlags>,
+        face: FaceId,
+        (colour, alpha): ([u8; 3], u8),
+    ) {
         let start = self.vertices.len() as u32;
         self.vertices.extend_from_slice(vertices);
-        match flags {
-            Some(flags) => self.edge_flags.extend_from_slice(&flags[..vertices.len()]),
-            None => self
-                .edge_flags
-                .extend(std::iter::repeat_n(EdgeFlags::NONE, vertices.len())),
-        }
+        self.edge_flags.extend(flags);
+        debug_assert_eq!(self.edge_flags.len(), self.vertices.len());
         self.polygons.push(ProjectedPolygon {
             start,
             end: self.vertices.len() as u32,
@@ -338,7 +354,7 @@ impl Projector {
                 });
                 if unclipped && self.screen.len() >= 3 {
                     let flags = (0..self.screen.len()).map(flag);
-                    push_screen(frame, flags, &self.screen, face, paint);
+                    frame.append(&self.screen, flags, face, paint);
                     return true;
                 }
                 let cache = &mut self.cache;
@@ -405,29 +421,9 @@ impl Projector {
         self.screen
             .extend(self.clip_space.iter().map(|&(c, _)| lens.screen(c)));
         let flags = self.clip_space.iter().map(|&(_, f)| f);
-        push_screen(frame, flags, &self.screen, face, paint);
+        frame.append(&self.screen, flags, face, paint);
         true
     }
-}
-
-/// Appends a screen polygon and what its edges are to `frame`.
-fn push_screen(
-    frame: &mut ProjectedFrame,
-    flags: impl Iterator<Item = EdgeFlags>,
-    vertices: &[ScreenVertex],
-    face: FaceId,
-    (colour, alpha): ([u8; 3], u8),
-) {
-    let start = frame.vertices.len() as u32;
-    frame.edge_flags.extend(flags);
-    frame.vertices.extend_from_slice(vertices);
-    frame.polygons.push(ProjectedPolygon {
-        start,
-        end: frame.vertices.len() as u32,
-        face,
-        colour,
-        alpha,
-    });
 }
 
 #[cfg(test)]
