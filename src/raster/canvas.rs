@@ -829,7 +829,7 @@ impl Band {
         colour: [u8; 3],
         anti_alias: bool,
     ) {
-        // A hard-edged polygon inside the band: its spans, as tiny-skia would fill them.
+        // A hard-edged polygon: its spans, clipped to the band, as tiny-skia would fill them.
         let size = (pixmap.width(), pixmap.height());
         self.ring_points(vertices);
         if !anti_alias && self.spans.scan(&self.local, size) == Scan::Spans {
@@ -861,14 +861,13 @@ impl Band {
     }
 
     /// Fills one polygon front to back, writing only the pixels no nearer polygon wrote.
-    /// The pixels it covers are the ones [`fill_over`](Self::fill_over) fills: tiny-skia
-    /// fills the same path into a mask of the band's size (the same clip, so the same scan
+    /// The pixels it covers are the ones [`fill_over`](Self::fill_over) fills: its spans
+    /// are found by tiny-skia's scan conversion, clipped to the band (see `scan.rs`), and
+    /// where that is not done here (huge coordinates, many points) tiny-skia fills the
+    /// same path into a mask of the band's size (the same clip, so the same scan
     /// conversion), and the mask is read and cleared over the path's bounds. Painting back
     /// to front, the last polygon over a pixel shows; here the first does, and the walk
     /// is the exact reverse, so the pictures are the same. Returns the pixels written.
-    ///
-    /// A polygon inside the band, the usual small fragment, has its spans found by the
-    /// same scan conversion without tiny-skia's path and mask (see `scan.rs`).
     fn fill_once(
         &mut self,
         bytes: &mut [u8],

@@ -236,8 +236,8 @@ impl Lens {
         }
     }
 
-    /// How far a view-space point is beyond the near plane (`z <= -near`): negative in
-    /// front of it.
+    /// How far a view-space point is beyond the near plane (`z <= -near`): negative
+    /// between the eye and the near plane.
     fn beyond_near(&self, p: DVec3) -> f64 {
         -p.z - self.near
     }

@@ -3,7 +3,7 @@
 //! A tree's fragments index one vertex pool (`bsp::store`): a mesh vertex is a corner of
 //! about six triangles, and a point where a split cut an edge is a corner of both pieces.
 //! The projector looks each pooled corner up here and works out what it needs of it (its
-//! view-space position and, where no clipping plane cuts near it, its screen position)
+//! view-space position and, where no clipping plane leaves it outside, its screen position)
 //! only the first time a frame meets it. Lazily, not the whole pool up front: a
 //! front-to-back frame that skips hidden subtrees never meets most of a city's vertices.
 
