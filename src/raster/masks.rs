@@ -154,12 +154,13 @@ fn resolve_each<W: MaskWord>(
     background: [u8; 3],
 ) {
     let [r, g, b] = background;
+    let spread = Spread::new(background);
     for ((pixel, mask), sum) in bytes.chunks_exact_mut(4).zip(masks).zip(sums) {
         if *mask == W::default() {
             pixel.copy_from_slice(&[r, g, b, 255]);
             continue;
         }
-        let [r, g, b] = resolve_mask(*mask, *sum, Spread::new(background));
+        let [r, g, b] = resolve_mask(*mask, *sum, spread);
         pixel.copy_from_slice(&[r, g, b, 255]);
         *mask = W::default();
         *sum = ColourSum::ZERO;
