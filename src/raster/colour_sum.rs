@@ -101,4 +101,16 @@ mod tests {
             }
         }
     }
+
+    #[test]
+    fn a_pixel_nothing_reached_resolves_to_the_background_exactly() {
+        // What lets the masks' resolve treat such a pixel as any other (no branch).
+        for samples in [4u32, 16, 64] {
+            for value in 0..=255u8 {
+                let background = [value, 255 - value, value / 3];
+                let mean = ColourSum::ZERO.mean(samples, Spread::new(background), samples);
+                assert_eq!(mean, background, "{samples} samples");
+            }
+        }
+    }
 }

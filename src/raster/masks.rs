@@ -145,7 +145,9 @@ fn resolve_block<W: MaskWord>(
     resolve_each(rest_bytes, rest, rest_sums, background);
 }
 
-/// [`resolve_block`] pixel by pixel.
+/// [`resolve_block`] pixel by pixel, then the masks and sums cleared at once. No pixel
+/// needs a branch: one no fragment reached has a zero sum and every sample free, and
+/// its mean is the background exactly (`(N x background + N / 2) / N`).
 #[inline(always)]
 fn resolve_each<W: MaskWord>(
     bytes: &mut [u8],
@@ -153,18 +155,13 @@ fn resolve_each<W: MaskWord>(
     sums: &mut [ColourSum],
     background: [u8; 3],
 ) {
-    let [r, g, b] = background;
     let spread = Spread::new(background);
-    for ((pixel, mask), sum) in bytes.chunks_exact_mut(4).zip(masks).zip(sums) {
-        if *mask == W::default() {
-            pixel.copy_from_slice(&[r, g, b, 255]);
-            continue;
-        }
+    for ((pixel, mask), sum) in bytes.chunks_exact_mut(4).zip(masks.iter()).zip(sums.iter()) {
         let [r, g, b] = resolve_mask(*mask, *sum, spread);
         pixel.copy_from_slice(&[r, g, b, 255]);
-        *mask = W::default();
-        *sum = ColourSum::ZERO;
     }
+    masks.fill(W::default());
+    sums.fill(ColourSum::ZERO);
 }
 
 impl<'a> MaskRows<'a> {
