@@ -104,6 +104,16 @@ impl Node {
     }
 }
 
+/// What a front-to-back walk knows of a subtree before it goes in (see
+/// [`BspTree::subtrees`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Subtree {
+    /// The bounding box of its fragments ([`Aabb::everywhere`] for none).
+    pub bounds: Aabb,
+    /// How many fragments it holds.
+    pub fragments: u32,
+}
+
 /// A binary space partitioning tree over convex polygons.
 ///
 /// Build it with [`BspTree::build`], walk it with [`BspTree::traverse`], check it with
@@ -116,9 +126,9 @@ pub struct BspTree {
     tolerance: Tolerance,
     heuristic: Heuristic,
     input_polygons: usize,
-    /// Per node, the bounding box of its subtree's fragments: worked out on first use (by
-    /// a front-to-back walk that skips hidden subtrees), not by every build.
-    subtree_bounds: std::sync::OnceLock<Vec<Aabb>>,
+    /// Per node, the bounding box and the count of its subtree's fragments: worked out on
+    /// first use (by a front-to-back walk that skips hidden subtrees), not by every build.
+    subtrees: std::sync::OnceLock<Vec<Subtree>>,
 }
 
 impl BspTree {
@@ -184,16 +194,19 @@ impl BspTree {
         self.store.pool()
     }
 
-    /// Per node (indexed by [`NodeId`]), the bounding box of every fragment in its subtree.
-    /// Worked out once, on first use, bottom-up in one pass over the nodes.
+    /// Per node (indexed by [`NodeId`]), the bounding box of every fragment in its subtree
+    /// and how many fragments it holds. Worked out once, on first use, bottom-up in one
+    /// pass over the nodes.
     #[must_use]
-    pub fn subtree_bounds(&self) -> &[Aabb] {
-        self.subtree_bounds.get_or_init(|| {
-            let mut bounds: Vec<Option<Aabb>> = (0..self.nodes.len())
+    pub fn subtrees(&self) -> &[Subtree] {
+        self.subtrees.get_or_init(|| {
+            let mut subtrees: Vec<(Option<Aabb>, u32)> = (0..self.nodes.len())
                 .map(|i| {
-                    Aabb::from_points(
-                        self.node_fragments(NodeId(i as u32))
-                            .flat_map(|f| f.vertices()),
+                    let fragments = self.node_fragments(NodeId(i as u32));
+                    let count = self.nodes[i].fragment_range().len() as u32;
+                    (
+                        Aabb::from_points(fragments.flat_map(|f| f.vertices())),
+                        count,
                     )
                 })
                 .collect();
@@ -202,13 +215,18 @@ impl BspTree {
             for index in (0..self.nodes.len()).rev() {
                 let node = &self.nodes[index];
                 for child in [node.front(), node.back()].into_iter().flatten() {
-                    bounds[index] = Aabb::union(bounds[index], bounds[child.index()]);
+                    let (bounds, count) = subtrees[child.index()];
+                    subtrees[index].0 = Aabb::union(subtrees[index].0, bounds);
+                    subtrees[index].1 += count;
                 }
             }
             let everywhere = Aabb::everywhere();
-            bounds
+            subtrees
                 .into_iter()
-                .map(|b| b.unwrap_or(everywhere))
+                .map(|(bounds, fragments)| Subtree {
+                    bounds: bounds.unwrap_or(everywhere),
+                    fragments,
+                })
                 .collect()
         })
     }

@@ -41,7 +41,7 @@ impl BspTree {
             tolerance: draft.tolerance,
             heuristic: draft.heuristic,
             input_polygons: draft.input_polygons,
-            subtree_bounds: std::sync::OnceLock::new(),
+            subtrees: std::sync::OnceLock::new(),
         }
     }
 }

@@ -62,7 +62,9 @@ pub use frame::{
     CullingSink, CullingStats, FrameDrawer, FrameSink, FrameTimes, RasterSink, project_fragments,
 };
 pub use ids::IdImage;
-pub use order::{FirstOf, GivenOrder, Occlusion, OrderSource, SceneOrder, SceneView};
+pub use order::{
+    BOX_TEST_FROM, FirstOf, GivenOrder, Occlusion, OrderSource, SceneOrder, SceneView,
+};
 pub use painter::Painter;
 pub use project::{GUARD_BAND, ProjectedFrame, ProjectedPolygon, Projector, ScreenVertex};
 pub use samples::SampleCount;

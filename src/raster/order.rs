@@ -5,6 +5,8 @@
 //! depth itself); the lab's depth sorts and Newell's method are others. [`FirstOf`] cuts
 //! any of them short, for the viewer's step-through.
 
+#[cfg(test)]
+use crate::bsp::Subtree;
 use crate::bsp::{BspTree, MovingFrame, NodeId, Order};
 use crate::camera::Camera;
 use crate::geom::{Aabb, PolygonRef};
@@ -29,8 +31,9 @@ pub trait OrderSource: Sync {
 
     /// Hands the same polygons to `occlusion` front to back (the exact reverse of
     /// [`order`](Self::order)), leaving out any group of them `occlusion` says is hidden.
-    /// By default nothing is left out: the order, reversed. The BSP tree asks about each
-    /// subtree's bounding box before walking into it.
+    /// By default nothing is left out: the order, reversed. The BSP tree asks about the
+    /// bounding box of each subtree of at least [`BOX_TEST_FROM`] fragments before
+    /// walking into it.
     fn front_to_back<'a>(&'a self, view: &SceneView<'a>, occlusion: &mut dyn Occlusion<'a>) {
         let mut order = Vec::new();
         self.order(view, &mut order);
@@ -72,14 +75,18 @@ impl OrderSource for BspTree {
         true
     }
 
-    /// The walk near to far, skipping every subtree whose bounding box is hidden.
+    /// The walk near to far, skipping every subtree of at least [`BOX_TEST_FROM`]
+    /// fragments whose bounding box is hidden.
     fn front_to_back<'a>(&'a self, view: &SceneView<'a>, occlusion: &mut dyn Occlusion<'a>) {
-        let bounds = self.subtree_bounds();
+        let subtrees = self.subtrees();
         let mut walk = self
             .traverse(view.camera.viewpoint(), Order::FrontToBack)
             .cull_back_faces(view.cull_back_faces);
         loop {
-            let mut enter = |node: NodeId| !occlusion.hidden(&bounds[node.0 as usize]);
+            let mut enter = |node: NodeId| {
+                let subtree = &subtrees[node.0 as usize];
+                subtree.fragments < BOX_TEST_FROM || !occlusion.hidden(&subtree.bounds)
+            };
             let Some((_, polygon)) = walk.next_entering(&mut enter) else {
                 break;
             };
@@ -87,6 +94,14 @@ impl OrderSource for BspTree {
         }
     }
 }
+
+/// The fewest fragments a subtree must hold for the front-to-back walk to ask whether its
+/// box is hidden. A box test costs about what projecting a fragment and testing its own
+/// screen box does, and the fragments of a smaller subtree are tested one by one anyway.
+/// Measured against asking of every subtree (instructions a frame, same pictures):
+/// `city:24` from the air 3 % fewer, in the street and the bunny 1 to 2 % fewer, over a
+/// corner of the city 1 % more; from 9 fragments on, the aerial view costs 5 % more.
+pub const BOX_TEST_FROM: u32 = 3;
 
 /// A moving scene's frame: the static tree with the posed objects merged in.
 impl OrderSource for MovingFrame {
@@ -140,5 +155,69 @@ impl OrderSource for FirstOf<'_> {
         let start = out.len();
         self.source.order(view, out);
         out.truncate(start + self.count);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec3;
+
+    /// Answers "not hidden" to every box, and remembers what it was asked and handed.
+    #[derive(Default)]
+    struct Recorder {
+        asked: Vec<Aabb>,
+        polygons: usize,
+    }
+
+    impl<'a> Occlusion<'a> for Recorder {
+        fn hidden(&mut self, bounds: &Aabb) -> bool {
+            self.asked.push(*bounds);
+            false
+        }
+        fn polygon(&mut self, _: PolygonRef<'a>) {
+            self.polygons += 1;
+        }
+    }
+
+    #[test]
+    fn the_walk_asks_about_every_subtree_of_enough_fragments_and_no_other() {
+        let scene = crate::scene::builtin("teapot", &crate::SceneOptions::default())
+            .expect("a built-in scene")
+            .expect("it loads");
+        let tree = BspTree::build_scene(&scene, &crate::BuildOptions::for_scene(&scene))
+            .expect("it builds");
+        let camera = Camera::new(
+            DVec3::new(0.5, 2.0, 6.0),
+            DVec3::new(0.0, 1.0, 0.0),
+            DVec3::Y,
+            60.0,
+            (160, 120),
+            0.05,
+            50.0,
+        )
+        .expect("a camera");
+        let view = SceneView {
+            scene: &scene,
+            camera,
+            cull_back_faces: false,
+        };
+        let mut recorder = Recorder::default();
+        OrderSource::front_to_back(&tree, &view, &mut recorder);
+        // Nothing was hidden: every node was entered, and every fragment handed over.
+        assert_eq!(recorder.polygons, tree.fragments().len());
+        let subtrees = tree.subtrees();
+        let tested: Vec<&Subtree> = subtrees
+            .iter()
+            .filter(|s| s.fragments >= BOX_TEST_FROM)
+            .collect();
+        // Some subtrees are asked about and some are too small to be (608 of 920).
+        assert!(tested.len() > 100 && tested.len() + 100 < subtrees.len());
+        assert_eq!(recorder.asked.len(), tested.len());
+        for bounds in &recorder.asked {
+            assert!(tested.iter().any(|s| s.bounds == *bounds), "{bounds:?}");
+        }
+        // The root holds every fragment.
+        assert_eq!(subtrees[0].fragments as usize, tree.fragments().len());
     }
 }
