@@ -5,8 +5,6 @@
 //! depth itself); the lab's depth sorts and Newell's method are others. [`FirstOf`] cuts
 //! any of them short, for the viewer's step-through.
 
-#[cfg(test)]
-use crate::bsp::Subtree;
 use crate::bsp::{BspTree, MovingFrame, NodeId, Order};
 use crate::camera::Camera;
 use crate::geom::{Aabb, PolygonRef};
@@ -161,6 +159,7 @@ impl OrderSource for FirstOf<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::bsp::Subtree;
     use glam::DVec3;
 
     /// Answers "not hidden" to every box, and remembers what it was asked and handed.
@@ -211,7 +210,7 @@ mod tests {
             .iter()
             .filter(|s| s.fragments >= BOX_TEST_FROM)
             .collect();
-        // Some subtrees are asked about and some are too small to be (608 of 920).
+        // Some subtrees are asked about, and a good many are too small to be.
         assert!(tested.len() > 100 && tested.len() + 100 < subtrees.len());
         assert_eq!(recorder.asked.len(), tested.len());
         for bounds in &recorder.asked {
