@@ -64,14 +64,6 @@ pub(super) struct SpanScan {
     spans: Vec<Span>,
     edges: Vec<Edge>,
     row: Vec<(i32, i32)>,
-    pairs: Vec<RowPair>,
-}
-
-/// The crossings of one row when it has at most two: `(x, winding)` each.
-#[derive(Clone, Copy, Debug, Default)]
-struct RowPair {
-    count: u8,
-    crossings: [(i32, i32); 2],
 }
 
 /// The clip as tiny-skia's edge clipper holds it: `0..width` x `0..height` in `f32`.
@@ -146,7 +138,7 @@ impl SpanScan {
             return Scan::Spans;
         }
         let rows = (start_y, stop_y);
-        if !walk_pairs(&self.edges, rows, width, &mut self.pairs, &mut self.spans) {
+        if !walk_convex(&mut self.edges, rows, width, &mut self.spans) {
             self.spans.clear();
             walk(&self.edges, rows, width, &mut self.row, &mut self.spans);
         }
@@ -292,64 +284,90 @@ fn fdot6_div(a: i32, b: i32) -> i32 {
     }
 }
 
-/// [`walk`] for the usual ring, convex, whose every row meets exactly two edges: each
-/// edge steps down its own rows once, leaving its crossing in the row's pair, rather than
-/// every row asking every edge. Each crossing is the one [`walk`] finds (an edge's `x` at
-/// a row depends on the edge and the row alone), and a row of two crossings makes the
-/// same span. Returns `false`, with the spans unfinished, where a row meets more than
-/// two edges (a ring that is not convex after rounding): [`walk`] then does it all.
-fn walk_pairs(
-    edges: &[Edge],
+/// [`walk`] for the usual ring, convex, whose every row meets exactly two edges: the
+/// edges are taken in order of their first row, and between two rows where an edge
+/// begins or ends the same two edges cross every row, so those rows need only the two
+/// crossings stepped and one span each, rather than every row asking every edge. Each
+/// crossing is the one [`walk`] finds (an edge's `x` at a row depends on the edge and the
+/// row alone), and a row of two crossings makes the same span. Returns `false`, with the
+/// spans unfinished, where a row meets one edge or more than two, or two winding the same
+/// way (a ring that is not convex after rounding): [`walk`] then does it all. Puts the
+/// edges in order of their first row, which [`walk`] does not mind.
+fn walk_convex(
+    edges: &mut [Edge],
     (start_y, stop_y): (i32, i32),
     right_clip: u32,
-    pairs: &mut Vec<RowPair>,
     spans: &mut Vec<Span>,
 ) -> bool {
-    pairs.clear();
-    pairs.resize((stop_y - start_y) as usize, RowPair::default());
-    for edge in edges {
-        let first = edge.first_y.max(start_y);
-        let last = edge.last_y.min(stop_y - 1);
-        let mut x = edge.x;
-        for y in first..=last {
-            let pair = &mut pairs[(y - start_y) as usize];
-            let Some(slot) = pair.crossings.get_mut(usize::from(pair.count)) else {
+    // The rows an edge crosses within the walk's, and its `x` at the first of them (from
+    // its first row's, should it begin above the walk, as in [`walk`]).
+    let rows = |edge: &Edge| (edge.first_y.max(start_y), edge.last_y.min(stop_y - 1));
+    edges.sort_unstable_by_key(|edge| rows(edge).0);
+    let mut pending = edges.iter().filter(|edge| rows(edge).0 <= rows(edge).1);
+    let mut next = pending.next();
+    // The edges crossing the current row: `x`, step, last row and winding.
+    let mut active: [(i32, i32, i32, i32); 2] = [(0, 0, 0, 0); 2];
+    let mut count = 0;
+    let Some(first) = next else {
+        return true;
+    };
+    let mut y = rows(first).0;
+    loop {
+        // The edges that begin on this row join; those that ended before it left.
+        while let Some(edge) = next.filter(|edge| rows(edge).0 == y) {
+            if count == 2 {
                 return false;
-            };
-            *slot = (x, edge.winding);
-            pair.count += 1;
-            x = x.wrapping_add(edge.dx);
+            }
+            active[count] = (edge.x, edge.dx, rows(edge).1, edge.winding);
+            count += 1;
+            next = pending.next();
         }
-    }
-    for (y, pair) in (start_y..).zip(pairs.iter()) {
-        let [mut a, mut b] = pair.crossings;
-        match pair.count {
-            0 => continue,
-            // A lone crossing, or two winding the same way, cannot happen in a closed
-            // ring (its rows' windings sum to zero, edge ends being shared), but should
-            // rounding ever make one, [`walk`] runs such a row on to the clip's right
-            // edge, as tiny-skia does.
+        let next_first = next.map_or(stop_y, |edge| rows(edge).0);
+        match count {
+            0 if next.is_none() => return true,
+            0 => {
+                y = next_first;
+                continue;
+            }
             1 => return false,
             _ => {}
         }
-        if b.0 < a.0 {
-            std::mem::swap(&mut a, &mut b);
+        let [mut a, mut b] = active;
+        if a.3 + b.3 != 0 {
+            return false;
         }
+        // Up to the row before the next edge begins or after the first of these ends.
+        let last = a.2.min(b.2).min(next_first - 1);
         let round = |x: i32| ((x + 0x8000) >> 16) as u32;
-        let (left, right) = (round(a.0), round(b.0));
-        if a.1 + b.1 == 0 {
+        for row in y..=last {
+            let (left, right) = if a.0 <= b.0 {
+                (round(a.0), round(b.0))
+            } else {
+                (round(b.0), round(a.0))
+            };
             if right > left {
                 spans.push(Span {
-                    y: y as u32,
+                    y: row as u32,
                     left: left.min(right_clip),
                     right: right.min(right_clip),
                 });
             }
-        } else {
-            return false;
+            a.0 = a.0.wrapping_add(a.1);
+            b.0 = b.0.wrapping_add(b.1);
+        }
+        y = last + 1;
+        // Those that ended stay out.
+        count = 0;
+        for edge in [a, b] {
+            if edge.2 >= y {
+                active[count] = edge;
+                count += 1;
+            }
+        }
+        if y >= stop_y {
+            return true;
         }
     }
-    true
 }
 
 /// tiny-skia's `walk_edges` for the non-zero rule: each row's edges in order of `x`,
@@ -526,6 +544,19 @@ mod tests {
         (filled, clipped)
     }
 
+    /// How many of the rings the convex walk leaves to the general one.
+    fn declined_by_the_convex_walk(rings: &[Vec<(f32, f32)>], size: (u32, u32)) -> usize {
+        let (mut scan, mut spans) = (SpanScan::default(), Vec::new());
+        let rows = (0, size.1 as i32);
+        rings
+            .iter()
+            .filter(|points| {
+                scan.scan(points, size);
+                !walk_convex(&mut scan.edges, rows, size.0, &mut spans)
+            })
+            .count()
+    }
+
     #[test]
     fn spans_are_the_pixels_tiny_skia_fills() {
         // From slivers to tens of pixels, about half of them crossing the clip's edges.
@@ -537,6 +568,8 @@ mod tests {
             filled > 4000 && clipped > 2000,
             "{filled} filled, {clipped} clipped"
         );
+        // Convex rings, slivers and needles included, all take the convex walk.
+        assert_eq!(declined_by_the_convex_walk(&rings, size), 0);
     }
 
     #[test]
@@ -601,19 +634,7 @@ mod tests {
             })
             .collect();
         let (filled, _) = check_rings(&rings, size);
-        let mut declined = 0;
-        let (mut scan, mut pairs, mut spans) = (SpanScan::default(), Vec::new(), Vec::new());
-        for points in &rings {
-            scan.scan(points, size);
-            let rows = (0, size.1 as i32);
-            declined += usize::from(!walk_pairs(
-                &scan.edges,
-                rows,
-                size.0,
-                &mut pairs,
-                &mut spans,
-            ));
-        }
+        let declined = declined_by_the_convex_walk(&rings, size);
         assert!(
             filled > 2500 && declined > 1000,
             "{filled} filled, {declined} declined"
