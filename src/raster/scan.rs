@@ -292,18 +292,30 @@ fn fdot6_div(a: i32, b: i32) -> i32 {
 /// row alone), and a row of two crossings makes the same span. Returns `false`, with the
 /// spans unfinished, where a row meets one edge or more than two, or two winding the same
 /// way (a ring that is not convex after rounding): [`walk`] then does it all. Puts the
-/// edges in order of their first row, which [`walk`] does not mind.
+/// edges in order of their first row and cuts their rows to the walk's, which [`walk`]
+/// does not mind.
 fn walk_convex(
     edges: &mut [Edge],
     (start_y, stop_y): (i32, i32),
     right_clip: u32,
     spans: &mut Vec<Span>,
 ) -> bool {
-    // The rows an edge crosses within the walk's, and its `x` at the first of them (from
-    // its first row's, should it begin above the walk, as in [`walk`]).
-    let rows = |edge: &Edge| (edge.first_y.max(start_y), edge.last_y.min(stop_y - 1));
-    edges.sort_unstable_by_key(|edge| rows(edge).0);
-    let mut pending = edges.iter().filter(|edge| rows(edge).0 <= rows(edge).1);
+    // Each edge's rows cut to the walk's (its `x` stays that of its first row within
+    // them, should it begin above the walk, as in [`walk`], which cutting does not
+    // change), in order of their first row: an insertion sort, for a handful of edges.
+    for i in 0..edges.len() {
+        let mut edge = edges[i];
+        (edge.first_y, edge.last_y) = (edge.first_y.max(start_y), edge.last_y.min(stop_y - 1));
+        let mut j = i;
+        while j > 0 && edges[j - 1].first_y > edge.first_y {
+            edges[j] = edges[j - 1];
+            j -= 1;
+        }
+        edges[j] = edge;
+    }
+    spans.reserve((stop_y - start_y).max(0) as usize);
+    // The edges that cross some row, in order; the next to begin.
+    let mut pending = edges.iter().filter(|edge| edge.first_y <= edge.last_y);
     let mut next = pending.next();
     // The edges crossing the current row: `x`, step, last row and winding.
     let mut active: [(i32, i32, i32, i32); 2] = [(0, 0, 0, 0); 2];
@@ -311,18 +323,18 @@ fn walk_convex(
     let Some(first) = next else {
         return true;
     };
-    let mut y = rows(first).0;
+    let mut y = first.first_y;
     loop {
         // The edges that begin on this row join; those that ended before it left.
-        while let Some(edge) = next.filter(|edge| rows(edge).0 == y) {
+        while let Some(edge) = next.filter(|edge| edge.first_y == y) {
             if count == 2 {
                 return false;
             }
-            active[count] = (edge.x, edge.dx, rows(edge).1, edge.winding);
+            active[count] = (edge.x, edge.dx, edge.last_y, edge.winding);
             count += 1;
             next = pending.next();
         }
-        let next_first = next.map_or(stop_y, |edge| rows(edge).0);
+        let next_first = next.map_or(stop_y, |edge| edge.first_y);
         match count {
             0 if next.is_none() => return true,
             0 => {
