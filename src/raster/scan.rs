@@ -634,7 +634,7 @@ mod tests {
     #[test]
     fn rings_that_are_not_convex_are_tiny_skias_too() {
         // Random points in order: stars, bow ties, rings crossing themselves, where rows
-        // meet more than two edges or two winding the same way and the pairs give up.
+        // meet more than two edges or two winding the same way and the convex walk gives up.
         let mut numbers = Numbers(0xD1B5_4A32_D192_ED03);
         let size = (40, 32);
         let rings: Vec<Vec<(f32, f32)>> = (0..3000)
