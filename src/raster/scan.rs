@@ -317,20 +317,20 @@ fn walk_convex(
     // The edges that cross some row, in order; the next to begin.
     let mut pending = edges.iter().filter(|edge| edge.first_y <= edge.last_y);
     let mut next = pending.next();
-    // The edges crossing the current row: `x`, step, last row and winding.
-    let mut active: [(i32, i32, i32, i32); 2] = [(0, 0, 0, 0); 2];
+    // The edges crossing the current row.
+    let mut active = [Crossing::default(); 2];
     let mut count = 0;
     let Some(first) = next else {
         return true;
     };
     let mut y = first.first_y;
     loop {
-        // The edges that begin on this row join; those that ended before it left.
+        // The edges that begin on this row join those still crossing it.
         while let Some(edge) = next.filter(|edge| edge.first_y == y) {
             if count == 2 {
                 return false;
             }
-            active[count] = (edge.x, edge.dx, edge.last_y, edge.winding);
+            active[count] = Crossing::of(edge);
             count += 1;
             next = pending.next();
         }
@@ -341,44 +341,78 @@ fn walk_convex(
                 y = next_first;
                 continue;
             }
+            // A lone crossing, or two winding the same way, cannot happen in a closed
+            // ring (its rows' windings sum to zero, edge ends being shared), but should
+            // rounding ever make one, [`walk`] runs such a row on to the clip's right
+            // edge, as tiny-skia does.
             1 => return false,
+            _ if active[0].winding + active[1].winding != 0 => return false,
             _ => {}
         }
-        let [mut a, mut b] = active;
-        if a.3 + b.3 != 0 {
-            return false;
-        }
         // Up to the row before the next edge begins or after the first of these ends.
-        let last = a.2.min(b.2).min(next_first - 1);
-        let round = |x: i32| ((x + 0x8000) >> 16) as u32;
-        for row in y..=last {
-            let (left, right) = if a.0 <= b.0 {
-                (round(a.0), round(b.0))
-            } else {
-                (round(b.0), round(a.0))
-            };
-            if right > left {
-                spans.push(Span {
-                    y: row as u32,
-                    left: left.min(right_clip),
-                    right: right.min(right_clip),
-                });
-            }
-            a.0 = a.0.wrapping_add(a.1);
-            b.0 = b.0.wrapping_add(b.1);
-        }
+        let last = active[0].last_y.min(active[1].last_y).min(next_first - 1);
+        push_spans_between(&mut active, y..=last, right_clip, spans);
         y = last + 1;
-        // Those that ended stay out.
-        count = 0;
-        for edge in [a, b] {
-            if edge.2 >= y {
-                active[count] = edge;
-                count += 1;
-            }
-        }
         if y >= stop_y {
             return true;
         }
+        // Those that ended leave.
+        count = 0;
+        for crossing in [active[0], active[1]] {
+            if crossing.last_y >= y {
+                active[count] = crossing;
+                count += 1;
+            }
+        }
+    }
+}
+
+/// An edge crossing the rows [`walk_convex`] is at: its `x` on the current row (16.16),
+/// its step per row, its last row and its winding.
+#[derive(Clone, Copy, Debug, Default)]
+struct Crossing {
+    x: i32,
+    dx: i32,
+    last_y: i32,
+    winding: i32,
+}
+
+impl Crossing {
+    fn of(edge: &Edge) -> Self {
+        Self {
+            x: edge.x,
+            dx: edge.dx,
+            last_y: edge.last_y,
+            winding: edge.winding,
+        }
+    }
+}
+
+/// The span between two crossings on each of `rows`, each end rounded to the nearest
+/// pixel edge and cut at `right_clip`, stepping both down a row after each.
+#[inline]
+fn push_spans_between(
+    [a, b]: &mut [Crossing; 2],
+    rows: std::ops::RangeInclusive<i32>,
+    right_clip: u32,
+    spans: &mut Vec<Span>,
+) {
+    let round = |x: i32| ((x + 0x8000) >> 16) as u32;
+    for y in rows {
+        let (left, right) = if a.x <= b.x {
+            (round(a.x), round(b.x))
+        } else {
+            (round(b.x), round(a.x))
+        };
+        if right > left {
+            spans.push(Span {
+                y: y as u32,
+                left: left.min(right_clip),
+                right: right.min(right_clip),
+            });
+        }
+        a.x = a.x.wrapping_add(a.dx);
+        b.x = b.x.wrapping_add(b.dx);
     }
 }
 
