@@ -294,11 +294,13 @@ impl Canvas {
         matches!(self.mode, Mode::Saturate | Mode::Masks | Mode::Once)
     }
 
-    /// Whether every pixel whose centre lies in the rectangle `x0..x1` x `y0..y1` (pixel
-    /// coordinates, clamped to the canvas) is finished in a front-to-back picture: fully
-    /// covered by what is drawn, so that nothing drawn later can show there. Always false
-    /// when back to front. Tiles found finished are remembered for the rest of the
-    /// picture, so that asking about large rectangles stays cheap.
+    /// Whether every pixel a polygon within the rectangle `x0..x1` x `y0..y1` (pixel
+    /// coordinates, clamped to the canvas) can write is finished in a front-to-back
+    /// picture: fully covered by what is drawn, so that nothing drawn later can show
+    /// there. Without anti-aliasing those are the pixels whose centres lie in the
+    /// rectangle, give or take a rounding margin; with it, every pixel the rectangle
+    /// reaches. Always false when back to front. Tiles found finished are remembered for
+    /// the rest of the picture, so that asking about large rectangles stays cheap.
     pub fn covered(&mut self, rect: (f64, f64, f64, f64)) -> bool {
         if !self.wants_front_to_back() {
             return false;
@@ -760,15 +762,11 @@ impl Band {
         self.finished.begin(width, self.y1 - self.y0);
     }
 
-    /// Whether every pixel of the band whose centre lies in the rectangle `x0..x1` x
-    /// `y0..y1` (picture coordinates, clamped to the band) is finished; see
-    /// [`Canvas::covered`]. True when the rectangle holds none of the band's pixels.
-    fn covered(
-        &mut self,
-        target: &Target<'_>,
-        width: u32,
-        (x0, y0, x1, y1): (f64, f64, f64, f64),
-    ) -> bool {
+    /// Whether every pixel of the band that a polygon within the rectangle `x0..x1` x
+    /// `y0..y1` (picture coordinates) can write is finished; see [`Canvas::covered`]
+    /// and [`reach`]. True when the rectangle reaches none of the band's pixels.
+    fn covered(&mut self, target: &Target<'_>, width: u32, rect: (f64, f64, f64, f64)) -> bool {
+        let (x0, y0, x1, y1) = reach(target, rect);
         let (x0, x1) = (pixel_floor(x0, 0, width), pixel_ceil(x1, 0, width));
         let (y0, y1) = (
             pixel_floor(y0, self.y0, self.y1),
@@ -1251,6 +1249,33 @@ fn first_not_full(
     })
 }
 
+/// How far beyond a polygon's screen box the centre of a pixel its hard-edged fill
+/// writes can lie. tiny-skia's scan conversion without anti-aliasing (which `scan.rs`
+/// follows) fills the pixels whose centres the polygon holds once its points are
+/// truncated to 1/64 of a pixel and its edges stepped row by row in 16.16 fixed point:
+/// less than 1/64 of a pixel beyond, which this bounds eight times over (tested).
+const CENTRE_MARGIN: f64 = 0.125;
+
+/// The rectangle whose pixels (each pixel the rectangle reaches, as [`pixel_floor`] and
+/// [`pixel_ceil`] take it) are all a polygon within `rect` can write to `target`.
+///
+/// Without anti-aliasing that is the pixels whose centres lie within [`CENTRE_MARGIN`]
+/// of `rect`: half a pixel less on each side than the pixels `rect` reaches, which
+/// matters because a box question most often fails on a pixel just across a polygon's
+/// edge (city:24 from the air: a quarter fewer fragments filled, the same picture).
+/// With anti-aliasing any pixel `rect` reaches, since a sample anywhere in it may be
+/// inside.
+fn reach(target: &Target<'_>, rect: (f64, f64, f64, f64)) -> (f64, f64, f64, f64) {
+    let (x0, y0, x1, y1) = rect;
+    match target {
+        Target::Once { .. } => {
+            let inset = 0.5 - CENTRE_MARGIN;
+            (x0 + inset, y0 + inset, x1 - inset, y1 - inset)
+        }
+        Target::Over { .. } | Target::Saturate { .. } | Target::Masks { .. } => rect,
+    }
+}
+
 /// The pixel row or column a coordinate lies in, clamped to `min..=max`: its floor, which
 /// for a value at least 0 is the truncation (the baseline x86-64 target has no rounding
 /// instruction, so `f64::floor` is a library call). NaN gives `min`.
@@ -1337,6 +1362,92 @@ mod tests {
     }
 
     #[test]
+    fn hard_edged_fills_write_no_pixel_centre_beyond_the_margin() {
+        // What lets the walk ask about pixel centres only (`reach`): a front-to-back fill
+        // without anti-aliasing writes no pixel whose centre lies farther than a quarter
+        // of `CENTRE_MARGIN` beyond the polygon's box. Triangles, quads, slivers and
+        // many-sided polygons at fractional positions, some far past the canvas, over band
+        // boundaries; each on a fresh picture, so that what is written is its own.
+        let (width, height) = (97u32, 61u32);
+        let mut canvas = Canvas::with_bands(width, height, 3, 3).expect("canvas");
+        let options = PaintOptions {
+            order: super::super::PaintOrder::FrontToBack,
+            ..PaintOptions::HARD_EDGES
+        };
+        let mut rng = crate::rng::SplitMix64::new(2_024);
+        let mut next = move |lo: f64, hi: f64| rng.range(lo, hi);
+        let (mut worst, mut written) = (f64::NEG_INFINITY, 0u64);
+        for i in 0..3_000u32 {
+            // The last reach and side count pass `scan.rs`'s limits (8,000 pixels, 32
+            // points), where tiny-skia fills the polygon into a mask instead.
+            let reach = [6.0, 40.0, 400.0, 20_000.0][i as usize % 4];
+            let (cx, cy) = (next(-10.0, 107.0), next(-10.0, 71.0));
+            let sides = [3, 4, 3, 40][i as usize / 4 % 4];
+            let (rx, ry) = (next(0.05, reach), next(0.05, reach));
+            let turn = next(0.0, std::f64::consts::TAU);
+            let polygon: Vec<ScreenVertex> = (0..sides)
+                .map(|k| {
+                    let t = turn + std::f64::consts::TAU * f64::from(k) / f64::from(sides);
+                    ScreenVertex {
+                        x: cx + rx * t.cos(),
+                        y: cy + ry * t.sin(),
+                        z: 0.0,
+                        inv_w: 1.0,
+                    }
+                })
+                .collect();
+            // Every fifth: a box whose sides each stop just short of a row or column of
+            // pixel centres, where the rounding of its points decides whether those
+            // centres are filled.
+            let polygon = if i % 5 == 4 {
+                let (x0, y0) = (cx.floor() + 0.5, cy.floor() + 0.5);
+                let (x1, y1) = (x0 + next(1.0, 9.0).floor(), y0 + next(1.0, 9.0).floor());
+                let (dx, dy) = (next(-0.02, 0.02), next(-0.02, 0.02));
+                let (x0, y0, x1, y1) = (x0 + dx, y0 + dy, x1 - dx, y1 - dy);
+                [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
+                    .map(|(x, y)| ScreenVertex {
+                        x,
+                        y,
+                        z: 0.0,
+                        inv_w: 1.0,
+                    })
+                    .to_vec()
+            } else {
+                polygon
+            };
+            let (lo, hi) = screen_bounds(&polygon);
+            canvas.begin((width, height), &options);
+            let mut one = ProjectedFrame::new();
+            one.push(&polygon, crate::geom::FaceId(i), [1, 2, 3], 255);
+            canvas.fill_nearest_first(&one);
+            for y in 0..height {
+                for x in 0..width {
+                    if canvas.coverage[(y * width + x) as usize] == 0 {
+                        continue;
+                    }
+                    let (px, py) = (f64::from(x) + 0.5, f64::from(y) + 0.5);
+                    let beyond = (lo.0 - px).max(px - hi.0).max(lo.1 - py).max(py - hi.1);
+                    worst = worst.max(beyond);
+                    written += 1;
+                }
+            }
+            canvas.finish_counting();
+        }
+        assert!(written > 100_000, "{written} pixels written");
+        // Truncating points to 1/64 of a pixel moves an edge by less than that: slivers
+        // here get pixel centres about 0.011 beyond their box filled (so a margin of 0
+        // would be wrong), never more than a quarter of the margin.
+        assert!(
+            worst > 0.0,
+            "no centre beyond a box: the rounding went untested"
+        );
+        assert!(
+            worst <= CENTRE_MARGIN / 4.0,
+            "a pixel centre {worst} beyond its polygon's box"
+        );
+    }
+
+    #[test]
     fn covered_says_what_the_pixels_say_while_tiles_and_the_open_pixel_are_remembered() {
         // 601 pixels wide: 76 tiles a row, two words of tile bits. Triangles fill the
         // canvas front to back; between fills, rectangles are asked about (each twice, so
@@ -1371,11 +1482,18 @@ mod tests {
             for _ in 0..20 {
                 let (x0, y0) = (next(640.0) - 20.0, next(80.0) - 10.0);
                 let rect = (x0, y0, x0 + next(40.0), y0 + next(20.0));
-                let clamp = |v: f64, max: u32| v.clamp(0.0, f64::from(max)) as usize;
-                let (cx0, cx1) = (clamp(rect.0.floor(), width), clamp(rect.2.ceil(), width));
-                let (cy0, cy1) = (clamp(rect.1.floor(), height), clamp(rect.3.ceil(), height));
-                let truth = (cy0..cy1)
-                    .all(|y| (cx0..cx1).all(|x| canvas.coverage[y * width as usize + x] == 255));
+                // Without anti-aliasing, the pixels asked about are those whose centres
+                // lie within the margin of the rectangle.
+                let near = |centre: f64, lo: f64, hi: f64| {
+                    (lo - CENTRE_MARGIN..=hi + CENTRE_MARGIN).contains(&centre)
+                };
+                let truth = (0..height as usize).all(|y| {
+                    (0..width as usize).all(|x| {
+                        let reached = near(x as f64 + 0.5, rect.0, rect.2)
+                            && near(y as f64 + 0.5, rect.1, rect.3);
+                        !reached || canvas.coverage[y * width as usize + x] == 255
+                    })
+                });
                 for _ in 0..2 {
                     assert_eq!(canvas.covered(rect), truth, "after {i} fills, {rect:?}");
                 }
