@@ -1320,15 +1320,22 @@ fn push_points(builder: &mut PathBuilder, points: &[(f32, f32)]) {
 mod tests {
     use super::*;
 
-    #[test]
-    fn front_to_back_fills_leave_every_band_mask_clear() {
-        // Many small polygons at fractional positions, across band boundaries and the
-        // canvas's edges: after each, the mask it was filled into must be clear again.
-        let mut canvas = Canvas::with_bands(97, 61, 3, 3).expect("canvas");
+    /// A canvas of three bands and strips, and the options of a front-to-back picture
+    /// without anti-aliasing (each pixel written once).
+    fn hard_edged_front_to_back(width: u32, height: u32) -> (Canvas, PaintOptions) {
+        let canvas = Canvas::with_bands(width, height, 3, 3).expect("canvas");
         let options = PaintOptions {
             order: super::super::PaintOrder::FrontToBack,
             ..PaintOptions::HARD_EDGES
         };
+        (canvas, options)
+    }
+
+    #[test]
+    fn front_to_back_fills_leave_every_band_mask_clear() {
+        // Many small polygons at fractional positions, across band boundaries and the
+        // canvas's edges: after each, the mask it was filled into must be clear again.
+        let (mut canvas, options) = hard_edged_front_to_back(97, 61);
         canvas.begin((97, 61), &options);
         let vertex = |x: f64, y: f64| ScreenVertex {
             x,
@@ -1369,11 +1376,7 @@ mod tests {
         // many-sided polygons at fractional positions, some far past the canvas, over band
         // boundaries; each on a fresh picture, so that what is written is its own.
         let (width, height) = (97u32, 61u32);
-        let mut canvas = Canvas::with_bands(width, height, 3, 3).expect("canvas");
-        let options = PaintOptions {
-            order: super::super::PaintOrder::FrontToBack,
-            ..PaintOptions::HARD_EDGES
-        };
+        let (mut canvas, options) = hard_edged_front_to_back(width, height);
         let mut rng = crate::rng::SplitMix64::new(2_024);
         let mut next = move |lo: f64, hi: f64| rng.range(lo, hi);
         let (mut worst, mut written) = (f64::NEG_INFINITY, 0u64);
@@ -1454,11 +1457,7 @@ mod tests {
         // that remembered tiles and the remembered open pixel answer the second time) and
         // compared with the coverage itself.
         let (width, height) = (601u32, 61u32);
-        let mut canvas = Canvas::with_bands(width, height, 3, 3).expect("canvas");
-        let options = PaintOptions {
-            order: super::super::PaintOrder::FrontToBack,
-            ..PaintOptions::HARD_EDGES
-        };
+        let (mut canvas, options) = hard_edged_front_to_back(width, height);
         canvas.begin((width, height), &options);
         let mut rng = crate::rng::SplitMix64::new(12_345);
         let mut next = move |range: f64| rng.range(0.0, range);
