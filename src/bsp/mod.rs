@@ -31,7 +31,7 @@ pub use heuristic::{Heuristic, HeuristicFamily, Parameter, ParseHeuristicError};
 pub use moving::{MovingFrame, MovingScene, MovingSceneError, Placement, UpdateStats};
 pub use stats::TreeStats;
 pub use store::Fragments;
-pub use traverse::{Order, Traversal};
+pub use traverse::{Entry, Order, Traversal};
 pub use validate::ValidationError;
 
 use std::ops::Range;
@@ -112,6 +112,10 @@ pub struct Subtree {
     pub bounds: Aabb,
     /// How many fragments it holds.
     pub fragments: u32,
+    /// The bounding box of the fragments in its root's own plane ([`Aabb::everywhere`]
+    /// for none): what a walk that has drawn the near side asks about before it hands
+    /// them over.
+    pub own_bounds: Aabb,
 }
 
 /// A binary space partitioning tree over convex polygons.
@@ -194,21 +198,22 @@ impl BspTree {
         self.store.pool()
     }
 
-    /// Per node (indexed by [`NodeId`]), the bounding box of every fragment in its subtree
-    /// and how many fragments it holds. Worked out once, on first use, bottom-up in one
+    /// Per node (indexed by [`NodeId`]), the bounding box of every fragment in its subtree,
+    /// how many fragments it holds, and the bounding box of the node's own fragments. Worked out once, on first use, bottom-up in one
     /// pass over the nodes.
     #[must_use]
     pub fn subtrees(&self) -> &[Subtree] {
         self.subtrees.get_or_init(|| {
-            let mut subtrees: Vec<(Option<Aabb>, u32)> = (0..self.nodes.len())
+            let own: Vec<Option<Aabb>> = (0..self.nodes.len())
                 .map(|i| {
                     let fragments = self.node_fragments(NodeId(i as u32));
-                    let count = self.nodes[i].fragment_range().len() as u32;
-                    (
-                        Aabb::from_points(fragments.flat_map(|f| f.vertices())),
-                        count,
-                    )
+                    Aabb::from_points(fragments.flat_map(|f| f.vertices()))
                 })
+                .collect();
+            let mut subtrees: Vec<(Option<Aabb>, u32)> = own
+                .iter()
+                .zip(&self.nodes)
+                .map(|(&bounds, node)| (bounds, node.fragment_range().len() as u32))
                 .collect();
             // Children come after their parents in the node list: a reverse pass sees
             // every child's subtree before its parent's.
@@ -223,9 +228,11 @@ impl BspTree {
             let everywhere = Aabb::everywhere();
             subtrees
                 .into_iter()
-                .map(|(bounds, fragments)| Subtree {
+                .zip(own)
+                .map(|((bounds, fragments), own)| Subtree {
                     bounds: bounds.unwrap_or(everywhere),
                     fragments,
+                    own_bounds: own.unwrap_or(everywhere),
                 })
                 .collect()
         })

@@ -44,6 +44,18 @@ pub struct Traversal<'a> {
     current: Option<(NodeId, Range<usize>, Option<Range<usize>>)>,
 }
 
+/// What a walk that skips hidden parts asks before it goes on (see
+/// [`Traversal::next_entering`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Entry {
+    /// Whether to go into the subtree under this node: asked before anything of it is
+    /// handed over.
+    Subtree(NodeId),
+    /// Whether to hand over this node's own fragments: asked once the subtree on the
+    /// eye's side of its plane has been walked.
+    OwnFragments(NodeId),
+}
+
 #[derive(Clone, Copy, Debug)]
 enum Step {
     Visit(NodeId),
@@ -146,13 +158,14 @@ impl Traversal<'_> {
 }
 
 impl<'a> Traversal<'a> {
-    /// The next fragment, skipping every subtree whose root `enter` turns down (it is asked
-    /// once for each node, before the walk goes into it): a front-to-back walk that leaves
-    /// out what is already hidden.
+    /// The next fragment, skipping every subtree and every node's own fragments that
+    /// `enter` turns down (it is asked once for each node before the walk goes into it,
+    /// and once more before its own fragments): a front-to-back walk that leaves out what
+    /// is already hidden.
     #[inline]
     pub fn next_entering(
         &mut self,
-        enter: &mut impl FnMut(NodeId) -> bool,
+        enter: &mut impl FnMut(Entry) -> bool,
     ) -> Option<(NodeId, PolygonRef<'a>)> {
         loop {
             if let Some((id, range, then)) = &mut self.current {
@@ -172,13 +185,15 @@ impl<'a> Traversal<'a> {
             }
             match self.stack.pop()? {
                 Step::Visit(id) => {
-                    if enter(id) {
+                    if enter(Entry::Subtree(id)) {
                         self.expand(id);
                     }
                 }
                 Step::Emit(id, in_front) => {
-                    let (first, then) = self.node_ranges(id, in_front);
-                    self.current = Some((id, first, then));
+                    if enter(Entry::OwnFragments(id)) {
+                        let (first, then) = self.node_ranges(id, in_front);
+                        self.current = Some((id, first, then));
+                    }
                 }
             }
         }

@@ -5,7 +5,7 @@
 //! depth itself); the lab's depth sorts and Newell's method are others. [`FirstOf`] cuts
 //! any of them short, for the viewer's step-through.
 
-use crate::bsp::{BspTree, MovingFrame, NodeId, Order};
+use crate::bsp::{BspTree, Entry, MovingFrame, Order};
 use crate::camera::Camera;
 use crate::geom::{Aabb, PolygonRef};
 use crate::scene::Scene;
@@ -74,16 +74,23 @@ impl OrderSource for BspTree {
     }
 
     /// The walk near to far, skipping every subtree of at least [`BOX_TEST_FROM`]
-    /// fragments whose bounding box is hidden.
+    /// fragments whose bounding box is hidden, and the own fragments of every node of at
+    /// least [`OWN_BOX_TEST_FROM`] whose box is hidden once its near side is drawn.
     fn front_to_back<'a>(&'a self, view: &SceneView<'a>, occlusion: &mut dyn Occlusion<'a>) {
         let subtrees = self.subtrees();
         let mut walk = self
             .traverse(view.camera.viewpoint(), Order::FrontToBack)
             .cull_back_faces(view.cull_back_faces);
         loop {
-            let mut enter = |node: NodeId| {
-                let subtree = &subtrees[node.0 as usize];
-                subtree.fragments < BOX_TEST_FROM || !occlusion.hidden(&subtree.bounds)
+            let mut enter = |entry: Entry| match entry {
+                Entry::Subtree(node) => {
+                    let subtree = &subtrees[node.0 as usize];
+                    subtree.fragments < BOX_TEST_FROM || !occlusion.hidden(&subtree.bounds)
+                }
+                Entry::OwnFragments(node) => {
+                    self.node(node).fragment_count() < OWN_BOX_TEST_FROM
+                        || !occlusion.hidden(&subtrees[node.0 as usize].own_bounds)
+                }
             };
             let Some((_, polygon)) = walk.next_entering(&mut enter) else {
                 break;
@@ -100,6 +107,15 @@ impl OrderSource for BspTree {
 /// `city:24` from the air 3 % fewer, in the street and the bunny 1 to 2 % fewer, over a
 /// corner of the city 1 % more; from 9 fragments on, the aerial view costs 5 % more.
 pub const BOX_TEST_FROM: u32 = 3;
+
+/// The fewest fragments a node must hold in its own plane for the front-to-back walk to
+/// ask whether their box is hidden before handing them over (each is asked about anyway,
+/// once projected). Coplanar fragments come many to a node in a city, walls in a row
+/// along a street, and most of them are hidden when the walk gets there: from the air,
+/// 2,197 of the 2,928 nodes of two or more hold hidden fragments only, 10,338 fragments.
+/// Asking from 2 fragments on, instructions a frame from the air: 4 % fewer (from 3 and
+/// 5 fewer still, but less so).
+pub const OWN_BOX_TEST_FROM: usize = 2;
 
 /// A moving scene's frame: the static tree with the posed objects merged in.
 impl OrderSource for MovingFrame {
