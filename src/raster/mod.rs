@@ -63,7 +63,8 @@ pub use frame::{
 };
 pub use ids::IdImage;
 pub use order::{
-    BOX_TEST_FROM, FirstOf, GivenOrder, Occlusion, OrderSource, SceneOrder, SceneView,
+    BOX_TEST_FROM, FirstOf, GivenOrder, OWN_BOX_TEST_FROM, Occlusion, OrderSource, SceneOrder,
+    SceneView,
 };
 pub use painter::Painter;
 pub use project::{GUARD_BAND, ProjectedFrame, ProjectedPolygon, Projector, ScreenVertex};

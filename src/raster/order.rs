@@ -31,7 +31,8 @@ pub trait OrderSource: Sync {
     /// [`order`](Self::order)), leaving out any group of them `occlusion` says is hidden.
     /// By default nothing is left out: the order, reversed. The BSP tree asks about the
     /// bounding box of each subtree of at least [`BOX_TEST_FROM`] fragments before
-    /// walking into it.
+    /// walking into it, and about the box of each node's own fragments, when it holds at
+    /// least [`OWN_BOX_TEST_FROM`], before handing them over.
     fn front_to_back<'a>(&'a self, view: &SceneView<'a>, occlusion: &mut dyn Occlusion<'a>) {
         let mut order = Vec::new();
         self.order(view, &mut order);
@@ -175,7 +176,7 @@ impl OrderSource for FirstOf<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bsp::Subtree;
+    use crate::bsp::{NodeId, Subtree};
     use glam::DVec3;
 
     /// Answers "not hidden" to every box, and remembers what it was asked and handed.
@@ -196,7 +197,7 @@ mod tests {
     }
 
     #[test]
-    fn the_walk_asks_about_every_subtree_of_enough_fragments_and_no_other() {
+    fn the_walk_asks_about_every_subtree_and_node_of_enough_fragments_and_no_other() {
         let scene = crate::scene::builtin("teapot", &crate::SceneOptions::default())
             .expect("a built-in scene")
             .expect("it loads");
@@ -226,11 +227,32 @@ mod tests {
             .iter()
             .filter(|s| s.fragments >= BOX_TEST_FROM)
             .collect();
-        // Some subtrees are asked about, and a good many are too small to be.
+        // And the boxes of the nodes with enough fragments of their own.
+        let own_tested: Vec<Aabb> = (0..subtrees.len())
+            .filter(|&i| tree.node(NodeId(i as u32)).fragment_count() >= OWN_BOX_TEST_FROM)
+            .map(|i| subtrees[i].own_bounds)
+            .collect();
+        // Some subtrees are asked about, and a good many are too small to be; some nodes
+        // hold more than one fragment of their own.
         assert!(tested.len() > 100 && tested.len() + 100 < subtrees.len());
-        assert_eq!(recorder.asked.len(), tested.len());
+        assert!(!own_tested.is_empty());
+        assert_eq!(recorder.asked.len(), tested.len() + own_tested.len());
         for bounds in &recorder.asked {
-            assert!(tested.iter().any(|s| s.bounds == *bounds), "{bounds:?}");
+            assert!(
+                tested.iter().any(|s| s.bounds == *bounds) || own_tested.contains(bounds),
+                "{bounds:?}"
+            );
+        }
+        // A node's own box holds its fragments, and lies within its subtree's box.
+        for (i, subtree) in subtrees.iter().enumerate() {
+            let node = NodeId(i as u32);
+            for fragment in tree.node_fragments(node) {
+                assert!(fragment.vertices().all(|v| subtree.own_bounds.contains(v)));
+            }
+            if tree.node(node).fragment_count() > 0 {
+                assert!(subtree.bounds.contains(subtree.own_bounds.min()));
+                assert!(subtree.bounds.contains(subtree.own_bounds.max()));
+            }
         }
         // The root holds every fragment.
         assert_eq!(subtrees[0].fragments as usize, tree.fragments().len());
