@@ -114,7 +114,8 @@ pub struct CullingStats {
     pub drawn: usize,
     /// Fragments projected but not filled: every pixel they could touch was finished.
     pub skipped: usize,
-    /// Subtrees the walk did not go into: hidden, or outside the picture.
+    /// Subtrees the walk did not go into, and nodes whose own fragments it did not hand
+    /// over as a group: hidden, or outside the picture.
     pub subtrees_skipped: usize,
     /// Pixel writes (counted without anti-aliasing; 0 with it).
     pub pixel_writes: u64,
@@ -156,11 +157,10 @@ struct CullingWalk<'c> {
     stats: CullingStats,
 }
 
-impl CullingWalk<'_> {
-    /// Whether a screen rectangle's rows miss the band, as the band's fill sees them.
-    fn misses_band(&self, (_, y0, _, y1): (f64, f64, f64, f64)) -> bool {
-        y1 < self.rows.0 || y0 > self.rows.1
-    }
+/// Whether a screen rectangle's rows miss a band's rows `y0..y1`, as the band's fill sees
+/// them.
+fn misses_band((y0, y1): (f64, f64), (_, top, _, bottom): (f64, f64, f64, f64)) -> bool {
+    bottom < y0 || top > y1
 }
 
 impl<'a> Occlusion<'a> for CullingWalk<'_> {
@@ -169,7 +169,7 @@ impl<'a> Occlusion<'a> for CullingWalk<'_> {
             ScreenBox::Nowhere => true,
             ScreenBox::Unknown => false,
             // Another band's: not hidden, so not counted.
-            ScreenBox::Within(rect) if self.misses_band(rect) => return true,
+            ScreenBox::Within(rect) if misses_band(self.rows, rect) => return true,
             ScreenBox::Within(rect) => self.band.covered(rect),
         };
         self.stats.subtrees_skipped += usize::from(hidden);
@@ -177,16 +177,24 @@ impl<'a> Occlusion<'a> for CullingWalk<'_> {
     }
 
     fn polygon(&mut self, polygon: PolygonRef<'a>) {
-        self.scratch.clear();
-        // Shaded only once it is to be filled: the walk's scenes are opaque (a translucent
-        // one is composited back to front), and most polygons it meets are not filled.
-        if !self.projector.project(polygon, [0; 3], 255, self.scratch) {
-            return;
-        }
-        let vertices = self.scratch.vertices(&self.scratch.polygons()[0]);
+        // Most polygons need no clipping: their corners are used where the projector
+        // keeps them (a projected frame's bookkeeping cost a twentieth of the frame from
+        // the air). The others are clipped into the scratch frame. Shaded only once it
+        // is to be filled: the walk's scenes are opaque (a translucent one is composited
+        // back to front), and most polygons it meets are not filled.
+        let vertices = match self.projector.unclipped_corners(polygon) {
+            Some(corners) => corners,
+            None => {
+                self.scratch.clear();
+                if !self.projector.project(polygon, [0; 3], 255, self.scratch) {
+                    return;
+                }
+                self.scratch.vertices(&self.scratch.polygons()[0])
+            }
+        };
         let (lo, hi) = screen_bounds(vertices);
         let rect = (lo.0, lo.1, hi.0, hi.1);
-        if self.misses_band(rect) {
+        if misses_band(self.rows, rect) {
             return;
         }
         if self.band.covered(rect) {

@@ -374,6 +374,27 @@ impl Projector {
         self.clip_and_push(face, paint, frame)
     }
 
+    /// The screen corners of a polygon that needs no clipping, if it is one: its corners
+    /// are shared vertices (worked out once a frame) and each lies inside every clipping
+    /// plane, so they go straight to the screen. `None` for any other polygon, which
+    /// [`project`](Self::project) clips.
+    ///
+    /// The same test [`project_flagged`](Self::project_flagged) makes first, written out
+    /// twice on purpose: shared as one function (inlined or not) or with one calling the
+    /// other, the back-to-front frame from the air took 1 to 3 % more instructions
+    /// (660 M to 672 M against 654 M).
+    pub fn unclipped_corners(&mut self, polygon: PolygonRef<'_>) -> Option<&[ScreenVertex]> {
+        let (pool, indices) = polygon.pooled_corners()?;
+        let lens = &self.lens;
+        self.screen.clear();
+        let unclipped = indices.iter().all(|&k| {
+            let corner = self.cache.get(pool, k, |p| lens.corner(p));
+            self.screen.extend(corner.screen);
+            corner.screen.is_some()
+        });
+        (unclipped && self.screen.len() >= 3).then_some(&self.screen[..])
+    }
+
     /// Clips the polygon in `view_space` and appends what is left of it to `frame`.
     fn clip_and_push(
         &mut self,
