@@ -199,8 +199,8 @@ impl BspTree {
     }
 
     /// Per node (indexed by [`NodeId`]), the bounding box of every fragment in its subtree,
-    /// how many fragments it holds, and the bounding box of the node's own fragments. Worked out once, on first use, bottom-up in one
-    /// pass over the nodes.
+    /// how many fragments it holds, and the bounding box of the node's own fragments.
+    /// Worked out once, on first use, bottom-up in one pass over the nodes.
     #[must_use]
     pub fn subtrees(&self) -> &[Subtree] {
         self.subtrees.get_or_init(|| {

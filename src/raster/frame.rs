@@ -178,7 +178,7 @@ impl<'a> Occlusion<'a> for CullingWalk<'_> {
 
     fn polygon(&mut self, polygon: PolygonRef<'a>) {
         // Most polygons need no clipping: their corners are used where the projector
-        // keeps them (a projected frame's bookkeeping cost a twentieth of the frame from
+        // keeps them (a projected frame's bookkeeping cost a thirtieth of the frame from
         // the air). The others are clipped into the scratch frame. Shaded only once it
         // is to be filled: the walk's scenes are opaque (a translucent one is composited
         // back to front), and most polygons it meets are not filled.

@@ -114,8 +114,10 @@ pub const BOX_TEST_FROM: u32 = 3;
 /// once projected). Coplanar fragments come many to a node in a city, walls in a row
 /// along a street, and most of them are hidden when the walk gets there: from the air,
 /// 2,197 of the 2,928 nodes of two or more hold hidden fragments only, 10,338 fragments.
-/// Asking from 2 fragments on, instructions a frame from the air: 4 % fewer (from 3 and
-/// 5 fewer still, but less so).
+/// Instructions a frame from the air, asking from 2, 3 or 5 fragments on: 146.9 M,
+/// 147.8 M, 149.6 M, against 153.6 M not asking. (A leaf of three or more is asked about
+/// twice, as a subtree and for its own fragments, with nothing drawn between: leaving out
+/// the second question cost more than it saved, 142.0 M against 141.7 M.)
 pub const OWN_BOX_TEST_FROM: usize = 2;
 
 /// A moving scene's frame: the static tree with the posed objects merged in.
