@@ -113,7 +113,8 @@ pub const BOX_TEST_FROM: u32 = 3;
 /// ask whether their box is hidden before handing them over (each is asked about anyway,
 /// once projected). Coplanar fragments come many to a node in a city, walls in a row
 /// along a street, and most of them are hidden when the walk gets there: from the air,
-/// 2,197 of the 2,928 nodes of two or more hold hidden fragments only, 10,338 fragments.
+/// the walks (summed over the four bands) met 2,931 nodes of two or more, and at 2,197 of
+/// them handed over hidden fragments only, 10,338 fragments.
 /// Instructions a frame from the air, asking from 2, 3 or 5 fragments on: 146.9 M,
 /// 147.8 M, 149.6 M, against 153.6 M not asking. (A leaf of three or more is asked about
 /// twice, as a subtree and for its own fragments, with nothing drawn between: leaving out
