@@ -205,15 +205,15 @@ struct Lens {
     height: f64,
 }
 
-/// What the projector keeps of a pooled vertex for a frame.
-#[derive(Clone, Copy, Debug, Default)]
-struct Corner {
-    /// Its view-space position.
-    view: DVec3,
-    /// Its screen position, if it lies inside every clipping plane: a polygon whose
-    /// corners all have one is not cut by any, so needs no clipping.
-    screen: Option<ScreenVertex>,
-}
+/// What the projector keeps of a pooled vertex for a frame: its screen position, if it
+/// lies inside every clipping plane (a polygon whose corners all have one is not cut by
+/// any, so needs no clipping).
+///
+/// Not its view-space position, which only a polygon to be clipped needs (few): that is
+/// worked out again for it, the same arithmetic giving the same point. Kept, it made each
+/// vertex's entry 64 bytes where 40 do, and the walk's look-ups are scattered over a
+/// city's hundreds of thousands of vertices.
+type Corner = Option<ScreenVertex>;
 
 /// The clipping planes of clip space, each positive inside: the far plane and the four
 /// sides of the guard band.
@@ -260,11 +260,10 @@ impl Lens {
     /// plane leaves it outside.
     fn corner(&self, p: DVec3) -> Corner {
         let view = self.view.transform_point3(p);
-        let screen = (self.beyond_near(view) >= 0.0)
+        (self.beyond_near(view) >= 0.0)
             .then(|| self.clip(view))
             .filter(|&c| within(c))
-            .map(|c| self.screen(c));
-        Corner { view, screen }
+            .map(|c| self.screen(c))
     }
 }
 
@@ -349,20 +348,20 @@ impl Projector {
                 self.screen.clear();
                 let unclipped = indices.iter().all(|&k| {
                     let corner = self.cache.get(pool, k, |p| lens.corner(p));
-                    self.screen.extend(corner.screen);
-                    corner.screen.is_some()
+                    self.screen.extend(corner);
+                    corner.is_some()
                 });
                 if unclipped && self.screen.len() >= 3 {
                     let flags = (0..self.screen.len()).map(flag);
                     frame.append(&self.screen, flags, face, paint);
                     return true;
                 }
-                let cache = &mut self.cache;
-                self.view_space
-                    .extend(indices.iter().enumerate().map(|(i, &k)| {
-                        let corner = cache.get(pool, k, |p| lens.corner(p));
-                        (corner.view, flag(i))
-                    }));
+                self.view_space.extend(
+                    indices
+                        .iter()
+                        .enumerate()
+                        .map(|(i, &k)| (lens.view.transform_point3(pool[k as usize]), flag(i))),
+                );
             }
             None => self.view_space.extend(
                 polygon
@@ -389,8 +388,8 @@ impl Projector {
         self.screen.clear();
         let unclipped = indices.iter().all(|&k| {
             let corner = self.cache.get(pool, k, |p| lens.corner(p));
-            self.screen.extend(corner.screen);
-            corner.screen.is_some()
+            self.screen.extend(corner);
+            corner.is_some()
         });
         (unclipped && self.screen.len() >= 3).then_some(&self.screen[..])
     }
