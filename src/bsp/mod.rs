@@ -38,7 +38,7 @@ use std::ops::Range;
 
 use glam::DVec3;
 
-use crate::geom::{Aabb, PackedPolygons, Plane, Tolerance};
+use crate::geom::{Aabb, CoarseBox, PackedPolygons, Plane, Tolerance};
 
 /// The index of a node in its tree.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -106,16 +106,23 @@ impl Node {
 
 /// What a front-to-back walk knows of a subtree before it goes in (see
 /// [`BspTree::subtrees`]).
+///
+/// One cache line: the walk reads it for nearly every node it meets, scattered over a
+/// large tree, so its boxes are kept in single precision, rounded outward (a box a little
+/// too large is only a conservative answer), and the count of the node's own fragments is
+/// kept here too, rather than read from the node.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(align(64))]
 pub struct Subtree {
-    /// The bounding box of its fragments ([`Aabb::everywhere`] for none).
-    pub bounds: Aabb,
+    /// The bounding box of its fragments (infinite for none).
+    pub bounds: CoarseBox,
+    /// The bounding box of the fragments in its root's own plane (infinite for none):
+    /// what a walk that has drawn the near side asks about before it hands them over.
+    pub own_bounds: CoarseBox,
     /// How many fragments it holds.
     pub fragments: u32,
-    /// The bounding box of the fragments in its root's own plane ([`Aabb::everywhere`]
-    /// for none): what a walk that has drawn the near side asks about before it hands
-    /// them over.
-    pub own_bounds: Aabb,
+    /// How many of them lie in its root's own plane.
+    pub own_fragments: u32,
 }
 
 /// A binary space partitioning tree over convex polygons.
@@ -225,14 +232,17 @@ impl BspTree {
                     subtrees[index].1 += count;
                 }
             }
-            let everywhere = Aabb::everywhere();
+            let coarse =
+                |bounds: Option<Aabb>| CoarseBox::around(&bounds.unwrap_or_else(Aabb::everywhere));
             subtrees
                 .into_iter()
                 .zip(own)
-                .map(|((bounds, fragments), own)| Subtree {
-                    bounds: bounds.unwrap_or(everywhere),
+                .zip(&self.nodes)
+                .map(|(((bounds, fragments), own), node)| Subtree {
+                    bounds: coarse(bounds),
+                    own_bounds: coarse(own),
                     fragments,
-                    own_bounds: own.unwrap_or(everywhere),
+                    own_fragments: node.fragment_range().len() as u32,
                 })
                 .collect()
         })

@@ -16,7 +16,7 @@ mod tolerance;
 mod triangulate;
 mod viewpoint;
 
-pub use aabb::Aabb;
+pub use aabb::{Aabb, CoarseBox};
 pub use clip::{Cut, clip_convex, clip_convex_by};
 pub use gap::balanced_gap;
 pub use outline::{FaceOutlines, OutlineSegment};

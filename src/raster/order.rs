@@ -7,7 +7,7 @@
 
 use crate::bsp::{BspTree, Entry, MovingFrame, Order};
 use crate::camera::Camera;
-use crate::geom::{Aabb, PolygonRef};
+use crate::geom::{Aabb, CoarseBox, PolygonRef};
 use crate::scene::Scene;
 
 /// What an order is asked for: a scene seen from a camera.
@@ -83,14 +83,19 @@ impl OrderSource for BspTree {
             .traverse(view.camera.viewpoint(), Order::FrontToBack)
             .cull_back_faces(view.cull_back_faces);
         loop {
+            // A box beyond single precision's range is not asked about: it rules nothing
+            // out.
+            let mut hidden =
+                |bounds: &CoarseBox| bounds.to_aabb().is_some_and(|b| occlusion.hidden(&b));
             let mut enter = |entry: Entry| match entry {
                 Entry::Subtree(node) => {
                     let subtree = &subtrees[node.0 as usize];
-                    subtree.fragments < BOX_TEST_FROM || !occlusion.hidden(&subtree.bounds)
+                    subtree.fragments < BOX_TEST_FROM || !hidden(&subtree.bounds)
                 }
                 Entry::OwnFragments(node) => {
-                    self.node(node).fragment_count() < OWN_BOX_TEST_FROM
-                        || !occlusion.hidden(&subtrees[node.0 as usize].own_bounds)
+                    let subtree = &subtrees[node.0 as usize];
+                    (subtree.own_fragments as usize) < OWN_BOX_TEST_FROM
+                        || !hidden(&subtree.own_bounds)
                 }
             };
             let Some((_, polygon)) = walk.next_entering(&mut enter) else {
@@ -233,7 +238,7 @@ mod tests {
         // And the boxes of the nodes with enough fragments of their own.
         let own_tested: Vec<Aabb> = (0..subtrees.len())
             .filter(|&i| tree.node(NodeId(i as u32)).fragment_count() >= OWN_BOX_TEST_FROM)
-            .map(|i| subtrees[i].own_bounds)
+            .map(|i| subtrees[i].own_bounds.to_aabb().expect("a finite box"))
             .collect();
         // Some subtrees are asked about, and a good many are too small to be; some nodes
         // hold more than one fragment of their own.
@@ -242,20 +247,26 @@ mod tests {
         assert_eq!(recorder.asked.len(), tested.len() + own_tested.len());
         for bounds in &recorder.asked {
             assert!(
-                tested.iter().any(|s| s.bounds == *bounds) || own_tested.contains(bounds),
+                tested.iter().any(|s| s.bounds.to_aabb() == Some(*bounds))
+                    || own_tested.contains(bounds),
                 "{bounds:?}"
             );
         }
-        // A node's own box holds its fragments, and lies within its subtree's box.
+        // A node's own box holds its fragments and says how many, and lies within its
+        // subtree's box.
         for (i, subtree) in subtrees.iter().enumerate() {
             let node = NodeId(i as u32);
+            let count = tree.node(node).fragment_count();
+            assert_eq!(subtree.own_fragments as usize, count);
+            if count == 0 {
+                continue;
+            }
+            let own = subtree.own_bounds.to_aabb().expect("a finite box");
+            let bounds = subtree.bounds.to_aabb().expect("a finite box");
             for fragment in tree.node_fragments(node) {
-                assert!(fragment.vertices().all(|v| subtree.own_bounds.contains(v)));
+                assert!(fragment.vertices().all(|v| own.contains(v)));
             }
-            if tree.node(node).fragment_count() > 0 {
-                assert!(subtree.bounds.contains(subtree.own_bounds.min()));
-                assert!(subtree.bounds.contains(subtree.own_bounds.max()));
-            }
+            assert!(bounds.contains(own.min()) && bounds.contains(own.max()));
         }
         // The root holds every fragment.
         assert_eq!(subtrees[0].fragments as usize, tree.fragments().len());
