@@ -34,11 +34,13 @@
 //! all.
 
 use std::borrow::Cow;
+use std::time::Duration;
 
 use glam::DVec2;
 use rayon::prelude::*;
 use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, PixmapMut, Shader, Transform};
 
+use super::balance::{BandBalance, even_rows};
 use super::colour_sum::{ColourSum, Spread};
 use super::composite::{BandPixels, Compositor, div_255};
 use super::coverage::Coverage;
@@ -54,13 +56,16 @@ use super::{AaMethod, PaintOptions};
 use crate::geom::clip_convex;
 
 /// From this many pixels on, [`Canvas::fill_frame`] fills [`PARALLEL_BANDS`] horizontal
-/// bands of rows on rayon's threads. Each band sees every polygon (clipped to its rows)
-/// and owns its rows outright. The picture is the one a single band paints except where
-/// clipping to a band boundary moves an edge by a rounding error (a handful of pixels
-/// next to the boundaries).
+/// bands of rows on rayon's threads. Each band sees every polygon and owns its rows
+/// outright. A hard-edged fill is found in the whole picture and the band keeps its rows
+/// of it (`scan.rs`), and sample masks are in picture coordinates, so those pictures do
+/// not depend on the bands at all; tiny-skia's anti-aliased fill and the saturating
+/// coverage clip a polygon to its band, which can move an edge by a rounding error (a
+/// handful of pixels next to the boundaries). Front-to-back pictures of the first kind
+/// are drawn in bands balanced by the last one's walk times instead (see `balance.rs`).
 const PARALLEL_MIN_PIXELS: usize = 200_000;
-/// The number of bands: fixed, not the machine's core count, so that every machine draws
-/// the same picture.
+/// The number of bands of a picture not balanced: fixed, not the machine's core count, so
+/// that every machine draws the same picture where bands can move a pixel.
 const PARALLEL_BANDS: u32 = 4;
 /// The number of strips of rows a translucent frame is composited in, from
 /// [`PARALLEL_MIN_PIXELS`] on: finer than the bands, because compositing fills every
@@ -83,7 +88,18 @@ pub struct Canvas {
     colour: Vec<ColourSum>,
     /// The samples taken per pixel, a bit each, for [`Mode::Masks`] (see `masks.rs`).
     masks: MaskPlane,
+    /// The bands of the picture being drawn: [`even_bands`](Self::even_bands), or
+    /// balanced ones (see `balance.rs`).
     bands: Vec<Band>,
+    /// The rows of the bands of a picture not balanced, even ones.
+    even_bands: Vec<(u32, u32)>,
+    /// For a canvas drawn in parallel: where the last front-to-back picture's bands began
+    /// and how long their walks took, from which the next one's bands are balanced.
+    /// Only for the pictures that do not depend on where their bands begin, front to
+    /// back without anti-aliasing or with sample masks (tiny-skia's anti-aliased fills
+    /// and the saturating coverage clip a polygon to its band, which can move an edge by
+    /// a rounding error).
+    balance: Option<BandBalance>,
     /// The rows in which a translucent frame is composited, each on its own.
     strips: Vec<Strip>,
     /// The outline style of the picture being drawn, if edges are drawn.
@@ -120,11 +136,14 @@ enum Mode {
 struct Band {
     y0: u32,
     y1: u32,
+    /// The picture's rows: hard-edged fills are found in the whole picture, and the band
+    /// keeps its rows of them.
+    height: u32,
     scratch: Option<PathBuilder>,
     clipped: Vec<DVec2>,
     clip_scratch: Vec<DVec2>,
     /// The clipped polygon relative to its region, for [`Coverage`]; in the hard-edged
-    /// modes, the polygon relative to the band, for its spans.
+    /// modes, the polygon in picture pixels, for its spans.
     local: Vec<(f32, f32)>,
     coverage: Coverage,
     /// For [`Mode::Masks`]: the sample-mask accumulation.
@@ -180,24 +199,26 @@ impl Canvas {
     #[must_use]
     pub fn new(width: u32, height: u32) -> Option<Self> {
         let pixels = width as usize * height as usize;
-        let (bands, strips) = if pixels >= PARALLEL_MIN_PIXELS {
-            (PARALLEL_BANDS, COMPOSITE_STRIPS)
+        if pixels >= PARALLEL_MIN_PIXELS {
+            let mut canvas = Self::with_bands(width, height, PARALLEL_BANDS, COMPOSITE_STRIPS)?;
+            canvas.balance = Some(BandBalance::default());
+            Some(canvas)
         } else {
-            (1, 1)
-        };
-        Self::with_bands(width, height, bands, strips)
+            Self::with_bands(width, height, 1, 1)
+        }
     }
 
     /// A canvas filled in `bands` bands of rows and composited in `strips` strips (each at
-    /// least one, at most one per row).
+    /// least one, at most one per row), its front-to-back bands not balanced.
     fn with_bands(width: u32, height: u32, bands: u32, strips: u32) -> Option<Self> {
         let pixels = width as usize * height as usize;
-        let rows = |count: u32| {
-            let count = count.clamp(1, height.max(1));
-            (0..count).map(move |i| (height * i / count, height * (i + 1) / count))
-        };
-        let bands = rows(bands).map(|(y0, y1)| Band::new(y0, y1)).collect();
-        let strips = rows(strips)
+        let even_bands = even_rows(height, bands);
+        let bands = even_bands
+            .iter()
+            .map(|&(y0, y1)| Band::new(y0, y1, height))
+            .collect();
+        let strips = even_rows(height, strips)
+            .into_iter()
             .map(|(y0, y1)| Strip {
                 y0,
                 y1,
@@ -212,6 +233,8 @@ impl Canvas {
             colour: vec![ColourSum::ZERO; pixels],
             masks: MaskPlane::new(SampleCount::default(), pixels),
             bands,
+            even_bands,
+            balance: None,
             strips,
             edges: None,
             outlined: ProjectedFrame::new(),
@@ -247,10 +270,6 @@ impl Canvas {
     /// `once`, front to back writing each pixel once ([`Mode::Once`]).
     fn begin_with(&mut self, aa: Option<AaMethod>, once: bool, background: [u8; 3]) {
         self.background = background;
-        let width = self.width();
-        for band in &mut self.bands {
-            band.begin(width);
-        }
         match self.mode {
             // A picture begun and never finished: its accumulation is still there.
             Mode::Saturate | Mode::Masks | Mode::Once => {
@@ -286,6 +305,38 @@ impl Canvas {
                 }
             }
         };
+        self.lay_out_bands();
+        let width = self.width();
+        for band in &mut self.bands {
+            band.begin(width);
+        }
+    }
+
+    /// Sets the bands for the picture begun: balanced ones, one per thread, for a
+    /// front-to-back picture that does not depend on where they begin, when the canvas
+    /// is drawn in parallel; else the even ones.
+    fn lay_out_bands(&mut self) {
+        let height = self.height();
+        let rows = match &self.balance {
+            Some(balance) if matches!(self.mode, Mode::Once | Mode::Masks) => {
+                balance.rows(height, rayon::current_num_threads() as u32)
+            }
+            _ => self.even_bands.clone(),
+        };
+        if self
+            .bands
+            .iter()
+            .map(|band| (band.y0, band.y1))
+            .eq(rows.iter().copied())
+        {
+            return;
+        }
+        self.bands.truncate(rows.len());
+        self.bands
+            .resize_with(rows.len(), || Band::new(0, 0, height));
+        for (band, (y0, y1)) in self.bands.iter_mut().zip(rows) {
+            (band.y0, band.y1) = (y0, y1);
+        }
     }
 
     /// Whether the current picture wants polygons front to back.
@@ -534,8 +585,10 @@ impl Canvas {
     /// Outlines a polygon on the finished picture (to show one fragment in the viewer).
     pub fn outline(&mut self, vertices: &[ScreenVertex], colour: [u8; 3], width: f32) {
         let mut builder = PathBuilder::new();
-        let points: Vec<(f32, f32)> = vertices.iter().map(|v| (v.x as f32, v.y as f32)).collect();
-        push_points(&mut builder, &points);
+        push_points(
+            &mut builder,
+            vertices.iter().map(|v| (v.x as f32, v.y as f32)),
+        );
         if let Some(path) = builder.finish() {
             let stroke = tiny_skia::Stroke {
                 width,
@@ -696,6 +749,14 @@ impl CullingSink for Canvas {
             .collect()
     }
 
+    fn walked(&mut self, times: &[Duration]) {
+        if let Some(balance) = &mut self.balance
+            && matches!(self.mode, Mode::Once | Mode::Masks)
+        {
+            balance.record(self.bands.iter().map(|band| (band.y0, band.y1)), times);
+        }
+    }
+
     fn finish_counting(&mut self) -> u64 {
         Canvas::finish_counting(self)
     }
@@ -739,10 +800,11 @@ impl RasterSink for Canvas {
 }
 
 impl Band {
-    fn new(y0: u32, y1: u32) -> Self {
+    fn new(y0: u32, y1: u32, height: u32) -> Self {
         Self {
             y0,
             y1,
+            height,
             scratch: Some(PathBuilder::new()),
             clipped: Vec::new(),
             clip_scratch: Vec::new(),
@@ -827,15 +889,36 @@ impl Band {
         colour: [u8; 3],
         anti_alias: bool,
     ) {
-        // A hard-edged polygon: its spans, clipped to the band, as tiny-skia would fill them.
-        let size = (pixmap.width(), pixmap.height());
-        self.ring_points(vertices);
-        if !anti_alias && self.spans.scan(&self.local, size) == Scan::Spans {
-            paint_spans(self.spans.spans(), pixmap.data_mut(), size.0, colour);
+        // A hard-edged polygon: the band's rows of the spans tiny-skia fills in the whole
+        // picture.
+        let width = pixmap.width();
+        if !anti_alias {
+            self.ring_points(vertices);
+            let data = pixmap.data_mut();
+            if self.scan_spans(width) == Scan::Spans {
+                paint_spans(self.spans.spans(), data, width, colour);
+            } else {
+                let (pixels, _) = data.as_chunks_mut::<4>();
+                self.fill_mask_rows(width, |row, x0, inside| {
+                    let start = row as usize * width as usize + x0;
+                    let pixels = &mut pixels[start..start + inside.len()];
+                    for (pixel, inside) in pixels.iter_mut().zip(inside) {
+                        if *inside != 0 {
+                            *pixel = [colour[0], colour[1], colour[2], 255];
+                        }
+                    }
+                });
+            }
             return;
         }
+        // Anti-aliased, tiny-skia's fill of the band, relative to it (which a band's
+        // beginning moves by a rounding error; see `PARALLEL_BANDS`).
         let mut builder = self.scratch.take().unwrap_or_default();
-        push_points(&mut builder, &self.local);
+        let top = f64::from(self.y0);
+        push_points(
+            &mut builder,
+            vertices.iter().map(|v| (v.x as f32, (v.y - top) as f32)),
+        );
         if let Some(path) = builder.finish() {
             let paint = solid_paint(colour, anti_alias);
             pixmap.fill_path(
@@ -849,47 +932,41 @@ impl Band {
         }
     }
 
-    /// The polygon's points relative to the band, into `local`: the spans are found from
-    /// them, and the path tiny-skia fills where they are not is made of them.
+    /// The polygon's points in picture pixels as `f32`, into `local`: the spans are found
+    /// from them, and the path tiny-skia fills where they are not is made of them.
     fn ring_points(&mut self, vertices: &[ScreenVertex]) {
-        let origin = f64::from(self.y0);
         self.local.clear();
         self.local
-            .extend(vertices.iter().map(|v| (v.x as f32, (v.y - origin) as f32)));
+            .extend(vertices.iter().map(|v| (v.x as f32, v.y as f32)));
     }
 
-    /// Fills one polygon front to back, writing only the pixels no nearer polygon wrote.
-    /// The pixels it covers are the ones [`fill_over`](Self::fill_over) fills: its spans
-    /// are found by tiny-skia's scan conversion, clipped to the band (see `scan.rs`), and
-    /// where that is not done here (huge coordinates, many points) tiny-skia fills the
-    /// same path into a mask of the band's size (the same clip, so the same scan
-    /// conversion), and the mask is read and cleared over the path's bounds. Painting back
-    /// to front, the last polygon over a pixel shows; here the first does, and the walk
-    /// is the exact reverse, so the pictures are the same. Returns the pixels written.
-    fn fill_once(
-        &mut self,
-        bytes: &mut [u8],
-        coverage: &mut [u8],
-        width: u32,
-        vertices: &[ScreenVertex],
-        colour: [u8; 3],
-    ) -> u64 {
-        let rows = self.y1 - self.y0;
-        self.ring_points(vertices);
-        if self.spans.scan(&self.local, (width, rows)) == Scan::Spans {
-            return write_spans(self.spans.spans(), (bytes, coverage), width, colour);
-        }
-        if self.mask.as_ref().map(|m| (m.width(), m.height())) != Some((width, rows)) {
-            self.mask = tiny_skia::Mask::new(width, rows);
+    /// The band's rows of the spans tiny-skia fills for the ring in `local` in the whole
+    /// picture (`width` x `self.height`), each span's `y` a band row; see
+    /// [`SpanScan::scan`].
+    fn scan_spans(&mut self, width: u32) -> Scan {
+        let picture = (width, self.height);
+        self.spans.scan(&self.local, picture, (self.y0, self.y1))
+    }
+
+    /// Where [`scan_spans`](Self::scan_spans) leaves a ring to tiny-skia (huge coordinates,
+    /// many points): tiny-skia fills it into a mask of the whole picture, the same clip
+    /// as the spans', so that the band's rows do not depend on where the band begins.
+    /// Hands `row` each band row (counted from the band's first) of what the fill can
+    /// have touched, with its first column and the mask's bytes from there (not zero
+    /// inside), and leaves the mask clear.
+    fn fill_mask_rows(&mut self, width: u32, mut row: impl FnMut(u32, usize, &mut [u8])) {
+        let height = self.height;
+        if self.mask.as_ref().map(|m| (m.width(), m.height())) != Some((width, height)) {
+            self.mask = tiny_skia::Mask::new(width, height);
         }
         let Some(mask) = self.mask.as_mut() else {
-            return 0;
+            return;
         };
         let mut builder = self.scratch.take().unwrap_or_default();
-        push_points(&mut builder, &self.local);
+        push_points(&mut builder, self.local.iter().copied());
         let Some(path) = builder.finish() else {
             self.scratch = Some(PathBuilder::new());
-            return 0;
+            return;
         };
         mask.fill_path(&path, FillRule::Winding, false, Transform::identity());
         // Everything the fill can have touched: tiny-skia rounds span ends and first and
@@ -898,27 +975,52 @@ impl Band {
         let bounds = path.bounds();
         let clamp = |v: f32, max: u32| (v.max(0.0) as u32).min(max);
         let (x0, x1) = (
-            clamp(bounds.left() - 1.0, width),
-            clamp(bounds.right() + 2.0, width),
+            clamp(bounds.left() - 1.0, width) as usize,
+            clamp(bounds.right() + 2.0, width) as usize,
         );
         let (y0, y1) = (
-            clamp(bounds.top() - 1.0, rows),
-            clamp(bounds.bottom() + 2.0, rows),
+            clamp(bounds.top() - 1.0, height),
+            clamp(bounds.bottom() + 2.0, height),
         );
-        let mut writes = 0;
         let data = mask.data_mut();
-        let (pixels, _) = bytes.as_chunks_mut::<4>();
         for y in y0..y1 {
-            let row = y as usize * width as usize;
-            let span = row + x0 as usize..row + x1 as usize;
-            writes += write_masked(
-                &mut data[span.clone()],
-                &mut coverage[span.clone()],
-                &mut pixels[span],
-                colour,
-            );
+            let start = y as usize * width as usize;
+            let inside = &mut data[start + x0..start + x1];
+            if (self.y0..self.y1).contains(&y) {
+                row(y - self.y0, x0, inside);
+            }
+            inside.fill(0);
         }
         self.scratch = Some(path.clear());
+    }
+
+    /// Fills one polygon front to back, writing only the pixels no nearer polygon wrote.
+    /// The pixels it covers are the ones [`fill_over`](Self::fill_over) fills: the band's
+    /// rows of the spans tiny-skia's scan conversion finds in the whole picture (see
+    /// `scan.rs`), and where that is not done here (huge coordinates, many points) of
+    /// tiny-skia's own fill of the picture (see [`fill_mask_rows`](Self::fill_mask_rows)).
+    /// Painting back to front, the last polygon over a pixel shows; here the first does,
+    /// and the walk is the exact reverse, so the pictures are the same. Returns the
+    /// pixels written.
+    fn fill_once(
+        &mut self,
+        bytes: &mut [u8],
+        coverage: &mut [u8],
+        width: u32,
+        vertices: &[ScreenVertex],
+        colour: [u8; 3],
+    ) -> u64 {
+        self.ring_points(vertices);
+        if self.scan_spans(width) == Scan::Spans {
+            return write_spans(self.spans.spans(), (bytes, coverage), width, colour);
+        }
+        let mut writes = 0;
+        let (pixels, _) = bytes.as_chunks_mut::<4>();
+        self.fill_mask_rows(width, |row, x0, inside| {
+            let start = row as usize * width as usize + x0;
+            let run = start..start + inside.len();
+            writes += write_masked(inside, &mut coverage[run.clone()], &mut pixels[run], colour);
+        });
         writes
     }
 
@@ -1156,7 +1258,8 @@ fn write_spans(
     let [r, g, b] = colour;
     let (pixels, _) = bytes.as_chunks_mut::<4>();
     let mut writes = 0;
-    let mut write = |pixels: &mut [[u8; 4]], coverage: &mut [u8]| {
+    let write = |pixels: &mut [[u8; 4]], coverage: &mut [u8]| {
+        let mut writes = 0;
         for (pixel, written) in pixels.iter_mut().zip(coverage) {
             if *written == 0 {
                 *pixel = [r, g, b, 255];
@@ -1164,6 +1267,7 @@ fn write_spans(
                 writes += 1;
             }
         }
+        writes
     };
     for span in spans {
         let row = span.y as usize * width as usize;
@@ -1175,10 +1279,10 @@ fn write_spans(
         let (pixel_eights, rest_pixels) = pixels.as_chunks_mut::<8>();
         for (pixels, coverage) in pixel_eights.iter_mut().zip(eights) {
             if u64::from_ne_bytes(*coverage) != u64::MAX {
-                write(pixels, coverage);
+                writes += write(pixels, coverage);
             }
         }
-        write(rest_pixels, rest);
+        writes += write(rest_pixels, rest);
     }
     writes
 }
@@ -1304,8 +1408,8 @@ fn all_full(coverage: &[u8]) -> bool {
 }
 
 /// Appends the points as one closed subpath.
-fn push_points(builder: &mut PathBuilder, points: &[(f32, f32)]) {
-    let mut points = points.iter().copied();
+fn push_points(builder: &mut PathBuilder, points: impl IntoIterator<Item = (f32, f32)>) {
+    let mut points = points.into_iter();
     let Some((x, y)) = points.next() else {
         return;
     };
@@ -1616,35 +1720,134 @@ mod tests {
         }
     }
 
+    /// The frame drawn with `options` on white at 301 x 203 in bands of the given rows,
+    /// checked to show the bunny (most pixels not white).
+    fn paint_in_bands(
+        frame: &ProjectedFrame,
+        options: &PaintOptions,
+        bands: &[(u32, u32)],
+    ) -> Pixmap {
+        let mut canvas = Canvas::with_bands(301, 203, 1, 1).expect("canvas");
+        canvas.even_bands = bands.to_vec();
+        let options = PaintOptions {
+            background: [255; 3],
+            ..*options
+        };
+        FrameSink::begin(&mut canvas, (301, 203), &options);
+        assert!(
+            canvas
+                .bands
+                .iter()
+                .map(|b| (b.y0, b.y1))
+                .eq(bands.iter().copied())
+        );
+        canvas.fill_frame(frame);
+        let picture = canvas.into_pixmap();
+        let background = picture.pixels().iter().filter(|p| p.red() == 255).count();
+        assert!(
+            background < picture.pixels().len() * 9 / 10,
+            "the bunny is drawn"
+        );
+        picture
+    }
+
     #[test]
-    fn bands_paint_what_one_band_paints_but_at_their_boundaries() {
+    fn hard_edged_and_sample_mask_pictures_are_the_same_wherever_their_bands_begin() {
+        // Hard-edged fills are found in the whole picture and sample masks are in picture
+        // coordinates, so bands anywhere, one row high or all of the picture, change no
+        // pixel: the front-to-back walks' bands may follow the work (`balance.rs`).
         let frame = bunny_frame(&PaintOptions::DEFAULT);
-        for anti_alias in [false, true] {
-            let paint = |bands: u32| paint_on_white(&frame, anti_alias, (bands, bands));
-            let one = paint(1);
-            for bands in [2, 3, 7] {
-                let other = paint(bands);
-                // Where a polygon crosses a band boundary, tiny-skia clips its edges to
-                // the band in f32, which can move an edge by a rounding error: a pixel
-                // centre that sat on the edge may change sides. Nowhere else may differ.
-                let boundaries: Vec<u32> = (1..bands).map(|i| 203 * i / bands).collect();
-                let differing: Vec<u32> = one
-                    .pixels()
-                    .iter()
-                    .zip(other.pixels())
-                    .enumerate()
-                    .filter(|(_, (a, b))| a != b)
-                    .map(|(i, _)| i as u32 / 301)
-                    .collect();
-                assert!(
-                    differing.len() <= 10,
-                    "{bands} bands, aa {anti_alias}: {differing:?}"
-                );
-                for row in differing {
-                    let near = boundaries.iter().any(|&b| row.abs_diff(b) <= 2);
-                    assert!(near, "{bands} bands, aa {anti_alias}: row {row} differs");
-                }
+        let layouts = [
+            vec![(0, 203)],
+            vec![(0, 101), (101, 203)],
+            vec![(0, 1), (1, 77), (77, 78), (78, 203)],
+            even_rows(203, 7),
+        ];
+        let masks = |count| PaintOptions {
+            aa_method: AaMethod::Masks(count),
+            ..PaintOptions::DEFAULT
+        };
+        let cases = [
+            (
+                "hard-edged, back to front",
+                PaintOptions {
+                    order: super::super::PaintOrder::BackToFront,
+                    ..PaintOptions::HARD_EDGES
+                },
+            ),
+            ("hard-edged, front to back", PaintOptions::HARD_EDGES),
+            ("4 masks", masks(SampleCount::Four)),
+            ("16 masks", masks(SampleCount::Sixteen)),
+            ("64 masks", masks(SampleCount::SixtyFour)),
+        ];
+        for (name, options) in cases {
+            let one = paint_in_bands(&frame, &options, &layouts[0]);
+            for layout in &layouts[1..] {
+                let other = paint_in_bands(&frame, &options, layout);
+                assert!(other == one, "{name}, bands {layout:?}");
             }
         }
+    }
+
+    #[test]
+    fn saturated_coverage_bands_paint_what_one_band_paints_but_at_their_boundaries() {
+        let frame = bunny_frame(&PaintOptions::DEFAULT);
+        let paint = |bands: u32| paint_on_white(&frame, true, (bands, bands));
+        let one = paint(1);
+        for bands in [2, 3, 7] {
+            let other = paint(bands);
+            // Where a polygon crosses a band boundary, the saturating coverage clips it
+            // to the band, which can move an edge by a rounding error. Nowhere else may
+            // differ.
+            let boundaries: Vec<u32> = (1..bands).map(|i| 203 * i / bands).collect();
+            let differing: Vec<u32> = one
+                .pixels()
+                .iter()
+                .zip(other.pixels())
+                .enumerate()
+                .filter(|(_, (a, b))| a != b)
+                .map(|(i, _)| i as u32 / 301)
+                .collect();
+            assert!(differing.len() <= 10, "{bands} bands: {differing:?}");
+            for row in differing {
+                let near = boundaries.iter().any(|&b| row.abs_diff(b) <= 2);
+                assert!(near, "{bands} bands: row {row} differs");
+            }
+        }
+    }
+
+    #[test]
+    fn balanced_bands_follow_the_walk_times_for_front_to_back_pictures_only() {
+        // A canvas drawn in parallel takes as many bands as rayon has threads for a
+        // front-to-back picture, placed by the last one's walk times; any other picture
+        // is drawn in the even bands.
+        let mut canvas = Canvas::new(640, 400).expect("canvas");
+        assert!(canvas.balance.is_some());
+        let threads = rayon::current_num_threads() as u32;
+        let rows = |canvas: &Canvas| {
+            canvas
+                .bands
+                .iter()
+                .map(|b| (b.y0, b.y1))
+                .collect::<Vec<_>>()
+        };
+        FrameSink::begin(&mut canvas, (640, 400), &PaintOptions::HARD_EDGES);
+        assert_eq!(rows(&canvas), even_rows(400, threads));
+        let times: Vec<Duration> = (0..threads)
+            .map(|i| Duration::from_millis(u64::from(1 + 3 * i)))
+            .collect();
+        CullingSink::walked(&mut canvas, &times);
+        canvas.finish();
+        let mut expected = BandBalance::default();
+        expected.record(even_rows(400, threads), &times);
+        FrameSink::begin(&mut canvas, (640, 400), &PaintOptions::DEFAULT);
+        assert_eq!(rows(&canvas), expected.rows(400, threads));
+        canvas.finish();
+        let back_to_front = PaintOptions {
+            order: super::super::PaintOrder::BackToFront,
+            ..PaintOptions::HARD_EDGES
+        };
+        FrameSink::begin(&mut canvas, (640, 400), &back_to_front);
+        assert_eq!(rows(&canvas), even_rows(400, PARALLEL_BANDS));
     }
 }

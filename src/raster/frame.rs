@@ -87,6 +87,10 @@ impl FrameTimes {
 pub trait CullingSink {
     /// The picture's bands, top to bottom, for one walk each (in parallel).
     fn bands(&mut self) -> Vec<Box<dyn CullingBand + Send + '_>>;
+    /// How long each band's walk took (in the order of [`bands`](Self::bands)), once
+    /// they are done: a sink may place the next picture's bands by it. Nothing by
+    /// default.
+    fn walked(&mut self, _times: &[Duration]) {}
     /// Finishes the picture; returns how many pixels a polygon wrote, where it counts them.
     fn finish_counting(&mut self) -> u64;
     /// Pixel writes since the picture began.
@@ -471,8 +475,9 @@ impl FrameDrawer {
                 scratch: &mut work.scratch,
                 stats: CullingStats::default(),
             };
+            let walk_start = Instant::now();
             source.front_to_back(view, &mut walk);
-            walk.stats
+            (walk.stats, walk_start.elapsed())
         };
         let walks: Vec<_> = if bands.len() > 1 {
             bands
@@ -489,9 +494,12 @@ impl FrameDrawer {
         };
         drop(bands);
         let mut stats = CullingStats::default();
-        for band_stats in walks {
+        let mut times = Vec::with_capacity(walks.len());
+        for (band_stats, time) in walks {
             stats += band_stats;
+            times.push(time);
         }
+        canvas.walked(&times);
         let resolve = Instant::now();
         stats.covered_pixels = canvas.finish_counting();
         stats.pixel_writes = canvas.pixel_writes();

@@ -81,9 +81,19 @@ impl SpanScan {
 
     /// Finds the spans tiny-skia fills for the closed ring `points` (as a path's points,
     /// in pixels) with the non-zero rule and no anti-aliasing, clipped to `width` x
-    /// `height` pixels, or says [`Scan::Elsewhere`] where the ring is not one handled here
-    /// (too many points, non-finite or huge coordinates, a huge clip).
-    pub(super) fn scan(&mut self, points: &[(f32, f32)], (width, height): (u32, u32)) -> Scan {
+    /// `height` pixels, on the rows `band.0..band.1` of them (each span's `y` counted from
+    /// `band.0`), or says [`Scan::Elsewhere`] where the ring is not one handled here (too
+    /// many points, non-finite or huge coordinates, a huge clip).
+    ///
+    /// The rows of a band are those of the whole fill, not of a fill clipped to the band:
+    /// cutting a line at a band's top would move its crossings below by a rounding error,
+    /// and a picture would then depend on where its bands begin.
+    pub(super) fn scan(
+        &mut self,
+        points: &[(f32, f32)],
+        (width, height): (u32, u32),
+        band: (u32, u32),
+    ) -> Scan {
         self.spans.clear();
         self.edges.clear();
         if points.len() < 3 || points.len() > MAX_POINTS || width > MAX_CLIP || height > MAX_CLIP {
@@ -134,15 +144,40 @@ impl SpanScan {
             }
             (start_y, stop_y) = (start_y.max(0), stop_y.min(height as i32));
         }
+        let first_band_row = band.0.min(MAX_CLIP) as i32;
+        (start_y, stop_y) = (
+            start_y.max(first_band_row),
+            stop_y.min(band.1.min(MAX_CLIP) as i32),
+        );
         if self.edges.len() < 2 || stop_y <= start_y {
             return Scan::Spans;
+        }
+        for edge in &mut self.edges {
+            edge.begin_at(start_y);
         }
         let rows = (start_y, stop_y);
         if !walk_convex(&mut self.edges, rows, width, &mut self.spans) {
             self.spans.clear();
             walk(&self.edges, rows, width, &mut self.row, &mut self.spans);
         }
+        for span in &mut self.spans {
+            span.y -= first_band_row as u32;
+        }
         Scan::Spans
+    }
+}
+
+impl Edge {
+    /// An edge that begins above row `y` (and reaches it) made to begin there, its `x`
+    /// stepped on as tiny-skia steps it, once a row (`x` wraps as tiny-skia's does: `n`
+    /// wrapping additions are one wrapping product).
+    fn begin_at(&mut self, y: i32) {
+        if self.first_y < y && y <= self.last_y {
+            self.x = self
+                .x
+                .wrapping_add((y - self.first_y).wrapping_mul(self.dx));
+            self.first_y = y;
+        }
     }
 }
 
@@ -576,7 +611,11 @@ mod tests {
         let (mut filled, mut clipped) = (0, 0);
         for (case, points) in rings.iter().enumerate() {
             let expected = tiny_skia_pixels(points, size);
-            assert_eq!(scan.scan(points, size), Scan::Spans, "case {case}");
+            assert_eq!(
+                scan.scan(points, size, (0, size.1)),
+                Scan::Spans,
+                "case {case}"
+            );
             assert_eq!(
                 span_pixels(scan.spans(), size),
                 expected,
@@ -597,7 +636,7 @@ mod tests {
         rings
             .iter()
             .filter(|points| {
-                scan.scan(points, size);
+                scan.scan(points, size, (0, size.1));
                 !walk_convex(&mut scan.edges, rows, size.0, &mut spans)
             })
             .count()
@@ -616,6 +655,45 @@ mod tests {
         );
         // Convex rings, slivers and needles included, all take the convex walk.
         assert_eq!(declined_by_the_convex_walk(&rings, size), 0);
+    }
+
+    #[test]
+    fn a_bands_spans_are_the_whole_fills_on_its_rows() {
+        // Small rings and rings far past the clip, each scanned whole and band by band,
+        // for bands beginning on every row: the same pixels, so a picture filled in bands
+        // does not depend on where they begin.
+        let mut numbers = Numbers(0x6A09_E667_F3BC_C908);
+        let size = (40, 30);
+        let mut rings = rings(&mut numbers, 400, ((-4.0, 44.0), (-4.0, 34.0)), 12.0);
+        rings.extend(self::rings(
+            &mut numbers,
+            400,
+            ((-200.0, 240.0), (-200.0, 230.0)),
+            300.0,
+        ));
+        let (mut whole, mut banded) = (SpanScan::default(), SpanScan::default());
+        let mut crossing = 0;
+        for (case, points) in rings.iter().enumerate() {
+            assert_eq!(whole.scan(points, size, (0, size.1)), Scan::Spans);
+            for split in 1..size.1 {
+                let mut pieces = Vec::new();
+                for band in [(0, split), (split, size.1)] {
+                    assert_eq!(banded.scan(points, size, band), Scan::Spans);
+                    pieces.extend(banded.spans().iter().map(|span| Span {
+                        y: span.y + band.0,
+                        ..*span
+                    }));
+                }
+                assert_eq!(
+                    span_pixels(&pieces, size),
+                    span_pixels(whole.spans(), size),
+                    "case {case}, split at row {split}: {points:?}"
+                );
+            }
+            let rows = || whole.spans().iter().map(|span| span.y);
+            crossing += usize::from(rows().min() < rows().max());
+        }
+        assert!(crossing > 400, "{crossing} rings over more than one row");
     }
 
     #[test]
@@ -691,15 +769,15 @@ mod tests {
     fn rings_not_handled_here_are_left_to_tiny_skia() {
         let mut scan = SpanScan::default();
         let huge = [(0.0, 0.0), (9000.0, 0.0), (0.0, 5.0)];
-        assert_eq!(scan.scan(&huge, (16, 16)), Scan::Elsewhere);
+        assert_eq!(scan.scan(&huge, (16, 16), (0, 16)), Scan::Elsewhere);
         let not_a_number = [(0.0, 0.0), (f32::NAN, 0.0), (0.0, 5.0)];
-        assert_eq!(scan.scan(&not_a_number, (16, 16)), Scan::Elsewhere);
+        assert_eq!(scan.scan(&not_a_number, (16, 16), (0, 16)), Scan::Elsewhere);
         let many: Vec<(f32, f32)> = (0..40)
             .map(|k| {
                 let a = k as f32 * std::f32::consts::TAU / 40.0;
                 (8.0 + 6.0 * a.cos(), 8.0 + 6.0 * a.sin())
             })
             .collect();
-        assert_eq!(scan.scan(&many, (16, 16)), Scan::Elsewhere);
+        assert_eq!(scan.scan(&many, (16, 16), (0, 16)), Scan::Elsewhere);
     }
 }
