@@ -1278,8 +1278,16 @@ fn write_spans(
         let (eights, rest) = coverage.as_chunks_mut::<8>();
         let (pixel_eights, rest_pixels) = pixels.as_chunks_mut::<8>();
         for (pixels, coverage) in pixel_eights.iter_mut().zip(eights) {
-            if u64::from_ne_bytes(*coverage) != u64::MAX {
-                writes += write(pixels, coverage);
+            match u64::from_ne_bytes(*coverage) {
+                u64::MAX => {}
+                // All eight free, as most of a fragment's pixels are where nothing nearer
+                // was drawn: written at once.
+                0 => {
+                    *pixels = [[r, g, b, 255]; 8];
+                    *coverage = [255; 8];
+                    writes += 8;
+                }
+                _ => writes += write(pixels, coverage),
             }
         }
         writes += write(rest_pixels, rest);

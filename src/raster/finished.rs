@@ -59,13 +59,23 @@ impl FinishedTiles {
             return false;
         }
         let (tx0, tx1) = (x0 / TILE, x1.div_ceil(TILE));
+        let words = (tx0 / 64) as usize..((tx1 - 1) / 64) as usize + 1;
+        // The tiles of each word the rectangle reaches: all of them but in the first
+        // and the last word (most rectangles lie within one).
+        let (first_word, last_word) = (words.start, words.end - 1);
+        let first_tiles = u64::MAX << (tx0 % 64);
+        let last_tiles = bit_range(0, tx1 - last_word as u32 * 64);
         for ty in y0 / TILE..y1.div_ceil(TILE) {
             let row = ty as usize * self.words_per_row;
-            for word in (tx0 / 64) as usize..=((tx1 - 1) / 64) as usize {
-                // The tiles of this word the rectangle reaches and not known finished.
-                let first = (word as u32 * 64).max(tx0);
-                let last = (word as u32 * 64 + 64).min(tx1);
-                let reached = bit_range(first % 64, last - word as u32 * 64);
+            for word in words.clone() {
+                let mut reached = u64::MAX;
+                if word == first_word {
+                    reached &= first_tiles;
+                }
+                if word == last_word {
+                    reached &= last_tiles;
+                }
+                // Those not known finished.
                 let mut open = reached & !self.words[row + word];
                 while open != 0 {
                     let tx = word as u32 * 64 + open.trailing_zeros();
