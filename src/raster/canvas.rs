@@ -1695,13 +1695,8 @@ mod tests {
         frame
     }
 
-    /// The frame painted on white at 301 x 203 in `(bands, strips)`, checked to show the
-    /// bunny (most pixels not white).
-    fn paint_on_white(frame: &ProjectedFrame, anti_alias: bool, rows: (u32, u32)) -> Pixmap {
-        let mut canvas = Canvas::with_bands(301, 203, rows.0, rows.1).expect("canvas");
-        canvas.start(anti_alias, [255, 255, 255]);
-        canvas.fill_frame(frame);
-        let picture = canvas.into_pixmap();
+    /// The picture, checked to show the bunny on white (most pixels not white).
+    fn showing_the_bunny(picture: Pixmap) -> Pixmap {
         let background = picture.pixels().iter().filter(|p| p.red() == 255).count();
         assert!(
             background < picture.pixels().len() * 9 / 10,
@@ -1710,10 +1705,19 @@ mod tests {
         picture
     }
 
+    /// The frame painted on white at 301 x 203 in `(bands, strips)`, checked to show the
+    /// bunny.
+    fn paint_on_white(frame: &ProjectedFrame, anti_alias: bool, rows: (u32, u32)) -> Pixmap {
+        let mut canvas = Canvas::with_bands(301, 203, rows.0, rows.1).expect("canvas");
+        canvas.start(anti_alias, [255, 255, 255]);
+        canvas.fill_frame(frame);
+        showing_the_bunny(canvas.into_pixmap())
+    }
+
     #[test]
     fn translucent_frames_are_the_same_whatever_the_strips() {
         // The compositor's edge functions are in picture coordinates, so where the strips
-        // begin changes no pixel (unlike the bands of tiny-skia's fills).
+        // begin changes no pixel (unlike the bands of tiny-skia's anti-aliased fills).
         let frame = bunny_frame(&PaintOptions {
             opacity: crate::scene::Opacity::new(0.5),
             ..PaintOptions::DEFAULT
@@ -1729,7 +1733,7 @@ mod tests {
     }
 
     /// The frame drawn with `options` on white at 301 x 203 in bands of the given rows,
-    /// checked to show the bunny (most pixels not white).
+    /// checked to show the bunny.
     fn paint_in_bands(
         frame: &ProjectedFrame,
         options: &PaintOptions,
@@ -1750,13 +1754,7 @@ mod tests {
                 .eq(bands.iter().copied())
         );
         canvas.fill_frame(frame);
-        let picture = canvas.into_pixmap();
-        let background = picture.pixels().iter().filter(|p| p.red() == 255).count();
-        assert!(
-            background < picture.pixels().len() * 9 / 10,
-            "the bunny is drawn"
-        );
-        picture
+        showing_the_bunny(canvas.into_pixmap())
     }
 
     #[test]
