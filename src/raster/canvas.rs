@@ -896,7 +896,7 @@ impl Band {
             self.ring_points(vertices);
             let data = pixmap.data_mut();
             if self.scan_spans(width) == Scan::Spans {
-                paint_spans(self.spans.spans(), data, width, colour);
+                paint_spans(self.spans.spans(), data, (width, self.y0), colour);
             } else {
                 let (pixels, _) = data.as_chunks_mut::<4>();
                 self.fill_mask_rows(width, |row, x0, inside| {
@@ -941,7 +941,7 @@ impl Band {
     }
 
     /// The band's rows of the spans tiny-skia fills for the ring in `local` in the whole
-    /// picture (`width` x `self.height`), each span's `y` a band row; see
+    /// picture (`width` x `self.height`), each span's `y` a picture row; see
     /// [`SpanScan::scan`].
     fn scan_spans(&mut self, width: u32) -> Scan {
         let picture = (width, self.height);
@@ -1012,7 +1012,8 @@ impl Band {
     ) -> u64 {
         self.ring_points(vertices);
         if self.scan_spans(width) == Scan::Spans {
-            return write_spans(self.spans.spans(), (bytes, coverage), width, colour);
+            let band = (width, self.y0);
+            return write_spans(self.spans.spans(), (bytes, coverage), band, colour);
         }
         let mut writes = 0;
         let (pixels, _) = bytes.as_chunks_mut::<4>();
@@ -1188,13 +1189,14 @@ fn solid_paint(colour: [u8; 3], anti_alias: bool) -> Paint<'static> {
     }
 }
 
-/// Paints `colour`, opaque, over every pixel of `spans`: what tiny-skia's fill of the same
-/// polygon writes without anti-aliasing.
-fn paint_spans(spans: &[Span], bytes: &mut [u8], width: u32, colour: [u8; 3]) {
+/// Paints `colour`, opaque, over every pixel of `spans` (picture rows) in a band whose
+/// first row is `first_row`: what tiny-skia's fill of the same polygon writes without
+/// anti-aliasing.
+fn paint_spans(spans: &[Span], bytes: &mut [u8], (width, first_row): (u32, u32), colour: [u8; 3]) {
     let [r, g, b] = colour;
     let (pixels, _) = bytes.as_chunks_mut::<4>();
     for span in spans {
-        let row = span.y as usize * width as usize;
+        let row = (span.y - first_row) as usize * width as usize;
         pixels[row + span.left as usize..row + span.right as usize].fill([r, g, b, 255]);
     }
 }
@@ -1247,12 +1249,13 @@ fn write_masked(
     writes + one_by_one(inside_rest, coverage_rest, pixel_rest)
 }
 
-/// Writes `colour` to the pixels of `spans` that no nearer polygon wrote (`coverage` 0),
-/// marking them written. Returns the pixels written.
+/// Writes `colour` to the pixels of `spans` (picture rows) that no nearer polygon wrote
+/// (`coverage` 0) in a band whose first row is `first_row`, marking them written. Returns
+/// the pixels written.
 fn write_spans(
     spans: &[Span],
     (bytes, coverage): (&mut [u8], &mut [u8]),
-    width: u32,
+    (width, first_row): (u32, u32),
     colour: [u8; 3],
 ) -> u64 {
     let [r, g, b] = colour;
@@ -1270,7 +1273,7 @@ fn write_spans(
         writes
     };
     for span in spans {
-        let row = span.y as usize * width as usize;
+        let row = (span.y - first_row) as usize * width as usize;
         let run = row + span.left as usize..row + span.right as usize;
         // Eight pixels at a time: most of a hidden fragment's pixels are written already
         // (coverage 255, the only other value), which one word says for all eight.

@@ -81,8 +81,7 @@ impl SpanScan {
 
     /// Finds the spans tiny-skia fills for the closed ring `points` (as a path's points,
     /// in pixels) with the non-zero rule and no anti-aliasing, clipped to `width` x
-    /// `height` pixels, on the rows `band.0..band.1` of them (each span's `y` counted from
-    /// `band.0`), or says [`Scan::Elsewhere`] where the ring is not one handled here (too
+    /// `height` pixels, on the rows `band.0..band.1` of them, or says [`Scan::Elsewhere`] where the ring is not one handled here (too
     /// many points, non-finite or huge coordinates, a huge clip).
     ///
     /// The rows of a band are those of the whole fill, not of a fill clipped to the band:
@@ -144,9 +143,8 @@ impl SpanScan {
             }
             (start_y, stop_y) = (start_y.max(0), stop_y.min(height as i32));
         }
-        let first_band_row = band.0.min(MAX_CLIP) as i32;
         (start_y, stop_y) = (
-            start_y.max(first_band_row),
+            start_y.max(band.0.min(MAX_CLIP) as i32),
             stop_y.min(band.1.min(MAX_CLIP) as i32),
         );
         if self.edges.len() < 2 || stop_y <= start_y {
@@ -159,9 +157,6 @@ impl SpanScan {
         if !walk_convex(&mut self.edges, rows, width, &mut self.spans) {
             self.spans.clear();
             walk(&self.edges, rows, width, &mut self.row, &mut self.spans);
-        }
-        for span in &mut self.spans {
-            span.y -= first_band_row as u32;
         }
         Scan::Spans
     }
@@ -679,10 +674,9 @@ mod tests {
                 let mut pieces = Vec::new();
                 for band in [(0, split), (split, size.1)] {
                     assert_eq!(banded.scan(points, size, band), Scan::Spans);
-                    pieces.extend(banded.spans().iter().map(|span| Span {
-                        y: span.y + band.0,
-                        ..*span
-                    }));
+                    let rows = band.0..band.1;
+                    assert!(banded.spans().iter().all(|span| rows.contains(&span.y)));
+                    pieces.extend_from_slice(banded.spans());
                 }
                 assert_eq!(
                     span_pixels(&pieces, size),
