@@ -106,6 +106,7 @@ pub mod bsp;
 pub mod camera;
 pub mod geom;
 pub mod output;
+mod prefetch;
 pub mod raster;
 mod rng;
 pub mod scene;

@@ -3,7 +3,7 @@
 
 use std::ops::Range;
 
-use super::{BspTree, NodeId};
+use super::{BspTree, NodeId, Subtree};
 use crate::geom::{Plane, PolygonRef, Viewpoint};
 
 /// Which way to walk the tree for an eye point.
@@ -40,6 +40,11 @@ pub struct Traversal<'a> {
     viewpoint: Viewpoint,
     order: Order,
     cull_back_faces: bool,
+    /// The subtree boxes of a walk that asks about them, whose memory it reads ahead.
+    read_ahead: Option<&'a [Subtree]>,
+    /// The fragments whose records were read ahead at the last node, whose corner lists
+    /// are to be read ahead at the next.
+    corners_ahead: Option<Range<usize>>,
     stack: Vec<Step>,
     current: Option<(NodeId, Range<usize>, Option<Range<usize>>)>,
 }
@@ -85,6 +90,8 @@ impl BspTree {
             viewpoint: viewpoint.into(),
             order,
             cull_back_faces: false,
+            read_ahead: None,
+            corners_ahead: None,
             stack: node.map(Step::Visit).into_iter().collect(),
             current: None,
         }
@@ -107,11 +114,23 @@ impl BspTree {
     }
 }
 
-impl Traversal<'_> {
+impl<'a> Traversal<'a> {
     /// Skips fragments whose front faces away from the eye (back-face culling).
     #[must_use]
     pub fn cull_back_faces(mut self, cull: bool) -> Self {
         self.cull_back_faces = cull;
+        self
+    }
+
+    /// Hints to the processor which nodes, boxes and fragments the walk reads next, for
+    /// a walk that asks about `subtrees`' boxes. A walk that skips hidden parts jumps
+    /// about the tree's memory and waits on it more than it computes. From the air over
+    /// `city:24` (median of 11 to 15 paired runs), hints for the children's nodes and
+    /// boxes made the frame 14 % shorter, and with the fragments' records and corner
+    /// lists 18 %. The hints read nothing, so the walk's order is unchanged.
+    #[must_use]
+    pub fn reading_ahead(mut self, subtrees: &'a [Subtree]) -> Self {
+        self.read_ahead = Some(subtrees);
         self
     }
 
@@ -150,10 +169,35 @@ impl Traversal<'_> {
             Order::BackToFront => (far, near),
             Order::FrontToBack => (near, far),
         };
+        if let Some(subtrees) = self.read_ahead {
+            self.read_ahead_of(id, [first, last], subtrees);
+        }
         // Pushed in reverse: `first` is popped first.
         self.stack.extend(last.map(Step::Visit));
         self.stack.push(Step::Emit(id, in_front));
         self.stack.extend(first.map(Step::Visit));
+    }
+
+    /// Hints that the walk will read the nodes and boxes of `children` next, and the
+    /// records of node `id`'s own fragments once the near one is walked. The corner lists
+    /// of the last node's fragments are asked for now, a step later, when their records
+    /// have arrived: asking at once would wait for them.
+    fn read_ahead_of(&mut self, id: NodeId, children: [Option<NodeId>; 2], subtrees: &[Subtree]) {
+        let tree = self.tree;
+        for child in children.into_iter().flatten() {
+            crate::prefetch::prefetch(&subtrees[child.index()]);
+            crate::prefetch::prefetch(tree.node(child));
+        }
+        if let Some(own) = self.corners_ahead.take() {
+            tree.store.prefetch_corners(own.start);
+            tree.store.prefetch_corners(own.end - 1);
+        }
+        let own = tree.node(id).fragment_range();
+        if !own.is_empty() {
+            tree.store.prefetch_record(own.start);
+            tree.store.prefetch_record(own.end - 1);
+            self.corners_ahead = Some(own);
+        }
     }
 }
 
@@ -206,5 +250,53 @@ impl<'a> Iterator for Traversal<'a> {
     #[inline]
     fn next(&mut self) -> Option<Self::Item> {
         self.next_entering(&mut |_| true)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::DVec3;
+
+    use super::*;
+    use crate::bsp::BuildOptions;
+    use crate::scene::{SceneOptions, builtin};
+
+    /// The walk's nodes and fragments (by their corners' pool indices), turning down the
+    /// entries `refuse` picks.
+    fn walked(mut walk: Traversal<'_>, refuse: impl Fn(Entry) -> bool) -> Vec<(NodeId, Vec<u32>)> {
+        let mut enter = |entry| !refuse(entry);
+        std::iter::from_fn(|| walk.next_entering(&mut enter))
+            .map(|(node, fragment)| {
+                let (_, corners) = fragment.pooled_corners().expect("a packed fragment");
+                (node, corners.to_vec())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn reading_ahead_leaves_the_walk_as_it_is() {
+        let Some(Ok(teapot)) = builtin("teapot", &SceneOptions::default()) else {
+            panic!("no teapot");
+        };
+        let tree = BspTree::build_scene(&teapot, &BuildOptions::for_scene(&teapot)).expect("build");
+        let subtrees = tree.subtrees();
+        // Some subtrees and some nodes' own fragments turned down, as a hidden part is.
+        let refuse = |entry| match entry {
+            Entry::Subtree(NodeId(i)) => i % 31 == 7,
+            Entry::OwnFragments(NodeId(i)) => i % 11 == 1,
+        };
+        for eye in [DVec3::new(0.5, 2.0, 6.0), DVec3::new(-3.0, -1.0, 0.2)] {
+            for order in [Order::FrontToBack, Order::BackToFront] {
+                let plain = walked(tree.traverse(eye, order), refuse);
+                let ahead = walked(tree.traverse(eye, order).reading_ahead(subtrees), refuse);
+                assert!(
+                    plain.len() > 200 && plain.len() < tree.fragment_count(),
+                    "{} of {}",
+                    plain.len(),
+                    tree.fragment_count()
+                );
+                assert_eq!(ahead, plain, "{order:?} from {eye}");
+            }
+        }
     }
 }

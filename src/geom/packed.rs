@@ -68,6 +68,25 @@ impl PackedPolygons {
         )
     }
 
+    /// Hints that polygon `index`'s record will be read soon (see [`crate::prefetch`]).
+    #[inline]
+    pub(crate) fn prefetch_record(&self, index: usize) {
+        if let Some(record) = self.records.get(index) {
+            crate::prefetch::prefetch(record);
+        }
+    }
+
+    /// Hints that polygon `index`'s corner list will be read soon. This reads the
+    /// polygon's record, so it should be called once that has been read ahead.
+    #[inline]
+    pub(crate) fn prefetch_corners(&self, index: usize) {
+        if let Some(record) = self.records.get(index)
+            && let Some(corner) = self.corners.get(record.first_corner as usize)
+        {
+            crate::prefetch::prefetch(corner);
+        }
+    }
+
     fn corner_range(&self, index: usize) -> Range<usize> {
         let start = self.records[index].first_corner as usize;
         let end = self

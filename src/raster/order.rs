@@ -81,7 +81,8 @@ impl OrderSource for BspTree {
         let subtrees = self.subtrees();
         let mut walk = self
             .traverse(view.camera.viewpoint(), Order::FrontToBack)
-            .cull_back_faces(view.cull_back_faces);
+            .cull_back_faces(view.cull_back_faces)
+            .reading_ahead(subtrees);
         loop {
             // A box beyond single precision's range is not asked about: it rules nothing
             // out.
