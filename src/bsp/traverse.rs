@@ -180,8 +180,9 @@ impl<'a> Traversal<'a> {
 
     /// Hints that the walk will read the nodes and boxes of `children` next, and the
     /// records of node `id`'s own fragments once the near one is walked. The corner lists
-    /// of the last node's fragments are asked for now, a step later, when their records
-    /// have arrived: asking at once would wait for them.
+    /// of the fragments whose records the node expanded before this one asked for are
+    /// asked for now, a step later, when those records have arrived: finding a corner
+    /// list means reading its fragment's record, and reading it at once would wait.
     fn read_ahead_of(&mut self, id: NodeId, children: [Option<NodeId>; 2], subtrees: &[Subtree]) {
         let tree = self.tree;
         for child in children.into_iter().flatten() {
