@@ -40,6 +40,7 @@ use glam::DVec2;
 use rayon::prelude::*;
 use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, PixmapMut, Shader, Transform};
 
+use super::backdrop::{DrawnColumns, KnownPixmap};
 use super::balance::{BandBalance, even_rows};
 use super::colour_sum::{ColourSum, Spread};
 use super::composite::{BandPixels, Compositor, div_255};
@@ -78,7 +79,8 @@ const COMPOSITE_STRIPS: u32 = 16;
 /// A tiny-skia pixmap that polygons are filled onto.
 #[derive(Clone, Debug)]
 pub struct Canvas {
-    pixmap: Pixmap,
+    /// The picture, with where the last resolve of sample masks left the background.
+    pixmap: KnownPixmap,
     background: [u8; 3],
     mode: Mode,
     /// Coverage used so far per pixel (0 to 255), for [`Mode::Saturate`].
@@ -157,6 +159,9 @@ struct Band {
     spans: SpanScan,
     /// What [`covered`](Band::covered) remembers of the finished pixels.
     finished: FinishedTiles,
+    /// For [`Mode::Masks`]: where in the picture the band's fragments may have taken
+    /// samples, for the resolve.
+    drawn: DrawnColumns,
 }
 
 /// A run of whole rows `y0..y1` that translucent frames composite on their own, with its
@@ -226,7 +231,7 @@ impl Canvas {
             })
             .collect();
         Some(Self {
-            pixmap: Pixmap::new(width, height)?,
+            pixmap: KnownPixmap::new(Pixmap::new(width, height)?),
             background: [255; 3],
             mode: Mode::Over { anti_alias: false },
             coverage: vec![0; pixels],
@@ -244,13 +249,13 @@ impl Canvas {
     /// The canvas width in pixels.
     #[must_use]
     pub fn width(&self) -> u32 {
-        self.pixmap.width()
+        self.pixmap.pixmap().width()
     }
 
     /// The canvas height in pixels.
     #[must_use]
     pub fn height(&self) -> u32 {
-        self.pixmap.height()
+        self.pixmap.pixmap().height()
     }
 
     /// A 1x1 canvas, for a painter that has drawn nothing yet.
@@ -281,6 +286,9 @@ impl Canvas {
             Mode::Over { .. } => {}
         }
         self.mode = match aa {
+            // The pixmap is left as the last picture left it: the resolve writes only
+            // where this one draws and where that one left other than the background
+            // (see `backdrop.rs`).
             Some(AaMethod::Masks(count)) => {
                 if self.masks.count() != count {
                     self.masks = MaskPlane::new(count, self.coverage.len());
@@ -293,13 +301,11 @@ impl Canvas {
             // The coverage is all zero (see `finish_once`); the pixels no polygon writes
             // keep the background, filled at memory speed.
             None if once => {
-                let [r, g, b] = background;
-                self.pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
+                self.fill_with_background();
                 Mode::Once
             }
             Some(AaMethod::TinySkia) | None => {
-                let [r, g, b] = background;
-                self.pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
+                self.fill_with_background();
                 Mode::Over {
                     anti_alias: aa.is_some(),
                 }
@@ -310,6 +316,14 @@ impl Canvas {
         for band in &mut self.bands {
             band.begin(width);
         }
+    }
+
+    /// Fills the whole pixmap with the background.
+    fn fill_with_background(&mut self) {
+        let [r, g, b] = self.background;
+        self.pixmap
+            .pixmap_mut()
+            .fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
     }
 
     /// Sets the bands for the picture begun: balanced ones, one per thread, for a
@@ -451,15 +465,13 @@ impl Canvas {
     fn enter_composite(&mut self) {
         self.mode = match self.mode {
             Mode::Saturate | Mode::Masks => {
-                let [r, g, b] = self.background;
-                self.pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
+                self.fill_with_background();
                 Mode::Composite { anti_alias: true }
             }
             Mode::Once => {
                 // What was written is dropped: a translucent frame is one whole call.
                 self.coverage.fill(0);
-                let [r, g, b] = self.background;
-                self.pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
+                self.fill_with_background();
                 Mode::Composite { anti_alias: false }
             }
             Mode::Over { anti_alias } => Mode::Composite { anti_alias },
@@ -497,8 +509,8 @@ impl Canvas {
     /// Runs `work` on every compositing strip with its rows of the pixmap, strips in
     /// parallel.
     fn for_each_strip(&mut self, work: impl Fn(&mut Strip, &mut BandPixels<'_>) + Sync) {
-        let width = self.pixmap.width();
-        let mut rest = self.pixmap.data_mut();
+        let width = self.width();
+        let mut rest = self.pixmap.pixmap_mut().data_mut();
         let mut jobs = Vec::with_capacity(self.strips.len());
         for strip in &mut self.strips {
             let rows = (strip.y1 - strip.y0) as usize;
@@ -522,13 +534,13 @@ impl Canvas {
 
     /// The bands, each with the rows it draws into.
     fn bands_and_targets(&mut self) -> (&mut [Band], Vec<Target<'_>>) {
-        let width = self.pixmap.width() as usize;
+        let width = self.width() as usize;
         let mut targets = Vec::with_capacity(self.bands.len());
         match self.mode {
             // Composited by strips instead (see `for_each_strip`).
             Mode::Composite { .. } => {}
             Mode::Over { anti_alias } => {
-                let mut rest = self.pixmap.data_mut();
+                let mut rest = self.pixmap.pixmap_mut().data_mut();
                 for band in &self.bands {
                     let rows = (band.y1 - band.y0) as usize;
                     let (mine, others) = rest.split_at_mut(rows * width * 4);
@@ -539,7 +551,8 @@ impl Canvas {
                 }
             }
             Mode::Once => {
-                let (mut bytes, mut coverage) = (self.pixmap.data_mut(), &mut self.coverage[..]);
+                let (mut bytes, mut coverage) =
+                    (self.pixmap.pixmap_mut().data_mut(), &mut self.coverage[..]);
                 for band in &self.bands {
                     let n = (band.y1 - band.y0) as usize * width;
                     let (b, rest_b) = bytes.split_at_mut(n * 4);
@@ -595,8 +608,13 @@ impl Canvas {
                 ..Default::default()
             };
             let paint = solid_paint(colour, true);
-            self.pixmap
-                .stroke_path(&path, &paint, &stroke, Transform::identity(), None);
+            self.pixmap.pixmap_mut().stroke_path(
+                &path,
+                &paint,
+                &stroke,
+                Transform::identity(),
+                None,
+            );
         }
     }
 
@@ -604,7 +622,7 @@ impl Canvas {
     /// the background. Returns the pixmap.
     pub fn finish(&mut self) -> &Pixmap {
         self.finish_counting();
-        &self.pixmap
+        self.pixmap.pixmap()
     }
 
     /// [`finish`](Self::finish), returning how many pixels a polygon wrote when the
@@ -625,14 +643,14 @@ impl Canvas {
     /// The pixmap as drawn so far.
     #[must_use]
     pub fn pixmap(&self) -> &Pixmap {
-        &self.pixmap
+        self.pixmap.pixmap()
     }
 
     /// The finished picture, by value.
     #[must_use]
     pub fn into_pixmap(mut self) -> Pixmap {
         self.finish();
-        self.pixmap
+        self.pixmap.into_pixmap()
     }
 
     /// Composites the accumulation over the background and zeroes it again for the next
@@ -640,10 +658,10 @@ impl Canvas {
     fn resolve(&mut self) {
         let background = self.background.map(u32::from);
         resolve_rows(
-            &mut self.pixmap,
+            self.pixmap.pixmap_mut(),
             &mut self.coverage,
             &mut self.colour,
-            |bytes, coverage, sums| {
+            |_, bytes, coverage, sums| {
                 resolve_pixels(bytes, coverage, sums, |used, sum| {
                     let free = 255 - u32::from(used);
                     std::array::from_fn(|c| div_255(u32::from(sum[c]) + free * background[c]))
@@ -684,8 +702,16 @@ impl Canvas {
     /// Writes each pixel's sample masks resolved over the background and zeroes them for
     /// the next picture, in parallel by rows.
     fn resolve_masks(&mut self) {
-        self.masks
-            .resolve(&mut self.pixmap, &mut self.colour, self.background);
+        let mut drawn = DrawnColumns::default();
+        drawn.reset(self.height());
+        for band in &self.bands {
+            drawn.join(&band.drawn);
+        }
+        let (masks, sums) = (&mut self.masks, &mut self.colour[..]);
+        self.pixmap
+            .resolve_within(drawn, self.background, |pixmap, columns| {
+                masks.resolve(pixmap, sums, self.background, columns);
+            });
     }
 }
 
@@ -791,11 +817,11 @@ impl CullingBand for CanvasBand<'_> {
 
 impl RasterSink for Canvas {
     fn picture(&self) -> Cow<'_, Pixmap> {
-        Cow::Borrowed(&self.pixmap)
+        Cow::Borrowed(self.pixmap.pixmap())
     }
 
     fn id_image(&self) -> IdImage {
-        IdImage::from_pixmap(&self.pixmap)
+        IdImage::from_pixmap(self.pixmap.pixmap())
     }
 }
 
@@ -815,6 +841,7 @@ impl Band {
             mask: None,
             spans: SpanScan::default(),
             finished: FinishedTiles::default(),
+            drawn: DrawnColumns::default(),
         }
     }
 
@@ -822,6 +849,7 @@ impl Band {
     fn begin(&mut self, width: u32) {
         self.writes = 0;
         self.finished.begin(width, self.y1 - self.y0);
+        self.drawn.reset(self.height);
     }
 
     /// Whether every pixel of the band that a polygon within the rectangle `x0..x1` x
@@ -872,6 +900,11 @@ impl Band {
                 rows: (y0, y1),
             } => {
                 let band = (width, *y0, *y1);
+                // Every sample a polygon takes lies inside its bounds.
+                let (lo, hi) = screen_bounds(vertices);
+                let columns = (pixel_floor(lo.0, 0, width), pixel_ceil(hi.0, 0, width));
+                let rows = (pixel_floor(lo.1, *y0, *y1), pixel_ceil(hi.1, *y0, *y1));
+                self.drawn.note(columns, rows);
                 masks.accumulate(&mut self.compositor, sums, band, (vertices, colour));
             }
             Target::Once { bytes, coverage } => {
@@ -1676,6 +1709,11 @@ mod tests {
     /// The bunny's default tree, back to front from its default camera, projected at
     /// 301 x 203 (an odd size, so that bands and strips differ in height).
     fn bunny_frame(options: &PaintOptions) -> ProjectedFrame {
+        bunny_frame_seen(options, None)
+    }
+
+    /// [`bunny_frame`] with the default camera's field of view, or this many degrees.
+    fn bunny_frame_seen(options: &PaintOptions, fov_y_degrees: Option<f64>) -> ProjectedFrame {
         let scene = crate::scene::builtin("bunny", &crate::SceneOptions::default())
             .expect("built in")
             .expect("loads");
@@ -1683,6 +1721,7 @@ mod tests {
             .expect("builds");
         let camera = crate::CameraSettings {
             size: Some((301, 203)),
+            fov_y_degrees,
             ..Default::default()
         }
         .resolve(scene.bounds())
@@ -1795,6 +1834,55 @@ mod tests {
                 let other = paint_in_bands(&frame, &options, layout);
                 assert!(other == one, "{name}, bands {layout:?}");
             }
+        }
+    }
+
+    #[test]
+    fn pictures_one_after_another_on_a_canvas_are_those_of_new_canvases() {
+        // A resolve of sample masks writes only the columns drawn in it or left other
+        // than the background by the last one (`backdrop.rs`): the bunny seen large,
+        // then small, must leave nothing of the large one, and a picture of another
+        // kind or background in between must not be taken for what the last resolve
+        // left.
+        let large = bunny_frame_seen(&PaintOptions::DEFAULT, Some(25.0));
+        let small = bunny_frame_seen(&PaintOptions::DEFAULT, Some(90.0));
+        let bands = [(0, 90), (90, 203)];
+        let paint = |canvas: &mut Canvas, frame: &ProjectedFrame, options: &PaintOptions| {
+            canvas.even_bands = bands.to_vec();
+            FrameSink::begin(canvas, (301, 203), options);
+            canvas.fill_frame(frame);
+            canvas.finish().clone()
+        };
+        let grey = PaintOptions {
+            background: [90, 100, 110],
+            ..PaintOptions::DEFAULT
+        };
+        let sequence = [
+            (&large, PaintOptions::DEFAULT),
+            (&small, PaintOptions::DEFAULT),
+            (&small, PaintOptions::DEFAULT),
+            (&large, PaintOptions::HARD_EDGES),
+            (&small, PaintOptions::DEFAULT),
+            (&small, grey),
+            (&large, grey),
+            (&small, grey),
+        ];
+        let mut canvas = Canvas::with_bands(301, 203, 1, 1).expect("canvas");
+        let mut last: Option<Pixmap> = None;
+        for (step, (frame, options)) in sequence.iter().enumerate() {
+            let picture = paint(&mut canvas, frame, options);
+            let fresh = paint(
+                &mut Canvas::with_bands(301, 203, 1, 1).expect("canvas"),
+                frame,
+                options,
+            );
+            assert!(picture == fresh, "picture {step}");
+            // Each picture differs from the one before, except where the same is drawn
+            // twice: a stale pixel would show.
+            if step != 2 {
+                assert!(last.as_ref() != Some(&picture), "picture {step}");
+            }
+            last = Some(picture);
         }
     }
 

@@ -18,6 +18,7 @@
 use rayon::prelude::*;
 use tiny_skia::Pixmap;
 
+use super::backdrop::{BLOCK_ROWS, DrawnColumns};
 use super::colour_sum::{ColourSum, Spread};
 use super::composite::Compositor;
 use super::project::ScreenVertex;
@@ -75,54 +76,73 @@ impl MaskPlane {
         }
     }
 
-    /// Writes each pixel's samples resolved over the background into the pixmap and
-    /// clears the masks and the colour sums for the next picture.
-    pub fn resolve(&mut self, pixmap: &mut Pixmap, sums: &mut [ColourSum], background: [u8; 3]) {
+    /// Writes each pixel's samples resolved over the background into the pixmap, in the
+    /// columns `columns` gives for each block of rows, and clears the masks and the
+    /// colour sums for the next picture. Every mask and sum outside those columns must
+    /// be clear already (nothing drawn there), and the pixmap there is left as it is.
+    pub fn resolve(
+        &mut self,
+        pixmap: &mut Pixmap,
+        sums: &mut [ColourSum],
+        background: [u8; 3],
+        columns: &DrawnColumns,
+    ) {
         match self {
-            Self::Four(masks) => resolve_plane(pixmap, masks, sums, background),
-            Self::Sixteen(masks) => resolve_plane(pixmap, masks, sums, background),
-            Self::SixtyFour(masks) => resolve_plane(pixmap, masks, sums, background),
+            Self::Four(masks) => resolve_plane(pixmap, masks, sums, background, columns),
+            Self::Sixteen(masks) => resolve_plane(pixmap, masks, sums, background, columns),
+            Self::SixtyFour(masks) => resolve_plane(pixmap, masks, sums, background, columns),
         }
     }
 }
 
-/// [`MaskPlane::resolve`] for one word type, in parallel by blocks of rows.
+/// [`MaskPlane::resolve`] for one word type, in parallel by blocks of rows, each row of a
+/// block within the block's columns.
 fn resolve_plane<W: MaskWord>(
     pixmap: &mut Pixmap,
     masks: &mut [W],
     sums: &mut [ColourSum],
     background: [u8; 3],
+    columns: &DrawnColumns,
 ) {
-    resolve_rows(pixmap, masks, sums, |bytes, masks, sums| {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("popcnt") {
-            // SAFETY: the processor has POPCNT, checked just above.
-            unsafe { resolve_block_popcnt(bytes, masks, sums, background) };
-            return;
+    let width = pixmap.width() as usize;
+    resolve_rows(pixmap, masks, sums, |block, bytes, masks, sums| {
+        let range = columns.columns(block);
+        let (start, end) = (range.start as usize, range.end as usize);
+        for row in 0..masks.len() / width {
+            let pixels = row * width + start..row * width + end;
+            let bytes = &mut bytes[pixels.start * 4..pixels.end * 4];
+            let (masks, sums) = (&mut masks[pixels.clone()], &mut sums[pixels]);
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("popcnt") {
+                // SAFETY: the processor has POPCNT, checked just above.
+                unsafe { resolve_run_popcnt(bytes, masks, sums, background) };
+                continue;
+            }
+            resolve_run(bytes, masks, sums, background);
         }
-        resolve_block(bytes, masks, sums, background);
     });
 }
 
-/// [`resolve_block`] compiled for POPCNT, which counts a mask's samples in one
+/// [`resolve_run`] compiled for POPCNT, which counts a mask's samples in one
 /// instruction (the baseline x86-64 target has none): to be called only where the
 /// processor has it.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "popcnt")]
-fn resolve_block_popcnt<W: MaskWord>(
+fn resolve_run_popcnt<W: MaskWord>(
     bytes: &mut [u8],
     masks: &mut [W],
     sums: &mut [ColourSum],
     background: [u8; 3],
 ) {
-    resolve_block(bytes, masks, sums, background);
+    resolve_run(bytes, masks, sums, background);
 }
 
-/// Resolves a block of pixels (RGBA8 bytes, their masks and sums) and clears the masks
-/// and sums. A pixel no fragment took a sample of (most of the frame, around a single
-/// mesh) has nothing to clear: its sums are zero too, so it just takes the background.
+/// Resolves a run of pixels of a row (RGBA8 bytes, their masks and sums) and clears the
+/// masks and sums. A pixel no fragment took a sample of (most of the frame, around a
+/// single mesh) has nothing to clear: its sums are zero too, so it just takes the
+/// background.
 #[inline(always)]
-fn resolve_block<W: MaskWord>(
+fn resolve_run<W: MaskWord>(
     bytes: &mut [u8],
     masks: &mut [W],
     sums: &mut [ColourSum],
@@ -145,7 +165,7 @@ fn resolve_block<W: MaskWord>(
     resolve_each(rest_bytes, rest, rest_sums, background);
 }
 
-/// [`resolve_block`] pixel by pixel, then the masks and sums cleared at once. No pixel
+/// [`resolve_run`] pixel by pixel, then the masks and sums cleared at once. No pixel
 /// needs a branch: one no fragment reached has a zero sum and every sample free, and
 /// its mean is the background exactly (`(N x background + N / 2) / N`).
 #[inline(always)]
@@ -229,23 +249,25 @@ fn resolve_mask<W: MaskWord>(taken: W, sums: ColourSum, background: Spread) -> [
     sums.mean(samples - taken.bits().count_ones(), background, samples)
 }
 
-/// Runs `block` on every block of rows of the pixmap (opaque RGBA8, so premultiplied
-/// bytes are plain colour bytes), with the block's accumulation and colour sums, in
-/// parallel: the resolve of the masks here and of the canvas's saturating coverage.
+/// Runs `block` on every block of [`BLOCK_ROWS`] rows of the pixmap (opaque RGBA8, so
+/// premultiplied bytes are plain colour bytes), with the block's number, accumulation
+/// and colour sums, in parallel: the resolve of the masks here and of the canvas's
+/// saturating coverage.
 pub(super) fn resolve_rows<T: Send>(
     pixmap: &mut Pixmap,
     accumulation: &mut [T],
     colour: &mut [ColourSum],
-    block: impl Fn(&mut [u8], &mut [T], &mut [ColourSum]) + Sync,
+    block: impl Fn(usize, &mut [u8], &mut [T], &mut [ColourSum]) + Sync,
 ) {
-    const ROWS: usize = 16;
+    let rows = BLOCK_ROWS as usize;
     let width = pixmap.width() as usize;
     pixmap
         .data_mut()
-        .par_chunks_mut(width * 4 * ROWS)
-        .zip(accumulation.par_chunks_mut(width * ROWS))
-        .zip(colour.par_chunks_mut(width * ROWS))
-        .for_each(|((bytes, accumulated), sums)| block(bytes, accumulated, sums));
+        .par_chunks_mut(width * 4 * rows)
+        .zip(accumulation.par_chunks_mut(width * rows))
+        .zip(colour.par_chunks_mut(width * rows))
+        .enumerate()
+        .for_each(|(i, ((bytes, accumulated), sums))| block(i, bytes, accumulated, sums));
 }
 
 /// Writes `colour_of(accumulation, colour sum)` to every pixel of a block and zeroes

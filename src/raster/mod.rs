@@ -33,6 +33,7 @@
 //! error against a supersampled z-buffer.
 
 mod abuffer;
+mod backdrop;
 mod balance;
 mod canvas;
 mod colour_sum;
