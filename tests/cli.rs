@@ -594,3 +594,30 @@ fn every_anti_aliasing_method_draws_its_own_picture_and_bad_counts_are_refused()
         "a refused command wrote a picture"
     );
 }
+
+#[cfg(unix)]
+#[test]
+fn output_piped_into_a_reader_that_stops_ends_the_command_quietly() {
+    // `bspaint render ... | head -c 0`: the summary goes to a closed pipe. A Rust program
+    // ignores SIGPIPE and would panic at the first line printed; the command line ends
+    // as `cat` does instead, by the signal, after the picture is written whole.
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::{Command, Stdio};
+    let dir = scratch("cli", "closed-pipe");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_bspaint"))
+        .args(["render", "cube", "--size", "64x48", "-o", "cube.png"])
+        .current_dir(&dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run bspaint");
+    // Closed before the command can print anything.
+    drop(child.stdout.take());
+    let o = child.wait_with_output().expect("bspaint ends");
+    let errors = String::from_utf8_lossy(&o.stderr);
+    assert!(!errors.contains("panicked"), "{errors}");
+    // SIGPIPE is 13 on every Unix this runs on (Linux, the BSDs, macOS).
+    assert_eq!(o.status.signal(), Some(13), "{:?}", o.status);
+    let image = image::open(dir.join("cube.png")).expect("the picture, whole");
+    assert_eq!((image.width(), image.height()), (64, 48));
+}

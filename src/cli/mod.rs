@@ -130,9 +130,23 @@ pub enum CliError {
     Usage(String),
 }
 
+/// Restores SIGPIPE's default action, ending the process, where a Rust program ignores it
+/// (and then panics at the next line it prints to a closed pipe): output piped into
+/// `head` ends the command as it ends `cat`. Every file is written before the summary
+/// lines are printed, so none is left half-written.
+fn end_quietly_when_output_is_closed() {
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to its default touches no memory of ours,
+    // and this runs before any other thread exists.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 /// Parses the command line and runs the subcommand; errors go to stderr as one line, with
 /// exit status 1 (bad flags included: a value out of range is bad input like any other).
 pub fn main() -> ExitCode {
+    end_quietly_when_output_is_closed();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => e.exit(),
