@@ -33,6 +33,7 @@
 use super::colour_sum::{ColourSum, Spread};
 use super::project::{ScreenVertex, screen_bounds};
 use super::rasterise::for_each_fan_piece;
+use super::sample_rows::{RowPattern, RowVisitor, SampleRows};
 #[cfg(target_arch = "x86_64")]
 use super::samples::Avx2;
 use super::samples::{MaskWord, Pattern, Portable, SIXTEEN, SampleTest, all_samples};
@@ -223,6 +224,8 @@ pub(super) struct Compositor {
     offsets: Vec<f32>,
     /// The same edges four by four, for the per-pixel tests.
     quads: [EdgeQuad; EDGE_QUADS],
+    /// An opaque polygon's edges as its rows of samples see them (`sample_rows.rs`).
+    sample_rows: SampleRows,
 }
 
 /// The pixels one band composites into: its rows of the canvas, RGBA8, opaque (alpha 255)
@@ -360,27 +363,16 @@ impl Compositor {
         pixels: &BandRows,
         pattern: &Pattern<N>,
     ) -> Option<(u32, u32, u32, u32)> {
-        let n = vertices.len();
-        if n < 3 {
-            return None;
-        }
-        let doubled_area: f64 = (0..n)
-            .map(|i| {
-                let (p, q) = (vertices[i], vertices[(i + 1) % n]);
-                p.x * q.y - q.x * p.y
-            })
-            .sum();
-        if doubled_area == 0.0 || !doubled_area.is_finite() {
-            return None;
-        }
+        let counter_clockwise = winding(vertices)?;
         // A positive shoelace sum has the inside to the left of each edge, where the edge
         // function is positive; a negative one is walked the other way round.
+        let n = vertices.len();
         let point = |i: usize| (vertices[i].x, vertices[i].y);
         self.edges.clear();
         self.offsets.clear();
         for i in 0..n {
             let (p, q) = (point(i), point((i + 1) % n));
-            let (p, q) = if doubled_area > 0.0 { (p, q) } else { (q, p) };
+            let (p, q) = if counter_clockwise { (p, q) } else { (q, p) };
             let edge = Edge::new(p, q);
             pattern.push_offsets(edge.a, edge.b, &mut self.offsets);
             self.edges.push(edge);
@@ -392,13 +384,7 @@ impl Compositor {
             quad.low[k % 4] = edge.low as f32;
             quad.high[k % 4] = edge.high as f32;
         }
-        let (lo, hi) = screen_bounds(vertices);
-        let clamp = |v: f64, min: u32, max: u32| v.clamp(f64::from(min), f64::from(max)) as u32;
-        let x0 = clamp(lo.0.floor(), 0, pixels.width);
-        let x1 = clamp(hi.0.ceil(), 0, pixels.width);
-        let y0 = clamp(lo.1.floor(), pixels.y0, pixels.y1);
-        let y1 = clamp(hi.1.ceil(), pixels.y0, pixels.y1);
-        (x0 < x1 && y0 < y1).then_some((x0, x1, y0, y1))
+        pixel_box(vertices, pixels)
     }
 
     /// One sample per pixel, at its centre.
@@ -441,6 +427,7 @@ impl Compositor {
             edges,
             offsets,
             quads,
+            ..
         } = self;
         let mut blend = Blend {
             slots,
@@ -456,8 +443,11 @@ impl Compositor {
     /// Accumulates an opaque polygon front to back into per-pixel sample masks of the
     /// `N` samples of `pattern`, kept in words `W`: it takes the samples of its own no
     /// nearer polygon took (`covered`), adding its colour once per sample to `sums`; a
-    /// pixel whose samples are all taken is skipped. A polygon of more than
-    /// [`MAX_EDGES`] edges goes as a fan of pieces. Resolved by `masks::resolve_mask`.
+    /// pixel whose samples are all taken is skipped. Its samples are found row of
+    /// samples by row of samples (`sample_rows.rs`), not by this module's edge functions:
+    /// an opaque fragment's pixels are mostly outside it or taken already, and that scan
+    /// visits only the columns it reaches. A polygon of more than [`MAX_EDGES`] edges goes
+    /// as a fan of pieces. Resolved by `masks::resolve_mask`.
     ///
     /// As [`fill`](Self::fill), compiled a second time for AVX2 (and POPCNT, for the
     /// samples a pixel takes) where the processor has them: the same picture.
@@ -511,12 +501,13 @@ impl Compositor {
             colour: Spread::new(colour),
         };
         let rows = BandRows { width, y0, y1 };
+        let pattern = RowPattern::of(pattern);
         if vertices.len() <= MAX_EDGES {
             // The common case, called directly so that it is compiled into the caller.
-            self.accumulate_convex(vertices, &rows, pattern, &mut accumulate, test);
+            self.accumulate_convex(vertices, &rows, &pattern, &mut accumulate, test);
         } else {
             for_each_fan_piece(vertices, MAX_EDGES, |piece| {
-                self.accumulate_convex(piece, &rows, pattern, &mut accumulate, test);
+                self.accumulate_convex(piece, &rows, &pattern, &mut accumulate, test);
             });
         }
     }
@@ -526,20 +517,25 @@ impl Compositor {
         &mut self,
         vertices: &[ScreenVertex],
         rows: &BandRows,
-        pattern: &Pattern<N>,
+        pattern: &RowPattern<N>,
         accumulate: &mut Accumulate<'_, W>,
         test: impl SampleTest,
     ) {
-        if let Some(bounds) = self.set_up(vertices, rows, pattern) {
-            let polygon = ScanPolygon::<N>::new(&self.edges, &self.offsets, &self.quads);
-            scan(
-                &polygon,
-                (rows.width as usize, rows.y0),
-                bounds,
-                accumulate,
-                test,
-            );
-        }
+        let Some(counter_clockwise) = winding(vertices) else {
+            return;
+        };
+        let Some(bounds) = pixel_box(vertices, rows) else {
+            return;
+        };
+        let points = vertices.iter().map(|v| (v.x, v.y));
+        self.sample_rows.set_up(points, counter_clockwise);
+        self.sample_rows.scan(
+            pattern,
+            (rows.width as usize, rows.y0),
+            bounds,
+            accumulate,
+            test,
+        );
     }
 
     /// Writes the mean of each sampled pixel's samples back to the pixel, and forgets the
@@ -553,6 +549,35 @@ impl Compositor {
         self.sampled.clear();
         self.samples.clear();
     }
+}
+
+/// Whether a polygon's shoelace sum is positive (its inside to the left of each edge as
+/// it is walked); `None` for fewer than three points, no area or a sum that is not
+/// finite.
+fn winding(vertices: &[ScreenVertex]) -> Option<bool> {
+    let n = vertices.len();
+    if n < 3 {
+        return None;
+    }
+    let doubled_area: f64 = (0..n)
+        .map(|i| {
+            let (p, q) = (vertices[i], vertices[(i + 1) % n]);
+            p.x * q.y - q.x * p.y
+        })
+        .sum();
+    (doubled_area != 0.0 && doubled_area.is_finite()).then_some(doubled_area > 0.0)
+}
+
+/// The pixels of the band a polygon's bounding box touches (columns `x0..x1`, rows
+/// `y0..y1`); `None` if it misses the band.
+fn pixel_box(vertices: &[ScreenVertex], pixels: &BandRows) -> Option<(u32, u32, u32, u32)> {
+    let (lo, hi) = screen_bounds(vertices);
+    let clamp = |v: f64, min: u32, max: u32| v.clamp(f64::from(min), f64::from(max)) as u32;
+    let x0 = clamp(lo.0.floor(), 0, pixels.width);
+    let x1 = clamp(hi.0.ceil(), 0, pixels.width);
+    let y0 = clamp(lo.1.floor(), pixels.y0, pixels.y1);
+    let y1 = clamp(hi.1.ceil(), pixels.y0, pixels.y1);
+    (x0 < x1 && y0 < y1).then_some((x0, x1, y0, y1))
 }
 
 /// The rows a polygon is clipped to: the band's, in a canvas `width` wide.
@@ -706,7 +731,7 @@ struct Accumulate<'a, W> {
     colour: Spread,
 }
 
-impl<W: MaskWord> PixelVisitor for Accumulate<'_, W> {
+impl<W: MaskWord> RowVisitor for Accumulate<'_, W> {
     #[inline(always)]
     fn skip(&self, pixel: usize) -> bool {
         self.covered[pixel] == W::ALL

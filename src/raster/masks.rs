@@ -3,13 +3,14 @@
 //! front-to-back order makes them unnecessary).
 //!
 //! Each pixel keeps a mask of the samples taken so far and the sum of the colours they
-//! were taken in. A fragment takes only those of its samples no nearer fragment took (how
-//! an edge decides its samples, so that two fragments sharing an edge split them exactly,
-//! is in `composite.rs`); the resolve averages the taken samples with the background on
-//! the free ones. A hidden surface can therefore never show where a nearer edge crosses a
-//! pixel, at any count. The count sets how finely coverage is quantised (`N + 1` levels),
-//! and what a frame costs: the masks' memory (a byte, two or eight a pixel) and the sample
-//! tests of the pixels an edge crosses.
+//! were taken in. A fragment takes only those of its samples no nearer fragment took
+//! (which samples a fragment covers, row of samples by row of samples, so that two
+//! fragments sharing an edge split them exactly, is in `sample_rows.rs`); the resolve
+//! averages the taken samples with the background on the free ones. A hidden surface can
+//! therefore never show where a nearer edge crosses a pixel, at any count. The count sets
+//! how finely coverage is quantised (`N + 1` levels), and what a frame costs: the masks'
+//! memory (a byte, two or eight a pixel) and the sample tests of the pixels a fragment
+//! reaches.
 //!
 //! A mask whose samples are all taken is a finished pixel, so the masks are also the
 //! coverage the front-to-back walk asks whether a subtree is hidden (see

@@ -49,6 +49,7 @@ mod order;
 mod painter;
 mod project;
 mod rasterise;
+mod sample_rows;
 mod samples;
 mod scan;
 mod shade;

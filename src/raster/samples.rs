@@ -1,6 +1,7 @@
 //! Where a pixel's samples sit, and how many there are: the patterns of the sample masks
-//! that translucent compositing and opaque anti-aliasing use (see `composite.rs` and
-//! `masks.rs`).
+//! that translucent compositing and opaque anti-aliasing use (see `composite.rs`,
+//! `sample_rows.rs` and `masks.rs`), and the vector tests of a pixel's samples both
+//! scans make.
 //!
 //! Every pattern puts one sample in each row and each column of an `N` x `N` grid
 //! ("n-rooks"), so that a nearly horizontal or nearly vertical edge sweeps through all
@@ -98,6 +99,57 @@ pub(super) fn samples_inside<const N: usize>(
 pub(super) trait SampleTest: Copy {
     /// As [`samples_inside`], with exactly its answer.
     fn inside<const N: usize>(self, offsets: &[f32; N], corner: f32, inclusive: bool) -> u64;
+    /// As [`sample_reach`], with exactly its answer.
+    fn reach<const N: usize>(
+        self,
+        offsets: &[f32; N],
+        left: &[f32; N],
+        right: &[f32; N],
+    ) -> (f32, f32);
+    /// As [`samples_within`], with exactly its answer.
+    fn within<const N: usize>(
+        self,
+        x: f32,
+        offsets: &[f32; N],
+        left: &[f32; N],
+        right: &[f32; N],
+    ) -> u64;
+}
+
+/// The columns where a sample can lie within its row's interval `left[i]..right[i]`: the
+/// least `left[i] - offsets[i]` and the greatest `right[i] - offsets[i]` over the rows
+/// whose interval is not empty (`+inf` and `-inf` if none is).
+#[inline(always)]
+pub(super) fn sample_reach<const N: usize>(
+    offsets: &[f32; N],
+    left: &[f32; N],
+    right: &[f32; N],
+) -> (f32, f32) {
+    let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+    for i in 0..N {
+        if left[i] < right[i] {
+            lo = lo.min(left[i] - offsets[i]);
+            hi = hi.max(right[i] - offsets[i]);
+        }
+    }
+    (lo, hi)
+}
+
+/// The samples of the pixel at column `x` that lie within their rows' intervals, as bits
+/// `0..N`: those with `left[i] <= x + offsets[i] < right[i]` (see `sample_rows.rs`).
+#[inline(always)]
+pub(super) fn samples_within<const N: usize>(
+    x: f32,
+    offsets: &[f32; N],
+    left: &[f32; N],
+    right: &[f32; N],
+) -> u64 {
+    let mut bits = 0u64;
+    for i in 0..N {
+        let at = x + offsets[i];
+        bits |= u64::from(left[i] <= at && at < right[i]) << i;
+    }
+    bits
 }
 
 /// [`samples_inside`] as written, for any processor.
@@ -108,6 +160,27 @@ impl SampleTest for Portable {
     #[inline(always)]
     fn inside<const N: usize>(self, offsets: &[f32; N], corner: f32, inclusive: bool) -> u64 {
         samples_inside(offsets, corner, inclusive)
+    }
+
+    #[inline(always)]
+    fn reach<const N: usize>(
+        self,
+        offsets: &[f32; N],
+        left: &[f32; N],
+        right: &[f32; N],
+    ) -> (f32, f32) {
+        sample_reach(offsets, left, right)
+    }
+
+    #[inline(always)]
+    fn within<const N: usize>(
+        self,
+        x: f32,
+        offsets: &[f32; N],
+        left: &[f32; N],
+        right: &[f32; N],
+    ) -> u64 {
+        samples_within(x, offsets, left, right)
     }
 }
 
@@ -139,6 +212,128 @@ impl SampleTest for Avx2 {
         // SAFETY: an `Avx2` exists only where the processor has AVX2.
         unsafe { samples_inside_avx2(offsets, corner, inclusive) }
     }
+
+    #[inline(always)]
+    fn reach<const N: usize>(
+        self,
+        offsets: &[f32; N],
+        left: &[f32; N],
+        right: &[f32; N],
+    ) -> (f32, f32) {
+        // SAFETY: an `Avx2` exists only where the processor has AVX2.
+        unsafe { sample_reach_avx2(offsets, left, right) }
+    }
+
+    #[inline(always)]
+    fn within<const N: usize>(
+        self,
+        x: f32,
+        offsets: &[f32; N],
+        left: &[f32; N],
+        right: &[f32; N],
+    ) -> u64 {
+        // SAFETY: an `Avx2` exists only where the processor has AVX2.
+        unsafe { samples_within_avx2(x, offsets, left, right) }
+    }
+}
+
+/// [`sample_reach`] in AVX2 for whole groups of eight samples, the least and greatest
+/// found across the lanes at the end (the same values: a minimum is exact in any order,
+/// and no value is NaN); fewer than eight go through the portable loop.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn sample_reach_avx2<const N: usize>(
+    offsets: &[f32; N],
+    left: &[f32; N],
+    right: &[f32; N],
+) -> (f32, f32) {
+    use std::arch::x86_64::{
+        _CMP_LT_OQ, _mm_cvtss_f32, _mm_max_ps, _mm_min_ps, _mm_movehl_ps, _mm_shuffle_ps,
+        _mm256_blendv_ps, _mm256_castps256_ps128, _mm256_cmp_ps, _mm256_extractf128_ps,
+        _mm256_loadu_ps, _mm256_max_ps, _mm256_min_ps, _mm256_set1_ps, _mm256_sub_ps,
+    };
+    if !N.is_multiple_of(8) {
+        return sample_reach(offsets, left, right);
+    }
+    let (mut lo, mut hi) = (
+        _mm256_set1_ps(f32::INFINITY),
+        _mm256_set1_ps(f32::NEG_INFINITY),
+    );
+    let groups = offsets
+        .as_chunks::<8>()
+        .0
+        .iter()
+        .zip(left.as_chunks::<8>().0)
+        .zip(right.as_chunks::<8>().0);
+    for ((offsets, left), right) in groups {
+        // SAFETY: each is eight `f32`s, and an unaligned load reads any of them.
+        let (offsets, left, right) = unsafe {
+            (
+                _mm256_loadu_ps(offsets.as_ptr()),
+                _mm256_loadu_ps(left.as_ptr()),
+                _mm256_loadu_ps(right.as_ptr()),
+            )
+        };
+        let open = _mm256_cmp_ps::<_CMP_LT_OQ>(left, right);
+        lo = _mm256_min_ps(lo, _mm256_blendv_ps(lo, _mm256_sub_ps(left, offsets), open));
+        hi = _mm256_max_ps(
+            hi,
+            _mm256_blendv_ps(hi, _mm256_sub_ps(right, offsets), open),
+        );
+    }
+    let lo = _mm_min_ps(_mm256_castps256_ps128(lo), _mm256_extractf128_ps::<1>(lo));
+    let lo = _mm_min_ps(lo, _mm_movehl_ps(lo, lo));
+    let lo = _mm_min_ps(lo, _mm_shuffle_ps::<0b01>(lo, lo));
+    let hi = _mm_max_ps(_mm256_castps256_ps128(hi), _mm256_extractf128_ps::<1>(hi));
+    let hi = _mm_max_ps(hi, _mm_movehl_ps(hi, hi));
+    let hi = _mm_max_ps(hi, _mm_shuffle_ps::<0b01>(hi, hi));
+    (_mm_cvtss_f32(lo), _mm_cvtss_f32(hi))
+}
+
+/// [`samples_within`] in AVX2 for whole groups of eight samples: one addition, two
+/// comparisons and one move of the eight sign bits (ordered comparisons, false for NaN,
+/// as the portable ones); fewer than eight go through the portable loop.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn samples_within_avx2<const N: usize>(
+    x: f32,
+    offsets: &[f32; N],
+    left: &[f32; N],
+    right: &[f32; N],
+) -> u64 {
+    use std::arch::x86_64::{
+        _CMP_GE_OQ, _CMP_LT_OQ, _mm256_add_ps, _mm256_and_ps, _mm256_cmp_ps, _mm256_loadu_ps,
+        _mm256_movemask_ps, _mm256_set1_ps,
+    };
+    if !N.is_multiple_of(8) {
+        return samples_within(x, offsets, left, right);
+    }
+    let column = _mm256_set1_ps(x);
+    let mut bits = 0u64;
+    let groups = offsets
+        .as_chunks::<8>()
+        .0
+        .iter()
+        .zip(left.as_chunks::<8>().0)
+        .zip(right.as_chunks::<8>().0);
+    for (group, ((offsets, left), right)) in groups.enumerate() {
+        // SAFETY: each is eight `f32`s, and an unaligned load reads any of them.
+        let (at, left, right) = unsafe {
+            (
+                _mm256_add_ps(column, _mm256_loadu_ps(offsets.as_ptr())),
+                _mm256_loadu_ps(left.as_ptr()),
+                _mm256_loadu_ps(right.as_ptr()),
+            )
+        };
+        let within = _mm256_and_ps(
+            _mm256_cmp_ps::<_CMP_GE_OQ>(at, left),
+            _mm256_cmp_ps::<_CMP_LT_OQ>(at, right),
+        );
+        bits |= u64::from(_mm256_movemask_ps(within) as u8) << (8 * group);
+    }
+    bits
 }
 
 /// [`samples_inside`] in AVX2 for whole groups of eight samples; fewer than eight (the
