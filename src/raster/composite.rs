@@ -611,7 +611,8 @@ impl<'a, const N: usize> ScanPolygon<'a, N> {
 }
 
 /// Visits the pixels of a set-up polygon's bounding box (`x0..x1`, `y0..y1`) that it
-/// covers at least a sample of, with the samples it covers, skipping those `skip` names.
+/// covers at least a sample of, with the samples it covers: translucent compositing's
+/// scan (opaque sample masks have `sample_rows.rs`).
 ///
 /// For each pixel and edge the edge's value `E` at the pixel's top-left corner is computed
 /// afresh; over the pixel's square it lies within `E + low` and `E + high` (`low = min(0,
@@ -649,12 +650,6 @@ fn scan<const N: usize>(
         let row = (y - band_y0) as usize * width;
         for x in x0..x1 {
             let pixel = row + x as usize;
-            // Before the edges: a pixel a nearer polygon finished costs one load. (The
-            // row's end is found by the closing edges, not by leaving the run, so that
-            // passing over pixels untested cannot miss it.)
-            if visitor.skip(pixel) {
-                continue;
-            }
             let mut crossing = 0u32;
             let mut outside = 0u32;
             for q in 0..count {
@@ -686,8 +681,6 @@ fn scan<const N: usize>(
 /// What [`scan`] does with the pixels a polygon covers. (A trait rather than closures, so
 /// that the visit is inlined into the scan, also where that is compiled for AVX2.)
 trait PixelVisitor {
-    /// Whether to pass over the pixel (its samples all taken already).
-    fn skip(&self, pixel: usize) -> bool;
     /// A pixel, with the samples the polygon covers as bits (not none).
     fn visit(&mut self, pixel: usize, mask: u64);
 }
@@ -703,11 +696,6 @@ struct Blend<'c, 'p, 'b> {
 }
 
 impl PixelVisitor for Blend<'_, '_, '_> {
-    #[inline(always)]
-    fn skip(&self, _: usize) -> bool {
-        false
-    }
-
     #[inline(always)]
     fn visit(&mut self, pixel: usize, mask: u64) {
         apply(
