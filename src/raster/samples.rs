@@ -184,9 +184,10 @@ impl SampleTest for Portable {
     }
 }
 
-/// [`samples_inside`] eight samples at a time in AVX2: one addition, one comparison and
-/// one move of the eight sign bits. The same sums and comparisons as the portable loop
-/// (an `f32` addition, then `>=` or `>` against zero, false for NaN), so the same bits.
+/// The sample tests eight samples at a time in AVX2 ([`samples_inside`]: one addition,
+/// one comparison and one move of the eight sign bits; [`samples_within`] and
+/// [`sample_reach`] likewise). The same sums and comparisons as the portable loops (`f32`
+/// additions and subtractions, ordered comparisons, false for NaN), so the same answers.
 /// Only to be had where the processor has AVX2 ([`Avx2::new_unchecked`]).
 #[cfg(target_arch = "x86_64")]
 #[derive(Clone, Copy, Debug)]
