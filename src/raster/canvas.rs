@@ -900,12 +900,11 @@ impl Band {
                 rows: (y0, y1),
             } => {
                 let band = (width, *y0, *y1);
-                // Every sample a polygon takes lies inside its bounds.
-                let (lo, hi) = screen_bounds(vertices);
-                let columns = (pixel_floor(lo.0, 0, width), pixel_ceil(hi.0, 0, width));
-                let rows = (pixel_floor(lo.1, *y0, *y1), pixel_ceil(hi.1, *y0, *y1));
-                self.drawn.note(columns, rows);
-                masks.accumulate(&mut self.compositor, sums, band, (vertices, colour));
+                let reached =
+                    masks.accumulate(&mut self.compositor, sums, band, (vertices, colour));
+                if let Some((x0, x1, y0, y1)) = reached {
+                    self.drawn.note((x0, x1), (y0, y1));
+                }
             }
             Target::Once { bytes, coverage } => {
                 self.writes += self.fill_once(bytes, coverage, width, vertices, colour);

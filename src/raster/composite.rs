@@ -33,7 +33,7 @@
 use super::colour_sum::{ColourSum, Spread};
 use super::project::{ScreenVertex, screen_bounds};
 use super::rasterise::for_each_fan_piece;
-use super::sample_rows::{RowPattern, RowVisitor, SampleRows};
+use super::sample_rows::{RowVisitor, SampleRows};
 #[cfg(target_arch = "x86_64")]
 use super::samples::Avx2;
 use super::samples::{MaskWord, Pattern, Portable, SIXTEEN, SampleTest, all_samples};
@@ -447,7 +447,9 @@ impl Compositor {
     /// samples by row of samples (`sample_rows.rs`), not by this module's edge functions:
     /// an opaque fragment's pixels are mostly outside it or taken already, and that scan
     /// visits only the columns it reaches. A polygon of more than [`MAX_EDGES`] edges goes
-    /// as a fan of pieces. Resolved by `masks::resolve_mask`.
+    /// as a fan of pieces. Resolved by `masks::resolve_mask`. Returns the pixels of the
+    /// band its bounding box touches (columns `x0..x1`, rows `y0..y1`), which hold every
+    /// sample it took; `None` if it misses the band.
     ///
     /// As [`fill`](Self::fill), compiled a second time for AVX2 (and POPCNT, for the
     /// samples a pixel takes) where the processor has them: the same picture.
@@ -457,16 +459,15 @@ impl Compositor {
         band: (u32, u32, u32),
         polygon: (&[ScreenVertex], [u8; 3]),
         pattern: &Pattern<N>,
-    ) {
+    ) -> Option<(u32, u32, u32, u32)> {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2")
             && std::arch::is_x86_feature_detected!("popcnt")
         {
             // SAFETY: the processor has AVX2 and POPCNT, checked just above.
-            unsafe { self.accumulate_avx2(target, band, polygon, pattern) };
-            return;
+            return unsafe { self.accumulate_avx2(target, band, polygon, pattern) };
         }
-        self.accumulate_portable(target, band, polygon, pattern, Portable);
+        self.accumulate_portable(target, band, polygon, pattern, Portable)
     }
 
     /// [`accumulate_portable`](Self::accumulate_portable) compiled for AVX2 and POPCNT:
@@ -479,10 +480,10 @@ impl Compositor {
         band: (u32, u32, u32),
         polygon: (&[ScreenVertex], [u8; 3]),
         pattern: &Pattern<N>,
-    ) {
+    ) -> Option<(u32, u32, u32, u32)> {
         // SAFETY: this is compiled for AVX2 and called only where the processor has it.
         let test = unsafe { Avx2::new_unchecked() };
-        self.accumulate_portable(target, band, polygon, pattern, test);
+        self.accumulate_portable(target, band, polygon, pattern, test)
     }
 
     #[inline(always)]
@@ -493,7 +494,7 @@ impl Compositor {
         (vertices, colour): (&[ScreenVertex], [u8; 3]),
         pattern: &Pattern<N>,
         test: impl SampleTest,
-    ) {
+    ) -> Option<(u32, u32, u32, u32)> {
         const { assert!(W::SAMPLES == N, "a mask word of another sample count") };
         let mut accumulate = Accumulate {
             covered,
@@ -501,15 +502,18 @@ impl Compositor {
             colour: Spread::new(colour),
         };
         let rows = BandRows { width, y0, y1 };
-        let pattern = RowPattern::of(pattern);
+        let bounds = pixel_box(vertices, &rows)?;
         if vertices.len() <= MAX_EDGES {
             // The common case, called directly so that it is compiled into the caller.
-            self.accumulate_convex(vertices, &rows, &pattern, &mut accumulate, test);
+            self.accumulate_convex(vertices, &rows, bounds, pattern, &mut accumulate, test);
         } else {
             for_each_fan_piece(vertices, MAX_EDGES, |piece| {
-                self.accumulate_convex(piece, &rows, &pattern, &mut accumulate, test);
+                if let Some(bounds) = pixel_box(piece, &rows) {
+                    self.accumulate_convex(piece, &rows, bounds, pattern, &mut accumulate, test);
+                }
             });
         }
+        Some(bounds)
     }
 
     #[inline(always)]
@@ -517,14 +521,12 @@ impl Compositor {
         &mut self,
         vertices: &[ScreenVertex],
         rows: &BandRows,
-        pattern: &RowPattern<N>,
+        bounds: (u32, u32, u32, u32),
+        pattern: &Pattern<N>,
         accumulate: &mut Accumulate<'_, W>,
         test: impl SampleTest,
     ) {
         let Some(counter_clockwise) = winding(vertices) else {
-            return;
-        };
-        let Some(bounds) = pixel_box(vertices, rows) else {
             return;
         };
         let points = vertices.iter().map(|v| (v.x, v.y));

@@ -223,19 +223,21 @@ impl<'a> MaskRows<'a> {
     }
 
     /// Accumulates one opaque polygon into these rows, band rows `y0..y1` of a canvas
-    /// `width` wide, adding its colour to `sums` once per sample it takes.
+    /// `width` wide, adding its colour to `sums` once per sample it takes. Returns the
+    /// pixels its bounding box touches (columns `x0..x1`, rows `y0..y1`), `None` if it
+    /// misses the band.
     pub fn accumulate(
         &mut self,
         compositor: &mut Compositor,
         sums: &mut [ColourSum],
         band: (u32, u32, u32),
         polygon: (&[ScreenVertex], [u8; 3]),
-    ) {
+    ) -> Option<(u32, u32, u32, u32)> {
         match self {
             Self::Four(masks) => compositor.accumulate((masks, sums), band, polygon, &FOUR),
             Self::Sixteen(masks) => compositor.accumulate((masks, sums), band, polygon, &SIXTEEN),
             Self::SixtyFour(masks) => {
-                compositor.accumulate((masks, sums), band, polygon, &SIXTY_FOUR);
+                compositor.accumulate((masks, sums), band, polygon, &SIXTY_FOUR)
             }
         }
     }

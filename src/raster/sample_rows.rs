@@ -119,23 +119,6 @@ impl RowEdge {
     }
 }
 
-/// A pattern's sample positions in `f32`, as the rows compare them.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct RowPattern<const N: usize> {
-    x: [f32; N],
-    y: [f32; N],
-}
-
-impl<const N: usize> RowPattern<N> {
-    /// The positions of `pattern`.
-    pub(super) fn of(pattern: &Pattern<N>) -> Self {
-        Self {
-            x: pattern.x.map(|x| x as f32),
-            y: pattern.y.map(|y| y as f32),
-        }
-    }
-}
-
 /// What a row scan does with the pixels a polygon covers.
 pub(super) trait RowVisitor {
     /// Whether to pass over the pixel (its samples all taken already).
@@ -175,14 +158,14 @@ impl SampleRows {
     #[inline(always)]
     pub(super) fn scan<const N: usize>(
         &self,
-        pattern: &RowPattern<N>,
+        pattern: &Pattern<N>,
         (width, band_y0): (usize, u32),
         (x0, x1, y0, y1): (u32, u32, u32, u32),
         visitor: &mut impl RowVisitor,
         test: impl SampleTest,
     ) {
         for y in y0..y1 {
-            let ys: [f32; N] = std::array::from_fn(|i| y as f32 + pattern.y[i]);
+            let ys: [f32; N] = std::array::from_fn(|i| y as f32 + pattern.y32[i]);
             let mut left = [f32::NEG_INFINITY; N];
             let mut right = [f32::INFINITY; N];
             for edge in &self.edges {
@@ -192,7 +175,7 @@ impl SampleRows {
             // covered when `left[i] <= x + offset[i] < right[i]`. One column of margin on
             // each side for the rounding of `x + offset`; the pixels tested there
             // exactly cover nothing.
-            let (lo, hi) = test.reach::<N>(&pattern.x, &left, &right);
+            let (lo, hi) = test.reach::<N>(&pattern.x32, &left, &right);
             if lo > hi {
                 continue;
             }
@@ -204,7 +187,7 @@ impl SampleRows {
                 if visitor.skip(pixel) {
                     continue;
                 }
-                let mask = test.within::<N>(x as f32, &pattern.x, &left, &right);
+                let mask = test.within::<N>(x as f32, &pattern.x32, &left, &right);
                 if mask != 0 {
                     visitor.visit(pixel, mask);
                 }
@@ -251,7 +234,7 @@ mod tests {
             masks: vec![0; (SIZE * SIZE) as usize],
         };
         rows.scan(
-            &RowPattern::of(pattern),
+            pattern,
             (SIZE as usize, 0),
             (0, SIZE, 0, SIZE),
             &mut mine,
@@ -382,7 +365,7 @@ mod tests {
             let avx2 = unsafe { Avx2::new_unchecked() };
             let mut random = SplitMix64::new(3);
             let mut value = || (random.next_u64() >> 40) as f32 / 1024.0 - 4.0;
-            let offsets = RowPattern::of(&SIXTY_FOUR).x;
+            let offsets = SIXTY_FOUR.x32;
             for case in 0..500 {
                 let mut left: [f32; 64] = std::array::from_fn(|_| value());
                 let right: [f32; 64] = std::array::from_fn(|i| left[i] + value());

@@ -20,6 +20,11 @@ pub(super) struct Pattern<const N: usize> {
     pub x: [f64; N],
     /// The samples' `y` in the pixel, `0..1`.
     pub y: [f64; N],
+    /// `x` in `f32` (exactly: each is an odd multiple of `1 / 2N`), as the rows of samples
+    /// compare them (`sample_rows.rs`).
+    pub x32: [f32; N],
+    /// `y` in `f32`, likewise.
+    pub y32: [f32; N],
 }
 
 impl<const N: usize> Pattern<N> {
@@ -29,11 +34,15 @@ impl<const N: usize> Pattern<N> {
         let mut pattern = Self {
             x: [0.0; N],
             y: [0.0; N],
+            x32: [0.0; N],
+            y32: [0.0; N],
         };
         let mut i = 0;
         while i < N {
             pattern.x[i] = (columns[i] as f64 + 0.5) / N as f64;
             pattern.y[i] = (rows[i] as f64 + 0.5) / N as f64;
+            pattern.x32[i] = pattern.x[i] as f32;
+            pattern.y32[i] = pattern.y[i] as f32;
             i += 1;
         }
         pattern
@@ -474,6 +483,17 @@ mod tests {
     fn assert_n_rooks<const N: usize>(pattern: &Pattern<N>) {
         let every: Vec<usize> = (0..N).collect();
         assert_eq!(cells(pattern), (every.clone(), every), "{N} samples");
+    }
+
+    #[test]
+    fn a_patterns_f32_positions_are_its_positions_exactly() {
+        fn exact<const N: usize>(pattern: &Pattern<N>) -> bool {
+            (0..N).all(|i| {
+                f64::from(pattern.x32[i]) == pattern.x[i]
+                    && f64::from(pattern.y32[i]) == pattern.y[i]
+            })
+        }
+        assert!(exact(&FOUR) && exact(&SIXTEEN) && exact(&SIXTY_FOUR));
     }
 
     #[test]
