@@ -9,70 +9,95 @@
 
 #![cfg(feature = "viewer")]
 
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
-use std::sync::{Mutex, MutexGuard};
+use std::io::{BufRead, BufReader};
+use std::path::PathBuf;
+use std::process::{Child, ChildStdout, Command, Stdio};
+use std::sync::{Mutex, MutexGuard, mpsc};
+use std::time::Duration;
 
 /// An Xvfb server on its own display, stopped when dropped.
 struct Xvfb {
     display: String,
     server: Child,
-    /// The tests here run one server at a time: two starting together would pick the same
-    /// free display number, and one would talk to the other's server.
+    /// The tests here run one window at a time: each viewer draws with Mesa's software
+    /// renderer, and two together on a 2-core machine only slow each other down.
     _one_at_a_time: MutexGuard<'static, ()>,
 }
 
 static ONE_SERVER: Mutex<()> = Mutex::new(());
 
+/// How long a server may take to come up on a busy machine before it counts as failed.
+const SERVER_START_LIMIT: Duration = Duration::from_secs(30);
+
 impl Xvfb {
-    fn start() -> Option<Self> {
+    /// A running server, or why there is none.
+    ///
+    /// The server picks its own display number (`-displayfd`) and tells it once it
+    /// accepts connections. Choosing a number here by looking for a free lock file is not
+    /// enough: a server in another container on the same machine can hold that number's
+    /// abstract socket without any lock file here, and a second server on it fails at once
+    /// (CI failed so once).
+    fn start() -> Result<Self, String> {
         // A test that failed while holding the lock leaves it poisoned; the lock itself
         // is still good.
         let guard = ONE_SERVER.lock().unwrap_or_else(|e| e.into_inner());
-        let number = (100..200).find(|n| !Path::new(&format!("/tmp/.X{n}-lock")).exists())?;
-        let display = format!(":{number}");
+        let log = std::env::temp_dir().join(format!("bspaint-xvfb-{}.log", std::process::id()));
+        let log_file =
+            std::fs::File::create(&log).map_err(|e| format!("{}: {e}", log.display()))?;
         let server = Command::new("Xvfb")
-            .args([&display, "-screen", "0", "1280x800x24", "-nolisten", "tcp"])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .ok()?;
-        let socket = PathBuf::from(format!("/tmp/.X11-unix/X{number}"));
-        // Xvfb is up once its socket exists; a server that never makes one has failed.
-        let mut server = server;
-        for _ in 0..400 {
-            if matches!(server.try_wait(), Ok(Some(_))) {
-                return None;
+            .args([
+                "-displayfd",
+                "1",
+                "-screen",
+                "0",
+                "1280x800x24",
+                "-nolisten",
+                "tcp",
+            ])
+            .stdout(Stdio::piped())
+            .stderr(log_file)
+            .spawn();
+        let mut server = match server {
+            Ok(server) => server,
+            Err(e) => {
+                let _ = std::fs::remove_file(&log);
+                return Err(format!("Xvfb could not be run: {e}"));
             }
-            if socket.exists() {
-                return Some(Self {
-                    display,
-                    server,
-                    _one_at_a_time: guard,
-                });
+        };
+        let number = server.stdout.take().and_then(read_line_within_limit);
+        let outcome = match number {
+            Some(number) => Ok(Self {
+                display: format!(":{number}"),
+                server,
+                _one_at_a_time: guard,
+            }),
+            None => {
+                let _ = server.kill();
+                let _ = server.wait();
+                let said = std::fs::read_to_string(&log).unwrap_or_default();
+                Err(format!(
+                    "Xvfb ended or reported no display within {SERVER_START_LIMIT:?}; it said:\n{said}"
+                ))
             }
-            std::thread::sleep(std::time::Duration::from_millis(25));
-        }
-        let _ = server.kill();
-        let _ = server.wait();
-        None
+        };
+        let _ = std::fs::remove_file(&log);
+        outcome
     }
-}
 
-impl Xvfb {
-    /// A server, or `None` (the test then passes as skipped) where Xvfb is missing;
-    /// missing is a failure when `BSPAINT_REQUIRE_XVFB=1`.
+    /// A server, or `None` (the test then passes as skipped) where Xvfb cannot be started;
+    /// that is a failure when `BSPAINT_REQUIRE_XVFB=1`.
     fn start_or_skip() -> Option<Self> {
         let required = std::env::var("BSPAINT_REQUIRE_XVFB").is_ok_and(|v| v == "1");
-        let xvfb = Self::start();
-        assert!(
-            xvfb.is_some() || !required,
-            "Xvfb could not be started (install xvfb and Mesa)"
-        );
-        if xvfb.is_none() {
-            eprintln!("skipped: Xvfb is not available");
+        match Self::start() {
+            Ok(xvfb) => Some(xvfb),
+            Err(why) if required => {
+                panic!("Xvfb could not be started (install xvfb and Mesa): {why}")
+            }
+            Err(why) => {
+                eprintln!("skipped: Xvfb is not available: {why}");
+                None
+            }
         }
-        xvfb
     }
 
     /// `bspaint view` on this display, with Mesa's software OpenGL.
@@ -92,6 +117,19 @@ impl Drop for Xvfb {
         let _ = self.server.kill();
         let _ = self.server.wait();
     }
+}
+
+/// The display number a server writes on its `-displayfd`, or `None` if it closes the pipe
+/// (it failed) or says nothing within [`SERVER_START_LIMIT`].
+fn read_line_within_limit(pipe: ChildStdout) -> Option<u32> {
+    let (sender, receiver) = mpsc::channel();
+    std::thread::spawn(move || {
+        let mut line = String::new();
+        let _ = BufReader::new(pipe).read_line(&mut line);
+        let _ = sender.send(line);
+    });
+    let line = receiver.recv_timeout(SERVER_START_LIMIT).ok()?;
+    line.trim().parse().ok()
 }
 
 fn bspaint() -> Command {
