@@ -7,7 +7,7 @@ in memory. The mesh is uploaded once; a frame is a clear, one draw call, a finis
 read-back. Prints `frames=N min_ms=.. median_ms=..` like `bspaint render --repeat`.
 
 Needs `pip install moderngl numpy` and Mesa's EGL (`libegl1`, `libgl1-mesa-dri`). Run it
-alternating with bspaint on the same machine, as `.ci/mesa-ratio` does:
+alternating with bspaint on the same machine, as `benches/mesa-ratio.sh` does:
 
     bspaint export bunny -o bunny.obj
     python3 benches/mesa.py bunny.obj --eye 0,5,14 --target 0,4.5,0 --size 1280x720

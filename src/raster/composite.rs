@@ -16,14 +16,13 @@
 //! would, and the resolve averages the samples.
 //!
 //! Two fragments that share an edge must split its samples exactly, none counted twice and
-//! none missed. Each edge's function `a x + b y + c` is therefore evaluated afresh at every
-//! pixel corner (never stepped incrementally), as `a x + t` in `f32` from the row's term
-//! `t = b y + c`, and at a sample as the corner's value plus the sample's offset
-//! `a dx + b dy` (fixed per edge): the neighbour across the edge, whose coefficients are
-//! exactly the negations, sees exactly the negated values, since IEEE rounding is
-//! symmetric. A sample exactly on an edge belongs to one side, by the edge's direction.
-//! Pixels are tested against four edges at once and samples sixteen at once, as vector
-//! lanes.
+//! none missed. The samples a fragment covers are found by the row scan of
+//! `sample_rows.rs`, the opaque masks' scan too: each sample sits on a row of its own, an
+//! edge's crossing of a sample row is computed alike by both fragments that share it, and
+//! exactly one of them takes a sample on it. Without anti-aliasing a pixel centre is
+//! tested against the edge functions `a x + b y + c` instead, which the neighbour across an
+//! edge sees exactly negated, and a centre exactly on an edge belongs to one side, by the
+//! edge's direction.
 //!
 //! Most pixels never need samples: a fragment that covers a whole pixel blends it once.
 //! A pixel gets its 16 samples (copies of its colour) when a fragment first covers part of
@@ -36,7 +35,7 @@ use super::rasterise::for_each_fan_piece;
 use super::sample_rows::{RowVisitor, SampleRows};
 #[cfg(target_arch = "x86_64")]
 use super::samples::Avx2;
-use super::samples::{MaskWord, Pattern, Portable, SIXTEEN, SampleTest, all_samples};
+use super::samples::{MaskWord, Pattern, Portable, SIXTEEN, SampleTest};
 
 /// Samples per pixel of a translucent frame with anti-aliasing.
 const SAMPLES: usize = 16;
@@ -100,9 +99,6 @@ struct Edge {
     /// Whether a point exactly on the edge is inside: fixed by the edge's direction, so
     /// that of two polygons sharing the edge (in opposite directions) exactly one has it.
     inclusive: bool,
-    /// The least and the greatest of `a dx + b dy` over the pixel's square.
-    low: f64,
-    high: f64,
 }
 
 impl Edge {
@@ -118,8 +114,6 @@ impl Edge {
             b,
             c,
             inclusive: a > 0.0 || (a == 0.0 && b > 0.0),
-            low: a.min(0.0) + b.min(0.0),
-            high: a.max(0.0) + b.max(0.0),
         }
     }
 
@@ -131,39 +125,6 @@ impl Edge {
     #[inline]
     fn holds(&self, value: f64) -> bool {
         value > 0.0 || (value == 0.0 && self.inclusive)
-    }
-}
-
-/// Groups of four edges side by side, for the per-pixel tests: one pixel is tested against
-/// four edges at once (the loops over the four lanes become vector instructions).
-const EDGE_QUADS: usize = MAX_EDGES / 4;
-
-/// Four edges' coefficients `a` and bounds `low`, `high` (see [`Edge`]) in `f32`. Lanes
-/// without an edge have `a = 0` and bounds 0 and are given a row term of 1: such a lane
-/// holds every pixel whole.
-#[derive(Clone, Copy, Debug, Default)]
-struct EdgeQuad {
-    a: [f32; 4],
-    low: [f32; 4],
-    high: [f32; 4],
-}
-
-/// The row term of a lane without an edge: positive, so the lane holds every pixel.
-const EMPTY_LANE_TERM: f32 = 1.0;
-
-impl EdgeQuad {
-    /// The four edges' values at a pixel's top-left corner `x`, given their row terms
-    /// `b y + c`; with the lanes that leave the pixel wholly outside and those that cross
-    /// it, as bits.
-    #[inline(always)]
-    fn test(&self, x: f32, terms: &[f32; 4]) -> ([f32; 4], u32, u32) {
-        let corner: [f32; 4] = std::array::from_fn(|i| self.a[i] * x + terms[i]);
-        let (mut outside, mut crossing) = (0u32, 0u32);
-        for (i, value) in corner.iter().enumerate() {
-            outside |= u32::from(value + self.high[i] < 0.0) << i;
-            crossing |= u32::from(value + self.low[i] <= 0.0) << i;
-        }
-        (corner, outside, crossing)
     }
 }
 
@@ -218,13 +179,9 @@ pub(super) struct Compositor {
     samples: Vec<Samples>,
     /// The band's pixels that have samples, for the resolve.
     sampled: Vec<u32>,
+    /// A polygon's edges as edge functions, for the tests at pixel centres.
     edges: Vec<Edge>,
-    /// Each edge's offsets from a pixel's corner to its samples (see
-    /// [`Pattern::push_offsets`]), edge after edge.
-    offsets: Vec<f32>,
-    /// The same edges four by four, for the per-pixel tests.
-    quads: [EdgeQuad; EDGE_QUADS],
-    /// An opaque polygon's edges as its rows of samples see them (`sample_rows.rs`).
+    /// A polygon's edges as its rows of samples see them (`sample_rows.rs`).
     sample_rows: SampleRows,
 }
 
@@ -330,7 +287,7 @@ impl Compositor {
         &mut self,
         pixels: &mut BandPixels<'_>,
         vertices: &[ScreenVertex],
-        (colour, alpha): ([u8; 3], u8),
+        paint: ([u8; 3], u8),
         anti_alias: bool,
         test: impl SampleTest,
     ) {
@@ -339,7 +296,10 @@ impl Compositor {
             y0: pixels.y0,
             y1: pixels.y1,
         };
-        let Some((x0, x1, y0, y1)) = self.set_up(vertices, &rows, &SIXTEEN) else {
+        let Some(counter_clockwise) = winding(vertices) else {
+            return;
+        };
+        let Some(bounds) = pixel_box(vertices, &rows) else {
             return;
         };
         if anti_alias {
@@ -347,44 +307,27 @@ impl Compositor {
             if self.slots.len() != band_pixels {
                 self.slots = vec![0; band_pixels];
             }
-            self.fill_masked(pixels, (x0, x1, y0, y1), (colour, alpha), test);
+            let points = vertices.iter().map(|v| (v.x, v.y));
+            self.sample_rows.set_up(points, counter_clockwise);
+            self.fill_masked(pixels, bounds, paint, test);
         } else {
-            self.fill_centres(pixels, (x0, x1, y0, y1), colour, alpha);
+            self.set_up_edges(vertices, counter_clockwise);
+            self.fill_centres(pixels, bounds, paint);
         }
     }
 
-    /// The polygon's edges with their offsets to the samples of `pattern`, and the pixels
-    /// of the band its bounding box touches (columns `x0..x1`, rows `y0..y1`); `None` if
-    /// it has no area or misses the band.
-    #[inline(always)]
-    fn set_up<const N: usize>(
-        &mut self,
-        vertices: &[ScreenVertex],
-        pixels: &BandRows,
-        pattern: &Pattern<N>,
-    ) -> Option<(u32, u32, u32, u32)> {
-        let counter_clockwise = winding(vertices)?;
+    /// The polygon's edges as edge functions, for the tests at pixel centres.
+    fn set_up_edges(&mut self, vertices: &[ScreenVertex], counter_clockwise: bool) {
         // A positive shoelace sum has the inside to the left of each edge, where the edge
         // function is positive; a negative one is walked the other way round.
         let n = vertices.len();
         let point = |i: usize| (vertices[i].x, vertices[i].y);
         self.edges.clear();
-        self.offsets.clear();
         for i in 0..n {
             let (p, q) = (point(i), point((i + 1) % n));
             let (p, q) = if counter_clockwise { (p, q) } else { (q, p) };
-            let edge = Edge::new(p, q);
-            pattern.push_offsets(edge.a, edge.b, &mut self.offsets);
-            self.edges.push(edge);
+            self.edges.push(Edge::new(p, q));
         }
-        self.quads = [EdgeQuad::default(); EDGE_QUADS];
-        for (k, edge) in self.edges.iter().enumerate() {
-            let quad = &mut self.quads[k / 4];
-            quad.a[k % 4] = edge.a as f32;
-            quad.low[k % 4] = edge.low as f32;
-            quad.high[k % 4] = edge.high as f32;
-        }
-        pixel_box(vertices, pixels)
     }
 
     /// One sample per pixel, at its centre.
@@ -392,8 +335,7 @@ impl Compositor {
         &self,
         pixels: &mut BandPixels<'_>,
         (x0, x1, y0, y1): (u32, u32, u32, u32),
-        colour: [u8; 3],
-        alpha: u8,
+        (colour, alpha): ([u8; 3], u8),
     ) {
         let width = pixels.width as usize;
         for y in y0..y1 {
@@ -409,14 +351,15 @@ impl Compositor {
         }
     }
 
-    /// Sixteen samples per pixel: whole pixels blended at once, partly covered ones by
-    /// their samples.
+    /// Sixteen samples per pixel, found by the row scan (`sample_rows.rs`) of the polygon
+    /// set up in `sample_rows`: whole pixels blended at once, partly covered ones by their
+    /// samples.
     #[inline(always)]
     fn fill_masked(
         &mut self,
         pixels: &mut BandPixels<'_>,
         bounds: (u32, u32, u32, u32),
-        (colour, alpha): ([u8; 3], u8),
+        paint: ([u8; 3], u8),
         test: impl SampleTest,
     ) {
         let (width, band_y0) = (pixels.width as usize, pixels.y0);
@@ -424,9 +367,7 @@ impl Compositor {
             slots,
             samples,
             sampled,
-            edges,
-            offsets,
-            quads,
+            sample_rows,
             ..
         } = self;
         let mut blend = Blend {
@@ -434,19 +375,17 @@ impl Compositor {
             samples,
             sampled,
             pixels,
-            paint: (colour, alpha),
+            paint,
         };
-        let polygon = ScanPolygon::<SAMPLES>::new(edges, offsets, quads);
-        scan(&polygon, (width, band_y0), bounds, &mut blend, test);
+        sample_rows.scan(&SIXTEEN, (width, band_y0), bounds, &mut blend, test);
     }
 
     /// Accumulates an opaque polygon front to back into per-pixel sample masks of the
     /// `N` samples of `pattern`, kept in words `W`: it takes the samples of its own no
     /// nearer polygon took (`covered`), adding its colour once per sample to `sums`; a
     /// pixel whose samples are all taken is skipped. Its samples are found row of
-    /// samples by row of samples (`sample_rows.rs`), not by this module's edge functions:
-    /// an opaque fragment's pixels are mostly outside it or taken already, and that scan
-    /// visits only the columns it reaches. A polygon of more than [`MAX_EDGES`] edges goes
+    /// samples by row of samples (`sample_rows.rs`), as a translucent polygon's are. A
+    /// polygon of more than [`MAX_EDGES`] edges goes
     /// as a fan of pieces. Resolved by `masks::resolve_mask`. Returns the pixels of the
     /// band its bounding box touches (columns `x0..x1`, rows `y0..y1`), which hold every
     /// sample it took; `None` if it misses the band.
@@ -592,101 +531,6 @@ pub(super) struct BandRows {
     pub y1: u32,
 }
 
-/// A set-up polygon as [`scan`] reads it: its edges, their offsets to the `N` samples of
-/// a pixel, and the edges four by four.
-struct ScanPolygon<'a, const N: usize> {
-    edges: &'a [Edge],
-    offsets: &'a [[f32; N]],
-    quads: &'a [EdgeQuad; EDGE_QUADS],
-}
-
-impl<'a, const N: usize> ScanPolygon<'a, N> {
-    fn new(edges: &'a [Edge], offsets: &'a [f32], quads: &'a [EdgeQuad; EDGE_QUADS]) -> Self {
-        let (offsets, rest) = offsets.as_chunks::<N>();
-        debug_assert!(rest.is_empty() && offsets.len() == edges.len());
-        Self {
-            edges,
-            offsets,
-            quads,
-        }
-    }
-}
-
-/// Visits the pixels of a set-up polygon's bounding box (`x0..x1`, `y0..y1`) that it
-/// covers at least a sample of, with the samples it covers: translucent compositing's
-/// scan (opaque sample masks have `sample_rows.rs`).
-///
-/// For each pixel and edge the edge's value `E` at the pixel's top-left corner is computed
-/// afresh; over the pixel's square it lies within `E + low` and `E + high` (`low = min(0,
-/// a) + min(0, b)`, `high` likewise), which says whether the edge misses the pixel, holds
-/// all of it, or crosses it. A neighbour across a shared edge computes exactly the negated
-/// values, so the two always decide the same samples oppositely.
-#[inline(always)]
-fn scan<const N: usize>(
-    polygon: &ScanPolygon<'_, N>,
-    (width, band_y0): (usize, u32),
-    (x0, x1, y0, y1): (u32, u32, u32, u32),
-    visitor: &mut impl PixelVisitor,
-    test: impl SampleTest,
-) {
-    let ScanPolygon {
-        edges,
-        offsets,
-        quads,
-    } = polygon;
-    let count = edges.len().div_ceil(4);
-    let mut row_terms = [[EMPTY_LANE_TERM; 4]; EDGE_QUADS];
-    let mut corners = [[0.0f32; 4]; EDGE_QUADS];
-    // The edges whose value does not grow along a row (`a <= 0`): a pixel one of them
-    // leaves wholly outside has every pixel right of it outside too, so the row ends there.
-    let mut closing = 0u32;
-    for (q, quad) in quads.iter().enumerate().take(count) {
-        for (i, &a) in quad.a.iter().enumerate() {
-            closing |= u32::from(a <= 0.0) << (4 * q + i);
-        }
-    }
-    for y in y0..y1 {
-        for (k, edge) in edges.iter().enumerate() {
-            row_terms[k / 4][k % 4] = (edge.b * f64::from(y) + edge.c) as f32;
-        }
-        let row = (y - band_y0) as usize * width;
-        for x in x0..x1 {
-            let pixel = row + x as usize;
-            let mut crossing = 0u32;
-            let mut outside = 0u32;
-            for q in 0..count {
-                let (corner, out, cross) = quads[q].test(x as f32, &row_terms[q]);
-                corners[q] = corner;
-                outside |= out << (4 * q);
-                crossing |= cross << (4 * q);
-            }
-            if outside != 0 {
-                if outside & closing != 0 {
-                    break;
-                }
-                continue;
-            }
-            let mut mask = all_samples::<N>();
-            while crossing != 0 && mask != 0 {
-                let k = crossing.trailing_zeros() as usize;
-                crossing &= crossing - 1;
-                let corner = corners[k / 4][k % 4];
-                mask &= test.inside(&offsets[k], corner, edges[k].inclusive);
-            }
-            if mask != 0 {
-                visitor.visit(pixel, mask);
-            }
-        }
-    }
-}
-
-/// What [`scan`] does with the pixels a polygon covers. (A trait rather than closures, so
-/// that the visit is inlined into the scan, also where that is compiled for AVX2.)
-trait PixelVisitor {
-    /// A pixel, with the samples the polygon covers as bits (not none).
-    fn visit(&mut self, pixel: usize, mask: u64);
-}
-
 /// Compositing a translucent polygon's colour over a band (see [`apply`]).
 struct Blend<'c, 'p, 'b> {
     slots: &'c mut [u32],
@@ -697,7 +541,13 @@ struct Blend<'c, 'p, 'b> {
     paint: ([u8; 3], u8),
 }
 
-impl PixelVisitor for Blend<'_, '_, '_> {
+impl RowVisitor for Blend<'_, '_, '_> {
+    /// Every pixel a translucent polygon covers is composited, whatever is under it.
+    #[inline(always)]
+    fn skip(&self, _: usize) -> bool {
+        false
+    }
+
     #[inline(always)]
     fn visit(&mut self, pixel: usize, mask: u64) {
         apply(
@@ -824,37 +674,6 @@ mod tests {
         }
     }
 
-    /// An edge's mask of the 16 samples of the pixel at the origin.
-    fn mask_at_origin(edge: &Edge) -> u64 {
-        let mut offsets = Vec::new();
-        SIXTEEN.push_offsets(edge.a, edge.b, &mut offsets);
-        let offsets: &[f32; SAMPLES] = offsets.as_slice().try_into().expect("16 offsets");
-        crate::raster::samples::samples_inside(offsets, edge.at(0.0, 0.0) as f32, edge.inclusive)
-    }
-
-    #[test]
-    fn an_edges_sample_mask_is_the_samples_on_its_inner_side_ties_by_direction() {
-        // The vertical edge x = 0.5 of a pixel, once each way.
-        let left = Edge::new((0.5, 1.0), (0.5, 0.0));
-        let right = Edge::new((0.5, 0.0), (0.5, 1.0));
-        let expected = |inside: &dyn Fn(f64) -> bool| {
-            u64::from(SampleSet::from_fn(|i| inside(SIXTEEN.x[i])).0)
-        };
-        let (l, r) = (mask_at_origin(&left), mask_at_origin(&right));
-        assert_eq!(l ^ r, all_samples::<SAMPLES>());
-        assert_eq!(l, expected(&|x| x > 0.5));
-        assert_eq!(r, expected(&|x| x < 0.5));
-        // A sample exactly on an edge goes to one side only: the line x = 3/32 meets the
-        // sample in column 1.
-        let (a, b) = (
-            Edge::new((3.0 / 32.0, 1.0), (3.0 / 32.0, 0.0)),
-            Edge::new((3.0 / 32.0, 0.0), (3.0 / 32.0, 1.0)),
-        );
-        let (ma, mb) = (mask_at_origin(&a), mask_at_origin(&b));
-        assert_eq!(ma ^ mb, all_samples::<SAMPLES>());
-        assert_eq!(ma & mb, 0);
-    }
-
     #[test]
     fn over_is_source_over_rounded() {
         assert_eq!(over([255, 255, 255], [0, 0, 0], 255), [0, 0, 0]);
@@ -873,6 +692,29 @@ mod tests {
             let split = composite(8, 6, &[(&[a, b, c], 128), (&[a, c, d], 128)], anti_alias);
             assert_eq!(whole, split, "anti-aliasing {anti_alias}");
         }
+    }
+
+    #[test]
+    fn pieces_cut_exactly_through_samples_composite_as_the_whole_would() {
+        // Cuts on the sample column 1 of every pixel (x = 2 + 3/32) and on a sample row
+        // (y = 3 + 5/32): each sample on a cut must go to exactly one of the two pieces,
+        // or the pixels along it get the colour twice or not at all.
+        let (x, y) = (2.0 + 3.0 / 32.0, 3.0 + 5.0 / 32.0);
+        assert!(SIXTEEN.x.contains(&(x - 2.0)) && SIXTEEN.y.contains(&(y - 3.0)));
+        let (left, top, right, bottom) = (0.25, 0.5, 5.75, 5.5);
+        let quad =
+            |x0: f64, y0: f64, x1: f64, y1: f64| [v(x0, y0), v(x1, y0), v(x1, y1), v(x0, y1)];
+        let whole = composite(6, 6, &[(&quad(left, top, right, bottom), 128)], true);
+        let (west, east) = (quad(left, top, x, bottom), quad(x, top, right, bottom));
+        let by_column = composite(6, 6, &[(&west, 128), (&east, 128)], true);
+        assert_eq!(whole, by_column, "cut on a sample column");
+        let (north, south) = (quad(left, top, right, y), quad(left, y, right, bottom));
+        let by_row = composite(6, 6, &[(&north, 128), (&south, 128)], true);
+        assert_eq!(whole, by_row, "cut on a sample row");
+        // The other winding of the pieces decides the same samples.
+        let reversed: Vec<ScreenVertex> = east.iter().rev().copied().collect();
+        let mixed = composite(6, 6, &[(&west, 128), (&reversed, 128)], true);
+        assert_eq!(whole, mixed, "one piece wound the other way");
     }
 
     #[test]

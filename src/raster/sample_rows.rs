@@ -1,5 +1,6 @@
 //! Which samples of each pixel a convex polygon covers, found row of samples by row of
-//! samples: the opaque sample masks' scan (`masks.rs`).
+//! samples: the scan of the opaque sample masks (`masks.rs`) and of translucent
+//! compositing (`composite.rs`).
 //!
 //! Every sample pattern puts each of a pixel's `N` samples on a row of its own
 //! (`samples.rs`), so each pixel row holds `N` rows of samples, and a convex polygon
@@ -7,8 +8,8 @@
 //! its right edges. So each pixel row costs one evaluation of each edge per sample row,
 //! the columns it covers follow from the intervals, and a pixel is then `N` comparisons
 //! of its samples against its row's intervals, without asking each edge about each pixel
-//! (the edge-function scan of `composite.rs`, which translucent compositing uses, does,
-//! and most of a small fragment's box is outside it or already taken).
+//! (an edge-function scan does, and most of a small fragment's box is outside it or, for
+//! an opaque one, already taken).
 //!
 //! A sample on an edge two polygons share goes to exactly one of them: an edge's crossing
 //! of a sample row is computed from its two ends taken in a fixed order (the upper end

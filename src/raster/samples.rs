@@ -1,7 +1,7 @@
 //! Where a pixel's samples sit, and how many there are: the patterns of the sample masks
 //! that translucent compositing and opaque anti-aliasing use (see `composite.rs`,
-//! `sample_rows.rs` and `masks.rs`), and the vector tests of a pixel's samples both
-//! scans make.
+//! `sample_rows.rs` and `masks.rs`), and the vector tests of a pixel's samples that their
+//! row scan makes.
 //!
 //! Every pattern puts one sample in each row and each column of an `N` x `N` grid
 //! ("n-rooks"), so that a nearly horizontal or nearly vertical edge sweeps through all
@@ -61,14 +61,6 @@ impl<const N: usize> Pattern<N> {
         }
         Self::from_cells(columns, rows)
     }
-
-    /// For the edge function `a x + b y + c`, its offset from a pixel's top-left corner
-    /// to each sample, `a dx + b dy`, appended to `out`. Computed in `f64` and rounded
-    /// once, so that the same edge the other way round (coefficients exactly negated)
-    /// gets exactly the negated offsets.
-    pub fn push_offsets(&self, a: f64, b: f64, out: &mut Vec<f32>) {
-        out.extend((0..N).map(|i| (a * self.x[i] + b * self.y[i]) as f32));
-    }
 }
 
 /// Four samples on the rotated grid: columns 1, 3, 0, 2 of rows 0 to 3.
@@ -78,36 +70,12 @@ pub(super) const SIXTEEN: Pattern<16> = Pattern::strided(7);
 /// Sixty-four samples, stride 27.
 pub(super) const SIXTY_FOUR: Pattern<64> = Pattern::strided(27);
 
-/// The samples inside an edge at one pixel, as bits `0..N`: those whose value, the
-/// edge's value `corner` at the pixel's top-left corner plus the sample's offset, is
-/// positive, or zero for an `inclusive` edge (so that a sample exactly on an edge shared
-/// by two polygons goes to exactly one of them).
-#[inline(always)]
-pub(super) fn samples_inside<const N: usize>(
-    offsets: &[f32; N],
-    corner: f32,
-    inclusive: bool,
-) -> u64 {
-    let mut bits = 0u64;
-    if inclusive {
-        for (i, &offset) in offsets.iter().enumerate() {
-            bits |= u64::from(corner + offset >= 0.0) << i;
-        }
-    } else {
-        for (i, &offset) in offsets.iter().enumerate() {
-            bits |= u64::from(corner + offset > 0.0) << i;
-        }
-    }
-    bits
-}
-
-/// How a scan finds the samples inside an edge: [`samples_inside`], the same for every
-/// processor, or a build of it for one processor's vector instructions. (The compiler
-/// does not make one comparison and one "move mask" of eight samples out of the loop
-/// above, so the AVX2 build says so itself.)
+/// How the row scan tests a pixel's samples against its rows' intervals:
+/// [`samples_within`] and [`sample_reach`], the same for every processor, or a build of
+/// them for one processor's vector instructions. (The compiler does not make two
+/// comparisons and one "move mask" of eight samples out of those loops, so the AVX2 build
+/// says so itself.)
 pub(super) trait SampleTest: Copy {
-    /// As [`samples_inside`], with exactly its answer.
-    fn inside<const N: usize>(self, offsets: &[f32; N], corner: f32, inclusive: bool) -> u64;
     /// As [`sample_reach`], with exactly its answer.
     fn reach<const N: usize>(
         self,
@@ -161,16 +129,11 @@ pub(super) fn samples_within<const N: usize>(
     bits
 }
 
-/// [`samples_inside`] as written, for any processor.
+/// [`samples_within`] and [`sample_reach`] as written, for any processor.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Portable;
 
 impl SampleTest for Portable {
-    #[inline(always)]
-    fn inside<const N: usize>(self, offsets: &[f32; N], corner: f32, inclusive: bool) -> u64 {
-        samples_inside(offsets, corner, inclusive)
-    }
-
     #[inline(always)]
     fn reach<const N: usize>(
         self,
@@ -193,9 +156,8 @@ impl SampleTest for Portable {
     }
 }
 
-/// The sample tests eight samples at a time in AVX2 ([`samples_inside`]: one addition,
-/// one comparison and one move of the eight sign bits; [`samples_within`] and
-/// [`sample_reach`] likewise). The same sums and comparisons as the portable loops (`f32`
+/// The sample tests eight samples at a time in AVX2 ([`samples_within`]: one addition,
+/// two comparisons and one move of the eight sign bits; [`sample_reach`] likewise). The same sums and comparisons as the portable loops (`f32`
 /// additions and subtractions, ordered comparisons, false for NaN), so the same answers.
 /// Only to be had where the processor has AVX2 ([`Avx2::new_unchecked`]).
 #[cfg(target_arch = "x86_64")]
@@ -217,12 +179,6 @@ impl Avx2 {
 
 #[cfg(target_arch = "x86_64")]
 impl SampleTest for Avx2 {
-    #[inline(always)]
-    fn inside<const N: usize>(self, offsets: &[f32; N], corner: f32, inclusive: bool) -> u64 {
-        // SAFETY: an `Avx2` exists only where the processor has AVX2.
-        unsafe { samples_inside_avx2(offsets, corner, inclusive) }
-    }
-
     #[inline(always)]
     fn reach<const N: usize>(
         self,
@@ -344,40 +300,6 @@ fn samples_within_avx2<const N: usize>(
         bits |= u64::from(_mm256_movemask_ps(within) as u8) << (8 * group);
     }
     bits
-}
-
-/// [`samples_inside`] in AVX2 for whole groups of eight samples; fewer than eight (the
-/// 4-sample pattern) go through the portable loop.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[inline]
-fn samples_inside_avx2<const N: usize>(offsets: &[f32; N], corner: f32, inclusive: bool) -> u64 {
-    use std::arch::x86_64::{
-        _CMP_GE_OQ, _CMP_GT_OQ, _mm256_add_ps, _mm256_cmp_ps, _mm256_loadu_ps, _mm256_movemask_ps,
-        _mm256_set1_ps, _mm256_setzero_ps,
-    };
-    if !N.is_multiple_of(8) {
-        return samples_inside(offsets, corner, inclusive);
-    }
-    let (corners, zero) = (_mm256_set1_ps(corner), _mm256_setzero_ps());
-    let mut bits = 0u64;
-    for (group, eight) in offsets.as_chunks::<8>().0.iter().enumerate() {
-        // SAFETY: `eight` is eight `f32`s, and an unaligned load reads any of them.
-        let values = _mm256_add_ps(corners, unsafe { _mm256_loadu_ps(eight.as_ptr()) });
-        let inside = if inclusive {
-            _mm256_cmp_ps::<_CMP_GE_OQ>(values, zero)
-        } else {
-            _mm256_cmp_ps::<_CMP_GT_OQ>(values, zero)
-        };
-        bits |= u64::from(_mm256_movemask_ps(inside) as u8) << (8 * group);
-    }
-    bits
-}
-
-/// Every sample of an `N`-sample pixel, as bits.
-#[inline(always)]
-pub(super) const fn all_samples<const N: usize>() -> u64 {
-    if N >= 64 { u64::MAX } else { (1 << N) - 1 }
 }
 
 /// The word one pixel's opaque sample mask is kept in, a bit per sample taken: `u8` for
@@ -578,87 +500,10 @@ mod tests {
     }
 
     #[test]
-    fn the_mask_of_an_edge_and_of_its_reverse_split_every_sample() {
-        for (a, b, c) in [(0.3, -0.7, 0.1), (-1.0, 0.0, 0.5), (0.25, 0.5, -0.375)] {
-            let mut offsets = Vec::new();
-            SIXTY_FOUR.push_offsets(a, b, &mut offsets);
-            SIXTY_FOUR.push_offsets(-a, -b, &mut offsets);
-            let (forward, backward) = offsets.split_at(64);
-            let forward: &[f32; 64] = forward.try_into().expect("64 offsets");
-            let backward: &[f32; 64] = backward.try_into().expect("64 offsets");
-            let corner = c as f32;
-            let inclusive = a > 0.0 || (a == 0.0 && b > 0.0);
-            let one = samples_inside::<64>(forward, corner, inclusive);
-            let other = samples_inside::<64>(backward, -corner, !inclusive);
-            assert_eq!(one & other, 0, "({a}, {b}, {c}): a sample taken twice");
-            assert_eq!(
-                one | other,
-                all_samples::<64>(),
-                "({a}, {b}, {c}): a sample missed"
-            );
-        }
-    }
-
-    #[test]
-    fn the_avx2_sample_test_takes_the_portable_ones_samples() {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the processor has AVX2, checked just above.
-            let avx2 = unsafe { Avx2::new_unchecked() };
-            let mut random = crate::rng::SplitMix64::new(7);
-            let mut unit = || (random.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0;
-            let (mut ties, mut partial) = (0, 0);
-            for case in 0..2000 {
-                let (a, b) = (unit(), unit());
-                let mut offsets = Vec::new();
-                SIXTEEN.push_offsets(a, b, &mut offsets);
-                SIXTY_FOUR.push_offsets(a, b, &mut offsets);
-                let (sixteen, sixty_four) = offsets.split_at(16);
-                let sixteen: &[f32; 16] = sixteen.try_into().expect("16 offsets");
-                let sixty_four: &[f32; 64] = sixty_four.try_into().expect("64 offsets");
-                // Every fourth corner lies exactly on a sample, where inclusion decides.
-                let corner = if case % 4 == 0 {
-                    ties += 1;
-                    -sixteen[case % 16]
-                } else {
-                    (unit() * 1.5) as f32
-                };
-                for inclusive in [false, true] {
-                    let want = samples_inside(sixteen, corner, inclusive);
-                    assert_eq!(
-                        avx2.inside(sixteen, corner, inclusive),
-                        want,
-                        "{a} {b} {corner}"
-                    );
-                    partial += usize::from(want != 0 && want != all_samples::<16>());
-                    let want = samples_inside(sixty_four, corner, inclusive);
-                    assert_eq!(
-                        avx2.inside(sixty_four, corner, inclusive),
-                        want,
-                        "{a} {b} {corner}"
-                    );
-                }
-                let four = &sixteen[..4].try_into().expect("4 offsets");
-                assert_eq!(
-                    avx2.inside::<4>(four, corner, true),
-                    samples_inside::<4>(four, corner, true)
-                );
-            }
-            assert!(
-                ties == 500 && partial > 1000,
-                "{ties} ties, {partial} partial"
-            );
-        }
-    }
-
-    #[test]
     fn sample_counts_round_trip() {
         for count in SampleCount::ALL {
             assert_eq!(SampleCount::from_samples(count.samples()), Some(count));
         }
         assert_eq!(SampleCount::from_samples(8), None);
-        assert_eq!(all_samples::<4>(), u8::ALL.bits());
-        assert_eq!(all_samples::<16>(), u16::ALL.bits());
-        assert_eq!(all_samples::<64>(), u64::ALL.bits());
     }
 }
