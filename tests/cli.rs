@@ -518,7 +518,21 @@ fn render_front_to_back_says_what_it_skipped_and_writes_each_pixel_once() {
     assert!(count("drawn") > 0 && count("drawn") + count("skipped") <= fragments);
     assert!(count("subtrees_skipped") > 0, "{s:?}");
     assert_eq!(s["overdraw"], "1.000");
+    assert!(s["pixel_writes"].parse::<u64>().expect("pixel_writes") > 0);
     image::open(dir.join("f.png")).expect("a valid PNG");
+    // With anti-aliasing pixel writes are not counted, so they are not reported as 0.
+    let o = run_ok(
+        &[
+            "render", "bunny", "--size", "160x120", "--aa", "-o", "a.png",
+        ],
+        &dir,
+    );
+    let s = summary(&o);
+    assert!(s["drawn"].parse::<usize>().expect("drawn") > 0, "{s:?}");
+    assert!(
+        !s.contains_key("pixel_writes") && !s.contains_key("overdraw"),
+        "{s:?}"
+    );
     // A translucent picture is composited back to front: nothing is skipped.
     let o = run_ok(
         &[

@@ -95,14 +95,15 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
         )
     });
     // What a front-to-back frame left out: fragments drawn, skipped, subtrees skipped,
-    // and pixel writes per covered pixel.
+    // and pixel writes per covered pixel where they are counted (not with anti-aliasing,
+    // whose resolve writes every pixel once: a 0 there would read as nothing drawn).
     let culling = renderer.culling().map_or_else(String::new, |c| {
-        let overdraw = c
-            .overdraw()
-            .map_or_else(String::new, |o| format!(" overdraw={o:.3}"));
+        let writes = c.overdraw().map_or_else(String::new, |o| {
+            format!(" pixel_writes={} overdraw={o:.3}", c.pixel_writes)
+        });
         format!(
-            " drawn={} skipped={} subtrees_skipped={} pixel_writes={}{overdraw}",
-            c.drawn, c.skipped, c.subtrees_skipped, c.pixel_writes
+            " drawn={} skipped={} subtrees_skipped={}{writes}",
+            c.drawn, c.skipped, c.subtrees_skipped
         )
     });
     println!(
